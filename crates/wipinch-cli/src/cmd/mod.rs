@@ -1,0 +1,73 @@
+//! One module per subcommand: each validates its arguments into a library configuration, runs it
+//! and prints the result.
+
+mod analyze;
+mod fabrics;
+
+use crate::bad_input;
+use crate::cli::{Cli, Command, FabricArgs};
+use anyhow::Result;
+use wipinch_mech::{Catalogue, Specimen};
+
+/// Runs the chosen subcommand.
+pub(crate) fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Fabrics(a) => fabrics::run(&a),
+        Command::Analyze(a) => analyze::run(&a),
+    }
+}
+
+/// Resolves `--fabric NAME | --fabric-file PATH` plus overrides into a specimen. Without either
+/// flag the paper's handkerchief is used.
+pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
+    let mut s = match (&args.fabric, &args.fabric_file) {
+        (_, Some(path)) => {
+            let shown = path.display().to_string();
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| bad_input(format!("--fabric-file {shown}: cannot read: {e}")))?;
+            let cat = Catalogue::from_toml(&text, Some(&shown))
+                .map_err(|e| bad_input(format!("--fabric-file {shown}: {e}")))?;
+            match cat.specimens() {
+                [one] => one.clone(),
+                many => {
+                    return Err(bad_input(format!(
+                        "--fabric-file {shown}: expected exactly one [[fabric]] table, found {}",
+                        many.len()
+                    )));
+                }
+            }
+        }
+        (name, None) => {
+            let name = name.as_deref().unwrap_or("handkerchief");
+            Catalogue::embedded()
+                .get(name)
+                .map_err(|e| bad_input(format!("--fabric: {e}")))?
+                .clone()
+        }
+    };
+    if let Some(v) = args.mu1 {
+        s.mu1_pad = v;
+    }
+    if let Some(v) = args.mu2 {
+        s.mu2_floor = v;
+    }
+    if let Some(v) = args.areal_weight {
+        s.fabric.areal_weight = v;
+    }
+    if let Some(v) = args.bending_rigidity {
+        s.fabric.bending_rigidity = v;
+    }
+    if let Some(v) = args.width {
+        s.fabric.width = v;
+    }
+    Ok(s)
+}
+
+/// Writes `value` as pretty JSON and a newline to stdout.
+pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut out, value)?;
+    writeln!(out)?;
+    Ok(())
+}

@@ -1,0 +1,45 @@
+//! The mechanics crate's error type.
+
+/// Everything that can go wrong in `wipinch-mech`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A numeric field is outside its allowed range.
+    #[error("{field} = {value} is not allowed: it must be {allowed}")]
+    OutOfRange {
+        /// The field (TOML key or parameter name).
+        field: String,
+        /// The value given.
+        value: f64,
+        /// What is allowed, in words.
+        allowed: &'static str,
+    },
+    /// No fabric of this name in the catalogue.
+    #[error("unknown fabric `{name}`{}; known fabrics: {}", did_you_mean(.suggestions), .known.join(", "))]
+    UnknownFabric {
+        /// The name asked for.
+        name: String,
+        /// The nearest catalogue names.
+        suggestions: Vec<String>,
+        /// Every catalogue name.
+        known: Vec<String>,
+    },
+    /// A fabric TOML file could not be parsed (syntax, missing or unknown key, wrong type).
+    #[error("invalid fabric TOML{}: {message}", .origin.as_deref().map(|o| format!(" in {o}")).unwrap_or_default())]
+    FabricToml {
+        /// Where the text came from (a path), if known.
+        origin: Option<String>,
+        /// The parser's message (names the key and the line).
+        message: String,
+    },
+    /// Two catalogue entries share a name.
+    #[error("fabric name `{name}` appears twice")]
+    DuplicateFabric {
+        /// The repeated name.
+        name: String,
+    },
+}
+
+fn did_you_mean(s: &[String]) -> String {
+    if s.is_empty() { String::new() } else { format!(" (did you mean {}?)", s.join(" or ")) }
+}

@@ -1,0 +1,335 @@
+//! Unit newtypes in the paper's units (cm, gf, g, g/cm², gf·cm²/cm) and the one place where they
+//! are converted to SI.
+//!
+//! The paper reads areal weight ρ as *weight* per area (gf/cm²): Eqs. 13–15 only balance that way,
+//! so no factor g appears in the formulas. Every quantity also parses from a string with an
+//! explicit unit suffix (`"6cm"`, `"0.5 N"`, `"0.043gf*cm2/cm"`); a bare number is rejected.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Standard gravity [m/s²]; 1 gf = `G_STANDARD` × 10⁻³ N.
+pub const G_STANDARD: f64 = 9.80665;
+/// Newtons per gram-force.
+pub const NEWTON_PER_GF: f64 = G_STANDARD * 1e-3;
+
+/// A quantity in one fixed paper unit that can be parsed from a string with a unit suffix.
+pub trait Quantity: Copy + Sized {
+    /// What the quantity is, for error messages ("length", "force", …).
+    const KIND: &'static str;
+    /// Accepted suffixes and the factor that converts one of them to the paper unit. The first
+    /// entry is the paper unit itself.
+    const UNITS: &'static [(&'static str, f64)];
+    /// Wraps a value in the paper unit.
+    fn from_paper(value: f64) -> Self;
+    /// The value in the paper unit.
+    fn paper(self) -> f64;
+    /// The allowed suffixes, joined for an error message (`"mm|cm|m"`).
+    fn allowed_units() -> String {
+        Self::UNITS.iter().map(|(u, _)| *u).collect::<Vec<_>>().join("|")
+    }
+}
+
+/// Why a quantity string could not be parsed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ParseQuantityError {
+    /// The string has no unit suffix.
+    #[error("`{value}` has no unit; write it with one of {allowed} (e.g. `{value}{example}`)")]
+    MissingUnit {
+        /// The text given.
+        value: String,
+        /// Allowed suffixes.
+        allowed: String,
+        /// The paper unit, for the example.
+        example: &'static str,
+    },
+    /// The suffix is not a unit of this quantity.
+    #[error("`{value}`: unknown {kind} unit `{unit}`; allowed: {allowed}")]
+    UnknownUnit {
+        /// The text given.
+        value: String,
+        /// Quantity kind.
+        kind: &'static str,
+        /// The suffix found.
+        unit: String,
+        /// Allowed suffixes.
+        allowed: String,
+    },
+    /// The number part is not a number.
+    #[error("`{value}` is not a number followed by a unit")]
+    NotANumber {
+        /// The text given.
+        value: String,
+    },
+    /// The number is zero, negative, NaN or infinite.
+    #[error("`{value}` must be a finite number greater than zero")]
+    NotPositive {
+        /// The text given.
+        value: String,
+    },
+}
+
+/// Parses `"<number><unit>"` (spaces allowed between) into a strictly positive, finite quantity.
+pub fn parse_positive<Q: Quantity>(text: &str) -> Result<Q, ParseQuantityError> {
+    let s = text.trim();
+    let split = s
+        .char_indices()
+        .find(|&(i, c)| {
+            !(c.is_ascii_digit()
+                || c == '.'
+                || c == '+'
+                || c == '-'
+                || ((c == 'e' || c == 'E')
+                    && s[i + 1..]
+                        .starts_with(|d: char| d.is_ascii_digit() || d == '-' || d == '+')
+                    && i > 0))
+        })
+        .map_or(s.len(), |(i, _)| i);
+    let (num, unit) = (s[..split].trim(), s[split..].trim());
+    let lower = unit.to_ascii_lowercase();
+    if matches!(lower.as_str(), "nan" | "inf" | "infinity" | "+inf" | "-inf") {
+        return Err(ParseQuantityError::NotPositive { value: text.to_string() });
+    }
+    if unit.is_empty() {
+        if num.parse::<f64>().is_ok() {
+            return Err(ParseQuantityError::MissingUnit {
+                value: text.to_string(),
+                allowed: Q::allowed_units(),
+                example: Q::UNITS[0].0,
+            });
+        }
+        return Err(ParseQuantityError::NotANumber { value: text.to_string() });
+    }
+    let v: f64 =
+        num.parse().map_err(|_| ParseQuantityError::NotANumber { value: text.to_string() })?;
+    let norm = unit.replace(' ', "").replace('²', "2").replace('·', "*");
+    let factor = Q::UNITS.iter().find(|(u, _)| *u == norm).map(|(_, f)| *f).ok_or_else(|| {
+        ParseQuantityError::UnknownUnit {
+            value: text.to_string(),
+            kind: Q::KIND,
+            unit: unit.to_string(),
+            allowed: Q::allowed_units(),
+        }
+    })?;
+    let paper = v * factor;
+    if !(paper.is_finite() && paper > 0.0) {
+        return Err(ParseQuantityError::NotPositive { value: text.to_string() });
+    }
+    Ok(Q::from_paper(paper))
+}
+
+macro_rules! quantity {
+    ($(#[$doc:meta])* $name:ident, $kind:literal, $unit:literal, [$(($u:literal, $f:expr)),* $(,)?]) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default, Serialize, Deserialize)]
+        #[serde(transparent)]
+        pub struct $name(pub f64);
+
+        impl $name {
+            /// The value in this type's (paper) unit.
+            pub const fn value(self) -> f64 {
+                self.0
+            }
+        }
+
+        impl Quantity for $name {
+            const KIND: &'static str = $kind;
+            const UNITS: &'static [(&'static str, f64)] = &[($unit, 1.0), $(($u, $f)),*];
+            fn from_paper(value: f64) -> Self {
+                Self(value)
+            }
+            fn paper(self) -> f64 {
+                self.0
+            }
+        }
+
+        impl FromStr for $name {
+            type Err = ParseQuantityError;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                parse_positive(s)
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                match f.precision() {
+                    Some(p) => write!(f, "{:.*} {}", p, self.0, $unit),
+                    None => write!(f, "{} {}", self.0, $unit),
+                }
+            }
+        }
+
+        impl std::ops::Add for $name {
+            type Output = Self;
+            fn add(self, o: Self) -> Self {
+                Self(self.0 + o.0)
+            }
+        }
+
+        impl std::ops::Sub for $name {
+            type Output = Self;
+            fn sub(self, o: Self) -> Self {
+                Self(self.0 - o.0)
+            }
+        }
+
+        impl std::ops::Mul<f64> for $name {
+            type Output = Self;
+            fn mul(self, k: f64) -> Self {
+                Self(self.0 * k)
+            }
+        }
+    };
+}
+
+quantity!(
+    /// A length in centimetres.
+    Cm, "length", "cm", [("mm", 0.1), ("m", 100.0)]
+);
+quantity!(
+    /// A force in gram-force (1 gf = 9.80665 mN).
+    Gf, "force", "gf", [("mN", 1.0 / (NEWTON_PER_GF * 1e3)), ("N", 1.0 / NEWTON_PER_GF)]
+);
+quantity!(
+    /// A mass in grams.
+    Grams, "mass", "g", [("kg", 1e3)]
+);
+quantity!(
+    /// Areal weight ρ in g/cm², read as gf/cm² of weight (paper Tables 1, 3, 4).
+    GfPerCm2, "areal weight", "g/cm2", [("gf/cm2", 1.0), ("kg/m2", 0.1), ("g/m2", 1e-4)]
+);
+quantity!(
+    /// Bending rigidity per unit width K′ in gf·cm²/cm, as the KES-FB2 reports it.
+    GfCm2PerCm, "bending rigidity", "gf*cm2/cm", [("gf*cm", 1.0), ("N*m2/m", 1.0 / (NEWTON_PER_GF * 1e-2)), ("N*m", 1.0 / (NEWTON_PER_GF * 1e-2))]
+);
+quantity!(
+    /// Bending rigidity K = E·I of a strip in gf·cm² (K = K′·w).
+    GfCm2, "bending stiffness", "gf*cm2", [("N*m2", 1.0 / (NEWTON_PER_GF * 1e-4))]
+);
+
+/// A friction coefficient (dimensionless, > 0).
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Mu(pub f64);
+
+impl Mu {
+    /// The coefficient.
+    pub const fn value(self) -> f64 {
+        self.0
+    }
+}
+
+impl fmt::Display for Mu {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match f.precision() {
+            Some(p) => write!(f, "{:.*}", p, self.0),
+            None => write!(f, "{}", self.0),
+        }
+    }
+}
+
+// ---- SI conversion: the one place -------------------------------------------------------------
+
+impl Cm {
+    /// From metres.
+    pub fn from_m(m: f64) -> Self {
+        Self(m * 100.0)
+    }
+    /// In metres.
+    pub fn m(self) -> f64 {
+        self.0 * 1e-2
+    }
+    /// In millimetres.
+    pub fn mm(self) -> f64 {
+        self.0 * 10.0
+    }
+}
+
+impl Gf {
+    /// From newtons.
+    pub fn from_newtons(n: f64) -> Self {
+        Self(n / NEWTON_PER_GF)
+    }
+    /// In newtons.
+    pub fn newtons(self) -> f64 {
+        self.0 * NEWTON_PER_GF
+    }
+}
+
+impl Grams {
+    /// In kilograms.
+    pub fn kg(self) -> f64 {
+        self.0 * 1e-3
+    }
+    /// The weight of this mass in standard gravity; numerically equal in gf.
+    pub fn weight(self) -> Gf {
+        Gf(self.0)
+    }
+}
+
+impl GfPerCm2 {
+    /// Weight per area in N/m².
+    pub fn newtons_per_m2(self) -> f64 {
+        self.0 * NEWTON_PER_GF * 1e4
+    }
+    /// Mass per area in kg/m² (weight read back through standard gravity).
+    pub fn kg_per_m2(self) -> f64 {
+        self.0 * 10.0
+    }
+}
+
+impl GfCm2PerCm {
+    /// In N·m²/m (= N·m).
+    pub fn newton_m(self) -> f64 {
+        self.0 * NEWTON_PER_GF * 1e-2
+    }
+    /// Bending rigidity K = K′·w of a strip of width `w` (Eq. 11's K).
+    pub fn times_width(self, w: Cm) -> GfCm2 {
+        GfCm2(self.0 * w.0)
+    }
+}
+
+impl GfCm2 {
+    /// In N·m².
+    pub fn newton_m2(self) -> f64 {
+        self.0 * NEWTON_PER_GF * 1e-4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_suffixes() {
+        assert_eq!("6cm".parse::<Cm>().unwrap(), Cm(6.0));
+        assert_eq!("60 mm".parse::<Cm>().unwrap(), Cm(6.0));
+        assert!(("0.06m".parse::<Cm>().unwrap().0 - 6.0).abs() < 1e-12);
+        assert!(("1N".parse::<Gf>().unwrap().0 - 101.971_621_297_792_82).abs() < 1e-9);
+        assert_eq!("1e-2g/cm2".parse::<GfPerCm2>().unwrap(), GfPerCm2(0.01));
+        assert_eq!("0.043gf*cm2/cm".parse::<GfCm2PerCm>().unwrap(), GfCm2PerCm(0.043));
+        assert_eq!("20kg".parse::<Grams>().unwrap(), Grams(20_000.0));
+    }
+
+    #[test]
+    fn rejects_bad_quantities() {
+        assert!(matches!("6".parse::<Cm>(), Err(ParseQuantityError::MissingUnit { .. })));
+        assert!(matches!("6ft".parse::<Cm>(), Err(ParseQuantityError::UnknownUnit { .. })));
+        assert!(matches!("0cm".parse::<Cm>(), Err(ParseQuantityError::NotPositive { .. })));
+        assert!(matches!("-1cm".parse::<Cm>(), Err(ParseQuantityError::NotPositive { .. })));
+        assert!(matches!("nan".parse::<Cm>(), Err(ParseQuantityError::NotPositive { .. })));
+        assert!(matches!("infcm".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
+        assert!(matches!("1e999cm".parse::<Cm>(), Err(ParseQuantityError::NotPositive { .. })));
+        assert!(matches!("abc".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
+        assert!(matches!("".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
+    }
+
+    #[test]
+    fn si_round_trip() {
+        assert!((Gf::from_newtons(Gf(0.14).newtons()).0 - 0.14).abs() < 1e-15);
+        assert!((GfCm2PerCm(1.0).newton_m() - 9.80665e-5).abs() < 1e-18);
+        assert!((GfPerCm2(0.01).newtons_per_m2() - 0.980665).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,1 @@
+//! Integration tests of wipinch-mech against the paper (SPEC §3).
