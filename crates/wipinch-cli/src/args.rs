@@ -1,17 +1,24 @@
 //! Value parsers for quantity flags: every quantity takes an explicit unit suffix.
 
-use wipinch_mech::units::{Mu, Quantity, parse_positive};
+use wipinch_mech::units::{Mu, ParseQuantityError, Quantity, parse_positive};
 
 /// clap value parser for a strictly positive quantity with a unit (`6cm`, `0.5N`).
 pub(crate) fn quantity<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<Q, String> {
-    parse_positive::<Q>(s).map_err(|e| format!("{e} ({} in {})", Q::KIND, Q::allowed_units()))
+    parse_positive::<Q>(s).map_err(|e| match e {
+        ParseQuantityError::MissingUnit { .. } | ParseQuantityError::UnknownUnit { .. } => {
+            e.to_string()
+        }
+        _ => format!("{e}, a {} in {}", Q::KIND, Q::allowed_units()),
+    })
 }
 
 /// clap value parser for a friction coefficient: a finite number greater than zero.
 pub(crate) fn mu(s: &str) -> Result<Mu, String> {
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(Mu(v)),
-        Ok(v) => Err(format!("friction coefficient {v} must be a finite number greater than zero")),
-        Err(_) => Err(format!("`{s}` is not a number (a friction coefficient, > 0)")),
+        Ok(_) => {
+            Err(format!("friction coefficient `{s}` must be a finite number greater than zero"))
+        }
+        Err(_) => Err(format!("`{s}` is not a number (a friction coefficient, greater than zero)")),
     }
 }

@@ -114,19 +114,19 @@ fn print_table(name: &str, f: &Feasibility) -> Result<()> {
     writeln!(o)?;
     writeln!(
         o,
-        "  {:<36} {:>10} {:>10} {:>10}  verdict",
-        "check (equation)", "value", "bound", "margin"
+        "  {:<36} {:>10} {:>10} {:>10} {:<4} verdict",
+        "check (equation)", "value", "bound", "margin", "unit"
     )?;
     for c in &f.checks {
         writeln!(
             o,
-            "  {:<36} {:>10.3} {:>10.3} {:>+10.3}  {} {}",
+            "  {:<36} {:>10.3} {:>10.3} {:>+10.3} {:<4} {}",
             format!("{} ({})", c.name, c.equation),
             c.value,
             c.bound,
             c.margin,
-            if c.ok { "ok" } else { "FAILS" },
-            c.unit
+            c.unit,
+            if c.ok { "ok" } else { "FAILS" }
         )?;
     }
     writeln!(o)?;
