@@ -38,6 +38,28 @@ pub enum Error {
         /// The repeated name.
         name: String,
     },
+    /// A motion recording (CSV, JSON or simulator run file) is malformed.
+    #[error("invalid recording{}: {location} {problem}", .origin.as_deref().map(|o| format!(" in {o}")).unwrap_or_default())]
+    Recording {
+        /// Where the text came from (a path), if known.
+        origin: Option<String>,
+        /// The row/column, key or sample that is wrong.
+        location: String,
+        /// What is wrong with it and what is allowed.
+        problem: String,
+    },
+    /// Eq. 4 (wiping slide vs wiping deformation) needs at least two tracked object points.
+    #[error(
+        "the recording tracks {fingers} finger(s) and {extra} extra object point(s): telling wiping \
+         slide from wiping deformation (Eqs. 4-5) compares distances between object points, so at \
+         least two are needed (a second finger or an extra object point)"
+    )]
+    TooFewObjectPoints {
+        /// Fingers in the recording (each brings its object point).
+        fingers: usize,
+        /// Extra object points.
+        extra: usize,
+    },
 }
 
 fn did_you_mean(s: &[String]) -> String {

@@ -19,6 +19,7 @@ pub mod analysis;
 pub mod equations;
 mod error;
 pub mod fabric;
+pub mod taxonomy;
 pub mod units;
 
 pub use analysis::{Check, Feasibility, Setup, pinch_length_interval};

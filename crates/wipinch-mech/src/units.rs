@@ -208,6 +208,10 @@ quantity!(
     /// Bending rigidity K = E·I of a strip in gf·cm² (K = K′·w).
     GfCm2, "bending stiffness", "gf*cm2", [("N*m2", 1.0 / (NEWTON_PER_GF * 1e-4))]
 );
+quantity!(
+    /// A duration in seconds.
+    Seconds, "duration", "s", [("ms", 1e-3)]
+);
 
 /// A friction coefficient (dimensionless, > 0).
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, Deserialize)]

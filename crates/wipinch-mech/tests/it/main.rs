@@ -1,1 +1,2 @@
 //! Integration tests of wipinch-mech against the paper (SPEC §3).
+mod taxonomy;

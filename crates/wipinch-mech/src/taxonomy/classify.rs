@@ -1,0 +1,475 @@
+//! The classifier proper: windowed changes of the channel groups, per-sample labels (Eqs. 2–5),
+//! blip merging and boundary placement. The method is described in the `taxonomy` module docs.
+
+use super::{
+    Changes, Classification, ClassifyParams, Evidence, Motion, PointCm, Recording, Segment,
+};
+use crate::Error;
+use crate::units::Cm;
+
+/// Which of the taxonomy's quantities a channel measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Group {
+    /// `Pf_i − Pd_i` (Eqs. 2, 3).
+    Slip,
+    /// `Pd_i − P_i` (Eqs. 2, 3).
+    Floor,
+    /// `‖Pf_i − Pf_j‖` (Eq. 5).
+    Tips,
+    /// `‖P_A − P_B‖` (Eq. 4).
+    Object,
+}
+
+/// One time series that the taxonomy compares before and after a displacement.
+#[derive(Debug)]
+struct Channel {
+    group: Group,
+    /// Components per sample (the point dimension, or 1 for a distance).
+    dims: usize,
+    /// `values[k * dims + d]` [cm].
+    values: Vec<f64>,
+    /// Whether the channel is defined at each sample (its fingers touch the object).
+    active: Option<Vec<bool>>,
+}
+
+impl Channel {
+    fn active_over(&self, lo: usize, hi: usize) -> bool {
+        self.active.as_ref().is_none_or(|a| a[lo..=hi].iter().all(|&x| x))
+    }
+}
+
+fn sub(a: &PointCm, b: &PointCm) -> PointCm {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(a: &PointCm) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn and_masks(a: Option<&Vec<bool>>, b: Option<&Vec<bool>>) -> Option<Vec<bool>> {
+    match (a, b) {
+        (None, None) => None,
+        (Some(m), None) | (None, Some(m)) => Some(m.clone()),
+        (Some(x), Some(y)) => Some(x.iter().zip(y).map(|(&p, &q)| p && q).collect()),
+    }
+}
+
+fn build_channels(rec: &Recording) -> Vec<Channel> {
+    let dims = rec.dimension;
+    let vector = |group, points: Vec<PointCm>, active: Option<Vec<bool>>| Channel {
+        group,
+        dims,
+        values: points.iter().flat_map(|p| p[..dims].iter().copied()).collect(),
+        active,
+    };
+    let distance = |group, a: &[PointCm], b: &[PointCm], active| Channel {
+        group,
+        dims: 1,
+        values: a.iter().zip(b).map(|(p, q)| norm(&sub(p, q))).collect(),
+        active,
+    };
+    let mut out = Vec::new();
+    for f in &rec.fingers {
+        let slip = f.tip_cm.iter().zip(&f.object_cm).map(|(p, q)| sub(p, q)).collect();
+        out.push(vector(Group::Slip, slip, f.in_contact.clone()));
+        let floor = match &f.floor_cm {
+            Some(fl) => f.object_cm.iter().zip(fl).map(|(p, q)| sub(p, q)).collect(),
+            None => f.object_cm.iter().map(|p| sub(p, &f.object_cm[0])).collect(),
+        };
+        out.push(vector(Group::Floor, floor, None));
+    }
+    for (i, a) in rec.fingers.iter().enumerate() {
+        for b in &rec.fingers[i + 1..] {
+            let active = and_masks(a.in_contact.as_ref(), b.in_contact.as_ref());
+            out.push(distance(Group::Tips, &a.tip_cm, &b.tip_cm, active));
+        }
+    }
+    let objects: Vec<&[PointCm]> = rec
+        .fingers
+        .iter()
+        .map(|f| f.object_cm.as_slice())
+        .chain(rec.object_points.iter().map(|p| p.track_cm.as_slice()))
+        .collect();
+    for (i, a) in objects.iter().enumerate() {
+        for b in &objects[i + 1..] {
+            out.push(distance(Group::Object, a, b, None));
+        }
+    }
+    out
+}
+
+/// The samples `lo..=hi` of a window of length `d` centred on `t`, shifted inward so that it
+/// stays within `times[first..=last]`, and widened to at least two samples.
+fn window(times: &[f64], t: f64, d: f64, first: usize, last: usize) -> (usize, usize) {
+    let (t0, t1) = (times[first], times[last]);
+    let (mut a, mut b) = (t - d / 2.0, t + d / 2.0);
+    if a < t0 {
+        b += t0 - a;
+        a = t0;
+    }
+    if b > t1 {
+        a = (a - (b - t1)).max(t0);
+        b = t1;
+    }
+    let seg = &times[first..=last];
+    let lo = first + seg.partition_point(|&x| x < a);
+    let hi = (first + seg.partition_point(|&x| x <= b)).saturating_sub(1).max(lo);
+    if hi > lo {
+        (lo, hi)
+    } else if hi < last {
+        (lo, hi + 1)
+    } else {
+        (lo.saturating_sub(1).max(first), hi)
+    }
+}
+
+/// Least-squares line through `(times[j], ch[j])`, `j ∈ lo..=hi`: the value at `t` and the
+/// slope, per component.
+fn fit_line(times: &[f64], ch: &Channel, lo: usize, hi: usize, t: f64) -> ([f64; 3], [f64; 3]) {
+    let n = (hi - lo + 1) as f64;
+    let tm = times[lo..=hi].iter().sum::<f64>() / n;
+    let stt: f64 = times[lo..=hi].iter().map(|&x| (x - tm) * (x - tm)).sum();
+    let stt = if stt > 0.0 { stt } else { f64::INFINITY }; // one sample: slope 0
+    let (mut value, mut slope) = ([0.0; 3], [0.0; 3]);
+    for d in 0..ch.dims {
+        let y = |j: usize| ch.values[j * ch.dims + d];
+        let ym = (lo..=hi).map(y).sum::<f64>() / n;
+        let s = (lo..=hi).map(|j| (times[j] - tm) * (y(j) - ym)).sum::<f64>() / stt;
+        value[d] = ym + s * (t - tm);
+        slope[d] = s;
+    }
+    (value, slope)
+}
+
+/// Per-sample largest windowed change of each group [cm]; `None` where no channel of the group is
+/// active.
+#[derive(Debug, Clone, Copy, Default)]
+struct Rates {
+    slip: Option<f64>,
+    floor: Option<f64>,
+    tips: Option<f64>,
+    object: Option<f64>,
+}
+
+impl Rates {
+    fn add(&mut self, group: Group, v: f64) {
+        let slot = match group {
+            Group::Slip => &mut self.slip,
+            Group::Floor => &mut self.floor,
+            Group::Tips => &mut self.tips,
+            Group::Object => &mut self.object,
+        };
+        *slot = Some(slot.map_or(v, |s: f64| s.max(v)));
+    }
+
+    fn merge(&mut self, o: &Rates) {
+        for (g, v) in [
+            (Group::Slip, o.slip),
+            (Group::Floor, o.floor),
+            (Group::Tips, o.tips),
+            (Group::Object, o.object),
+        ] {
+            if let Some(v) = v {
+                self.add(g, v);
+            }
+        }
+    }
+
+    fn changes(&self) -> Changes {
+        Changes {
+            slip: self.slip.map(Cm),
+            floor_displacement: self.floor.map(Cm),
+            tip_distance_change: self.tips.map(Cm),
+            object_distance_change: self.object.map(Cm),
+        }
+    }
+
+    /// Eqs. 2–4 with "=" read as "within `tol`".
+    fn motion(&self, tol: f64) -> Motion {
+        let moves = |x: Option<f64>| x.is_some_and(|v| v > tol);
+        let (slip, floor) = (moves(self.slip), moves(self.floor));
+        if self.slip.is_none() {
+            // No finger touches the object: it is not one of the paper's motions if it moves.
+            return if floor { Motion::Mixed } else { Motion::Static };
+        }
+        match (slip, floor) {
+            (false, false) => Motion::Static,
+            (false, true) if moves(self.object) => Motion::WipingDeformation,
+            (false, true) => Motion::WipingSlide,
+            (true, false) => Motion::PathTracking,
+            (true, true) => Motion::Mixed,
+        }
+    }
+}
+
+/// Which groups a boundary between `a` and `b` is defined by: slip, floor, object distances.
+fn differing_groups(a: Motion, b: Motion) -> Vec<Group> {
+    // (slip, floor, deforms) — deformation is only defined for wiping motions.
+    let state = |m| match m {
+        Motion::Static => (false, false, None),
+        Motion::WipingSlide => (false, true, Some(false)),
+        Motion::WipingDeformation => (false, true, Some(true)),
+        Motion::PathTracking => (true, false, None),
+        Motion::Mixed => (true, true, None),
+    };
+    let (sa, sb) = (state(a), state(b));
+    let mut g = Vec::new();
+    if sa.0 != sb.0 {
+        g.push(Group::Slip);
+    }
+    if sa.1 != sb.1 {
+        g.push(Group::Floor);
+    }
+    if matches!((sa.2, sb.2), (Some(x), Some(y)) if x != y) {
+        g.push(Group::Object);
+    }
+    g
+}
+
+/// Sum of squared residuals of continuous two-piece lines with their corner at `times[c]`, fitted
+/// to every component of `channels` over `lo..=hi`.
+fn hinge_cost(times: &[f64], channels: &[&Channel], lo: usize, hi: usize, c: usize) -> f64 {
+    let tc = times[c];
+    let basis = |j: usize| {
+        let x = times[j] - tc;
+        [1.0, x.min(0.0), x.max(0.0)]
+    };
+    let mut a = [[0.0f64; 3]; 3];
+    for j in lo..=hi {
+        let x = basis(j);
+        for r in 0..3 {
+            for s in 0..3 {
+                a[r][s] += x[r] * x[s];
+            }
+        }
+    }
+    let Some(inv) = invert3(&a) else { return f64::INFINITY };
+    let mut cost = 0.0;
+    for ch in channels {
+        for d in 0..ch.dims {
+            let y0 = ch.values[lo * ch.dims + d];
+            let (mut b, mut yy) = ([0.0; 3], 0.0);
+            for j in lo..=hi {
+                let y = ch.values[j * ch.dims + d] - y0;
+                let x = basis(j);
+                for r in 0..3 {
+                    b[r] += x[r] * y;
+                }
+                yy += y * y;
+            }
+            let fit: f64 =
+                (0..3).map(|r| b[r] * (0..3).map(|s| inv[r][s] * b[s]).sum::<f64>()).sum();
+            cost += (yy - fit).max(0.0);
+        }
+    }
+    cost
+}
+
+fn invert3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let c = |r: usize, s: usize| {
+        let (r1, r2, s1, s2) = ((r + 1) % 3, (r + 2) % 3, (s + 1) % 3, (s + 2) % 3);
+        m[r1][s1] * m[r2][s2] - m[r1][s2] * m[r2][s1]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    if det.abs() <= 1e-300 || !det.is_finite() {
+        return None;
+    }
+    let mut inv = [[0.0; 3]; 3];
+    for (r, row) in inv.iter_mut().enumerate() {
+        for (s, v) in row.iter_mut().enumerate() {
+            *v = c(s, r) / det;
+        }
+    }
+    Some(inv)
+}
+
+/// Classifies a recording into segments of one [`Motion`] each (SPEC §1, Eqs. 1–5).
+///
+/// ```
+/// use wipinch_mech::taxonomy::{classify, ClassifyParams, FingerTrack, Motion, Recording};
+/// // Finger 0 drags the cloth 30 mm toward finger 1 in 1.5 s, after 0.5 s of pressing.
+/// let times_s: Vec<f64> = (0..=200).map(|k| k as f64 * 0.01).collect();
+/// let x0 = |t: f64| if t < 0.5 { 0.0 } else { 2.0 * (t - 0.5) }; // cm
+/// let finger = |name: &str, x: &dyn Fn(f64) -> f64| FingerTrack {
+///     name: name.into(),
+///     tip_cm: times_s.iter().map(|&t| [x(t), 0.0, 0.0]).collect(),
+///     object_cm: times_s.iter().map(|&t| [x(t), -0.05, 0.0]).collect(),
+///     floor_cm: None,
+///     in_contact: None,
+/// };
+/// let rec = Recording {
+///     fingers: vec![finger("i", &x0), finger("j", &|_| 6.0)],
+///     object_points: vec![],
+///     phases: None,
+///     dimension: 2,
+///     times_s,
+/// };
+/// let c = classify(&rec, &ClassifyParams::default())?;
+/// let motions: Vec<Motion> = c.segments.iter().map(|s| s.motion).collect();
+/// assert_eq!(motions, [Motion::Static, Motion::WipingDeformation]);
+/// assert_eq!(c.segments[1].first_sample, 51); // the first sample that has moved
+/// assert_eq!(c.segments[1].t_start_s, 0.5);
+/// # Ok::<(), wipinch_mech::Error>(())
+/// ```
+pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classification, Error> {
+    rec.validate()?;
+    let tol = params.tolerance.0;
+    let d = params.min_duration_s;
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(Error::OutOfRange {
+            field: "tolerance".into(),
+            value: tol,
+            allowed: "a finite length greater than zero",
+        });
+    }
+    if !(d.is_finite() && d > 0.0) {
+        return Err(Error::OutOfRange {
+            field: "min_duration_s".into(),
+            value: d,
+            allowed: "a finite duration greater than zero",
+        });
+    }
+    let times = &rec.times_s;
+    let n = times.len();
+    let channels = build_channels(rec);
+
+    // 1. Per sample: the largest change of each group over a window of length D.
+    let rates: Vec<Rates> = (0..n)
+        .map(|k| {
+            let (lo, hi) = window(times, times[k], d, 0, n - 1);
+            let mut r = Rates::default();
+            for ch in channels.iter().filter(|ch| ch.active_over(lo, hi)) {
+                let (_, slope) = fit_line(times, ch, lo, hi, times[k]);
+                r.add(ch.group, d * slope.iter().map(|s| s * s).sum::<f64>().sqrt());
+            }
+            r
+        })
+        .collect();
+
+    // 2. Runs of equal labels; blips shorter than D merged into their longer neighbour.
+    let mut runs: Vec<(Motion, usize)> = Vec::new();
+    for (k, r) in rates.iter().enumerate() {
+        let m = r.motion(tol);
+        if runs.last().is_none_or(|&(last, _)| last != m) {
+            runs.push((m, k));
+        }
+    }
+    merge_blips(&mut runs, times, d);
+
+    // 3. Each boundary at the corner where the two-piece lines of the changing channels fit
+    //    best; the new segment starts at the first sample after the corner.
+    for b in 1..runs.len() {
+        let (prev, c) = (runs[b - 1].1, runs[b].1 - 1);
+        let next = runs.get(b + 1).map_or(n, |r| r.1);
+        let reach = 1.5 * d;
+        let lo = prev.saturating_sub(1).max(times.partition_point(|&x| x < times[c] - reach));
+        let hi = (next - 1).min(times.partition_point(|&x| x <= times[c] + reach) - 1);
+        // The corner is carried by every channel whose velocity changes there by more than
+        // δ per window D (compared D before and D after the coarse boundary), whatever its
+        // group; if none does, by the groups that tell the two labels apart.
+        let active: Vec<&Channel> = channels.iter().filter(|ch| ch.active_over(lo, hi)).collect();
+        let slope = |ch: &Channel, t: f64, first: usize, last: usize| {
+            let (a, z) = window(times, t, d, first, last);
+            fit_line(times, ch, a, z, t).1
+        };
+        let changing: Vec<&Channel> = active
+            .iter()
+            .copied()
+            .filter(|ch| {
+                let (l, r) = (slope(ch, times[c] - d, lo, c), slope(ch, times[c] + d, c, hi));
+                d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
+            })
+            .collect();
+        let used = if changing.is_empty() {
+            let groups = differing_groups(runs[b - 1].0, runs[b].0);
+            active.into_iter().filter(|ch| groups.contains(&ch.group)).collect()
+        } else {
+            changing
+        };
+        if used.is_empty() || hi < lo + 4 {
+            continue;
+        }
+        let (corner, _) = (lo + 2..=hi - 2)
+            .map(|j| (j, hinge_cost(times, &used, lo, hi, j)))
+            .fold((c, f64::INFINITY), |acc, x| if x.1 < acc.1 { x } else { acc });
+        runs[b].1 = (corner + 1).clamp(prev + 1, next - 1);
+    }
+
+    // 4. Segments with their evidence, each from the sample before its motion to its last one.
+    let segments = (0..runs.len())
+        .map(|b| {
+            let (motion, s) = runs[b];
+            let e = runs.get(b + 1).map_or(n, |r| r.1);
+            let (first, last) = (s.saturating_sub(1), e - 1);
+            let (t_start_s, t_end_s) = (times[first], times[last]);
+            let mut window = Rates::default();
+            let interior: Vec<usize> = (first..=last)
+                .filter(|&k| times[k] - t_start_s >= d / 2.0 && t_end_s - times[k] >= d / 2.0)
+                .collect();
+            let interior = if interior.is_empty() { vec![(first + last) / 2] } else { interior };
+            for &k in &interior {
+                window.merge(&rates[k]);
+            }
+            let net = net_changes(times, &channels, first, last, d);
+            Segment {
+                first_sample: s,
+                end_sample: e,
+                t_start_s,
+                t_end_s,
+                motion,
+                evidence: Evidence { window: window.changes(), net: net.changes() },
+            }
+        })
+        .collect();
+    Ok(Classification { params: *params, segments })
+}
+
+/// Merges runs shorter than `d` (shortest first) into a neighbour: the one with the same label on
+/// both sides, else the longer one.
+fn merge_blips(runs: &mut Vec<(Motion, usize)>, times: &[f64], d: f64) {
+    let n = times.len();
+    loop {
+        runs.dedup_by_key(|r| r.0);
+        if runs.len() < 2 {
+            return;
+        }
+        let dur = |i: usize| {
+            times[runs.get(i + 1).map_or(n, |r| r.1) - 1] - times[runs[i].1.saturating_sub(1)]
+        };
+        let Some(i) =
+            (0..runs.len()).filter(|&i| dur(i) < d).min_by(|&a, &b| dur(a).total_cmp(&dur(b)))
+        else {
+            return;
+        };
+        let into = if i == 0 {
+            1
+        } else if i + 1 == runs.len() || dur(i - 1) >= dur(i + 1) {
+            i - 1
+        } else {
+            i + 1
+        };
+        // Relabelled; `dedup_by_key` then keeps the earlier start of the two.
+        runs[i].0 = runs[into].0;
+    }
+}
+
+/// Largest change of each group from the segment's first sample to any later one, on line fits
+/// over windows of length `d` kept inside the segment `s..=last`.
+fn net_changes(times: &[f64], channels: &[Channel], s: usize, last: usize, d: f64) -> Rates {
+    let mut r = Rates::default();
+    for ch in channels.iter().filter(|ch| ch.active_over(s, last)) {
+        let smooth = |k: usize| {
+            let (lo, hi) = window(times, times[k], d, s, last);
+            fit_line(times, ch, lo, hi, times[k]).0
+        };
+        let start = smooth(s);
+        let largest = (s..=last)
+            .map(|k| {
+                let v = smooth(k);
+                (0..ch.dims).map(|i| (v[i] - start[i]).powi(2)).sum::<f64>().sqrt()
+            })
+            .fold(0.0, f64::max);
+        r.add(ch.group, largest);
+    }
+    r
+}
