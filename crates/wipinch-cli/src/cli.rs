@@ -3,7 +3,7 @@
 use crate::args;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
-use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mu};
+use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mu, Seconds};
 
 /// Plan, simulate and check single-arm fabric pinching by wiping deformation.
 #[derive(Debug, Parser)]
@@ -19,6 +19,9 @@ pub(crate) enum Command {
     Fabrics(FabricsArgs),
     /// Can this fabric be pinched with this hand? The paper's Eqs. 6–17 with margins.
     Analyze(AnalyzeArgs),
+    /// Segment a recording (CSV, JSON, `simulate --out` run file) into the paper's motion
+    /// classes (Eqs. 1–5).
+    Classify(ClassifyArgs),
 }
 
 #[derive(Debug, Args)]
@@ -73,6 +76,24 @@ pub(crate) struct AnalyzeArgs {
     /// Extra pressing force F_Nj of the holding finger, beyond its weight (gf | mN | N); default 0.
     #[arg(long, value_parser = args::quantity::<Gf>)]
     pub(crate) hold_force: Option<Gf>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ClassifyArgs {
+    /// The recording: CSV, JSON ("format": "wipinch-tracks") or a `wipinch simulate --out` run
+    /// file ("format": "wipinch-run").
+    #[arg(value_name = "FILE")]
+    pub(crate) file: PathBuf,
+    /// Equality tolerance δ of Eqs. 1–5 (mm | cm | m); the default is about 5× the noise of
+    /// tracked markers.
+    #[arg(long, default_value = "0.5mm", value_parser = args::quantity::<Cm>)]
+    pub(crate) tolerance: Cm,
+    /// Shortest segment D, also the before/after window (s | ms); shorter blips are merged.
+    #[arg(long, default_value = "0.2s", value_parser = args::quantity::<Seconds>)]
+    pub(crate) min_duration: Seconds,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub(crate) json: bool,

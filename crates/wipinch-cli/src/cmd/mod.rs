@@ -2,6 +2,7 @@
 //! and prints the result.
 
 mod analyze;
+mod classify;
 mod fabrics;
 
 use crate::bad_input;
@@ -14,6 +15,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
+        Command::Classify(a) => classify::run(&a),
     }
 }
 

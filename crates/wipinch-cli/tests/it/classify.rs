@@ -1,0 +1,92 @@
+//! `wipinch classify` end to end: the shipped examples, both output forms, and bad input.
+
+use std::process::{Command, Output};
+
+fn wipinch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wipinch")).args(args).output().expect("runs")
+}
+
+fn example(name: &str) -> String {
+    format!("{}/../wipinch-mech/examples-data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn json_output_has_the_designed_segments() {
+    // The examples are a press (0-0.5 s), a 30 mm wipe by finger 0 (0.5-2.0 s) and a hold.
+    for file in ["wipe.csv", "wipe.json"] {
+        let o = wipinch(&["classify", &example(file), "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let segs = v["segments"].as_array().unwrap();
+        let motions: Vec<&str> = segs.iter().map(|s| s["motion"].as_str().unwrap()).collect();
+        assert_eq!(motions, ["static", "wiping-deformation", "static"], "{file}");
+        let t = |i: usize, k: &str| segs[i][k].as_f64().unwrap();
+        assert!((t(1, "t_start_s") - 0.5).abs() <= 0.02 && (t(1, "t_end_s") - 2.0).abs() <= 0.02);
+        assert_eq!(t(0, "t_start_s"), 0.0);
+        assert_eq!(t(2, "t_end_s"), 2.5);
+        let net = segs[1]["evidence"]["net_floor_displacement_mm"].as_f64().unwrap();
+        assert!((net - 30.0).abs() < 0.3, "{net}");
+        assert_eq!(v["tolerance_mm"].as_f64(), Some(0.5));
+        assert_eq!(v["fingers"].as_array().unwrap().len(), 2);
+    }
+}
+
+#[test]
+fn table_lists_the_segments_and_a_coarser_tolerance_changes_them() {
+    let o = wipinch(&["classify", &example("wipe.csv")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("tolerance δ = 0.50 mm"), "{text}");
+    assert_eq!(text.matches("wiping-deformation").count(), 1, "{text}");
+    // δ = 5 mm over D = 0.2 s needs 25 mm/s: the 20 mm/s wipe no longer counts as motion.
+    let o = wipinch(&["classify", &example("wipe.csv"), "--tolerance", "5mm", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["segments"].as_array().unwrap().len(), 1);
+    assert_eq!(v["segments"][0]["motion"], "static");
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let head =
+        "t_s,tip0_x_mm,tip0_y_mm,obj0_x_mm,obj0_y_mm,tip1_x_mm,tip1_y_mm,obj1_x_mm,obj1_y_mm\n";
+    let cases = [
+        (
+            write("nan.csv", &format!("{head}0,0,0,0,0,6,0,6,0\n0.1,0,nan,0,0,6,0,6,0\n")),
+            "line 3, column `tip0_y_mm`",
+        ),
+        (
+            write("time.csv", &format!("{head}0.2,0,0,0,0,6,0,6,0\n0.1,0,0,0,0,6,0,6,0\n")),
+            "column `t_s`",
+        ),
+        (write("cols.csv", "t_s,tip0_x_mm,tip0_y_mm\n0,0,0\n"), "`obj0_x_mm`"),
+        (
+            write("one.csv", "t_s,tip0_x_mm,tip0_y_mm,obj0_x_mm,obj0_y_mm\n0,0,0,0,0\n1,0,0,0,0\n"),
+            "at least two",
+        ),
+        (write("fmt.json", r#"{"format":"wipinch-movie"}"#), "\"format\""),
+        ("/nonexistent/rec.csv".to_string(), "cannot read"),
+    ];
+    for (path, needle) in &cases {
+        let o = wipinch(&["classify", path]);
+        assert_eq!(o.status.code(), Some(2), "{path}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains(needle), "{path}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    }
+    for flag in ["--tolerance=0mm", "--tolerance=0.5", "--min-duration=-1s", "--min-duration=2cm"] {
+        let o = wipinch(&["classify", &example("wipe.csv"), flag]);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {}", stderr(&o));
+        let name = flag.split('=').next().unwrap();
+        assert!(stderr(&o).contains(name), "{}", stderr(&o));
+    }
+}
