@@ -14,7 +14,7 @@ pub(crate) fn run(args: &ClassifyArgs) -> Result<()> {
     let shown = args.file.display().to_string();
     let text = std::fs::read_to_string(&args.file)
         .map_err(|e| bad_input(format!("FILE {shown}: cannot read: {e}")))?;
-    let rec = Recording::parse(&text, Some(&shown)).map_err(|e| bad_input(e.to_string()))?;
+    let rec = Recording::parse(&text, None).map_err(|e| bad_input(format!("{shown}: {e}")))?;
     let params =
         ClassifyParams { tolerance: args.tolerance, min_duration_s: args.min_duration.value() };
     let c = classify(&rec, &params).map_err(|e| bad_input(format!("{shown}: {e}")))?;

@@ -334,9 +334,12 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
     let channels = build_channels(rec);
 
     // 1. Per sample: the largest change of each group over a window of length D.
-    let rates: Vec<Rates> = (0..n)
-        .map(|k| {
-            let (lo, hi) = window(times, times[k], d, 0, n - 1);
+    let windows: Vec<(usize, usize)> =
+        times.iter().map(|&t| window(times, t, d, 0, n - 1)).collect();
+    let rates: Vec<Rates> = windows
+        .iter()
+        .enumerate()
+        .map(|(k, &(lo, hi))| {
             let mut r = Rates::default();
             for ch in channels.iter().filter(|ch| ch.active_over(lo, hi)) {
                 let (_, slope) = fit_line(times, ch, lo, hi, times[k]);
@@ -346,7 +349,10 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
         })
         .collect();
 
-    // 2. Runs of equal labels; blips shorter than D merged into their longer neighbour.
+    // 2. Runs of equal labels, settled (see `settle`), with their boundaries placed at the
+    //    corners of the changing channels; placing boundaries can shrink a run that was only
+    //    the window's view of a transition (such as the `mixed` between path tracking and a
+    //    wiping slide), so settle and place again until nothing changes.
     let mut runs: Vec<(Motion, usize)> = Vec::new();
     for (k, r) in rates.iter().enumerate() {
         let m = r.motion(tol);
@@ -354,48 +360,18 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
             runs.push((m, k));
         }
     }
-    merge_blips(&mut runs, times, d);
-
-    // 3. Each boundary at the corner where the two-piece lines of the changing channels fit
-    //    best; the new segment starts at the first sample after the corner.
-    for b in 1..runs.len() {
-        let (prev, c) = (runs[b - 1].1, runs[b].1 - 1);
-        let next = runs.get(b + 1).map_or(n, |r| r.1);
-        let reach = 1.5 * d;
-        let lo = prev.saturating_sub(1).max(times.partition_point(|&x| x < times[c] - reach));
-        let hi = (next - 1).min(times.partition_point(|&x| x <= times[c] + reach) - 1);
-        // The corner is carried by every channel whose velocity changes there by more than
-        // δ per window D (compared D before and D after the coarse boundary), whatever its
-        // group; if none does, by the groups that tell the two labels apart.
-        let active: Vec<&Channel> = channels.iter().filter(|ch| ch.active_over(lo, hi)).collect();
-        let slope = |ch: &Channel, t: f64, first: usize, last: usize| {
-            let (a, z) = window(times, t, d, first, last);
-            fit_line(times, ch, a, z, t).1
-        };
-        let changing: Vec<&Channel> = active
-            .iter()
-            .copied()
-            .filter(|ch| {
-                let (l, r) = (slope(ch, times[c] - d, lo, c), slope(ch, times[c] + d, c, hi));
-                d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
-            })
-            .collect();
-        let used = if changing.is_empty() {
-            let groups = differing_groups(runs[b - 1].0, runs[b].0);
-            active.into_iter().filter(|ch| groups.contains(&ch.group)).collect()
-        } else {
-            changing
-        };
-        if used.is_empty() || hi < lo + 4 {
-            continue;
+    let ctx = Context { times, windows: &windows, rates: &rates, channels: &channels, tol, d };
+    for _ in 0..4 {
+        ctx.settle(&mut runs);
+        ctx.place_boundaries(&mut runs);
+        let placed = runs.clone();
+        ctx.settle(&mut runs);
+        if runs == placed {
+            break;
         }
-        let (corner, _) = (lo + 2..=hi - 2)
-            .map(|j| (j, hinge_cost(times, &used, lo, hi, j)))
-            .fold((c, f64::INFINITY), |acc, x| if x.1 < acc.1 { x } else { acc });
-        runs[b].1 = (corner + 1).clamp(prev + 1, next - 1);
     }
 
-    // 4. Segments with their evidence, each from the sample before its motion to its last one.
+    // 3. Segments with their evidence, each from the sample before its motion to its last one.
     let segments = (0..runs.len())
         .map(|b| {
             let (motion, s) = runs[b];
@@ -403,9 +379,7 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
             let (first, last) = (s.saturating_sub(1), e - 1);
             let (t_start_s, t_end_s) = (times[first], times[last]);
             let mut window = Rates::default();
-            let interior: Vec<usize> = (first..=last)
-                .filter(|&k| times[k] - t_start_s >= d / 2.0 && t_end_s - times[k] >= d / 2.0)
-                .collect();
+            let interior = ctx.interior(&runs, b);
             let interior = if interior.is_empty() { vec![(first + last) / 2] } else { interior };
             for &k in &interior {
                 window.merge(&rates[k]);
@@ -424,32 +398,127 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
     Ok(Classification { params: *params, segments })
 }
 
-/// Merges runs shorter than `d` (shortest first) into a neighbour: the one with the same label on
-/// both sides, else the longer one.
-fn merge_blips(runs: &mut Vec<(Motion, usize)>, times: &[f64], d: f64) {
-    let n = times.len();
-    loop {
-        runs.dedup_by_key(|r| r.0);
-        if runs.len() < 2 {
-            return;
+/// What settling and boundary placement work on.
+struct Context<'a> {
+    times: &'a [f64],
+    /// Each sample's window `lo..=hi` (length D).
+    windows: &'a [(usize, usize)],
+    rates: &'a [Rates],
+    channels: &'a [Channel],
+    tol: f64,
+    d: f64,
+}
+
+impl Context<'_> {
+    /// Samples of run `i` whose whole window lies inside the run (from the sample before its
+    /// first to its last): the ones that see only the run's own motion.
+    fn interior(&self, runs: &[(Motion, usize)], i: usize) -> Vec<usize> {
+        let (s, e) = (runs[i].1, runs.get(i + 1).map_or(self.times.len(), |r| r.1));
+        let (first, last) = (s.saturating_sub(1), e - 1);
+        (s..e).filter(|&k| self.windows[k].0 >= first && self.windows[k].1 <= last).collect()
+    }
+
+    /// Until nothing changes: a run is relabelled from the median of each group's windowed
+    /// change over its interior samples (so that isolated noise does not decide); a run with no
+    /// interior sample — shorter than D — is a blip and takes the label of its neighbour (the
+    /// one on both sides, else the longer one), shortest first.
+    fn settle(&self, runs: &mut Vec<(Motion, usize)>) {
+        let median = |mut v: Vec<f64>, of: usize| {
+            if 2 * v.len() < of {
+                return None;
+            }
+            v.sort_by(f64::total_cmp);
+            Some(v[v.len() / 2])
+        };
+        for _ in 0..4 * runs.len() + 4 {
+            runs.dedup_by_key(|r| r.0);
+            if runs.len() < 2 {
+                return;
+            }
+            let interiors: Vec<Vec<usize>> =
+                (0..runs.len()).map(|i| self.interior(runs, i)).collect();
+            let mut changed = false;
+            for (i, inner) in interiors.iter().enumerate().filter(|(_, v)| !v.is_empty()) {
+                let pick = |f: fn(&Rates) -> Option<f64>| {
+                    median(inner.iter().filter_map(|&k| f(&self.rates[k])).collect(), inner.len())
+                };
+                let m = Rates {
+                    slip: pick(|r| r.slip),
+                    floor: pick(|r| r.floor),
+                    tips: pick(|r| r.tips),
+                    object: pick(|r| r.object),
+                }
+                .motion(self.tol);
+                changed |= m != runs[i].0;
+                runs[i].0 = m;
+            }
+            if changed {
+                continue;
+            }
+            let dur = |i: usize| {
+                let e = runs.get(i + 1).map_or(self.times.len(), |r| r.1);
+                self.times[e - 1] - self.times[runs[i].1.saturating_sub(1)]
+            };
+            let Some(i) = (0..runs.len())
+                .filter(|&i| interiors[i].is_empty())
+                .min_by(|&a, &b| dur(a).total_cmp(&dur(b)))
+            else {
+                return;
+            };
+            let into = if i == 0 {
+                1
+            } else if i + 1 == runs.len() || dur(i - 1) >= dur(i + 1) {
+                i - 1
+            } else {
+                i + 1
+            };
+            // Relabelled; `dedup_by_key` then keeps the earlier start of the two.
+            runs[i].0 = runs[into].0;
         }
-        let dur = |i: usize| {
-            times[runs.get(i + 1).map_or(n, |r| r.1) - 1] - times[runs[i].1.saturating_sub(1)]
-        };
-        let Some(i) =
-            (0..runs.len()).filter(|&i| dur(i) < d).min_by(|&a, &b| dur(a).total_cmp(&dur(b)))
-        else {
-            return;
-        };
-        let into = if i == 0 {
-            1
-        } else if i + 1 == runs.len() || dur(i - 1) >= dur(i + 1) {
-            i - 1
-        } else {
-            i + 1
-        };
-        // Relabelled; `dedup_by_key` then keeps the earlier start of the two.
-        runs[i].0 = runs[into].0;
+    }
+
+    /// Moves each boundary to the corner where continuous two-piece lines fit the changing
+    /// channels best; the new run starts at the first sample after the corner.
+    fn place_boundaries(&self, runs: &mut [(Motion, usize)]) {
+        let (times, channels, tol, d) = (self.times, self.channels, self.tol, self.d);
+        let n = times.len();
+        for b in 1..runs.len() {
+            let (prev, c) = (runs[b - 1].1, runs[b].1 - 1);
+            let next = runs.get(b + 1).map_or(n, |r| r.1);
+            let reach = 1.5 * d;
+            let lo = prev.saturating_sub(1).max(times.partition_point(|&x| x < times[c] - reach));
+            let hi = (next - 1).min(times.partition_point(|&x| x <= times[c] + reach) - 1);
+            // The corner is carried by every channel whose velocity changes there by more than
+            // δ per window D (compared D before and D after the coarse boundary), whatever its
+            // group; if none does, by the groups that tell the two labels apart.
+            let active: Vec<&Channel> =
+                channels.iter().filter(|ch| ch.active_over(lo, hi)).collect();
+            let slope = |ch: &Channel, t: f64, first: usize, last: usize| {
+                let (a, z) = window(times, t, d, first, last);
+                fit_line(times, ch, a, z, t).1
+            };
+            let changing: Vec<&Channel> = active
+                .iter()
+                .copied()
+                .filter(|ch| {
+                    let (l, r) = (slope(ch, times[c] - d, lo, c), slope(ch, times[c] + d, c, hi));
+                    d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
+                })
+                .collect();
+            let used = if changing.is_empty() {
+                let groups = differing_groups(runs[b - 1].0, runs[b].0);
+                active.into_iter().filter(|ch| groups.contains(&ch.group)).collect()
+            } else {
+                changing
+            };
+            if used.is_empty() || hi < lo + 4 {
+                continue;
+            }
+            let (corner, _) = (lo + 2..=hi - 2)
+                .map(|j| (j, hinge_cost(times, &used, lo, hi, j)))
+                .fold((c, f64::INFINITY), |acc, x| if x.1 < acc.1 { x } else { acc });
+            runs[b].1 = (corner + 1).clamp(prev + 1, next - 1);
+        }
     }
 }
 

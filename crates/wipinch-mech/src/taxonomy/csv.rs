@@ -74,6 +74,7 @@ pub(super) fn parse(text: &str, origin: Option<&str>) -> Result<Recording, Error
         problem,
     };
     let mut lines = text
+        .trim_start_matches('\u{feff}')
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))

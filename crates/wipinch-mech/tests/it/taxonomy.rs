@@ -383,7 +383,7 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(6))]
+    #![proptest_config(config(16))]
 
     #[test]
     fn labels_are_invariant_under_rigid_motion(
