@@ -41,16 +41,18 @@ fn mm(c: Option<wipinch_mech::units::Cm>) -> serde_json::Value {
     c.map_or(serde_json::Value::Null, |c| json!(c.mm()))
 }
 
-fn changes_json(w: &Changes, net: &Changes) -> serde_json::Value {
+/// The issue's evidence keys are the largest changes from the segment's start; `window_*` are
+/// the median changes within a window D that the label compared with the tolerance.
+fn evidence_json(window: &Changes, net: &Changes) -> serde_json::Value {
     json!({
-        "slip_mm": mm(w.slip),
-        "floor_displacement_mm": mm(w.floor_displacement),
-        "tip_distance_change_mm": mm(w.tip_distance_change),
-        "object_distance_change_mm": mm(w.object_distance_change),
-        "net_slip_mm": mm(net.slip),
-        "net_floor_displacement_mm": mm(net.floor_displacement),
-        "net_tip_distance_change_mm": mm(net.tip_distance_change),
-        "net_object_distance_change_mm": mm(net.object_distance_change),
+        "slip_mm": mm(net.slip),
+        "floor_displacement_mm": mm(net.floor_displacement),
+        "tip_distance_change_mm": mm(net.tip_distance_change),
+        "object_distance_change_mm": mm(net.object_distance_change),
+        "window_slip_mm": mm(window.slip),
+        "window_floor_displacement_mm": mm(window.floor_displacement),
+        "window_tip_distance_change_mm": mm(window.tip_distance_change),
+        "window_object_distance_change_mm": mm(window.object_distance_change),
     })
 }
 
@@ -65,7 +67,7 @@ fn to_json(file: &str, rec: &Recording, c: &Classification) -> serde_json::Value
                 "first_sample": s.first_sample,
                 "end_sample": s.end_sample,
                 "motion": s.motion,
-                "evidence": changes_json(&s.evidence.window, &s.evidence.net),
+                "evidence": evidence_json(&s.evidence.window, &s.evidence.net),
             });
             if let Some(p) = phases(rec, s) {
                 v["phases"] = json!(p);
@@ -106,9 +108,9 @@ fn print_table(file: &str, rec: &Recording, c: &Classification) -> Result<()> {
     writeln!(o)?;
     writeln!(
         o,
-        "  largest change [mm] within any window D: slip = Pf-Pd (Eqs. 2-3), floor = Pd-P, \
-         tips = |Pf_i-Pf_j| (Eq. 5),\n  objects = |P_A-P_B| (Eq. 4); net = largest change from \
-         the segment's start"
+        "  median change [mm] within a window D: slip = Pf-Pd (Eqs. 2-3), floor = Pd-P, tips = \
+         |Pf_i-Pf_j| (Eq. 5),\n  objects = |P_A-P_B| (Eq. 4); net = largest change from the \
+         segment's start"
     )?;
     let with_phases = rec.phases.is_some();
     write!(

@@ -28,7 +28,7 @@ fn json_output_has_the_designed_segments() {
         assert!((t(1, "t_start_s") - 0.5).abs() <= 0.02 && (t(1, "t_end_s") - 2.0).abs() <= 0.02);
         assert_eq!(t(0, "t_start_s"), 0.0);
         assert_eq!(t(2, "t_end_s"), 2.5);
-        let net = segs[1]["evidence"]["net_floor_displacement_mm"].as_f64().unwrap();
+        let net = segs[1]["evidence"]["floor_displacement_mm"].as_f64().unwrap();
         assert!((net - 30.0).abs() < 0.3, "{net}");
         assert_eq!(v["tolerance_mm"].as_f64(), Some(0.5));
         assert_eq!(v["fingers"].as_array().unwrap().len(), 2);

@@ -162,19 +162,6 @@ impl Rates {
         *slot = Some(slot.map_or(v, |s: f64| s.max(v)));
     }
 
-    fn merge(&mut self, o: &Rates) {
-        for (g, v) in [
-            (Group::Slip, o.slip),
-            (Group::Floor, o.floor),
-            (Group::Tips, o.tips),
-            (Group::Object, o.object),
-        ] {
-            if let Some(v) = v {
-                self.add(g, v);
-            }
-        }
-    }
-
     fn changes(&self) -> Changes {
         Changes {
             slip: self.slip.map(Cm),
@@ -378,12 +365,9 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
             let e = runs.get(b + 1).map_or(n, |r| r.1);
             let (first, last) = (s.saturating_sub(1), e - 1);
             let (t_start_s, t_end_s) = (times[first], times[last]);
-            let mut window = Rates::default();
             let interior = ctx.interior(&runs, b);
             let interior = if interior.is_empty() { vec![(first + last) / 2] } else { interior };
-            for &k in &interior {
-                window.merge(&rates[k]);
-            }
+            let window = ctx.median_rates(&interior);
             let net = net_changes(times, &channels, first, last, d);
             Segment {
                 first_sample: s,
@@ -418,18 +402,30 @@ impl Context<'_> {
         (s..e).filter(|&k| self.windows[k].0 >= first && self.windows[k].1 <= last).collect()
     }
 
-    /// Until nothing changes: a run is relabelled from the median of each group's windowed
-    /// change over its interior samples (so that isolated noise does not decide); a run with no
-    /// interior sample — shorter than D — is a blip and takes the label of its neighbour (the
-    /// one on both sides, else the longer one), shortest first.
-    fn settle(&self, runs: &mut Vec<(Motion, usize)>) {
-        let median = |mut v: Vec<f64>, of: usize| {
-            if 2 * v.len() < of {
+    /// Per group, the median windowed change over `samples`; `None` where the group is active
+    /// in fewer than half of them.
+    fn median_rates(&self, samples: &[usize]) -> Rates {
+        let median = |f: fn(&Rates) -> Option<f64>| {
+            let mut v: Vec<f64> = samples.iter().filter_map(|&k| f(&self.rates[k])).collect();
+            if 2 * v.len() < samples.len() || v.is_empty() {
                 return None;
             }
             v.sort_by(f64::total_cmp);
             Some(v[v.len() / 2])
         };
+        Rates {
+            slip: median(|r| r.slip),
+            floor: median(|r| r.floor),
+            tips: median(|r| r.tips),
+            object: median(|r| r.object),
+        }
+    }
+
+    /// Until nothing changes: a run is relabelled from the median of each group's windowed
+    /// change over its interior samples (so that isolated noise does not decide); a run with no
+    /// interior sample — shorter than D — is a blip and takes the label of its neighbour (the
+    /// one on both sides, else the longer one), shortest first.
+    fn settle(&self, runs: &mut Vec<(Motion, usize)>) {
         for _ in 0..4 * runs.len() + 4 {
             runs.dedup_by_key(|r| r.0);
             if runs.len() < 2 {
@@ -439,16 +435,7 @@ impl Context<'_> {
                 (0..runs.len()).map(|i| self.interior(runs, i)).collect();
             let mut changed = false;
             for (i, inner) in interiors.iter().enumerate().filter(|(_, v)| !v.is_empty()) {
-                let pick = |f: fn(&Rates) -> Option<f64>| {
-                    median(inner.iter().filter_map(|&k| f(&self.rates[k])).collect(), inner.len())
-                };
-                let m = Rates {
-                    slip: pick(|r| r.slip),
-                    floor: pick(|r| r.floor),
-                    tips: pick(|r| r.tips),
-                    object: pick(|r| r.object),
-                }
-                .motion(self.tol);
+                let m = self.median_rates(inner).motion(self.tol);
                 changed |= m != runs[i].0;
                 runs[i].0 = m;
             }

@@ -36,10 +36,16 @@
 //!
 //! A finger that is known to be out of contact (optional contact flags) is not one of the
 //! taxonomy's contact points and takes no part in the slip test; if no finger is in contact and
-//! the object moves, the sample is `mixed`. Runs of samples shorter than `D` are blips: they are
-//! merged into their longer neighbour. Each remaining boundary is then placed precisely by
-//! fitting, to every channel whose state changes there, a continuous two-piece line with its
-//! corner at the boundary, and taking the corner that fits best.
+//! the object moves, the sample is `mixed`.
+//!
+//! Runs of equal per-sample labels are then *settled*: each run is relabelled from the median,
+//! over its interior samples (those whose whole window lies inside the run), of each group's
+//! windowed change, so that isolated noise does not decide; a run without an interior sample is
+//! shorter than `D`, a blip, and is merged into its neighbour (the one on both sides, else the
+//! longer one). Each boundary is then placed precisely: a continuous two-piece line with its
+//! corner at the boundary is fitted to every channel whose velocity changes there by more than
+//! δ per `D`, and the corner that fits best wins. Settling and placing repeat until nothing
+//! changes (placing can shrink a run that was only the window's view of a transition).
 //!
 //! Sample *k* belongs to the motion that brought it there, between `t_{k−1}` and `t_k` (sample 0
 //! to the first segment). A segment runs from the last sample before its motion (the corner) to
@@ -203,27 +209,29 @@ impl Default for ClassifyParams {
     }
 }
 
-/// Largest changes of the four channel groups within a segment [cm]. `None` where the group has
-/// no channel (one finger: no fingertip distance; no finger in contact: no slip).
+/// Changes of the four channel groups within a segment [cm] (the largest over the group's
+/// channels). `None` where the group has no channel (one finger: no fingertip distance; no
+/// finger in contact: no slip).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Changes {
-    /// Largest finger/object relative displacement, any finger.
+    /// Finger/object relative displacement, any finger (Eqs. 2, 3).
     pub slip: Option<Cm>,
-    /// Largest object/floor displacement, any finger's object point.
+    /// Object/floor displacement, any finger's object point (Eqs. 2, 3).
     pub floor_displacement: Option<Cm>,
-    /// Largest change of a fingertip distance (Eq. 5).
+    /// Change of a fingertip distance (Eq. 5).
     pub tip_distance_change: Option<Cm>,
-    /// Largest change of a distance between tracked object points (Eq. 4).
+    /// Change of a distance between tracked object points (Eq. 4).
     pub object_distance_change: Option<Cm>,
 }
 
 /// Why a segment got its label.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Evidence {
-    /// The largest change within any window of length D inside the segment (away from its ends):
-    /// the quantities that were compared with the tolerance.
+    /// The median, over the segment's interior samples, of the change within a window of length
+    /// D: the values the label compares with the tolerance.
     pub window: Changes,
-    /// The largest change from the segment's start to any later sample of it (noise-averaged).
+    /// The largest change from the segment's start (the "before" state) to any later sample of
+    /// it, on noise-averaged values (line fits over windows D kept inside the segment).
     pub net: Changes,
 }
 

@@ -46,6 +46,9 @@ enum Act {
     Slide,
     /// The fingers move at full speed, the object at half: slip while the object moves.
     Slip,
+    /// Both fingers drag their part of the cloth away from point 5, which stays: the fingertip
+    /// distance is kept (Eq. 5 holds) but the cloth deforms (Eq. 4 fails).
+    Pull,
 }
 
 impl Act {
@@ -53,7 +56,7 @@ impl Act {
         match self {
             Act::Still => Motion::Static,
             Act::Push => Motion::WipingSlide,
-            Act::Drag => Motion::WipingDeformation,
+            Act::Drag | Act::Pull => Motion::WipingDeformation,
             Act::Slide => Motion::PathTracking,
             Act::Slip => Motion::Mixed,
         }
@@ -139,6 +142,11 @@ fn step(p: &mut [PointCm], act: Act, dt: f64, dimension: usize) {
         Act::Slide => {
             for i in [TIP0, TIP1] {
                 shift(&mut p[i], [0.0, SPEED, vz]);
+            }
+        }
+        Act::Pull => {
+            for q in &mut p[..BEHIND0 + 1] {
+                shift(q, [-SPEED, 0.0, 0.0]);
             }
         }
         Act::Slip => {
@@ -244,6 +252,11 @@ fn rigid_rectangle_pushed_by_two_fingers_is_wiping_slide() {
 #[test]
 fn one_finger_dragging_the_cloth_is_wiping_deformation() {
     check_noisy(&[(Act::Still, 0.5), (Act::Drag, 1.5), (Act::Still, 0.5)], "drag");
+}
+
+#[test]
+fn deformation_away_from_the_fingers_is_seen_by_eq_4_not_eq_5() {
+    check_noisy(&[(Act::Still, 0.5), (Act::Pull, 1.5), (Act::Still, 0.5)], "pull");
 }
 
 #[test]
