@@ -33,8 +33,10 @@ struct Channel {
 }
 
 impl Channel {
+    /// Whether the channel takes part over samples `lo..=hi`: its fingers are in contact for at
+    /// least half of them (so that contact chatter of a frame or two does not drop a finger).
     fn active_over(&self, lo: usize, hi: usize) -> bool {
-        self.active.as_ref().is_none_or(|a| a[lo..=hi].iter().all(|&x| x))
+        self.active.as_ref().is_none_or(|a| 2 * a[lo..=hi].iter().filter(|&&x| x).count() > hi - lo)
     }
 }
 

@@ -35,7 +35,8 @@
 //! - some finger slips *and* the object moves → `mixed` (none of the paper's classes).
 //!
 //! A finger that is known to be out of contact (optional contact flags) is not one of the
-//! taxonomy's contact points and takes no part in the slip test; if no finger is in contact and
+//! taxonomy's contact points and takes no part in the slip test (nor in Eq. 5) for a window in
+//! which it touches the object at fewer than half of the samples; if no finger is in contact and
 //! the object moves, the sample is `mixed`.
 //!
 //! Runs of equal per-sample labels are then *settled*: each run is relabelled from the median,

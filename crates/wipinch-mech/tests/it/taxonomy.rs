@@ -559,7 +559,7 @@ fn shipped_examples_classify_as_designed_and_agree() {
 /// A run file in the simulator's `--out` contract: a strip of 41 nodes 5 mm apart; the pads
 /// come down from 2 mm above it (press, not in contact for the first 0.2 s), pad 0 then drags
 /// its part of the strip 20 mm toward pad 1 while the middle rises into a wrinkle (wipe), then
-/// both pads lift off (release).
+/// both pads lift off (release). Pad i's contact flag drops for one wipe frame (chatter).
 fn run_file() -> String {
     let dt = 0.01;
     let (press, wipe, release) = (50usize, 100usize, 30usize);
@@ -589,8 +589,10 @@ fn run_file() -> String {
                 format!("[{x},{z}]")
             })
             .collect();
+        // Contact chatter: pad i loses contact for one wipe frame.
         let in_contact = lift == 0.0 && phase != "release";
-        let pad = |x: f64| {
+        let pad = |x: f64, chatter: bool| {
+            let in_contact = in_contact && !chatter;
             format!(
                 r#"{{"center_m":[{x},{}],"normal_force_n":0.1,"tangential_force_n":0.0,"in_contact":{in_contact}}}"#,
                 0.0015 + lift
@@ -599,8 +601,8 @@ fn run_file() -> String {
         frames.push(format!(
             r#"{{"t_s":{t},"phase":"{phase}","nodes_m":[{}],"pads":[{},{}],"contacts":[]}}"#,
             nodes.join(","),
-            pad(0.0701 + shift),
-            pad(0.13)
+            pad(0.0701 + shift, k == press + 40),
+            pad(0.13, false)
         ));
     }
     format!(
