@@ -72,6 +72,7 @@ fn to_json(file: &str, rec: &Recording, c: &Classification) -> serde_json::Value
             if let Some(p) = phases(rec, s) {
                 v["phases"] = json!(p);
             }
+            v["creep"] = json!(s.creep(c.params.tolerance));
             v
         })
         .collect();
@@ -148,6 +149,20 @@ fn print_table(file: &str, rec: &Recording, c: &Classification) -> Result<()> {
         match phases(rec, s) {
             Some(p) => writeln!(o, "  {}", p.join("+"))?,
             None => writeln!(o)?,
+        }
+    }
+    for s in &c.segments {
+        let creep = s.creep(c.params.tolerance);
+        if !creep.is_empty() {
+            writeln!(
+                o,
+                "note: {} at {:.3}–{:.3} s: net {} exceeds δ, slower than δ/D \
+                 (a larger --min-duration classifies it)",
+                s.motion,
+                s.t_start_s,
+                s.t_end_s,
+                creep.join(", ")
+            )?;
         }
     }
     Ok(())

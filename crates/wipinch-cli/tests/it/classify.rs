@@ -47,6 +47,13 @@ fn table_lists_the_segments_and_a_coarser_tolerance_changes_them() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["segments"].as_array().unwrap().len(), 1);
     assert_eq!(v["segments"][0]["motion"], "static");
+    // ... but its 30 mm net travel is flagged, and a longer window D classifies it.
+    assert_eq!(v["segments"][0]["creep"], serde_json::json!(["floor_displacement"]));
+    let args =
+        ["classify", &example("wipe.csv"), "--tolerance=5mm", "--min-duration=0.4s", "--json"];
+    let v: serde_json::Value = serde_json::from_slice(&wipinch(&args).stdout).unwrap();
+    assert_eq!(v["segments"][1]["motion"], "wiping-deformation", "{v}");
+    assert_eq!(v["segments"][1]["creep"], serde_json::json!([]));
 }
 
 #[test]

@@ -263,6 +263,30 @@ pub struct Classification {
     pub segments: Vec<Segment>,
 }
 
+impl Segment {
+    /// The groups that the label says stay put but whose net change over the segment exceeds
+    /// `tolerance` — a creep slower than δ / D (e.g. a finger slipping slowly during a wipe).
+    /// Names as in [`Changes`]: `"slip"`, `"floor_displacement"`, `"object_distance_change"`.
+    /// A larger minimum duration classifies such slow motions.
+    pub fn creep(&self, tolerance: Cm) -> Vec<&'static str> {
+        let net = &self.evidence.net;
+        let still: &[(&'static str, Option<Cm>)] = match self.motion {
+            Motion::Static => &[("slip", net.slip), ("floor_displacement", net.floor_displacement)],
+            Motion::WipingSlide => {
+                &[("slip", net.slip), ("object_distance_change", net.object_distance_change)]
+            }
+            Motion::WipingDeformation => &[("slip", net.slip)],
+            Motion::PathTracking => &[("floor_displacement", net.floor_displacement)],
+            Motion::Mixed => &[],
+        };
+        still
+            .iter()
+            .filter(|(_, v)| v.is_some_and(|v| v.0 > tolerance.0))
+            .map(|(n, _)| *n)
+            .collect()
+    }
+}
+
 impl Classification {
     /// The label of every sample.
     pub fn labels(&self) -> Vec<Motion> {
