@@ -6,6 +6,7 @@ use super::{
 };
 use crate::Error;
 use crate::units::Cm;
+use std::collections::HashMap;
 
 /// Which of the taxonomy's quantities a channel measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,13 +31,27 @@ struct Channel {
     values: Vec<f64>,
     /// Whether the channel is defined at each sample (its fingers touch the object).
     active: Option<Vec<bool>>,
+    /// `in_contact[k]` = number of active samples before sample `k` (prefix counts).
+    in_contact: Option<Vec<usize>>,
 }
 
 impl Channel {
+    fn new(group: Group, dims: usize, values: Vec<f64>, active: Option<Vec<bool>>) -> Self {
+        let in_contact = active.as_ref().map(|a| {
+            std::iter::once(0)
+                .chain(a.iter().scan(0, |c, &x| {
+                    *c += usize::from(x);
+                    Some(*c)
+                }))
+                .collect()
+        });
+        Self { group, dims, values, active, in_contact }
+    }
+
     /// Whether the channel takes part over samples `lo..=hi`: its fingers are in contact for at
     /// least half of them (so that contact chatter of a frame or two does not drop a finger).
     fn active_over(&self, lo: usize, hi: usize) -> bool {
-        self.active.as_ref().is_none_or(|a| 2 * a[lo..=hi].iter().filter(|&&x| x).count() > hi - lo)
+        self.in_contact.as_ref().is_none_or(|c| 2 * (c[hi + 1] - c[lo]) > hi - lo)
     }
 }
 
@@ -58,17 +73,11 @@ fn and_masks(a: Option<&Vec<bool>>, b: Option<&Vec<bool>>) -> Option<Vec<bool>> 
 
 fn build_channels(rec: &Recording) -> Vec<Channel> {
     let dims = rec.dimension;
-    let vector = |group, points: Vec<PointCm>, active: Option<Vec<bool>>| Channel {
-        group,
-        dims,
-        values: points.iter().flat_map(|p| p[..dims].iter().copied()).collect(),
-        active,
+    let vector = |group, points: Vec<PointCm>, active: Option<Vec<bool>>| {
+        Channel::new(group, dims, points.iter().flat_map(|p| p[..dims].to_vec()).collect(), active)
     };
-    let distance = |group, a: &[PointCm], b: &[PointCm], active| Channel {
-        group,
-        dims: 1,
-        values: a.iter().zip(b).map(|(p, q)| norm(&sub(p, q))).collect(),
-        active,
+    let distance = |group, a: &[PointCm], b: &[PointCm], active| {
+        Channel::new(group, 1, a.iter().zip(b).map(|(p, q)| norm(&sub(p, q))).collect(), active)
     };
     let mut out = Vec::new();
     for f in &rec.fingers {
@@ -125,22 +134,77 @@ fn window(times: &[f64], t: f64, d: f64, first: usize, last: usize) -> (usize, u
     }
 }
 
-/// Least-squares line through `(times[j], ch[j])`, `j ∈ lo..=hi`: the value at `t` and the
-/// slope, per component.
-fn fit_line(times: &[f64], ch: &Channel, lo: usize, hi: usize, t: f64) -> ([f64; 3], [f64; 3]) {
-    let n = (hi - lo + 1) as f64;
-    let tm = times[lo..=hi].iter().sum::<f64>() / n;
-    let stt: f64 = times[lo..=hi].iter().map(|&x| (x - tm) * (x - tm)).sum();
-    let stt = if stt > 0.0 { stt } else { f64::INFINITY }; // one sample: slope 0
-    let (mut value, mut slope) = ([0.0; 3], [0.0; 3]);
-    for d in 0..ch.dims {
-        let y = |j: usize| ch.values[j * ch.dims + d];
-        let ym = (lo..=hi).map(y).sum::<f64>() / n;
-        let s = (lo..=hi).map(|j| (times[j] - tm) * (y(j) - ym)).sum::<f64>() / stt;
-        value[d] = ym + s * (t - tm);
-        slope[d] = s;
+/// Prefix sums of one channel over samples `lo..=hi`, for least-squares lines through any
+/// sub-range in O(1). Times and values are taken relative to sample `lo` to limit cancellation.
+struct Sums {
+    lo: usize,
+    t0: f64,
+    y0: [f64; 3],
+    dims: usize,
+    /// `[Σt, Σt²]` and per component `[Σy, Σty, Σy²]` over samples `lo..lo + i`.
+    t: Vec<[f64; 2]>,
+    y: Vec<[[f64; 3]; 3]>,
+}
+
+/// Sums over one range: count, Σt, Σt² and per component Σy, Σty, Σy² (relative values).
+struct Moments {
+    n: f64,
+    t: f64,
+    tt: f64,
+    y: [[f64; 3]; 3],
+}
+
+impl Sums {
+    fn new(times: &[f64], ch: &Channel, lo: usize, hi: usize) -> Self {
+        let (t0, dims) = (times[lo], ch.dims);
+        let mut y0 = [0.0; 3];
+        y0[..dims].copy_from_slice(&ch.values[lo * dims..(lo + 1) * dims]);
+        let (mut t, mut y) = (vec![[0.0; 2]], vec![[[0.0; 3]; 3]]);
+        for (j, &tj) in times.iter().enumerate().take(hi + 1).skip(lo) {
+            let x = tj - t0;
+            let (pt, mut py) = (t[t.len() - 1], y[y.len() - 1]);
+            t.push([pt[0] + x, pt[1] + x * x]);
+            for d in 0..dims {
+                let v = ch.values[j * dims + d] - y0[d];
+                py[d] = [py[d][0] + v, py[d][1] + x * v, py[d][2] + v * v];
+            }
+            y.push(py);
+        }
+        Self { lo, t0, y0, dims, t, y }
     }
-    (value, slope)
+
+    /// The sums over samples `a..=b`.
+    fn moments(&self, a: usize, b: usize) -> Moments {
+        let (i, j) = (a - self.lo, b + 1 - self.lo);
+        let mut y = [[0.0; 3]; 3];
+        for (d, yd) in y.iter_mut().enumerate().take(self.dims) {
+            *yd = [0, 1, 2].map(|m| self.y[j][d][m] - self.y[i][d][m]);
+        }
+        Moments {
+            n: (b + 1 - a) as f64,
+            t: self.t[j][0] - self.t[i][0],
+            tt: self.t[j][1] - self.t[i][1],
+            y,
+        }
+    }
+
+    /// Least-squares line through samples `a..=b`: its value at time `t` and its slope, per
+    /// component.
+    fn fit(&self, a: usize, b: usize, t: f64) -> ([f64; 3], [f64; 3]) {
+        let m = self.moments(a, b);
+        let stt = m.tt - m.t * m.t / m.n;
+        let (mut value, mut slope) = (self.y0, [0.0; 3]);
+        for d in 0..self.dims {
+            let s = if stt > 1e-12 * m.tt.max(1e-300) {
+                (m.y[d][1] - m.t * m.y[d][0] / m.n) / stt
+            } else {
+                0.0 // one sample, or all at one time: no slope
+            };
+            value[d] += m.y[d][0] / m.n + s * (t - self.t0 - m.t / m.n);
+            slope[d] = s;
+        }
+        (value, slope)
+    }
 }
 
 /// Per-sample largest windowed change of each group [cm]; `None` where no channel of the group is
@@ -216,38 +280,25 @@ fn differing_groups(a: Motion, b: Motion) -> Vec<Group> {
 }
 
 /// Sum of squared residuals of continuous two-piece lines with their corner at `times[c]`, fitted
-/// to every component of `channels` over `lo..=hi`.
-fn hinge_cost(times: &[f64], channels: &[&Channel], lo: usize, hi: usize, c: usize) -> f64 {
-    let tc = times[c];
-    let basis = |j: usize| {
-        let x = times[j] - tc;
-        [1.0, x.min(0.0), x.max(0.0)]
-    };
-    let mut a = [[0.0f64; 3]; 3];
-    for j in lo..=hi {
-        let x = basis(j);
-        for r in 0..3 {
-            for s in 0..3 {
-                a[r][s] += x[r] * x[s];
-            }
-        }
-    }
+/// to every component of the channels (their sums over `lo..=hi`).
+fn hinge_cost(times: &[f64], sums: &[Sums], lo: usize, hi: usize, c: usize) -> f64 {
+    let Some(first) = sums.first() else { return f64::INFINITY };
+    let tc = times[c] - first.t0;
+    // Basis 1, min(t − tc, 0), max(t − tc, 0): the left part is lo..=c, the right c+1..=hi.
+    let (l, r) = (first.moments(lo, c), first.moments(c + 1, hi));
+    let (xl, xr) = (l.t - l.n * tc, r.t - r.n * tc);
+    let xxl = l.tt - 2.0 * tc * l.t + l.n * tc * tc;
+    let xxr = r.tt - 2.0 * tc * r.t + r.n * tc * tc;
+    let a = [[l.n + r.n, xl, xr], [xl, xxl, 0.0], [xr, 0.0, xxr]];
     let Some(inv) = invert3(&a) else { return f64::INFINITY };
     let mut cost = 0.0;
-    for ch in channels {
-        for d in 0..ch.dims {
-            let y0 = ch.values[lo * ch.dims + d];
-            let (mut b, mut yy) = ([0.0; 3], 0.0);
-            for j in lo..=hi {
-                let y = ch.values[j * ch.dims + d] - y0;
-                let x = basis(j);
-                for r in 0..3 {
-                    b[r] += x[r] * y;
-                }
-                yy += y * y;
-            }
+    for s in sums {
+        let (l, r) = (s.moments(lo, c), s.moments(c + 1, hi));
+        for d in 0..s.dims {
+            let b = [l.y[d][0] + r.y[d][0], l.y[d][1] - tc * l.y[d][0], r.y[d][1] - tc * r.y[d][0]];
+            let yy = l.y[d][2] + r.y[d][2];
             let fit: f64 =
-                (0..3).map(|r| b[r] * (0..3).map(|s| inv[r][s] * b[s]).sum::<f64>()).sum();
+                (0..3).map(|i| b[i] * (0..3).map(|j| inv[i][j] * b[j]).sum::<f64>()).sum();
             cost += (yy - fit).max(0.0);
         }
     }
@@ -325,18 +376,16 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
     // 1. Per sample: the largest change of each group over a window of length D.
     let windows: Vec<(usize, usize)> =
         times.iter().map(|&t| window(times, t, d, 0, n - 1)).collect();
-    let rates: Vec<Rates> = windows
-        .iter()
-        .enumerate()
-        .map(|(k, &(lo, hi))| {
-            let mut r = Rates::default();
-            for ch in channels.iter().filter(|ch| ch.active_over(lo, hi)) {
-                let (_, slope) = fit_line(times, ch, lo, hi, times[k]);
-                r.add(ch.group, d * slope.iter().map(|s| s * s).sum::<f64>().sqrt());
+    let mut rates = vec![Rates::default(); n];
+    for ch in &channels {
+        let sums = Sums::new(times, ch, 0, n - 1);
+        for (k, &(lo, hi)) in windows.iter().enumerate() {
+            if ch.active_over(lo, hi) {
+                let (_, slope) = sums.fit(lo, hi, times[k]);
+                rates[k].add(ch.group, d * slope.iter().map(|s| s * s).sum::<f64>().sqrt());
             }
-            r
-        })
-        .collect();
+        }
+    }
 
     // 2. Runs of equal labels, settled (see `settle`), with their boundaries placed at the
     //    corners of the changing channels; placing boundaries can shrink a run that was only
@@ -428,18 +477,28 @@ impl Context<'_> {
     /// interior sample — shorter than D — is a blip and takes the label of its neighbour (the
     /// one on both sides, else the longer one), shortest first.
     fn settle(&self, runs: &mut Vec<(Motion, usize)>) {
+        // The verdict on a run depends only on its extent: `None` for a blip.
+        let mut verdicts: HashMap<(usize, usize), Option<Motion>> = HashMap::new();
         for _ in 0..4 * runs.len() + 4 {
             runs.dedup_by_key(|r| r.0);
             if runs.len() < 2 {
                 return;
             }
-            let interiors: Vec<Vec<usize>> =
-                (0..runs.len()).map(|i| self.interior(runs, i)).collect();
+            let verdict: Vec<Option<Motion>> = (0..runs.len())
+                .map(|i| {
+                    let key = (runs[i].1, runs.get(i + 1).map_or(self.times.len(), |r| r.1));
+                    *verdicts.entry(key).or_insert_with(|| {
+                        let inner = self.interior(runs, i);
+                        (!inner.is_empty()).then(|| self.median_rates(&inner).motion(self.tol))
+                    })
+                })
+                .collect();
             let mut changed = false;
-            for (i, inner) in interiors.iter().enumerate().filter(|(_, v)| !v.is_empty()) {
-                let m = self.median_rates(inner).motion(self.tol);
-                changed |= m != runs[i].0;
-                runs[i].0 = m;
+            for (run, m) in runs.iter_mut().zip(&verdict) {
+                if let Some(m) = *m {
+                    changed |= m != run.0;
+                    run.0 = m;
+                }
             }
             if changed {
                 continue;
@@ -449,7 +508,7 @@ impl Context<'_> {
                 self.times[e - 1] - self.times[runs[i].1.saturating_sub(1)]
             };
             let Some(i) = (0..runs.len())
-                .filter(|&i| interiors[i].is_empty())
+                .filter(|&i| verdict[i].is_none())
                 .min_by(|&a, &b| dur(a).total_cmp(&dur(b)))
             else {
                 return;
@@ -480,27 +539,31 @@ impl Context<'_> {
             // The corner is carried by every channel whose velocity changes there by more than
             // δ per window D (compared D before and D after the coarse boundary), whatever its
             // group; if none does, by the groups that tell the two labels apart.
-            let active: Vec<&Channel> =
-                channels.iter().filter(|ch| ch.active_over(lo, hi)).collect();
-            let slope = |ch: &Channel, t: f64, first: usize, last: usize| {
-                let (a, z) = window(times, t, d, first, last);
-                fit_line(times, ch, a, z, t).1
-            };
-            let changing: Vec<&Channel> = active
+            if hi < lo + 4 {
+                continue;
+            }
+            let active: Vec<(&Channel, Sums)> = channels
                 .iter()
-                .copied()
-                .filter(|ch| {
-                    let (l, r) = (slope(ch, times[c] - d, lo, c), slope(ch, times[c] + d, c, hi));
-                    d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
-                })
+                .filter(|ch| ch.active_over(lo, hi))
+                .map(|ch| (ch, Sums::new(times, ch, lo, hi)))
                 .collect();
-            let used = if changing.is_empty() {
-                let groups = differing_groups(runs[b - 1].0, runs[b].0);
-                active.into_iter().filter(|ch| groups.contains(&ch.group)).collect()
-            } else {
-                changing
+            let slope = |s: &Sums, t: f64, first: usize, last: usize| {
+                let (a, z) = window(times, t, d, first, last);
+                s.fit(a, z, t).1
             };
-            if used.is_empty() || hi < lo + 4 {
+            let changes = |s: &Sums| {
+                let (l, r) = (slope(s, times[c] - d, lo, c), slope(s, times[c] + d, c, hi));
+                d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
+            };
+            let groups = differing_groups(runs[b - 1].0, runs[b].0);
+            let (changing, rest): (Vec<_>, Vec<_>) =
+                active.into_iter().partition(|(_, s)| changes(s));
+            let used: Vec<Sums> = if changing.is_empty() {
+                rest.into_iter().filter(|(ch, _)| groups.contains(&ch.group)).map(|x| x.1).collect()
+            } else {
+                changing.into_iter().map(|x| x.1).collect()
+            };
+            if used.is_empty() {
                 continue;
             }
             let (corner, _) = (lo + 2..=hi - 2)
@@ -512,22 +575,41 @@ impl Context<'_> {
 }
 
 /// Largest change of each group from the segment's first sample to any later one, on line fits
-/// over windows of length `d` kept inside the segment `s..=last`.
+/// over windows of length `d` kept inside the segment `s..=last`. A channel with contact flags
+/// is measured within each stretch of contact (a lifted finger's motion is not slip).
 fn net_changes(times: &[f64], channels: &[Channel], s: usize, last: usize, d: f64) -> Rates {
     let mut r = Rates::default();
-    for ch in channels.iter().filter(|ch| ch.active_over(s, last)) {
-        let smooth = |k: usize| {
-            let (lo, hi) = window(times, times[k], d, s, last);
-            fit_line(times, ch, lo, hi, times[k]).0
+    for ch in channels {
+        let stretches: Vec<(usize, usize)> = match &ch.active {
+            None => vec![(s, last)],
+            Some(a) => {
+                let mut out: Vec<(usize, usize)> = Vec::new();
+                for k in (s..=last).filter(|&k| a[k]) {
+                    match out.last_mut() {
+                        Some(run) if run.1 + 1 == k => run.1 = k,
+                        _ => out.push((k, k)),
+                    }
+                }
+                out
+            }
         };
-        let start = smooth(s);
-        let largest = (s..=last)
-            .map(|k| {
+        let mut largest: Option<f64> = None;
+        for &(a, b) in stretches.iter().filter(|(a, b)| b > a) {
+            let sums = Sums::new(times, ch, a, b);
+            let smooth = |k: usize| {
+                let (lo, hi) = window(times, times[k], d, a, b);
+                sums.fit(lo, hi, times[k]).0
+            };
+            let start = smooth(a);
+            for k in a..=b {
                 let v = smooth(k);
-                (0..ch.dims).map(|i| (v[i] - start[i]).powi(2)).sum::<f64>().sqrt()
-            })
-            .fold(0.0, f64::max);
-        r.add(ch.group, largest);
+                let change = (0..ch.dims).map(|i| (v[i] - start[i]).powi(2)).sum::<f64>().sqrt();
+                largest = Some(largest.map_or(change, |l| l.max(change)));
+            }
+        }
+        if let Some(v) = largest {
+            r.add(ch.group, v);
+        }
     }
     r
 }
