@@ -308,7 +308,7 @@ impl Recording {
         self.times_s.is_empty()
     }
 
-    /// The tracked object points in Eq. 4's sense: every finger's `Pd_i`, then the extras.
+    /// How many object points Eq. 4 compares: every finger's `Pd_i` plus the extras.
     pub fn object_point_count(&self) -> usize {
         self.fingers.len() + self.object_points.len()
     }
