@@ -69,7 +69,8 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
 pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
-    serde_json::to_writer_pretty(&mut out, value)?;
+    // Through io::Error so that main sees a broken pipe as one (and exits 0).
+    serde_json::to_writer_pretty(&mut out, value).map_err(std::io::Error::from)?;
     writeln!(out)?;
     Ok(())
 }
