@@ -6,8 +6,9 @@ use crate::Error;
 use serde::Deserialize;
 
 /// At most this many evenly spaced strip nodes of a run file become extra object points for
-/// Eq. 4 (the first and the last node included). Distances between them change wherever the
-/// strip deforms between them, and 16 nodes keep the 120 + pairs cheap to track.
+/// Eq. 4 (the first and the last node included). A distance between two of them changes
+/// wherever the strip deforms between them, so a few nodes see any wrinkle; with the two pads'
+/// nodes, 16 give 153 distances to track.
 pub const MAX_RUN_OBJECT_POINTS: usize = 16;
 
 #[derive(Deserialize)]
