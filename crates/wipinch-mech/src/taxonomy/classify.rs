@@ -109,6 +109,26 @@ fn build_channels(rec: &Recording) -> Vec<Channel> {
     out
 }
 
+/// Every tracked point (fingertips while in contact, object points, given floor points, extra
+/// points) as a channel of its own.
+fn point_channels(rec: &Recording) -> Vec<Channel> {
+    let dims = rec.dimension;
+    let point = |track: &[PointCm], active: Option<Vec<bool>>| {
+        let values = track.iter().flat_map(|p| p[..dims].to_vec()).collect();
+        Channel::new(Group::Floor, dims, values, active)
+    };
+    let mut out = Vec::new();
+    for f in &rec.fingers {
+        out.push(point(&f.tip_cm, f.in_contact.clone()));
+        out.push(point(&f.object_cm, None));
+        if let Some(fl) = &f.floor_cm {
+            out.push(point(fl, None));
+        }
+    }
+    out.extend(rec.object_points.iter().map(|p| point(&p.track_cm, None)));
+    out
+}
+
 /// The samples `lo..=hi` of a window of length `d` centred on `t`, shifted inward so that it
 /// stays within `times[first..=last]`, and widened to at least two samples.
 fn window(times: &[f64], t: f64, d: f64, first: usize, last: usize) -> (usize, usize) {
@@ -122,9 +142,11 @@ fn window(times: &[f64], t: f64, d: f64, first: usize, last: usize) -> (usize, u
         a = (a - (b - t1)).max(t0);
         b = t1;
     }
+    // A sample exactly on an edge is in, whatever the rounding of its time.
+    let eps = 1e-9 * d;
     let seg = &times[first..=last];
-    let lo = first + seg.partition_point(|&x| x < a);
-    let hi = (first + seg.partition_point(|&x| x <= b)).saturating_sub(1).max(lo);
+    let lo = first + seg.partition_point(|&x| x < a - eps);
+    let hi = (first + seg.partition_point(|&x| x <= b + eps)).saturating_sub(1).max(lo);
     if hi > lo {
         (lo, hi)
     } else if hi < last {
@@ -398,7 +420,16 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
             runs.push((m, k));
         }
     }
-    let ctx = Context { times, windows: &windows, rates: &rates, channels: &channels, tol, d };
+    let points = point_channels(rec);
+    let ctx = Context {
+        times,
+        windows: &windows,
+        rates: &rates,
+        channels: &channels,
+        points: &points,
+        tol,
+        d,
+    };
     for _ in 0..4 {
         ctx.settle(&mut runs);
         ctx.place_boundaries(&mut runs);
@@ -440,11 +471,13 @@ struct Context<'a> {
     windows: &'a [(usize, usize)],
     rates: &'a [Rates],
     channels: &'a [Channel],
+    /// Every tracked point as a channel (for placing boundaries only).
+    points: &'a [Channel],
     tol: f64,
     d: f64,
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
     /// Samples of run `i` whose whole window lies inside the run (from the sample before its
     /// first to its last): the ones that see only the run's own motion.
     fn interior(&self, runs: &[(Motion, usize)], i: usize) -> Vec<usize> {
@@ -536,17 +569,14 @@ impl Context<'_> {
             let reach = 1.5 * d;
             let lo = prev.saturating_sub(1).max(times.partition_point(|&x| x < times[c] - reach));
             let hi = (next - 1).min(times.partition_point(|&x| x <= times[c] + reach) - 1);
-            // The corner is carried by every channel whose velocity changes there by more than
-            // δ per window D (compared D before and D after the coarse boundary), whatever its
-            // group; if none does, by the groups that tell the two labels apart.
+            // The corner is carried by every tracked point whose velocity changes there by more
+            // than δ per window D (compared D before and D after the coarse boundary): raw
+            // points are half as noisy as the differences between them. If none does (a moving
+            // floor frame), by the channels that change so; else by the groups that tell the
+            // two labels apart.
             if hi < lo + 4 {
                 continue;
             }
-            let active: Vec<(&Channel, Sums)> = channels
-                .iter()
-                .filter(|ch| ch.active_over(lo, hi))
-                .map(|ch| (ch, Sums::new(times, ch, lo, hi)))
-                .collect();
             let slope = |s: &Sums, t: f64, first: usize, last: usize| {
                 let (a, z) = window(times, t, d, first, last);
                 s.fit(a, z, t).1
@@ -555,14 +585,27 @@ impl Context<'_> {
                 let (l, r) = (slope(s, times[c] - d, lo, c), slope(s, times[c] + d, c, hi));
                 d * (0..3).map(|i| (l[i] - r[i]).powi(2)).sum::<f64>().sqrt() > tol
             };
-            let groups = differing_groups(runs[b - 1].0, runs[b].0);
-            let (changing, rest): (Vec<_>, Vec<_>) =
-                active.into_iter().partition(|(_, s)| changes(s));
-            let used: Vec<Sums> = if changing.is_empty() {
-                rest.into_iter().filter(|(ch, _)| groups.contains(&ch.group)).map(|x| x.1).collect()
-            } else {
-                changing.into_iter().map(|x| x.1).collect()
+            let sums = |list: &'a [Channel]| -> Vec<(&'a Channel, Sums)> {
+                list.iter()
+                    .filter(|ch| ch.active_over(lo, hi))
+                    .map(|ch| (ch, Sums::new(times, ch, lo, hi)))
+                    .collect()
             };
+            let mut used: Vec<Sums> =
+                sums(self.points).into_iter().map(|x| x.1).filter(&changes).collect();
+            if used.is_empty() {
+                let (changing, rest): (Vec<_>, Vec<_>) =
+                    sums(channels).into_iter().partition(|(_, s)| changes(s));
+                let groups = differing_groups(runs[b - 1].0, runs[b].0);
+                used = if changing.is_empty() {
+                    rest.into_iter()
+                        .filter(|(ch, _)| groups.contains(&ch.group))
+                        .map(|x| x.1)
+                        .collect()
+                } else {
+                    changing.into_iter().map(|x| x.1).collect()
+                };
+            }
             if used.is_empty() {
                 continue;
             }
@@ -612,4 +655,62 @@ fn net_changes(times: &[f64], channels: &[Channel], s: usize, last: usize, d: f6
         }
     }
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn channel(values: Vec<f64>, dims: usize) -> Channel {
+        Channel::new(Group::Floor, dims, values, None)
+    }
+
+    #[test]
+    fn prefix_sum_fit_matches_a_direct_least_squares_line() {
+        // Irregular times far from zero, two components.
+        let times: Vec<f64> =
+            (0..40).map(|k| 500.0 + 0.01 * k as f64 + 0.003 * (k % 3) as f64).collect();
+        let values: Vec<f64> = times
+            .iter()
+            .flat_map(|&t| [3.0 + 0.7 * (t - 500.0) + 0.01 * (t * 37.0).sin(), -2.0 * t])
+            .collect();
+        let ch = channel(values.clone(), 2);
+        let sums = Sums::new(&times, &ch, 5, 35);
+        let (a, b, at) = (9, 27, times[14]);
+        let (value, slope) = sums.fit(a, b, at);
+        for d in 0..2 {
+            // Direct normal equations, centred.
+            let n = (b - a + 1) as f64;
+            let tm = times[a..=b].iter().sum::<f64>() / n;
+            let ym = (a..=b).map(|j| values[2 * j + d]).sum::<f64>() / n;
+            let stt: f64 = times[a..=b].iter().map(|t| (t - tm).powi(2)).sum();
+            let sty: f64 = (a..=b).map(|j| (times[j] - tm) * (values[2 * j + d] - ym)).sum();
+            let s = sty / stt;
+            assert!((slope[d] - s).abs() < 1e-6 * s.abs().max(1.0), "{} vs {s}", slope[d]);
+            assert!((value[d] - (ym + s * (at - tm))).abs() < 1e-9 * ym.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn hinge_cost_is_zero_at_the_true_corner_and_positive_elsewhere() {
+        let times: Vec<f64> = (0..60).map(|k| 0.01 * k as f64).collect();
+        let values: Vec<f64> =
+            times.iter().map(|&t| 1.0 + if t < 0.25 { 0.0 } else { t - 0.25 }).collect();
+        let sums = [Sums::new(&times, &channel(values, 1), 0, 59)];
+        let costs: Vec<f64> = (2..=57).map(|c| hinge_cost(&times, &sums, 0, 59, c)).collect();
+        let best = (2..=57).min_by(|&a, &b| costs[a - 2].total_cmp(&costs[b - 2])).unwrap();
+        assert_eq!(best, 25);
+        assert!(costs[best - 2] < 1e-12, "{}", costs[best - 2]);
+        assert!(costs[best - 1] > 1e-8 && costs[best - 3] > 1e-8);
+    }
+
+    #[test]
+    fn windows_are_shifted_inward_and_hold_two_samples_at_least() {
+        let times: Vec<f64> = (0..11).map(|k| 0.1 * k as f64).collect();
+        assert_eq!(window(&times, 0.5, 0.4, 0, 10), (3, 7));
+        assert_eq!(window(&times, 0.0, 0.4, 0, 10), (0, 4)); // shifted right
+        assert_eq!(window(&times, 1.0, 0.4, 0, 10), (6, 10)); // shifted left
+        assert_eq!(window(&times, 0.5, 0.01, 0, 10), (5, 6)); // widened
+        assert_eq!(window(&times, 1.0, 0.01, 0, 10), (9, 10));
+    }
 }

@@ -44,8 +44,9 @@
 //! windowed change, so that isolated noise does not decide; a run without an interior sample is
 //! shorter than `D`, a blip, and is merged into its neighbour (the one on both sides, else the
 //! longer one). Each boundary is then placed precisely: a continuous two-piece line with its
-//! corner at the boundary is fitted to every channel whose velocity changes there by more than
-//! δ per `D`, and the corner that fits best wins. Settling and placing repeat until nothing
+//! corner at the boundary is fitted to every tracked point whose velocity changes there by more
+//! than δ per `D` (raw points are half as noisy as the channels, which are differences of
+//! points), and the corner that fits best wins. Settling and placing repeat until nothing
 //! changes (placing can shrink a run that was only the window's view of a transition).
 //!
 //! Sample *k* belongs to the motion that brought it there, between `t_{k−1}` and `t_k` (sample 0
