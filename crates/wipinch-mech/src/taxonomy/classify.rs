@@ -110,7 +110,7 @@ fn build_channels(rec: &Recording) -> Vec<Channel> {
 }
 
 /// Every tracked point (fingertips while in contact, object points, given floor points, extra
-/// points) as a channel of its own.
+/// points) as a channel of its own, for placing boundaries (its group is not used).
 fn point_channels(rec: &Recording) -> Vec<Channel> {
     let dims = rec.dimension;
     let point = |track: &[PointCm], active: Option<Vec<bool>>| {
@@ -558,8 +558,9 @@ impl<'a> Context<'a> {
         }
     }
 
-    /// Moves each boundary to the corner where continuous two-piece lines fit the changing
-    /// channels best; the new run starts at the first sample after the corner.
+    /// Moves each boundary to the corner where continuous two-piece lines fit the tracked points
+    /// (or channels) that change velocity there best; the new run starts at the first sample
+    /// after the corner.
     fn place_boundaries(&self, runs: &mut [(Motion, usize)]) {
         let (times, channels, tol, d) = (self.times, self.channels, self.tol, self.d);
         let n = times.len();
