@@ -2,6 +2,7 @@
 //! and prints the result.
 
 mod analyze;
+mod classify;
 mod fabrics;
 
 use crate::bad_input;
@@ -14,6 +15,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
+        Command::Classify(a) => classify::run(&a),
     }
 }
 
@@ -67,7 +69,8 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
 pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
-    serde_json::to_writer_pretty(&mut out, value)?;
+    // Through io::Error so that main sees a broken pipe as one (and exits 0).
+    serde_json::to_writer_pretty(&mut out, value).map_err(std::io::Error::from)?;
     writeln!(out)?;
     Ok(())
 }

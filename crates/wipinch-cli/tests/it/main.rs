@@ -1,6 +1,7 @@
 //! Integration tests of the `wipinch` binary.
 
 mod analyze;
+mod classify;
 
 use assert_cmd::Command;
 

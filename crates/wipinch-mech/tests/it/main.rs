@@ -3,3 +3,4 @@
 mod catalogue;
 mod paper;
 mod properties;
+mod taxonomy;
