@@ -1,0 +1,92 @@
+//! The one error type of the perception crate: each variant names what was wrong and what is allowed.
+
+/// Everything that can go wrong while reading a frame or detecting candidates.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A number is outside its allowed range (or not finite).
+    #[error("{field} = {value} is out of range (allowed {min} to {max})")]
+    OutOfRange {
+        /// The field or flag.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
+    /// An image has the wrong pixel format.
+    #[error("{what}: {found}; expected {expected}")]
+    PixelFormat {
+        /// Which image.
+        what: &'static str,
+        /// What the file holds.
+        found: String,
+        /// What is accepted.
+        expected: &'static str,
+    },
+    /// Two inputs that must be aligned have different sizes.
+    #[error(
+        "{what} is {found_w}×{found_h} px but the camera/depth image is {expected_w}×{expected_h} px"
+    )]
+    SizeMismatch {
+        /// Which input.
+        what: &'static str,
+        /// Width found.
+        found_w: u32,
+        /// Height found.
+        found_h: u32,
+        /// Width expected.
+        expected_w: u32,
+        /// Height expected.
+        expected_h: u32,
+    },
+    /// A file could not be decoded.
+    #[error("{what}: {message}")]
+    Decode {
+        /// Which input.
+        what: &'static str,
+        /// The decoder's message.
+        message: String,
+    },
+    /// The camera TOML is malformed or has unknown keys.
+    #[error("camera TOML: {0}")]
+    CameraToml(String),
+    /// The scene TOML is malformed or has unknown keys.
+    #[error("scene TOML: {0}")]
+    SceneToml(String),
+    /// The depth image has no valid pixel.
+    #[error("depth image has no valid pixel (all are 0 = missing)")]
+    AllMissing,
+    /// Too few pixels lie on one plane to call it the table.
+    #[error(
+        "no table plane found: best plane holds {inlier_fraction:.3} of the valid pixels, at least {min_fraction} needed"
+    )]
+    NoTable {
+        /// Fraction of valid pixels on the best plane.
+        inlier_fraction: f64,
+        /// Smallest fraction accepted.
+        min_fraction: f64,
+    },
+    /// PLY input is malformed or unsupported.
+    #[error("PLY: {0}")]
+    Ply(String),
+    /// Writing an output failed.
+    #[error("encoding {what}: {message}")]
+    Encode {
+        /// Which output.
+        what: &'static str,
+        /// The encoder's message.
+        message: String,
+    },
+}
+
+/// Checks that `value` is finite and within `[min, max]`.
+pub(crate) fn check_range(field: &'static str, value: f64, min: f64, max: f64) -> Result<f64, Error> {
+    if value.is_finite() && value >= min && value <= max {
+        Ok(value)
+    } else {
+        Err(Error::OutOfRange { field, value, min, max })
+    }
+}

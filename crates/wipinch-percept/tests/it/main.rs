@@ -1,0 +1,3 @@
+//! Integration tests of wipinch-percept: accuracy against the generator's ground truth.
+
+mod accuracy;
