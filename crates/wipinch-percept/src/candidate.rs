@@ -240,7 +240,10 @@ pub(crate) fn along_loop(
         }
         let range = norm3(frame.point(point, frame.lift_m));
         let px_m = range / cam.intrinsics.fx_px.min(cam.intrinsics.fy_px);
-        let lanes = ((p.finger_width_m / px_m).ceil() as usize + 1).max(3);
+        // Lanes at most a pixel apart across the finger plus one pixel each side, so that a hole
+        // grazing the strip's side is seen.
+        let span = p.finger_width_m + 2.0 * px_m;
+        let lanes = ((span / px_m).ceil() as usize + 1).max(3);
         let ds = 0.5 * px_m;
         let entry = 3.0 * px_m;
         let mut best = p.max_strip_length_m;
@@ -249,7 +252,7 @@ pub(crate) fn along_loop(
         let mut order: Vec<usize> = (0..lanes).collect();
         order.sort_by_key(|&j| (2 * j).abs_diff(lanes - 1));
         for j in order {
-            let o = p.finger_width_m * (j as f64 / (lanes - 1) as f64 - 0.5);
+            let o = span * (j as f64 / (lanes - 1) as f64 - 0.5);
             let (len, v, tot, view) = sampler.march(axpy2(point, o, t), d, ds, entry, best);
             valid += v;
             steps += tot;

@@ -203,7 +203,7 @@ impl DetectParams {
         c("min_fabric_height_m", self.min_fabric_height_m, 0.0, 0.1)?;
         c("max_fabric_height_m", self.max_fabric_height_m, self.min_fabric_height_m, 1.0)?;
         c("min_step_m", self.min_step_m, 1e-4, 0.1)?;
-        c("plane.ransac_threshold_m", self.plane.ransac_threshold_m, 1e-4, 1.0)?;
+        c("plane.inlier_sigmas", self.plane.inlier_sigmas, 0.5, 100.0)?;
         c("plane.min_inlier_fraction", self.plane.min_inlier_fraction, 0.0, 1.0)?;
         let f = &self.specimen.fabric;
         c("mu2", self.specimen.mu2_floor.0, 1e-3, 100.0)?;
@@ -331,7 +331,7 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
         ));
         return Ok(det);
     }
-    let loops = outline::trace(&reg.fabric, reg.width, reg.height);
+    let loops = outline::trace(&reg.fabric, reg.width, reg.height, reg.edge_field.as_deref());
     det.outline_px = loops.iter().map(|l| l.points.clone()).collect();
     let sign = inside_sign(cam, &pf);
     let required = p.required_length_m();

@@ -14,8 +14,10 @@ pub(crate) struct Loop {
     pub(crate) at_border: Vec<bool>,
 }
 
-/// Traces every boundary loop of `m` (`w × h`, row-major).
-pub(crate) fn trace(m: &[bool], w: usize, h: usize) -> Vec<Loop> {
+/// Traces every boundary loop of `m` (`w × h`, row-major). Each vertex lies between an inside
+/// and an outside pixel centre: at the zero crossing of `field` when it is given and changes
+/// sign there (positive inside), else at the midpoint.
+pub(crate) fn trace(m: &[bool], w: usize, h: usize, field: Option<&[f32]>) -> Vec<Loop> {
     // Padded grid: pixel (x, y) of the image sits at (x + 1, y + 1); the pad is outside.
     let (pw, ph) = (w + 2, h + 2);
     let at = |x: usize, y: usize| -> bool { x >= 1 && y >= 1 && x <= w && y <= h && m[(y - 1) * w + (x - 1)] };
@@ -56,10 +58,26 @@ pub(crate) fn trace(m: &[bool], w: usize, h: usize) -> Vec<Loop> {
             }
         }
     }
+    let value = |x: usize, y: usize| -> f32 {
+        match field {
+            Some(f) if x >= 1 && y >= 1 && x <= w && y <= h => f[(y - 1) * w + (x - 1)],
+            _ => f32::NAN,
+        }
+    };
     let point = |id: u32| -> [f64; 2] {
         let cell = (id / 2) as usize;
-        let (x, y) = ((cell % pw) as f64 - 1.0, (cell / pw) as f64 - 1.0);
-        if id % 2 == 0 { [x + 0.5, y] } else { [x, y + 0.5] }
+        let (cx, cy) = (cell % pw, cell / pw);
+        let (x2, y2) = if id % 2 == 0 { (cx + 1, cy) } else { (cx, cy + 1) };
+        let (fa, fb) = (value(cx, cy), value(x2, y2));
+        // Sign agreement with the mask: a's side must be the inside one.
+        let a_in = at(cx, cy);
+        let frac = if (fa > 0.0) == a_in && (fb > 0.0) != a_in && fa.is_finite() && fb.is_finite() {
+            f64::from(fa / (fa - fb))
+        } else {
+            0.5
+        };
+        let (x, y) = (cx as f64 - 1.0, cy as f64 - 1.0);
+        if id % 2 == 0 { [x + frac, y] } else { [x, y + frac] }
     };
     let border = |id: u32| -> bool {
         let cell = (id / 2) as usize;
@@ -116,7 +134,7 @@ mod tests {
                 (2..10).contains(&x) && (2..10).contains(&y) && !((5..7).contains(&x) && (5..7).contains(&y))
             })
             .collect();
-        let loops = trace(&m, w, h);
+        let loops = trace(&m, w, h, None);
         assert_eq!(loops.len(), 2);
         for l in &loops {
             // Inside on the (−t_y, t_x) side of every segment.
@@ -138,7 +156,7 @@ mod tests {
     fn region_touching_the_border_is_flagged() {
         let (w, h) = (5, 5);
         let m: Vec<bool> = (0..25).map(|i| i % w < 2).collect();
-        let loops = trace(&m, w, h);
+        let loops = trace(&m, w, h, None);
         assert_eq!(loops.len(), 1);
         assert!(loops[0].at_border.iter().any(|&b| b));
         assert!(loops[0].at_border.iter().any(|&b| !b));

@@ -42,8 +42,8 @@ impl Plane {
 pub struct PlaneFit {
     /// The plane.
     pub plane: Plane,
-    /// Robust standard deviation of the depth residuals of the inliers (1.4826·MAD, at least
-    /// half a depth step) [m].
+    /// Per-pixel depth noise σ at the median depth (from neighbouring-pixel differences, at
+    /// least half a depth step) [m].
     pub sigma_m: f64,
     /// Fraction of the sampled valid pixels that lie on the plane.
     pub inlier_fraction: f64,
@@ -53,18 +53,16 @@ pub struct PlaneFit {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlaneParams {
-    /// RANSAC inlier threshold on the depth residual [m]. 8 mm: above 3σ of a stereo camera at
-    /// 1 m (σ ≈ 2 mm), so the first fit keeps the noisy table; the refinement tightens it.
-    pub ransac_threshold_m: f64,
+    /// Inlier band, in units of the depth noise σ (estimated from neighbouring pixels and scaled
+    /// with distance²). 2.5: keeps 99 % of a Gaussian table while a 3 mm cloth above a table
+    /// with σ ≤ 1 mm falls out of the fit, so the cloth does not pull the plane up.
+    pub inlier_sigmas: f64,
     /// RANSAC hypotheses. 200 finds a plane covering ≥ 30 % of the pixels with probability
     /// 1 − (1 − 0.3³)²⁰⁰ > 0.995.
     pub iterations: usize,
     /// Pixels sampled on a regular grid for the fit (all are used when the image is smaller).
     /// 20 000 gives a normal far better than 0.1° and keeps the fit at a few ms.
     pub samples: usize,
-    /// Refinement keeps residuals below this many robust σ. 3: fabric 1.5 mm or more above a
-    /// table with σ ≈ 0.5 mm falls out of the refit.
-    pub refine_sigmas: f64,
     /// Smallest fraction of valid pixels on the plane to accept it as the table.
     pub min_inlier_fraction: f64,
     /// RANSAC seed (the fit is deterministic for a given seed).
@@ -73,23 +71,43 @@ pub struct PlaneParams {
 
 impl Default for PlaneParams {
     fn default() -> Self {
-        Self {
-            ransac_threshold_m: 0.008,
-            iterations: 200,
-            samples: 20_000,
-            refine_sigmas: 3.0,
-            min_inlier_fraction: 0.2,
-            seed: 0,
+        Self { inlier_sigmas: 2.5, iterations: 200, samples: 20_000, min_inlier_fraction: 0.2, seed: 0 }
+    }
+}
+
+/// Per-pixel depth noise at the median depth [m], with the median depth: the RMS of horizontal
+/// neighbour differences (which cancel any smooth surface) over √2, trimmed at 4√2 times a MAD
+/// estimate to drop depth steps. The RMS, not the MAD, because with σ near the depth step the
+/// differences are small integers and their median is too coarse.
+fn depth_noise(depth: &DepthImage, unit_m: f64) -> (f64, f64) {
+    let w = depth.width as usize;
+    let mut diffs = Vec::new();
+    let mut zs = Vec::new();
+    for row in depth.data.chunks_exact(w).step_by(4) {
+        for pair in row.windows(2) {
+            if pair[0] != 0 && pair[1] != 0 {
+                diffs.push((f64::from(pair[0]) - f64::from(pair[1])).abs());
+                zs.push(f64::from(pair[0]));
+            }
         }
     }
+    if diffs.is_empty() {
+        return (0.5 * unit_m, 1.0);
+    }
+    let mad = (1.4826 * median(&mut diffs.clone())).max(1.0);
+    let kept: Vec<f64> = diffs.into_iter().filter(|d| *d <= 4.0 * mad).collect();
+    let rms = (kept.iter().map(|d| d * d).sum::<f64>() / kept.len() as f64 / 2.0).sqrt();
+    (rms.max(0.5) * unit_m, median(&mut zs) * unit_m)
 }
 
 /// One sampled pixel: `(x', y', z)`.
 type Sample = [f64; 3];
 
-fn residual(g: V3, s: &Sample) -> f64 {
+/// Depth residual scaled to the median depth `z_med` (noise grows as z², so this is
+/// homoscedastic).
+fn residual(g: V3, s: &Sample, z_med: f64) -> f64 {
     let w = g[0] * s[0] + g[1] * s[1] + g[2];
-    if w <= 0.0 { f64::INFINITY } else { (s[2] - 1.0 / w).abs() }
+    if w <= 0.0 { f64::INFINITY } else { (s[2] - 1.0 / w).abs() * (z_med / s[2]).powi(2) }
 }
 
 /// Least squares of `1/z = a x' + b y' + c` over the given samples.
@@ -134,34 +152,25 @@ pub fn fit_plane(depth: &DepthImage, camera: &Camera, p: &PlaneParams) -> Result
     if samples.len() < 3 {
         return Err(Error::AllMissing);
     }
+    let (sigma, z_med) = depth_noise(depth, unit_m);
+    let threshold = p.inlier_sigmas * sigma;
     let mut rng = Rng::new(p.seed);
     let mut best: Option<(usize, V3)> = None;
     for _ in 0..p.iterations {
         let pick: [&Sample; 3] = [0, 1, 2].map(|_| &samples[rng.below(samples.len())]);
         let m: M3 = pick.map(|s| [s[0], s[1], 1.0]);
         let Some(g) = solve3(&m, pick.map(|s| 1.0 / s[2])) else { continue };
-        let count = samples.iter().filter(|s| residual(g, s) < p.ransac_threshold_m).count();
+        let count = samples.iter().filter(|s| residual(g, s, z_med) < threshold).count();
         if best.is_none_or(|(c, _)| count > c) {
             best = Some((count, g));
         }
     }
     let no_table = |f: f64| Error::NoTable { inlier_fraction: f, min_fraction: p.min_inlier_fraction };
     let (_, mut g) = best.ok_or_else(|| no_table(0.0))?;
-    let mut threshold = p.ransac_threshold_m;
-    let mut sigma = threshold / 3.0;
-    for _ in 0..4 {
-        g = least_squares(&samples, |s| residual(g, s) < threshold).ok_or_else(|| no_table(0.0))?;
-        let mut res: Vec<f64> =
-            samples.iter().map(|s| residual(g, s)).filter(|r| *r < threshold).collect();
-        if res.len() < 3 {
-            return Err(no_table(0.0));
-        }
-        // Residuals here are absolute values: their median is the MAD of a zero-centred residual.
-        // With σ below the depth step most residuals round to 0, so σ is floored at half a step.
-        sigma = (1.4826 * median(&mut res)).max(0.5 * unit_m);
-        threshold = p.refine_sigmas * sigma;
+    for _ in 0..3 {
+        g = least_squares(&samples, |s| residual(g, s, z_med) < threshold).ok_or_else(|| no_table(0.0))?;
     }
-    let inliers = samples.iter().filter(|s| residual(g, s) < threshold).count();
+    let inliers = samples.iter().filter(|s| residual(g, s, z_med) < threshold).count();
     let fraction = inliers as f64 / samples.len() as f64;
     if fraction < p.min_inlier_fraction {
         return Err(no_table(fraction));

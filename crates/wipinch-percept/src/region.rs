@@ -19,6 +19,9 @@ pub(crate) struct Regions {
     pub(crate) valid: Vec<bool>,
     /// Median height of the fabric above the table [m] (its apparent thickness).
     pub(crate) layer_height_m: f64,
+    /// When the fabric was found by height: smoothed height minus the threshold, positive on
+    /// fabric, NaN where unknown. The outline is placed at its zero crossing (sub-pixel).
+    pub(crate) edge_field: Option<Vec<f32>>,
 }
 
 impl Regions {
@@ -150,6 +153,24 @@ fn largest_component(m: &[bool], w: usize, h: usize) -> (Vec<bool>, usize) {
     (label.iter().map(|&l| l != 0 && l == best).collect(), best_size)
 }
 
+/// Gives every missing pixel the class of a nearest valid pixel (breadth-first from the valid
+/// ones, 4-connected), so blobs of missing depth inside the cloth stay cloth.
+fn fill_missing(mut class: Vec<bool>, valid: &[bool], w: usize, h: usize) -> Vec<bool> {
+    let mut done = valid.to_vec();
+    let mut queue: std::collections::VecDeque<usize> = (0..valid.len()).filter(|&i| valid[i]).collect();
+    while let Some(i) = queue.pop_front() {
+        let (x, y) = (i % w, i / w);
+        for (ok, j) in [(x > 0, i.wrapping_sub(1)), (x + 1 < w, i + 1), (y > 0, i.wrapping_sub(w)), (y + 1 < h, i + w)] {
+            if ok && !done[j] {
+                done[j] = true;
+                class[j] = class[i];
+                queue.push_back(j);
+            }
+        }
+    }
+    class
+}
+
 fn median(mut v: Vec<f64>) -> Option<f64> {
     if v.is_empty() {
         return None;
@@ -219,6 +240,7 @@ pub(crate) fn classify(
     let sigma_s = fit.sigma_m / n_box.sqrt();
     let usable = |i: usize| smooth[i].1 as f64 >= 0.2 * n_box;
 
+    let mut edge_field = None;
     let raw: Vec<bool> = match mask {
         Some(m) => m.data.clone(),
         None => {
@@ -232,11 +254,10 @@ pub(crate) fn classify(
             // Threshold at half the layer height: the box-blurred step crosses it at the true edge.
             let t = median(coarse).map_or(floor, |m| (0.5 * m).max(2.5 * sigma_s));
             let by_height: Vec<bool> = (0..w * h).map(|i| above(i, t)).collect();
-            // A missing pixel takes the majority class of the valid pixels around it.
-            let votes = box_mean(w, h, 2, |i| valid[i].then_some(f64::from(u8::from(by_height[i]))));
-            (0..w * h)
-                .map(|i| if valid[i] { by_height[i] } else { votes[i].1 > 0 && votes[i].0 > 0.5 })
-                .collect()
+            edge_field = Some(
+                (0..w * h).map(|i| if usable(i) { smooth[i].0 - t as f32 } else { f32::NAN }).collect(),
+            );
+            fill_missing(by_height, &valid, w, h)
         }
     };
     let mr = p.morph_radius_px;
@@ -245,9 +266,19 @@ pub(crate) fn classify(
     let (fabric, _) = largest_component(&closed, w, h);
     let layer = median((0..w * h).filter(|&i| fabric[i] && usable(i)).map(|i| f64::from(smooth[i].0)).collect())
         .unwrap_or(0.0);
-    let step = p.min_step_m.max(4.0 * sigma_s);
-    let raised = (0..w * h).map(|i| usable(i) && f64::from(smooth[i].0) > layer + step).collect();
-    Regions { width: w, height: h, fabric, raised, valid, layer_height_m: layer }
+    // Raised parts: where the 5 × 5 mean clears the step, plus the pixels next to those whose
+    // lighter 3 × 3 mean clears half of it (so a folded corner's tip keeps its extent and the
+    // strip stops short of a fold, not on it). Growing by one pixel only keeps noise from leaking.
+    let fine = box_mean(w, h, 1, |i| valid[i].then(|| f64::from(heights[i])));
+    // Thresholds follow the noise of each mean, which grows where missing pixels thin it out.
+    let above_layer = |m: (f32, u32), k: f64, floor: f64| {
+        m.1 > 0 && f64::from(m.0) - layer > floor.max(k * fit.sigma_m / f64::from(m.1).sqrt())
+    };
+    let strong: Vec<bool> = (0..w * h).map(|i| usable(i) && above_layer(smooth[i], 4.0, p.min_step_m)).collect();
+    let weak: Vec<bool> = (0..w * h).map(|i| fine[i].1 >= 3 && above_layer(fine[i], 3.0, 0.5 * p.min_step_m)).collect();
+    let near = morph(&strong, w, h, 1, true);
+    let raised: Vec<bool> = (0..w * h).map(|i| strong[i] || (near[i] && weak[i])).collect();
+    Regions { width: w, height: h, fabric, raised, valid, layer_height_m: layer, edge_field }
 }
 
 #[cfg(test)]
