@@ -198,18 +198,22 @@ impl Truth {
     }
 
     /// The available length of a strip `width_m` wide: the minimum chord over `lanes` evenly
-    /// spaced parallel rays across it, from the edge line through `p` [m].
+    /// spaced parallel rays across it, from the edge line through `p` [m]. A lane that starts
+    /// just outside the cloth (within 20 mm) is followed until it enters.
     pub fn strip_chord_m(&self, p: [f64; 2], d: [f64; 2], width_m: f64, lanes: usize) -> f64 {
         let t = [d[1], -d[0]];
         (0..lanes)
             .map(|j| {
                 let o = width_m * (j as f64 / (lanes - 1) as f64 - 0.5);
-                let q = axpy2(p, o, t);
-                // Start just behind the edge line so a lane starting outside the cloth enters it.
-                let back = axpy2(q, -0.02, d);
+                let back = axpy2(axpy2(p, o, t), -0.02, d);
+                // Walk the boundary crossings from 20 mm behind the edge line to the first point
+                // on single-layer cloth.
                 let mut s = 0.0;
-                while s < 0.04 && !self.single_layer(axpy2(back, s, d)) {
-                    s += 1e-4;
+                while !self.single_layer(axpy2(back, s, d)) {
+                    match self.boundaries().filter_map(|poly| ray_polygon_hit(poly, axpy2(back, s, d), d)).reduce(f64::min) {
+                        Some(step) if s + step < 0.04 => s += step + 1e-9,
+                        _ => return 0.0,
+                    }
                 }
                 (s - 0.02 + self.chord_m(axpy2(back, s, d), d)).max(0.0)
             })
@@ -217,10 +221,10 @@ impl Truth {
     }
 
     /// True when the rectangle `[0, length] × [−width/2, width/2]` from `p` along `d` overlaps a
-    /// hole, the fold or an obstacle (checked on a 1 mm grid).
+    /// hole, the fold or an obstacle (checked every 1 mm across and 2 mm along).
     pub fn strip_hits_obstacle(&self, p: [f64; 2], d: [f64; 2], width_m: f64, length_m: f64) -> bool {
         let t = [d[1], -d[0]];
-        let (nl, nw) = ((length_m / 1e-3).ceil() as usize, (width_m / 1e-3).ceil() as usize);
+        let (nl, nw) = ((length_m / 2e-3).ceil() as usize, (width_m / 1e-3).ceil() as usize);
         (0..=nl).any(|i| {
             (0..=nw).any(|j| {
                 let q = axpy2(axpy2(p, i as f64 * length_m / nl as f64, d), width_m * (j as f64 / nw as f64 - 0.5), t);

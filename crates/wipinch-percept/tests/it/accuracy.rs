@@ -64,10 +64,11 @@ fn check(det: &Detection, truth: &Truth, p: &DetectParams, e: &mut Errors, label
         let true_len = truth.strip_chord_m(q, d, p.finger_width_m, 41);
         if lengths && !c.limited_by_view && true_len < p.max_strip_length_m {
             // The chord jumps where a strip grazes a hole or a corner, so the truth is the range
-            // between a strip 3 mm wider and 3 mm narrower on each side (the detector widens its
-            // strip by one pixel, 1.4–2 mm here, to cover the edge-position error).
-            let lo = truth.strip_chord_m(q, d, p.finger_width_m + 0.006, 41);
-            let hi = truth.strip_chord_m(q, d, p.finger_width_m - 0.006, 41);
+            // between a strip 4 mm wider and 4 mm narrower on each side: the detector widens its
+            // strip by one pixel (1.4–2 mm here) to cover the outline's local noise, which from
+            // depth alone reaches ±2 mm (a 30 mm hole traced at radii 27.9–31.7 mm).
+            let lo = truth.strip_chord_m(q, d, p.finger_width_m + 0.008, 41);
+            let hi = truth.strip_chord_m(q, d, p.finger_width_m - 0.008, 41);
             let a = c.available_length_m;
             let err = if a < lo { lo - a } else if a > hi { a - hi } else { 0.0 };
             e.length_mm.push(err * 1e3);
@@ -173,20 +174,3 @@ fn narrow_cloth_is_feasible_only_along_its_length() {
 }
 
 
-#[test]
-fn debug_bias() {
-    for (noise, sp, tilt) in [(0.0, 0.0, 0.0), (0.0, 0.0, 25.0), (0.7, 0.0, 0.0), (0.0, 0.3, 0.0)] {
-        let s = Scene { thickness_mm: 3.0, provide_mask: false, noise_mm_at_1m: noise, edge_speckle: sp, dropout: 0.0, camera_tilt_deg: tilt, cloth_rotation_deg: 10.0, camera_height_m: 0.9, ..Scene::default() };
-        let (frame, truth) = s.render().unwrap();
-        let det = detect(&frame, &DetectParams::default()).unwrap();
-        let mut v: Vec<f64> = det.candidates.iter().map(|c| {
-            let q = [c.point_m[0], c.point_m[1]];
-            let n = truth.inward_normal(q);
-            let sgn = if truth.single_layer(q) { 1.0 } else { -1.0 };
-            let _ = n;
-            sgn * truth.edge_distance_m(q) * 1e3
-        }).collect();
-        v.sort_by(f64::total_cmp);
-        eprintln!("noise {noise} speckle {sp} tilt {tilt}: signed median {:.2} p5 {:.2} p95 {:.2} layer {:.2} mm", v[v.len() / 2], v[v.len() / 20], v[v.len() * 19 / 20], det.fabric_height_m * 1e3);
-    }
-}
