@@ -19,6 +19,10 @@ pub(crate) enum Command {
     Fabrics(FabricsArgs),
     /// Can this fabric be pinched with this hand? The paper's Eqs. 6–17 with margins.
     Analyze(AnalyzeArgs),
+    /// Find ranked pinch poses at the fabric edge in a depth image or point cloud.
+    Detect(DetectArgs),
+    /// Write a synthetic depth frame with ground truth (cloth on a table).
+    Scene(SceneArgs),
 }
 
 #[derive(Debug, Args)]
@@ -76,4 +80,85 @@ pub(crate) struct AnalyzeArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct DetectArgs {
+    /// Depth image: 16-bit PNG (0 = missing), or a .ply point cloud in the camera frame.
+    #[arg(value_name = "DEPTH")]
+    pub(crate) depth: PathBuf,
+    /// Camera TOML: fx_px, fy_px, cx_px, cy_px, width_px, height_px, optional depth_unit_mm and [pose].
+    #[arg(long, value_name = "PATH")]
+    pub(crate) camera: PathBuf,
+    /// Aligned fabric mask PNG (fabric where luma ≥ 128).
+    #[arg(long, value_name = "PATH", conflicts_with = "image")]
+    pub(crate) mask: Option<PathBuf>,
+    /// Aligned grey or colour PNG; the fabric is segmented from it (Otsu).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) image: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) fabric: FabricArgs,
+    /// Pinch length L, the initial fingertip distance (mm | cm | m).
+    #[arg(long, default_value = "6cm", value_parser = args::quantity::<Cm>)]
+    pub(crate) pinch_length: Cm,
+    /// Finger (strip) width (mm | cm | m).
+    #[arg(long, default_value = "20mm", value_parser = args::quantity::<Cm>)]
+    pub(crate) finger_width: Cm,
+    /// Distance from the edge to the first fingertip (mm | cm | m).
+    #[arg(long, default_value = "10mm", value_parser = args::quantity::<Cm>)]
+    pub(crate) edge_margin: Cm,
+    /// Safety margin δ on μ2: the required length is Eq. 15 at μ2·(1 − δ), 0 ≤ δ < 0.9.
+    #[arg(long, default_value_t = 0.1)]
+    pub(crate) mu2_safety: f64,
+    /// How many of the best candidates to print.
+    #[arg(long, default_value_t = 10)]
+    pub(crate) max_candidates: usize,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write an RGB PNG with the outline and the candidates drawn on the frame.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) overlay: Option<PathBuf>,
+}
+
+/// Scene features that `--with` can add.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum SceneFeature {
+    /// A 30 mm-radius hole in the cloth.
+    Hole,
+    /// A folded-over corner (120 mm legs), standing 3 mm (or 2× the thickness).
+    Fold,
+    /// A 80 × 120 × 60 mm box on the table beside the cloth.
+    Clutter,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SceneArgs {
+    /// Output folder (created): depth.png, mask.png, camera.toml, truth.json [, cloud.ply].
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out: PathBuf,
+    /// Scene TOML (any subset of the scene fields; see the wipinch-percept docs).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) config: Option<PathBuf>,
+    /// Seed of the noise, dropout and speckle.
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Cloth rotation about the table normal [deg].
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) cloth_rotation_deg: Option<f64>,
+    /// Camera height above the table (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) camera_height: Option<Cm>,
+    /// Camera tilt from straight down [deg].
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) camera_tilt_deg: Option<f64>,
+    /// Cloth thickness (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) thickness: Option<Cm>,
+    /// Add features (comma-separated).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub(crate) with: Vec<SceneFeature>,
+    /// Also write the frame as a binary PLY point cloud (camera frame, metres).
+    #[arg(long)]
+    pub(crate) ply: bool,
 }

@@ -105,7 +105,11 @@ struct PoseFile {
 
 impl Camera {
     /// Builds and validates a camera.
-    pub fn new(intrinsics: Intrinsics, depth_unit_mm: f64, pose: Option<Pose>) -> Result<Self, Error> {
+    pub fn new(
+        intrinsics: Intrinsics,
+        depth_unit_mm: f64,
+        pose: Option<Pose>,
+    ) -> Result<Self, Error> {
         check_range("fx_px", intrinsics.fx_px, 1.0, 1e6)?;
         check_range("fy_px", intrinsics.fy_px, 1.0, 1e6)?;
         check_range("width_px", f64::from(intrinsics.width_px), 2.0, 65535.0)?;
@@ -126,7 +130,8 @@ impl Camera {
 
     /// Parses the camera TOML (schema in the module docs).
     pub fn from_toml(text: &str) -> Result<Self, Error> {
-        let f: CameraFile = toml::from_str(text).map_err(|e| Error::CameraToml(e.message().to_string()))?;
+        let f: CameraFile =
+            toml::from_str(text).map_err(|e| Error::CameraToml(e.message().to_string()))?;
         let intr = Intrinsics {
             fx_px: f.fx_px,
             fy_px: f.fy_px,
@@ -135,7 +140,11 @@ impl Camera {
             width_px: f.width_px,
             height_px: f.height_px,
         };
-        Self::new(intr, f.depth_unit_mm, f.pose.map(|p| Pose::from_rpy_deg(p.position_m, p.rpy_deg)))
+        Self::new(
+            intr,
+            f.depth_unit_mm,
+            f.pose.map(|p| Pose::from_rpy_deg(p.position_m, p.rpy_deg)),
+        )
     }
 
     /// Writes the camera TOML (schema in the module docs).

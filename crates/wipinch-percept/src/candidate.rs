@@ -2,7 +2,9 @@
 //! direction, the finger-wide strip cast inward, fingertip checks and the score.
 
 use crate::camera::Camera;
-use crate::geom::{V2, V3, add3, axpy2, cross3, dot2, dot3, norm2, norm3, scale3, sub2, sub3, unit3};
+use crate::geom::{
+    V2, V3, add3, axpy2, cross3, dot2, dot3, norm2, norm3, scale3, sub2, sub3, unit3,
+};
 use crate::outline::Loop;
 use crate::plane::Plane;
 use crate::region::Regions;
@@ -31,7 +33,10 @@ impl PlaneFrame {
 
     /// Camera-frame point of 2D plane coordinates at height `h` [m].
     pub(crate) fn point(&self, q: V2, h: f64) -> V3 {
-        add3(add3(self.origin, scale3(self.plane.normal, h)), add3(scale3(self.e1, q[0]), scale3(self.e2, q[1])))
+        add3(
+            add3(self.origin, scale3(self.plane.normal, h)),
+            add3(scale3(self.e1, q[0]), scale3(self.e2, q[1])),
+        )
     }
 
     /// In-plane direction as a camera-frame vector.
@@ -40,7 +45,7 @@ impl PlaneFrame {
     }
 
     /// 2D plane coordinates where the ray of pixel `(x, y)` meets the traced surface.
-    pub(crate) fn from_pixel(&self, cam: &Camera, px: V2) -> Option<V2> {
+    pub(crate) fn pixel_to_plane(&self, cam: &Camera, px: V2) -> Option<V2> {
         let x = self.plane.intersect(cam.ray(px[0], px[1]), self.lift_m)?;
         let r = sub3(x, self.origin);
         Some([dot3(r, self.e1), dot3(r, self.e2)])
@@ -67,14 +72,19 @@ pub(crate) struct PlaneLoop {
 }
 
 pub(crate) fn to_plane(frame: &PlaneFrame, cam: &Camera, l: &Loop) -> Option<PlaneLoop> {
-    let points = l.points.iter().map(|&p| frame.from_pixel(cam, p)).collect::<Option<Vec<_>>>()?;
+    let points =
+        l.points.iter().map(|&p| frame.pixel_to_plane(cam, p)).collect::<Option<Vec<_>>>()?;
     Some(PlaneLoop { points, at_border: l.at_border.clone() })
 }
 
-struct Sampler<'a> {
-    frame: &'a PlaneFrame,
-    cam: &'a Camera,
-    reg: &'a Regions,
+/// Everything the candidate search reads.
+pub(crate) struct Sampler<'a> {
+    pub(crate) frame: &'a PlaneFrame,
+    pub(crate) cam: &'a Camera,
+    pub(crate) reg: &'a Regions,
+    /// See `inside_sign` in the crate root.
+    pub(crate) inside_sign: f64,
+    pub(crate) params: &'a DetectParams,
 }
 
 enum Cell {
@@ -172,16 +182,14 @@ fn window(cum: &[f64], total: f64, s0: f64, half: f64) -> Vec<usize> {
 
 /// Generates candidates along one loop.
 pub(crate) fn along_loop(
+    sampler: &Sampler<'_>,
     l: &PlaneLoop,
-    frame: &PlaneFrame,
-    cam: &Camera,
-    reg: &Regions,
-    inside_sign: f64,
-    p: &DetectParams,
-    pinch_length_m: f64,
     out: &mut Vec<Raw>,
     rej: &mut Rejections,
 ) {
+    let (p, frame, cam) = (sampler.params, sampler.frame, sampler.cam);
+    let pinch_length_m = p.pinch_length.m();
+    let inside_sign = sampler.inside_sign;
     let n = l.points.len();
     let mut cum = Vec::with_capacity(n);
     let mut acc = 0.0;
@@ -193,7 +201,6 @@ pub(crate) fn along_loop(
     if total < 2.0 * p.edge_window_m || n < 8 {
         return;
     }
-    let sampler = Sampler { frame, cam, reg };
     let half = 0.5 * p.edge_window_m;
     let samples = (total / p.sampling_step_m).floor() as usize;
     for k in 0..samples {
@@ -204,7 +211,9 @@ pub(crate) fn along_loop(
             continue;
         }
         let m = idx.len() as f64;
-        let c = idx.iter().fold([0.0, 0.0], |a, &i| [a[0] + l.points[i][0] / m, a[1] + l.points[i][1] / m]);
+        let c = idx
+            .iter()
+            .fold([0.0, 0.0], |a, &i| [a[0] + l.points[i][0] / m, a[1] + l.points[i][1] / m]);
         let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
         for &i in &idx {
             let r = sub2(l.points[i], c);
@@ -214,7 +223,8 @@ pub(crate) fn along_loop(
         }
         let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
         let mut t = [angle.cos(), angle.sin()];
-        let (first, mid, last) = (l.points[idx[0]], l.points[idx[idx.len() / 2]], l.points[idx[idx.len() - 1]]);
+        let (first, mid, last) =
+            (l.points[idx[0]], l.points[idx[idx.len() / 2]], l.points[idx[idx.len() - 1]]);
         if dot2(t, sub2(last, first)) < 0.0 {
             t = [-t[0], -t[1]];
         }
@@ -224,7 +234,12 @@ pub(crate) fn along_loop(
             rej.corner += 1;
             continue;
         }
-        let rms = (idx.iter().map(|&i| (-t[1] * (l.points[i][0] - c[0]) + t[0] * (l.points[i][1] - c[1])).powi(2)).sum::<f64>() / m).sqrt();
+        let rms = (idx
+            .iter()
+            .map(|&i| (-t[1] * (l.points[i][0] - c[0]) + t[0] * (l.points[i][1] - c[1])).powi(2))
+            .sum::<f64>()
+            / m)
+            .sqrt();
         if rms > p.max_edge_rms_m {
             rej.rough += 1;
             continue;
@@ -233,7 +248,8 @@ pub(crate) fn along_loop(
         let q = l.points[cum.partition_point(|&x| x < s0).min(n - 1)];
         let point = axpy2(c, dot2(sub2(q, c), t), t);
         let d = [-t[1] * inside_sign, t[0] * inside_sign];
-        let tips = [axpy2(point, p.edge_margin_m, d), axpy2(point, p.edge_margin_m + pinch_length_m, d)];
+        let tips =
+            [axpy2(point, p.edge_margin_m, d), axpy2(point, p.edge_margin_m + pinch_length_m, d)];
         if !tips.iter().all(|&f| sampler.fingertip_ok(f)) {
             rej.fingertip += 1;
             continue;

@@ -57,10 +57,23 @@ fn decode(what: &'static str, bytes: &[u8], expand: bool) -> Result<Decoded, Err
     let mut buf = vec![0; size];
     let info = reader.next_frame(&mut buf).map_err(err)?;
     buf.truncate(info.buffer_size());
-    Ok(Decoded { width: info.width, height: info.height, color: info.color_type, depth: info.bit_depth, bytes: buf })
+    Ok(Decoded {
+        width: info.width,
+        height: info.height,
+        color: info.color_type,
+        depth: info.bit_depth,
+        bytes: buf,
+    })
 }
 
-fn encode(what: &'static str, w: u32, h: u32, color: png::ColorType, depth: png::BitDepth, data: &[u8]) -> Result<Vec<u8>, Error> {
+fn encode(
+    what: &'static str,
+    w: u32,
+    h: u32,
+    color: png::ColorType,
+    depth: png::BitDepth,
+    data: &[u8],
+) -> Result<Vec<u8>, Error> {
     let err = |e: png::EncodingError| Error::Encode { what, message: e.to_string() };
     let mut out = Vec::new();
     {
@@ -93,7 +106,14 @@ impl DepthImage {
     /// Encodes as a 16-bit greyscale PNG.
     pub fn to_png(&self) -> Result<Vec<u8>, Error> {
         let bytes: Vec<u8> = self.data.iter().flat_map(|v| v.to_be_bytes()).collect();
-        encode("depth PNG", self.width, self.height, png::ColorType::Grayscale, png::BitDepth::Sixteen, &bytes)
+        encode(
+            "depth PNG",
+            self.width,
+            self.height,
+            png::ColorType::Grayscale,
+            png::BitDepth::Sixteen,
+            &bytes,
+        )
     }
 }
 
@@ -113,7 +133,10 @@ impl GreyImage {
             }
             (_, 3 | 4) => samples
                 .chunks_exact(ch)
-                .map(|c| ((299 * u32::from(c[0]) + 587 * u32::from(c[1]) + 114 * u32::from(c[2])) / 1000) as u8)
+                .map(|c| {
+                    ((299 * u32::from(c[0]) + 587 * u32::from(c[1]) + 114 * u32::from(c[2])) / 1000)
+                        as u8
+                })
                 .collect(),
             _ => {
                 return Err(Error::PixelFormat {
@@ -131,13 +154,24 @@ impl Mask {
     /// Decodes a mask PNG: any PNG; a pixel is set where its luma is at least half scale.
     pub fn from_png(bytes: &[u8]) -> Result<Self, Error> {
         let g = GreyImage::from_png("mask PNG", bytes)?;
-        Ok(Self { width: g.width, height: g.height, data: g.data.iter().map(|&v| v >= 128).collect() })
+        Ok(Self {
+            width: g.width,
+            height: g.height,
+            data: g.data.iter().map(|&v| v >= 128).collect(),
+        })
     }
 
     /// Encodes as an 8-bit greyscale PNG (255 = set).
     pub fn to_png(&self) -> Result<Vec<u8>, Error> {
         let bytes: Vec<u8> = self.data.iter().map(|&b| if b { 255 } else { 0 }).collect();
-        encode("mask PNG", self.width, self.height, png::ColorType::Grayscale, png::BitDepth::Eight, &bytes)
+        encode(
+            "mask PNG",
+            self.width,
+            self.height,
+            png::ColorType::Grayscale,
+            png::BitDepth::Eight,
+            &bytes,
+        )
     }
 }
 

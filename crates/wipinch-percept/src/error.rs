@@ -83,7 +83,12 @@ pub enum Error {
 }
 
 /// Checks that `value` is finite and within `[min, max]`.
-pub(crate) fn check_range(field: &'static str, value: f64, min: f64, max: f64) -> Result<f64, Error> {
+pub(crate) fn check_range(
+    field: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<f64, Error> {
     if value.is_finite() && value >= min && value <= max {
         Ok(value)
     } else {

@@ -61,7 +61,7 @@ pub(crate) fn rotation_rpy(roll: f64, pitch: f64, yaw: f64) -> M3 {
 pub(crate) fn solve3(a: &M3, b: V3) -> Option<V3> {
     let det = dot3(a[0], cross3(a[1], a[2]));
     let scale = norm3(a[0]) * norm3(a[1]) * norm3(a[2]);
-    if !(det.abs() > 1e-12 * scale) {
+    if det.abs() <= 1e-12 * scale || !det.is_finite() {
         return None;
     }
     // Columns replaced by b, via the transpose trick: x_i = det(A with column i = b) / det.
@@ -162,7 +162,7 @@ impl Rng {
     }
     /// Uniform integer in `0..n` (`n > 0`).
     pub(crate) fn below(&mut self, n: usize) -> usize {
-        ((self.next_u64() >> 32) * n as u64 >> 32) as usize
+        (((self.next_u64() >> 32) * n as u64) >> 32) as usize
     }
     /// Standard normal (Box–Muller).
     pub(crate) fn normal(&mut self) -> f64 {

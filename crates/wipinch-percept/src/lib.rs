@@ -62,13 +62,24 @@ pub struct Frame {
 
 impl Frame {
     /// Builds a frame, checking that every image has the camera's size.
-    pub fn new(camera: Camera, depth: DepthImage, mask: Option<Mask>, image: Option<GreyImage>) -> Result<Self, Error> {
+    pub fn new(
+        camera: Camera,
+        depth: DepthImage,
+        mask: Option<Mask>,
+        image: Option<GreyImage>,
+    ) -> Result<Self, Error> {
         let i = camera.intrinsics;
         let check = |what: &'static str, w: u32, h: u32| {
             if (w, h) == (i.width_px, i.height_px) {
                 Ok(())
             } else {
-                Err(Error::SizeMismatch { what, found_w: w, found_h: h, expected_w: i.width_px, expected_h: i.height_px })
+                Err(Error::SizeMismatch {
+                    what,
+                    found_w: w,
+                    found_h: h,
+                    expected_w: i.width_px,
+                    expected_h: i.height_px,
+                })
             }
         };
         check("depth image", depth.width, depth.height)?;
@@ -185,7 +196,8 @@ impl DetectParams {
     pub fn required_length_m(&self) -> f64 {
         let f = &self.specimen.fabric;
         let mu2 = Mu(self.specimen.mu2_floor.0 * (1.0 - self.mu2_safety));
-        required_strip_length(f.bending_rigidity, mu2, f.areal_weight, self.pinch_length).m() + self.length_margin_m
+        required_strip_length(f.bending_rigidity, mu2, f.areal_weight, self.pinch_length).m()
+            + self.length_margin_m
     }
 
     fn validate(&self) -> Result<(), Error> {
@@ -204,6 +216,7 @@ impl DetectParams {
         c("max_fabric_height_m", self.max_fabric_height_m, self.min_fabric_height_m, 1.0)?;
         c("min_step_m", self.min_step_m, 1e-4, 0.1)?;
         c("plane.inlier_sigmas", self.plane.inlier_sigmas, 0.5, 100.0)?;
+        c("plane.max_band_m", self.plane.max_band_m, 1e-4, 1.0)?;
         c("plane.min_inlier_fraction", self.plane.min_inlier_fraction, 0.0, 1.0)?;
         let f = &self.specimen.fabric;
         c("mu2", self.specimen.mu2_floor.0, 1e-3, 100.0)?;
@@ -336,9 +349,10 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     let sign = inside_sign(cam, &pf);
     let required = p.required_length_m();
     let mut raws: Vec<Raw> = Vec::new();
+    let sampler = candidate::Sampler { frame: &pf, cam, reg: &reg, inside_sign: sign, params: p };
     for l in &loops {
         if let Some(pl) = candidate::to_plane(&pf, cam, l) {
-            candidate::along_loop(&pl, &pf, cam, &reg, sign, p, p.pinch_length.m(), &mut raws, &mut det.rejected);
+            candidate::along_loop(&sampler, &pl, &mut raws, &mut det.rejected);
         }
     }
     for r in raws {
@@ -410,9 +424,9 @@ fn output_frame(cam: &Camera, pf: &PlaneFrame) -> ([[f64; 3]; 3], V3) {
 fn inside_sign(cam: &Camera, pf: &PlaneFrame) -> f64 {
     let i = cam.intrinsics;
     let c = [i.cx_px, i.cy_px];
-    let p0 = pf.from_pixel(cam, c);
-    let px = pf.from_pixel(cam, [c[0] + 1.0, c[1]]);
-    let py = pf.from_pixel(cam, [c[0], c[1] + 1.0]);
+    let p0 = pf.pixel_to_plane(cam, c);
+    let px = pf.pixel_to_plane(cam, [c[0] + 1.0, c[1]]);
+    let py = pf.pixel_to_plane(cam, [c[0], c[1] + 1.0]);
     match (p0, px, py) {
         (Some(a), Some(b), Some(c)) => cross2(sub2(b, a), sub2(c, a)).signum(),
         _ => 1.0,

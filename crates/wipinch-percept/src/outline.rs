@@ -20,7 +20,9 @@ pub(crate) struct Loop {
 pub(crate) fn trace(m: &[bool], w: usize, h: usize, field: Option<&[f32]>) -> Vec<Loop> {
     // Padded grid: pixel (x, y) of the image sits at (x + 1, y + 1); the pad is outside.
     let (pw, ph) = (w + 2, h + 2);
-    let at = |x: usize, y: usize| -> bool { x >= 1 && y >= 1 && x <= w && y <= h && m[(y - 1) * w + (x - 1)] };
+    let at = |x: usize, y: usize| -> bool {
+        x >= 1 && y >= 1 && x <= w && y <= h && m[(y - 1) * w + (x - 1)]
+    };
     // Crossing ids: horizontal edge between (x,y)-(x+1,y) = 2(y·pw+x); vertical (x,y)-(x,y+1) = +1.
     const NONE: u32 = u32::MAX;
     let mut next = vec![NONE; 2 * pw * ph];
@@ -67,7 +69,7 @@ pub(crate) fn trace(m: &[bool], w: usize, h: usize, field: Option<&[f32]>) -> Ve
     let point = |id: u32| -> [f64; 2] {
         let cell = (id / 2) as usize;
         let (cx, cy) = (cell % pw, cell / pw);
-        let (x2, y2) = if id % 2 == 0 { (cx + 1, cy) } else { (cx, cy + 1) };
+        let (x2, y2) = if id.is_multiple_of(2) { (cx + 1, cy) } else { (cx, cy + 1) };
         let (fa, fb) = (value(cx, cy), value(x2, y2));
         // Sign agreement with the mask: a's side must be the inside one.
         let a_in = at(cx, cy);
@@ -77,13 +79,13 @@ pub(crate) fn trace(m: &[bool], w: usize, h: usize, field: Option<&[f32]>) -> Ve
             0.5
         };
         let (x, y) = (cx as f64 - 1.0, cy as f64 - 1.0);
-        if id % 2 == 0 { [x + frac, y] } else { [x, y + frac] }
+        if id.is_multiple_of(2) { [x + frac, y] } else { [x, y + frac] }
     };
     let border = |id: u32| -> bool {
         let cell = (id / 2) as usize;
         let (x, y) = (cell % pw, cell / pw);
         // The crossing joins pixel (x,y) with (x+1,y) or (x,y+1); one of them in the pad.
-        let (x2, y2) = if id % 2 == 0 { (x + 1, y) } else { (x, y + 1) };
+        let (x2, y2) = if id.is_multiple_of(2) { (x + 1, y) } else { (x, y + 1) };
         let pad = |x: usize, y: usize| x == 0 || y == 0 || x == pw - 1 || y == ph - 1;
         pad(x, y) || pad(x2, y2)
     };
@@ -119,10 +121,12 @@ mod tests {
 
     /// Twice the signed area by the shoelace formula.
     fn area2(p: &[[f64; 2]]) -> f64 {
-        (0..p.len()).map(|i| {
-            let (a, b) = (p[i], p[(i + 1) % p.len()]);
-            a[0] * b[1] - a[1] * b[0]
-        }).sum()
+        (0..p.len())
+            .map(|i| {
+                let (a, b) = (p[i], p[(i + 1) % p.len()]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum()
     }
 
     #[test]
@@ -131,7 +135,9 @@ mod tests {
         let m: Vec<bool> = (0..w * h)
             .map(|i| {
                 let (x, y) = (i % w, i / w);
-                (2..10).contains(&x) && (2..10).contains(&y) && !((5..7).contains(&x) && (5..7).contains(&y))
+                (2..10).contains(&x)
+                    && (2..10).contains(&y)
+                    && !((5..7).contains(&x) && (5..7).contains(&y))
             })
             .collect();
         let loops = trace(&m, w, h, None);

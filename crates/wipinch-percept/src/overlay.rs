@@ -10,7 +10,8 @@ pub fn render(frame: &Frame, det: &Detection, max_candidates: usize) -> Vec<u8> 
         img.data.clone()
     } else {
         let valid: Vec<u16> = frame.depth.data.iter().copied().filter(|&d| d != 0).collect();
-        let (lo, hi) = (valid.iter().copied().min().unwrap_or(0), valid.iter().copied().max().unwrap_or(1));
+        let (lo, hi) =
+            (valid.iter().copied().min().unwrap_or(0), valid.iter().copied().max().unwrap_or(1));
         let span = f64::from(hi.saturating_sub(lo).max(1));
         frame
             .depth

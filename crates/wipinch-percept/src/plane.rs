@@ -57,6 +57,9 @@ pub struct PlaneParams {
     /// with distance²). 2.5: keeps 99 % of a Gaussian table while a 3 mm cloth above a table
     /// with σ ≤ 1 mm falls out of the fit, so the cloth does not pull the plane up.
     pub inlier_sigmas: f64,
+    /// The inlier band never exceeds this [m]. 12 mm is 2.5σ of a noisy stereo camera at
+    /// 1.5 m; a wider band would accept any random cloud as a plane.
+    pub max_band_m: f64,
     /// RANSAC hypotheses. 200 finds a plane covering ≥ 30 % of the pixels with probability
     /// 1 − (1 − 0.3³)²⁰⁰ > 0.995.
     pub iterations: usize,
@@ -71,7 +74,14 @@ pub struct PlaneParams {
 
 impl Default for PlaneParams {
     fn default() -> Self {
-        Self { inlier_sigmas: 2.5, iterations: 200, samples: 20_000, min_inlier_fraction: 0.2, seed: 0 }
+        Self {
+            inlier_sigmas: 2.5,
+            max_band_m: 0.012,
+            iterations: 200,
+            samples: 20_000,
+            min_inlier_fraction: 0.2,
+            seed: 0,
+        }
     }
 }
 
@@ -153,7 +163,7 @@ pub fn fit_plane(depth: &DepthImage, camera: &Camera, p: &PlaneParams) -> Result
         return Err(Error::AllMissing);
     }
     let (sigma, z_med) = depth_noise(depth, unit_m);
-    let threshold = p.inlier_sigmas * sigma;
+    let threshold = (p.inlier_sigmas * sigma).min(p.max_band_m);
     let mut rng = Rng::new(p.seed);
     let mut best: Option<(usize, V3)> = None;
     for _ in 0..p.iterations {
@@ -165,10 +175,12 @@ pub fn fit_plane(depth: &DepthImage, camera: &Camera, p: &PlaneParams) -> Result
             best = Some((count, g));
         }
     }
-    let no_table = |f: f64| Error::NoTable { inlier_fraction: f, min_fraction: p.min_inlier_fraction };
+    let no_table =
+        |f: f64| Error::NoTable { inlier_fraction: f, min_fraction: p.min_inlier_fraction };
     let (_, mut g) = best.ok_or_else(|| no_table(0.0))?;
     for _ in 0..3 {
-        g = least_squares(&samples, |s| residual(g, s, z_med) < threshold).ok_or_else(|| no_table(0.0))?;
+        g = least_squares(&samples, |s| residual(g, s, z_med) < threshold)
+            .ok_or_else(|| no_table(0.0))?;
     }
     let inliers = samples.iter().filter(|s| residual(g, s, z_med) < threshold).count();
     let fraction = inliers as f64 / samples.len() as f64;

@@ -36,20 +36,26 @@ fn read_binary(ty: &str, b: &[u8], little: bool) -> f64 {
 /// The vertex element must come first and have only scalar properties.
 pub fn read_ply(bytes: &[u8]) -> Result<Vec<[f64; 3]>, Error> {
     let err = |m: String| Error::Ply(m);
-    let end = bytes.windows(11).position(|w| w == b"end_header\n").ok_or_else(|| err("no `end_header` line".into()))?;
-    let header = std::str::from_utf8(&bytes[..end]).map_err(|_| err("header is not UTF-8".into()))?;
+    let end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .ok_or_else(|| err("no `end_header` line".into()))?;
+    let header =
+        std::str::from_utf8(&bytes[..end]).map_err(|_| err("header is not UTF-8".into()))?;
     let body = &bytes[end + 11..];
     let mut lines = header.lines().map(str::trim);
     if lines.next() != Some("ply") {
         return Err(err("file does not start with `ply`".into()));
     }
-    let (mut format, mut count, mut props, mut in_vertex, mut seen_element) = (None, 0usize, Vec::<String>::new(), false, false);
+    let (mut format, mut count, mut props, mut in_vertex, mut seen_element) =
+        (None, 0usize, Vec::<String>::new(), false, false);
     for line in lines {
         let f: Vec<&str> = line.split_whitespace().collect();
         match f.as_slice() {
             ["format", fmt, _] => format = Some(fmt.to_string()),
             ["element", "vertex", n] if !seen_element => {
-                count = n.parse().map_err(|_| err(format!("vertex count `{n}` is not a number")))?;
+                count =
+                    n.parse().map_err(|_| err(format!("vertex count `{n}` is not a number")))?;
                 in_vertex = true;
                 seen_element = true;
             }
@@ -59,39 +65,64 @@ pub fn read_ply(bytes: &[u8]) -> Result<Vec<[f64; 3]>, Error> {
                 }
                 in_vertex = false;
             }
-            ["property", "list", ..] if in_vertex => return Err(err("list properties in vertices are not supported".into())),
+            ["property", "list", ..] if in_vertex => {
+                return Err(err("list properties in vertices are not supported".into()));
+            }
             ["property", ty, name] if in_vertex => {
                 if size_of(ty).is_none() {
-                    return Err(err(format!("property type `{ty}` unknown (allowed: char uchar short ushort int uint float double)")));
+                    return Err(err(format!(
+                        "property type `{ty}` unknown (allowed: char uchar short ushort int uint float double)"
+                    )));
                 }
                 props.push(format!("{ty} {name}"));
             }
             _ => {}
         }
     }
-    let find = |n: &str| props.iter().position(|p| p.split(' ').nth(1) == Some(n)).ok_or_else(|| err(format!("vertex has no `{n}` property")));
+    let find = |n: &str| {
+        props
+            .iter()
+            .position(|p| p.split(' ').nth(1) == Some(n))
+            .ok_or_else(|| err(format!("vertex has no `{n}` property")))
+    };
     let (ix, iy, iz) = (find("x")?, find("y")?, find("z")?);
     let mut out = Vec::with_capacity(count);
     match format.as_deref() {
         Some("ascii") => {
-            let text = std::str::from_utf8(body).map_err(|_| err("ASCII body is not UTF-8".into()))?;
+            let text =
+                std::str::from_utf8(body).map_err(|_| err("ASCII body is not UTF-8".into()))?;
             let mut rows = text.lines().filter(|l| !l.trim().is_empty());
             for k in 0..count {
-                let row = rows.next().ok_or_else(|| err(format!("only {k} of {count} vertices")))?;
-                let v: Vec<f64> = row.split_whitespace().map(|t| t.parse::<f64>()).collect::<Result<_, _>>().map_err(|_| err(format!("vertex {k}: `{row}` is not numbers")))?;
+                let row =
+                    rows.next().ok_or_else(|| err(format!("only {k} of {count} vertices")))?;
+                let v: Vec<f64> = row
+                    .split_whitespace()
+                    .map(|t| t.parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| err(format!("vertex {k}: `{row}` is not numbers")))?;
                 if v.len() < props.len() {
-                    return Err(err(format!("vertex {k} has {} values, {} expected", v.len(), props.len())));
+                    return Err(err(format!(
+                        "vertex {k} has {} values, {} expected",
+                        v.len(),
+                        props.len()
+                    )));
                 }
                 out.push([v[ix], v[iy], v[iz]]);
             }
         }
         Some(f @ ("binary_little_endian" | "binary_big_endian")) => {
             let little = f == "binary_little_endian";
-            let types: Vec<&str> = props.iter().map(|p| p.split(' ').next().unwrap_or("")).collect();
+            let types: Vec<&str> =
+                props.iter().map(|p| p.split(' ').next().unwrap_or("")).collect();
             let sizes: Vec<usize> = types.iter().map(|t| size_of(t).unwrap_or(0)).collect();
             let stride: usize = sizes.iter().sum();
             if body.len() < stride * count {
-                return Err(err(format!("binary body has {} bytes, {} vertices need {}", body.len(), count, stride * count)));
+                return Err(err(format!(
+                    "binary body has {} bytes, {} vertices need {}",
+                    body.len(),
+                    count,
+                    stride * count
+                )));
             }
             let offset = |k: usize| sizes[..k].iter().sum::<usize>();
             let (ox, oy, oz) = (offset(ix), offset(iy), offset(iz));
@@ -100,7 +131,11 @@ pub fn read_ply(bytes: &[u8]) -> Result<Vec<[f64; 3]>, Error> {
                 out.push([get(ox, ix), get(oy, iy), get(oz, iz)]);
             }
         }
-        other => return Err(err(format!("format {other:?} unknown (allowed: ascii, binary_little_endian, binary_big_endian)"))),
+        other => {
+            return Err(err(format!(
+                "format {other:?} unknown (allowed: ascii, binary_little_endian, binary_big_endian)"
+            )));
+        }
     }
     if out.iter().any(|p| p.iter().any(|c| !c.is_finite())) {
         return Err(err("a vertex coordinate is not finite".into()));

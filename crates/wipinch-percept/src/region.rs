@@ -61,8 +61,11 @@ impl BoxSums {
     /// `(sum, count)` over the window `[x0, x1) × [y0, y1)`.
     fn window(&self, x0: usize, y0: usize, x1: usize, y1: usize) -> (f64, u32) {
         let w = self.w;
-        let s = self.sum[y1 * w + x1] - self.sum[y0 * w + x1] - self.sum[y1 * w + x0] + self.sum[y0 * w + x0];
-        let c = self.cnt[y1 * w + x1] + self.cnt[y0 * w + x0] - self.cnt[y0 * w + x1] - self.cnt[y1 * w + x0];
+        let s = self.sum[y1 * w + x1] - self.sum[y0 * w + x1] - self.sum[y1 * w + x0]
+            + self.sum[y0 * w + x0];
+        let c = self.cnt[y1 * w + x1] + self.cnt[y0 * w + x0]
+            - self.cnt[y0 * w + x1]
+            - self.cnt[y1 * w + x0];
         (s, c)
     }
 }
@@ -157,10 +160,16 @@ fn largest_component(m: &[bool], w: usize, h: usize) -> (Vec<bool>, usize) {
 /// ones, 4-connected), so blobs of missing depth inside the cloth stay cloth.
 fn fill_missing(mut class: Vec<bool>, valid: &[bool], w: usize, h: usize) -> Vec<bool> {
     let mut done = valid.to_vec();
-    let mut queue: std::collections::VecDeque<usize> = (0..valid.len()).filter(|&i| valid[i]).collect();
+    let mut queue: std::collections::VecDeque<usize> =
+        (0..valid.len()).filter(|&i| valid[i]).collect();
     while let Some(i) = queue.pop_front() {
         let (x, y) = (i % w, i / w);
-        for (ok, j) in [(x > 0, i.wrapping_sub(1)), (x + 1 < w, i + 1), (y > 0, i.wrapping_sub(w)), (y + 1 < h, i + w)] {
+        for (ok, j) in [
+            (x > 0, i.wrapping_sub(1)),
+            (x + 1 < w, i + 1),
+            (y > 0, i.wrapping_sub(w)),
+            (y + 1 < h, i + w),
+        ] {
             if ok && !done[j] {
                 done[j] = true;
                 class[j] = class[i];
@@ -204,10 +213,17 @@ pub(crate) fn mask_from_image(img: &GreyImage) -> Mask {
     }
     let (w, h) = (img.width as usize, img.height as usize);
     let bright = |i: usize| img.data[i] > thr;
-    let border: Vec<usize> = (0..w).flat_map(|x| [x, (h - 1) * w + x]).chain((0..h).flat_map(|y| [y * w, y * w + w - 1])).collect();
+    let border: Vec<usize> = (0..w)
+        .flat_map(|x| [x, (h - 1) * w + x])
+        .chain((0..h).flat_map(|y| [y * w, y * w + w - 1]))
+        .collect();
     let bright_border = border.iter().filter(|&&i| bright(i)).count();
     let fabric_bright = bright_border * 2 < border.len();
-    Mask { width: img.width, height: img.height, data: (0..w * h).map(|i| bright(i) == fabric_bright).collect() }
+    Mask {
+        width: img.width,
+        height: img.height,
+        data: (0..w * h).map(|i| bright(i) == fabric_bright).collect(),
+    }
 }
 
 /// Classifies every pixel of the frame. `mask` is the fabric mask if one was given or derived
@@ -255,7 +271,9 @@ pub(crate) fn classify(
             let t = median(coarse).map_or(floor, |m| (0.5 * m).max(2.5 * sigma_s));
             let by_height: Vec<bool> = (0..w * h).map(|i| above(i, t)).collect();
             edge_field = Some(
-                (0..w * h).map(|i| if usable(i) { smooth[i].0 - t as f32 } else { f32::NAN }).collect(),
+                (0..w * h)
+                    .map(|i| if usable(i) { smooth[i].0 - t as f32 } else { f32::NAN })
+                    .collect(),
             );
             fill_missing(by_height, &valid, w, h)
         }
@@ -264,8 +282,10 @@ pub(crate) fn classify(
     let opened = morph(&morph(&raw, w, h, mr, false), w, h, mr, true);
     let closed = morph(&morph(&opened, w, h, mr, true), w, h, mr, false);
     let (fabric, _) = largest_component(&closed, w, h);
-    let layer = median((0..w * h).filter(|&i| fabric[i] && usable(i)).map(|i| f64::from(smooth[i].0)).collect())
-        .unwrap_or(0.0);
+    let layer = median(
+        (0..w * h).filter(|&i| fabric[i] && usable(i)).map(|i| f64::from(smooth[i].0)).collect(),
+    )
+    .unwrap_or(0.0);
     // Raised parts: where the 5 × 5 mean clears the step, plus the pixels next to those whose
     // lighter 3 × 3 mean clears half of it (so a folded corner's tip keeps its extent and the
     // strip stops short of a fold, not on it). Growing by one pixel only keeps noise from leaking.
@@ -274,8 +294,11 @@ pub(crate) fn classify(
     let above_layer = |m: (f32, u32), k: f64, floor: f64| {
         m.1 > 0 && f64::from(m.0) - layer > floor.max(k * fit.sigma_m / f64::from(m.1).sqrt())
     };
-    let strong: Vec<bool> = (0..w * h).map(|i| usable(i) && above_layer(smooth[i], 4.0, p.min_step_m)).collect();
-    let weak: Vec<bool> = (0..w * h).map(|i| fine[i].1 >= 3 && above_layer(fine[i], 3.0, 0.5 * p.min_step_m)).collect();
+    let strong: Vec<bool> =
+        (0..w * h).map(|i| usable(i) && above_layer(smooth[i], 4.0, p.min_step_m)).collect();
+    let weak: Vec<bool> = (0..w * h)
+        .map(|i| fine[i].1 >= 3 && above_layer(fine[i], 3.0, 0.5 * p.min_step_m))
+        .collect();
     let near = morph(&strong, w, h, 1, true);
     let raised: Vec<bool> = (0..w * h).map(|i| strong[i] || (near[i] && weak[i])).collect();
     Regions { width: w, height: h, fabric, raised, valid, layer_height_m: layer, edge_field }
@@ -288,7 +311,8 @@ mod tests {
     #[test]
     fn erosion_and_dilation_of_a_square() {
         let (w, h) = (7, 7);
-        let m: Vec<bool> = (0..49).map(|i| (2..5).contains(&(i % w)) && (2..5).contains(&(i / w))).collect();
+        let m: Vec<bool> =
+            (0..49).map(|i| (2..5).contains(&(i % w)) && (2..5).contains(&(i / w))).collect();
         let e = morph(&m, w, h, 1, false);
         assert_eq!(e.iter().filter(|&&b| b).count(), 1);
         assert!(e[3 * w + 3]);
@@ -311,7 +335,12 @@ mod tests {
     #[test]
     fn otsu_picks_the_class_off_the_border() {
         let (w, h) = (20u32, 10u32);
-        let data = (0..200).map(|i| if (5..15).contains(&(i % 20)) && (3..7).contains(&(i / 20)) { 40 } else { 200 }).collect();
+        let data =
+            (0..200)
+                .map(|i| {
+                    if (5..15).contains(&(i % 20)) && (3..7).contains(&(i / 20)) { 40 } else { 200 }
+                })
+                .collect();
         let m = mask_from_image(&GreyImage { width: w, height: h, data });
         assert_eq!(m.data.iter().filter(|&&b| b).count(), 40);
         assert!(m.data[5 * 20 + 10]);

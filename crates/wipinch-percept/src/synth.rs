@@ -7,7 +7,10 @@
 
 use crate::camera::{Camera, Intrinsics, Pose};
 use crate::error::check_range;
-use crate::geom::{V2, V3, Rng, axpy2, distance_to_polygon, dot2, inside_polygon, mat_t_vec, mat_vec, norm2, ray_polygon_hit, sub2, sub3};
+use crate::geom::{
+    Rng, V2, V3, axpy2, distance_to_polygon, dot2, inside_polygon, mat_t_vec, mat_vec, norm2,
+    ray_polygon_hit, sub2, sub3,
+};
 use crate::{DepthImage, Error, Frame, Mask};
 use serde::{Deserialize, Serialize};
 
@@ -151,7 +154,10 @@ pub struct Truth {
 impl Truth {
     /// Every boundary of single-layer cloth: outline, holes, fold, obstacle footprints.
     fn boundaries(&self) -> impl Iterator<Item = &Vec<[f64; 2]>> {
-        std::iter::once(&self.outline_m).chain(&self.holes_m).chain(&self.fold_m).chain(&self.obstacles_m)
+        std::iter::once(&self.outline_m)
+            .chain(&self.holes_m)
+            .chain(&self.fold_m)
+            .chain(&self.obstacles_m)
     }
 
     /// True where the table point is single-layer cloth.
@@ -164,7 +170,10 @@ impl Truth {
 
     /// Distance from `p` to the nearest cloth edge (outline or hole) [m].
     pub fn edge_distance_m(&self, p: [f64; 2]) -> f64 {
-        std::iter::once(&self.outline_m).chain(&self.holes_m).map(|poly| distance_to_polygon(poly, p)).fold(f64::INFINITY, f64::min)
+        std::iter::once(&self.outline_m)
+            .chain(&self.holes_m)
+            .map(|poly| distance_to_polygon(poly, p))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The inward unit normal (into the cloth) of the cloth edge nearest to `p`.
@@ -181,7 +190,8 @@ impl Truth {
                     let l = norm2(ab);
                     let mut n = [-ab[1] / l, ab[0] / l];
                     let probe = axpy2(foot, 1e-4, n);
-                    let into_cloth = inside_polygon(&self.outline_m, probe) && !self.holes_m.iter().any(|h| inside_polygon(h, probe));
+                    let into_cloth = inside_polygon(&self.outline_m, probe)
+                        && !self.holes_m.iter().any(|h| inside_polygon(h, probe));
                     if !into_cloth {
                         n = [-n[0], -n[1]];
                     }
@@ -194,7 +204,9 @@ impl Truth {
 
     /// Exact single-layer length along `d` from `p` (the first crossing of any boundary) [m].
     pub fn chord_m(&self, p: [f64; 2], d: [f64; 2]) -> f64 {
-        self.boundaries().filter_map(|poly| ray_polygon_hit(poly, p, d)).fold(f64::INFINITY, f64::min)
+        self.boundaries()
+            .filter_map(|poly| ray_polygon_hit(poly, p, d))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The available length of a strip `width_m` wide: the minimum chord over `lanes` evenly
@@ -210,7 +222,11 @@ impl Truth {
                 // on single-layer cloth.
                 let mut s = 0.0;
                 while !self.single_layer(axpy2(back, s, d)) {
-                    match self.boundaries().filter_map(|poly| ray_polygon_hit(poly, axpy2(back, s, d), d)).reduce(f64::min) {
+                    match self
+                        .boundaries()
+                        .filter_map(|poly| ray_polygon_hit(poly, axpy2(back, s, d), d))
+                        .reduce(f64::min)
+                    {
                         Some(step) if s + step < 0.04 => s += step + 1e-9,
                         _ => return 0.0,
                     }
@@ -222,12 +238,22 @@ impl Truth {
 
     /// True when the rectangle `[0, length] × [−width/2, width/2]` from `p` along `d` overlaps a
     /// hole, the fold or an obstacle (checked every 1 mm across and 2 mm along).
-    pub fn strip_hits_obstacle(&self, p: [f64; 2], d: [f64; 2], width_m: f64, length_m: f64) -> bool {
+    pub fn strip_hits_obstacle(
+        &self,
+        p: [f64; 2],
+        d: [f64; 2],
+        width_m: f64,
+        length_m: f64,
+    ) -> bool {
         let t = [d[1], -d[0]];
         let (nl, nw) = ((length_m / 2e-3).ceil() as usize, (width_m / 1e-3).ceil() as usize);
         (0..=nl).any(|i| {
             (0..=nw).any(|j| {
-                let q = axpy2(axpy2(p, i as f64 * length_m / nl as f64, d), width_m * (j as f64 / nw as f64 - 0.5), t);
+                let q = axpy2(
+                    axpy2(p, i as f64 * length_m / nl as f64, d),
+                    width_m * (j as f64 / nw as f64 - 0.5),
+                    t,
+                );
                 self.holes_m.iter().any(|h| inside_polygon(h, q))
                     || self.fold_m.as_ref().is_some_and(|f| inside_polygon(f, q))
                     || self.obstacles_m.iter().any(|o| inside_polygon(o, q))
@@ -274,7 +300,8 @@ impl Scene {
 
     /// Parses a scene TOML (any subset of the fields; unknown keys rejected).
     pub fn from_toml(text: &str) -> Result<Self, Error> {
-        let s: Self = toml::from_str(text).map_err(|e| Error::SceneToml(e.message().to_string()))?;
+        let s: Self =
+            toml::from_str(text).map_err(|e| Error::SceneToml(e.message().to_string()))?;
         s.validate()?;
         Ok(s)
     }
@@ -286,7 +313,11 @@ impl Scene {
         let mut pose = Pose::from_rpy_deg([0.0; 3], rpy);
         let axis = mat_vec(&pose.rotation, [0.0, 0.0, 1.0]);
         let s = self.camera_height_m / -axis[2];
-        pose.position_m = [self.look_at_m[0] - s * axis[0], self.look_at_m[1] - s * axis[1], self.camera_height_m];
+        pose.position_m = [
+            self.look_at_m[0] - s * axis[0],
+            self.look_at_m[1] - s * axis[1],
+            self.camera_height_m,
+        ];
         let intr = Intrinsics {
             fx_px: self.fx_px,
             fy_px: self.fy_px,
@@ -306,7 +337,10 @@ impl Scene {
             [r[0] + self.cloth_centre_m[0], r[1] + self.cloth_centre_m[1]]
         };
         let [a, b] = self.cloth_size_m.map(|v| v / 2.0);
-        let local = self.cloth_polygon_m.clone().unwrap_or_else(|| vec![[-a, -b], [a, -b], [a, b], [-a, b]]);
+        let local = self
+            .cloth_polygon_m
+            .clone()
+            .unwrap_or_else(|| vec![[-a, -b], [a, -b], [a, b], [-a, b]]);
         let mut outline: Vec<V2> = local.iter().map(|&p| place(p)).collect();
         let mut fold_m = None;
         if let Some(f) = self.fold {
@@ -331,7 +365,13 @@ impl Scene {
         let holes_m = self
             .holes
             .iter()
-            .map(|h| (0..24).map(|k| place(axpy2(h.centre_m, h.radius_m, rot2(k as f64 * 15.0, [1.0, 0.0])))).collect())
+            .map(|h| {
+                (0..24)
+                    .map(|k| {
+                        place(axpy2(h.centre_m, h.radius_m, rot2(k as f64 * 15.0, [1.0, 0.0])))
+                    })
+                    .collect()
+            })
             .collect();
         let obstacles_m = self
             .clutter
@@ -365,7 +405,10 @@ impl Scene {
         let (w, h) = (self.width_px as usize, self.height_px as usize);
         let t_m = self.thickness_mm * 1e-3;
         let fold_top = (self.fold_height_mm * 1e-3).max(t_m);
-        let cloth = |p: V2| inside_polygon(&truth.outline_m, p) && !truth.holes_m.iter().any(|hl| inside_polygon(hl, p));
+        let cloth = |p: V2| {
+            inside_polygon(&truth.outline_m, p)
+                && !truth.holes_m.iter().any(|hl| inside_polygon(hl, p))
+        };
         let mut z_true = vec![0.0f64; w * h];
         let mut mask = vec![false; w * h];
         for v in 0..h {
@@ -387,10 +430,8 @@ impl Scene {
                     (hit, on_cloth) = (sc, true);
                 }
                 for o in &self.clutter {
-                    if let Some(s) = ray_box(c, dir, o) {
-                        if s < hit {
-                            (hit, on_cloth) = (s, false);
-                        }
+                    if let Some(s) = ray_box(c, dir, o).filter(|&s| s < hit) {
+                        (hit, on_cloth) = (s, false);
                     }
                 }
                 // With the ray's z component 1 in the camera frame, the ray parameter is the depth.
@@ -407,11 +448,18 @@ impl Scene {
                 let i = v * w + u;
                 let z = z_true[i];
                 let mut zm = z + sigma_k * z * z * rng.normal();
-                let nbrs = [(u > 0).then(|| i - 1), (u + 1 < w).then(|| i + 1), (v > 0).then(|| i - w), (v + 1 < h).then(|| i + w)];
-                if let Some(j) = nbrs.into_iter().flatten().find(|&j| (z_true[j] - z).abs() > step) {
-                    if rng.uniform() < self.edge_speckle {
-                        zm = if rng.uniform() < 0.5 { 0.0 } else { z + rng.uniform() * (z_true[j] - z) };
-                    }
+                let nbrs = [
+                    (u > 0).then(|| i - 1),
+                    (u + 1 < w).then(|| i + 1),
+                    (v > 0).then(|| i - w),
+                    (v + 1 < h).then(|| i + w),
+                ];
+                let step_to = nbrs.into_iter().flatten().find(|&j| (z_true[j] - z).abs() > step);
+                if let Some(j) = step_to
+                    && rng.uniform() < self.edge_speckle
+                {
+                    zm =
+                        if rng.uniform() < 0.5 { 0.0 } else { z + rng.uniform() * (z_true[j] - z) };
                 }
                 if rng.uniform() < self.dropout {
                     zm = 0.0;
@@ -431,13 +479,24 @@ impl Scene {
             }
         }
         let depth = DepthImage { width: self.width_px, height: self.height_px, data };
-        let mask = self.provide_mask.then(|| Mask { width: self.width_px, height: self.height_px, data: mask });
+        let mask = self.provide_mask.then_some(Mask {
+            width: self.width_px,
+            height: self.height_px,
+            data: mask,
+        });
         Ok((Frame::new(cam, depth, mask, None)?, truth))
     }
 
     /// The mask of the cloth as rendered (whether or not the frame carries it).
     pub fn render_mask(&self) -> Result<Mask, Error> {
-        let s = Scene { provide_mask: true, noise_mm_at_1m: 0.0, dropout: 0.0, edge_speckle: 0.0, missing_blobs: 0, ..self.clone() };
+        let s = Scene {
+            provide_mask: true,
+            noise_mm_at_1m: 0.0,
+            dropout: 0.0,
+            edge_speckle: 0.0,
+            missing_blobs: 0,
+            ..self.clone()
+        };
         Ok(s.render()?.0.mask.expect("mask requested"))
     }
 }

@@ -2,7 +2,9 @@
 //! and prints the result.
 
 mod analyze;
+mod detect;
 mod fabrics;
+mod scene;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs};
@@ -14,6 +16,8 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
+        Command::Detect(a) => detect::run(&a),
+        Command::Scene(a) => scene::run(&a),
     }
 }
 

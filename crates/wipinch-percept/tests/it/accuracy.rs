@@ -3,7 +3,7 @@
 //! feasible candidate on too little fabric).
 
 use wipinch_percept::synth::{BoxObject, Fold, Hole, Scene, Truth};
-use wipinch_percept::{Detection, DetectParams, detect};
+use wipinch_percept::{DetectParams, Detection, detect};
 
 /// Per-candidate errors collected over many scenes.
 #[derive(Default)]
@@ -48,17 +48,31 @@ fn angle_deg(a: [f64; 2], b: [f64; 2]) -> f64 {
 }
 
 /// Checks every candidate of one detection against the truth and collects the errors.
-fn check(det: &Detection, truth: &Truth, p: &DetectParams, e: &mut Errors, label: &str, lengths: bool) {
+fn check(
+    det: &Detection,
+    truth: &Truth,
+    p: &DetectParams,
+    e: &mut Errors,
+    label: &str,
+    lengths: bool,
+) {
     let n = det.plane_camera.plane.normal;
     let t = truth.table_normal_camera;
-    e.normal_deg.push((n[0] * t[0] + n[1] * t[1] + n[2] * t[2]).clamp(-1.0, 1.0).acos().to_degrees());
-    assert!((det.plane_camera.plane.offset_m - truth.camera_height_m).abs() < 0.002, "{label}: plane offset");
+    e.normal_deg
+        .push((n[0] * t[0] + n[1] * t[1] + n[2] * t[2]).clamp(-1.0, 1.0).acos().to_degrees());
+    assert!(
+        (det.plane_camera.plane.offset_m - truth.camera_height_m).abs() < 0.002,
+        "{label}: plane offset"
+    );
     assert!(!det.candidates.is_empty(), "{label}: no candidates: {:?}", det.reason);
     let eq15_safe = p.required_length_m() - p.length_margin_m;
     for c in &det.candidates {
         let q = [c.point_m[0], c.point_m[1]];
         let d = [c.direction[0], c.direction[1]];
-        assert!(c.point_m[2].abs() < 2e-3 && c.direction[2].abs() < 1e-2, "{label}: off the table: {c:?}");
+        assert!(
+            c.point_m[2].abs() < 2e-3 && c.direction[2].abs() < 1e-2,
+            "{label}: off the table: {c:?}"
+        );
         e.position_mm.push(truth.edge_distance_m(q) * 1e3);
         e.direction_deg.push(angle_deg(d, truth.inward_normal(q)));
         let true_len = truth.strip_chord_m(q, d, p.finger_width_m, 41);
@@ -70,13 +84,27 @@ fn check(det: &Detection, truth: &Truth, p: &DetectParams, e: &mut Errors, label
             let lo = truth.strip_chord_m(q, d, p.finger_width_m + 0.008, 41);
             let hi = truth.strip_chord_m(q, d, p.finger_width_m - 0.008, 41);
             let a = c.available_length_m;
-            let err = if a < lo { lo - a } else if a > hi { a - hi } else { 0.0 };
+            let err = if a < lo {
+                lo - a
+            } else if a > hi {
+                a - hi
+            } else {
+                0.0
+            };
             e.length_mm.push(err * 1e3);
             if err > 0.005 {
-                eprintln!("{label}: length {:.1} outside [{:.1}, {:.1}] mm at {q:?} d {d:?}", a * 1e3, lo * 1e3, hi * 1e3);
+                eprintln!(
+                    "{label}: length {:.1} outside [{:.1}, {:.1}] mm at {q:?} d {d:?}",
+                    a * 1e3,
+                    lo * 1e3,
+                    hi * 1e3
+                );
             }
         }
-        assert!(true_len >= eq15_safe, "{label}: feasible candidate at {q:?} on {true_len} m < {eq15_safe} m");
+        assert!(
+            true_len >= eq15_safe,
+            "{label}: feasible candidate at {q:?} on {true_len} m < {eq15_safe} m"
+        );
         // The strip, less the 5 mm tolerance at both ends, touches no hole, fold or object.
         let start = [q[0] + 0.005 * d[0], q[1] + 0.005 * d[1]];
         let len = (c.available_length_m - 0.01).max(0.0);
@@ -172,5 +200,3 @@ fn narrow_cloth_is_feasible_only_along_its_length() {
         assert!(c.available_length_m > 0.4, "only the short edges are feasible: {c:?}");
     }
 }
-
-
