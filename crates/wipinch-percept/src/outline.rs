@@ -147,7 +147,9 @@ mod tests {
             for i in 0..l.points.len() {
                 let (a, b) = (l.points[i], l.points[(i + 1) % l.points.len()]);
                 let t = [b[0] - a[0], b[1] - a[1]];
-                let probe = [(a[0] + b[0]) / 2.0 - 0.3 * t[1], (a[1] + b[1]) / 2.0 + 0.3 * t[0]];
+                let l = (t[0] * t[0] + t[1] * t[1]).sqrt();
+                let probe =
+                    [(a[0] + b[0]) / 2.0 - 0.5 * t[1] / l, (a[1] + b[1]) / 2.0 + 0.5 * t[0] / l];
                 let (px, py) = (probe[0].round() as usize, probe[1].round() as usize);
                 assert!(m[py * w + px], "inside not on the left at {a:?}→{b:?}");
             }
