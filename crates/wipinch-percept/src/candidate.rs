@@ -7,7 +7,7 @@ use crate::geom::{
 };
 use crate::outline::Loop;
 use crate::plane::Plane;
-use crate::region::Regions;
+use crate::region::{CELL_UNKNOWN, CELL_VALID, Regions};
 use crate::{DetectParams, Rejections};
 
 /// The plane frame: 2D coordinates `(u, v)` [m] on the table, `origin` below the camera.
@@ -85,30 +85,41 @@ pub(crate) struct Sampler<'a> {
     /// See `inside_sign` in the crate root.
     pub(crate) inside_sign: f64,
     pub(crate) params: &'a DetectParams,
+    /// Homography from plane coordinates `[u, v, 1]` on the traced surface to homogeneous pixels.
+    homography: [[f64; 3]; 3],
 }
 
-enum Cell {
-    Outside,
-    Fabric { valid: bool },
-    Other,
-}
+impl<'a> Sampler<'a> {
+    pub(crate) fn new(
+        frame: &'a PlaneFrame,
+        cam: &'a Camera,
+        reg: &'a Regions,
+        inside_sign: f64,
+        params: &'a DetectParams,
+    ) -> Self {
+        let i = cam.intrinsics;
+        let k = [[i.fx_px, 0.0, i.cx_px], [0.0, i.fy_px, i.cy_px], [0.0, 0.0, 1.0]];
+        let o = frame.point([0.0, 0.0], frame.lift_m);
+        // Columns e1, e2, o: camera point = [e1 e2 o]·[u, v, 1].
+        let a = [0, 1, 2].map(|r| [frame.e1[r], frame.e2[r], o[r]]);
+        let homography = crate::geom::mat_mul(&k, &a);
+        Self { frame, cam, reg, inside_sign, params, homography }
+    }
 
-impl Sampler<'_> {
-    fn index(&self, q: V2) -> Option<usize> {
-        let px = self.cam.project(self.frame.point(q, self.frame.lift_m))?;
-        let (x, y) = (px[0].round(), px[1].round());
+    /// Pixel index of the homogeneous pixel `ph`, if inside the image.
+    fn pixel_index(&self, ph: V3) -> Option<usize> {
+        if ph[2] <= 1e-12 {
+            return None;
+        }
+        let (x, y) = ((ph[0] / ph[2]).round(), (ph[1] / ph[2]).round());
         if x < 0.0 || y < 0.0 || x >= self.reg.width as f64 || y >= self.reg.height as f64 {
             return None;
         }
         Some(y as usize * self.reg.width + x as usize)
     }
 
-    fn cell(&self, q: V2) -> Cell {
-        match self.index(q) {
-            None => Cell::Outside,
-            Some(i) if self.reg.single_layer(i) => Cell::Fabric { valid: self.reg.valid[i] },
-            Some(_) => Cell::Other,
-        }
+    fn index(&self, q: V2) -> Option<usize> {
+        self.pixel_index(crate::geom::mat_vec(&self.homography, [q[0], q[1], 1.0]))
     }
 
     /// Single-layer fabric with valid depth in most of the 3×3 neighbourhood of `q`.
@@ -126,27 +137,82 @@ impl Sampler<'_> {
         valid >= 5
     }
 
-    /// Marches from `q0` along `d` until it leaves single-layer fabric. Returns the length, the
-    /// number of fabric steps with valid depth and in all, and whether the view ended it.
-    fn march(&self, q0: V2, d: V2, ds: f64, entry: f64, cap: f64) -> (f64, usize, usize, bool) {
-        let (mut s, mut inside, mut valid, mut total) = (0.0, false, 0, 0);
+    /// Largest number of pixels per metre of the plane-to-image map at homogeneous pixel `ph`
+    /// (the larger singular value of its Jacobian).
+    fn pixels_per_m(&self, ph: V3) -> f64 {
+        let h = &self.homography;
+        let (x, y) = (ph[0] / ph[2], ph[1] / ph[2]);
+        let j = [0, 1].map(|c| [(h[0][c] - x * h[2][c]) / ph[2], (h[1][c] - y * h[2][c]) / ph[2]]);
+        let (a, b, c) = (dot2(j[0], j[0]), dot2(j[0], j[1]), dot2(j[1], j[1]));
+        (0.5 * (a + c) + (0.25 * (a - c) * (a - c) + b * b).sqrt()).sqrt()
+    }
+
+    /// Casts the strip of `lanes` parallel lanes spanning `[−half, half]` along `t` from the edge
+    /// point `p`, inward along `d`, in steps `ds`, and returns its length (where the first lane
+    /// leaves single-layer fabric) and whether the image border ended it. A lane may start
+    /// outside the fabric and enter it within `entry`. Through open fabric the strip skips
+    /// ahead by the clearance disc: every lane point within it is known to be fabric.
+    #[allow(clippy::too_many_arguments)]
+    fn strip(
+        &self,
+        p: V2,
+        t: V2,
+        d: V2,
+        half: f64,
+        lanes: usize,
+        ds: f64,
+        entry: f64,
+        cap: f64,
+    ) -> (f64, bool) {
+        let h = &self.homography;
+        let hp = crate::geom::mat_vec(h, [p[0], p[1], 1.0]);
+        let ht = crate::geom::mat_vec(h, [t[0], t[1], 0.0]);
+        let hd = crate::geom::mat_vec(h, [d[0], d[1], 0.0]);
+        let at = |o: f64, s: f64| [0, 1, 2].map(|k| hp[k] + o * ht[k] + s * hd[k]);
+        let mut entered = vec![false; lanes];
+        let mut s = 0.0;
         while s <= cap {
-            match self.cell(axpy2(q0, s, d)) {
-                Cell::Fabric { valid: v } => {
-                    inside = true;
-                    total += 1;
-                    valid += usize::from(v);
-                }
-                c => {
-                    if inside || s > entry {
-                        let len = if inside { (s - 0.5 * ds).max(0.0) } else { 0.0 };
-                        return (len, valid, total, matches!(c, Cell::Outside));
+            if s > entry {
+                let c = at(0.0, s);
+                if let Some(i) = self.pixel_index(c) {
+                    // 1.5 px for rounding to pixel centres, 0.9 for the map's change of scale.
+                    let r_m =
+                        0.9 * (f64::from(self.reg.clearance_px[i]) - 1.5) / self.pixels_per_m(c);
+                    if r_m > half {
+                        let skip = (r_m * r_m - half * half).sqrt();
+                        if skip > ds {
+                            s += skip;
+                            continue;
+                        }
                     }
+                }
+            }
+            for (j, e) in entered.iter_mut().enumerate() {
+                let o = half * (2.0 * j as f64 / (lanes - 1) as f64 - 1.0);
+                match self.pixel_index(at(o, s)).map(|i| self.reg.cell[i]) {
+                    Some(CELL_VALID | CELL_UNKNOWN) => *e = true,
+                    c if *e || s > entry => {
+                        return (if *e { (s - 0.5 * ds).max(0.0) } else { 0.0 }, c.is_none());
+                    }
+                    _ => {}
                 }
             }
             s += ds;
         }
-        (cap, valid, total, false)
+        (cap, false)
+    }
+
+    /// Fraction of single-layer pixels with valid depth along the centre line from `p` over `len`.
+    fn valid_fraction(&self, p: V2, d: V2, len: f64, ds: f64) -> f64 {
+        let n = ((len / ds).ceil() as usize).max(1);
+        let (mut valid, mut all) = (0usize, 0usize);
+        for k in 0..n {
+            if let Some(c) = self.index(axpy2(p, k as f64 * ds, d)).map(|i| self.reg.cell[i]) {
+                valid += usize::from(c == CELL_VALID);
+                all += usize::from(c != crate::region::CELL_OTHER);
+            }
+        }
+        if all == 0 { 0.0 } else { valid as f64 / all as f64 }
     }
 }
 
@@ -262,21 +328,9 @@ pub(crate) fn along_loop(
         let lanes = ((span / px_m).ceil() as usize + 1).max(3);
         let ds = 0.5 * px_m;
         let entry = 3.0 * px_m;
-        let mut best = p.max_strip_length_m;
-        let (mut valid, mut steps, mut by_view) = (0, 0, false);
-        // Centre lane first: it usually bounds the others, which then stop early.
-        let mut order: Vec<usize> = (0..lanes).collect();
-        order.sort_by_key(|&j| (2 * j).abs_diff(lanes - 1));
-        for j in order {
-            let o = span * (j as f64 / (lanes - 1) as f64 - 0.5);
-            let (len, v, tot, view) = sampler.march(axpy2(point, o, t), d, ds, entry, best);
-            valid += v;
-            steps += tot;
-            if len < best {
-                best = len;
-                by_view = view;
-            }
-        }
+        let (best, by_view) =
+            sampler.strip(point, t, d, 0.5 * span, lanes, ds, entry, p.max_strip_length_m);
+        let valid_fraction = sampler.valid_fraction(point, d, best, 2.0 * px_m);
         let pixel = cam.project(frame.point(point, frame.lift_m)).unwrap_or([f64::NAN; 2]);
         out.push(Raw {
             point,
@@ -284,7 +338,7 @@ pub(crate) fn along_loop(
             pixel,
             available_m: best,
             edge_rms_m: rms,
-            valid_fraction: if steps > 0 { valid as f64 / steps as f64 } else { 0.0 },
+            valid_fraction,
             limited_by_view: by_view,
             fingertips: tips,
         });

@@ -349,7 +349,7 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     let sign = inside_sign(cam, &pf);
     let required = p.required_length_m();
     let mut raws: Vec<Raw> = Vec::new();
-    let sampler = candidate::Sampler { frame: &pf, cam, reg: &reg, inside_sign: sign, params: p };
+    let sampler = candidate::Sampler::new(&pf, cam, &reg, sign, p);
     for l in &loops {
         if let Some(pl) = candidate::to_plane(&pf, cam, l) {
             candidate::along_loop(&sampler, &pl, &mut raws, &mut det.rejected);

@@ -166,11 +166,13 @@ pub fn fit_plane(depth: &DepthImage, camera: &Camera, p: &PlaneParams) -> Result
     let threshold = (p.inlier_sigmas * sigma).min(p.max_band_m);
     let mut rng = Rng::new(p.seed);
     let mut best: Option<(usize, V3)> = None;
+    // Hypotheses are scored on every 10th sample (2 000 by default): plenty to rank planes.
+    let scoring: Vec<Sample> = samples.iter().step_by(10).copied().collect();
     for _ in 0..p.iterations {
         let pick: [&Sample; 3] = [0, 1, 2].map(|_| &samples[rng.below(samples.len())]);
         let m: M3 = pick.map(|s| [s[0], s[1], 1.0]);
         let Some(g) = solve3(&m, pick.map(|s| 1.0 / s[2])) else { continue };
-        let count = samples.iter().filter(|s| residual(g, s, z_med) < threshold).count();
+        let count = scoring.iter().filter(|s| residual(g, s, z_med) < threshold).count();
         if best.is_none_or(|(c, _)| count > c) {
             best = Some((count, g));
         }

@@ -6,6 +6,13 @@ use crate::depth::{GreyImage, Mask};
 use crate::plane::PlaneFit;
 use crate::{DepthImage, DetectParams};
 
+/// [`Regions::cell`]: not single-layer fabric (table, hole, fold, object).
+pub(crate) const CELL_OTHER: u8 = 0;
+/// [`Regions::cell`]: single-layer fabric with valid depth.
+pub(crate) const CELL_VALID: u8 = 1;
+/// [`Regions::cell`]: single-layer fabric without a depth measurement.
+pub(crate) const CELL_UNKNOWN: u8 = 2;
+
 /// Per-pixel classification of one frame.
 #[derive(Debug, Clone)]
 pub(crate) struct Regions {
@@ -22,6 +29,11 @@ pub(crate) struct Regions {
     /// When the fabric was found by height: smoothed height minus the threshold, positive on
     /// fabric, NaN where unknown. The outline is placed at its zero crossing (sub-pixel).
     pub(crate) edge_field: Option<Vec<f32>>,
+    /// `CELL_*` per pixel: what a strip cast over it sees.
+    pub(crate) cell: Vec<u8>,
+    /// Euclidean distance [px] from each pixel centre to the nearest `CELL_OTHER` pixel centre
+    /// or past the image border (lets a strip skip ahead through open fabric).
+    pub(crate) clearance_px: Vec<f32>,
 }
 
 impl Regions {
@@ -31,87 +43,145 @@ impl Regions {
     }
 }
 
-/// Summed-area table of `(value, count)` for box means over valid pixels.
-struct BoxSums {
-    w: usize,
-    sum: Vec<f64>,
-    cnt: Vec<u32>,
-}
-
-impl BoxSums {
-    fn new(w: usize, h: usize, value: impl Fn(usize) -> Option<f64>) -> Self {
-        let (w1, h1) = (w + 1, h + 1);
-        let mut sum = vec![0.0; w1 * h1];
-        let mut cnt = vec![0u32; w1 * h1];
-        for y in 0..h {
-            let (mut rs, mut rc) = (0.0, 0u32);
+/// Box mean of radius `r` over the valid pixels: `(mean, count)` per pixel. Separable running
+/// sums (rows, then columns), in f64 so long rows lose no precision.
+fn box_mean(w: usize, h: usize, r: usize, value: impl Fn(usize) -> Option<f64>) -> Vec<(f32, u32)> {
+    let mut sum = vec![0.0f64; w * h];
+    let mut cnt = vec![0u32; w * h];
+    let mut vals = vec![0.0f64; w];
+    let mut ok = vec![0u32; w];
+    for y in 0..h {
+        for x in 0..w {
+            let v = value(y * w + x);
+            vals[x] = v.unwrap_or(0.0);
+            ok[x] = u32::from(v.is_some());
+        }
+        let (mut s, mut c) = (0.0, 0u32);
+        for x in 0..r.min(w) {
+            s += vals[x];
+            c += ok[x];
+        }
+        for x in 0..w {
+            if x + r < w {
+                s += vals[x + r];
+                c += ok[x + r];
+            }
+            if x > r {
+                s -= vals[x - r - 1];
+                c -= ok[x - r - 1];
+            }
+            sum[y * w + x] = s;
+            cnt[y * w + x] = c;
+        }
+    }
+    let mut out = vec![(0.0f32, 0u32); w * h];
+    let mut s = vec![0.0f64; w];
+    let mut c = vec![0u32; w];
+    for y in 0..r.min(h) {
+        for x in 0..w {
+            s[x] += sum[y * w + x];
+            c[x] += cnt[y * w + x];
+        }
+    }
+    for y in 0..h {
+        if y + r < h {
+            let k = (y + r) * w;
             for x in 0..w {
-                if let Some(v) = value(y * w + x) {
-                    rs += v;
-                    rc += 1;
-                }
-                let k = (y + 1) * w1 + x + 1;
-                sum[k] = sum[k - w1] + rs;
-                cnt[k] = cnt[k - w1] + rc;
+                s[x] += sum[k + x];
+                c[x] += cnt[k + x];
             }
         }
-        Self { w: w1, sum, cnt }
-    }
-
-    /// `(sum, count)` over the window `[x0, x1) × [y0, y1)`.
-    fn window(&self, x0: usize, y0: usize, x1: usize, y1: usize) -> (f64, u32) {
-        let w = self.w;
-        let s = self.sum[y1 * w + x1] - self.sum[y0 * w + x1] - self.sum[y1 * w + x0]
-            + self.sum[y0 * w + x0];
-        let c = self.cnt[y1 * w + x1] + self.cnt[y0 * w + x0]
-            - self.cnt[y0 * w + x1]
-            - self.cnt[y1 * w + x0];
-        (s, c)
-    }
-}
-
-/// Box mean of radius `r` over the valid pixels: `(mean, count)` per pixel.
-fn box_mean(w: usize, h: usize, r: usize, value: impl Fn(usize) -> Option<f64>) -> Vec<(f32, u32)> {
-    let sums = BoxSums::new(w, h, value);
-    let mut out = Vec::with_capacity(w * h);
-    for y in 0..h {
-        let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
+        if y > r {
+            let k = (y - r - 1) * w;
+            for x in 0..w {
+                s[x] -= sum[k + x];
+                c[x] -= cnt[k + x];
+            }
+        }
         for x in 0..w {
-            let (s, c) = sums.window(x.saturating_sub(r), y0, (x + r + 1).min(w), y1);
-            out.push((if c > 0 { (s / f64::from(c)) as f32 } else { f32::NAN }, c));
+            out[y * w + x] =
+                (if c[x] > 0 { (s[x] / f64::from(c[x])) as f32 } else { f32::NAN }, c[x]);
         }
     }
     out
 }
 
+/// One sliding-window pass of [`morph`] over `n` lines of `len` pixels, `stride` apart along
+/// a line and `step` between lines.
+#[allow(clippy::too_many_arguments)]
+fn morph_pass(
+    src: &[bool],
+    dst: &mut [bool],
+    len: usize,
+    n: usize,
+    along: usize,
+    across: usize,
+    r: usize,
+    grow: bool,
+) {
+    for line in 0..n {
+        let base = line * across;
+        // Hits in the window: set pixels when growing, clear ones when eroding; outside the image
+        // counts as background.
+        let hit = |i: usize| usize::from(src[base + i * along] == grow);
+        let mut count: usize = (0..r.min(len)).map(hit).sum();
+        for i in 0..len {
+            if i + r < len {
+                count += hit(i + r);
+            }
+            if i > r {
+                count -= hit(i - r - 1);
+            }
+            let full = i >= r && i + r < len;
+            dst[base + i * along] = if grow { count > 0 } else { count == 0 && full };
+        }
+    }
+}
+
 /// Binary erosion (`grow = false`) or dilation (`grow = true`) by a `(2r+1)²` square, separably.
 fn morph(m: &[bool], w: usize, h: usize, r: usize, grow: bool) -> Vec<bool> {
-    let pass = |src: &[bool], len: usize, n: usize, at: &dyn Fn(usize, usize) -> usize| {
-        let mut dst = vec![false; src.len()];
-        for line in 0..n {
-            // Count of "hits" in the sliding window; outside the image counts as background.
-            let mut count = 0usize;
-            let hit = |i: usize| src[at(line, i)] == grow;
-            for i in 0..r.min(len) {
-                count += usize::from(hit(i));
-            }
-            for i in 0..len {
-                if i + r < len {
-                    count += usize::from(hit(i + r));
-                }
-                if i > r {
-                    count -= usize::from(hit(i - r - 1));
-                }
-                let lo = i.saturating_sub(r);
-                let hi = (i + r + 1).min(len);
-                let full = hi - lo == 2 * r + 1;
-                dst[at(line, i)] = if grow { count > 0 } else { count == 0 && full };
-            }
+    if r == 1 && w >= 2 && h >= 2 {
+        return morph3(m, w, h, grow);
+    }
+    let mut rows = vec![false; m.len()];
+    morph_pass(m, &mut rows, w, h, 1, w, r, grow);
+    let mut out = vec![false; m.len()];
+    morph_pass(&rows, &mut out, h, w, w, 1, r, grow);
+    out
+}
+
+/// [`morph`] for the 3 × 3 square, with plain neighbour operations (the common case, fast).
+fn morph3(m: &[bool], w: usize, h: usize, grow: bool) -> Vec<bool> {
+    // Outside the image is background: erosion clears the border, dilation ignores it.
+    let op = |a: bool, b: bool, c: bool| if grow { a | b | c } else { a & b & c };
+    let mut rows = vec![false; m.len()];
+    for (src, dst) in m.chunks_exact(w).zip(rows.chunks_exact_mut(w)) {
+        dst[0] = if grow { src[0] | src[1] } else { false };
+        dst[w - 1] = if grow { src[w - 2] | src[w - 1] } else { false };
+        for x in 1..w - 1 {
+            dst[x] = op(src[x - 1], src[x], src[x + 1]);
         }
-        dst
-    };
-    let rows = pass(m, w, h, &|y, x| y * w + x);
-    pass(&rows, h, w, &|x, y| y * w + x)
+    }
+    let mut out = vec![false; m.len()];
+    for y in 0..h {
+        let dst = &mut out[y * w..(y + 1) * w];
+        if y == 0 || y == h - 1 {
+            if grow {
+                let (a, b) =
+                    if y == 0 { (0, w.min(m.len() - w)) } else { ((h - 2) * w, (h - 1) * w) };
+                for x in 0..w {
+                    dst[x] = rows[a + x] | rows[b + x];
+                }
+            }
+            continue;
+        }
+        let (up, mid, down) =
+            (&rows[(y - 1) * w..y * w], &rows[y * w..(y + 1) * w], &rows[(y + 1) * w..(y + 2) * w]);
+        for x in 0..w {
+            dst[x] = op(up[x], mid[x], down[x]);
+        }
+    }
+    out
 }
 
 /// Keeps the largest 4-connected component of `m`; returns it and its pixel count.
@@ -178,6 +248,59 @@ fn fill_missing(mut class: Vec<bool>, valid: &[bool], w: usize, h: usize) -> Vec
         }
     }
     class
+}
+
+/// A lower bound of the distance [px] to the nearest `CELL_OTHER` pixel centre or beyond the
+/// image border: the 3-4 chamfer distance (two raster passes), which exceeds the Euclidean one
+/// by at most 5.5 %, divided by 3 · 1.06.
+fn clearance(cell: &[u8], w: usize, h: usize) -> Vec<f32> {
+    const BIG: u32 = u32::MAX / 2;
+    let mut d: Vec<u32> = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let border = 3 * (x + 1).min(y + 1).min(w - x).min(h - y) as u32;
+            if cell[i] == CELL_OTHER { 0 } else { border.min(BIG) }
+        })
+        .collect();
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let mut v = d[i];
+            if x > 0 {
+                v = v.min(d[i - 1] + 3);
+            }
+            if y > 0 {
+                v = v.min(d[i - w] + 3);
+                if x > 0 {
+                    v = v.min(d[i - w - 1] + 4);
+                }
+                if x + 1 < w {
+                    v = v.min(d[i - w + 1] + 4);
+                }
+            }
+            d[i] = v;
+        }
+    }
+    for y in (0..h).rev() {
+        for x in (0..w).rev() {
+            let i = y * w + x;
+            let mut v = d[i];
+            if x + 1 < w {
+                v = v.min(d[i + 1] + 3);
+            }
+            if y + 1 < h {
+                v = v.min(d[i + w] + 3);
+                if x + 1 < w {
+                    v = v.min(d[i + w + 1] + 4);
+                }
+                if x > 0 {
+                    v = v.min(d[i + w - 1] + 4);
+                }
+            }
+            d[i] = v;
+        }
+    }
+    d.iter().map(|&v| v as f32 / (3.0 * 1.06)).collect()
 }
 
 fn median(mut v: Vec<f64>) -> Option<f64> {
@@ -289,19 +412,53 @@ pub(crate) fn classify(
     // Raised parts: where the 5 × 5 mean clears the step, plus the pixels next to those whose
     // lighter 3 × 3 mean clears half of it (so a folded corner's tip keeps its extent and the
     // strip stops short of a fold, not on it). Growing by one pixel only keeps noise from leaking.
-    let fine = box_mean(w, h, 1, |i| valid[i].then(|| f64::from(heights[i])));
     // Thresholds follow the noise of each mean, which grows where missing pixels thin it out.
+    let inv_sqrt: Vec<f64> = (0..=n_box as usize).map(|n| 1.0 / (n.max(1) as f64).sqrt()).collect();
     let above_layer = |m: (f32, u32), k: f64, floor: f64| {
-        m.1 > 0 && f64::from(m.0) - layer > floor.max(k * fit.sigma_m / f64::from(m.1).sqrt())
+        m.1 > 0 && f64::from(m.0) - layer > floor.max(k * fit.sigma_m * inv_sqrt[m.1 as usize])
     };
     let strong: Vec<bool> =
         (0..w * h).map(|i| usable(i) && above_layer(smooth[i], 4.0, p.min_step_m)).collect();
-    let weak: Vec<bool> = (0..w * h)
-        .map(|i| fine[i].1 >= 3 && above_layer(fine[i], 3.0, 0.5 * p.min_step_m))
-        .collect();
     let near = morph(&strong, w, h, 1, true);
-    let raised: Vec<bool> = (0..w * h).map(|i| strong[i] || (near[i] && weak[i])).collect();
-    Regions { width: w, height: h, fabric, raised, valid, layer_height_m: layer, edge_field }
+    // The 3 × 3 mean is only needed next to strong pixels, which are few.
+    let fine = |i: usize| -> (f32, u32) {
+        let (x, y) = (i % w, i / w);
+        let (mut s, mut n) = (0.0f32, 0u32);
+        for yy in y.saturating_sub(1)..(y + 2).min(h) {
+            for xx in x.saturating_sub(1)..(x + 2).min(w) {
+                let j = yy * w + xx;
+                if valid[j] {
+                    s += heights[j];
+                    n += 1;
+                }
+            }
+        }
+        (if n > 0 { s / n as f32 } else { f32::NAN }, n)
+    };
+    let weak = |i: usize| {
+        let m = fine(i);
+        m.1 >= 3 && above_layer(m, 3.0, 0.5 * p.min_step_m)
+    };
+    let raised: Vec<bool> = (0..w * h).map(|i| strong[i] || (near[i] && weak(i))).collect();
+    let cell: Vec<u8> = (0..w * h)
+        .map(|i| match (fabric[i] && !raised[i], valid[i]) {
+            (false, _) => CELL_OTHER,
+            (true, true) => CELL_VALID,
+            (true, false) => CELL_UNKNOWN,
+        })
+        .collect();
+    let clearance_px = clearance(&cell, w, h);
+    Regions {
+        width: w,
+        height: h,
+        fabric,
+        raised,
+        valid,
+        layer_height_m: layer,
+        edge_field,
+        cell,
+        clearance_px,
+    }
 }
 
 #[cfg(test)]
@@ -318,6 +475,24 @@ mod tests {
         assert!(e[3 * w + 3]);
         let d = morph(&m, w, h, 1, true);
         assert_eq!(d.iter().filter(|&&b| b).count(), 25);
+    }
+
+    #[test]
+    fn clearance_is_a_tight_lower_bound_of_the_euclidean_distance() {
+        let (w, h) = (60, 45);
+        let cell: Vec<u8> = (0..w * h)
+            .map(|i| if [700, 701, 2000].contains(&i) { CELL_OTHER } else { CELL_VALID })
+            .collect();
+        let c = clearance(&cell, w, h);
+        for (i, &ci) in c.iter().enumerate() {
+            let (x, y) = ((i % w) as f32, (i / w) as f32);
+            let mut best = (x + 1.0).min(y + 1.0).min(w as f32 - x).min(h as f32 - y);
+            for j in (0..w * h).filter(|&j| cell[j] == CELL_OTHER) {
+                best =
+                    best.min(((x - (j % w) as f32).powi(2) + (y - (j / w) as f32).powi(2)).sqrt());
+            }
+            assert!(ci <= best + 1e-4 && ci >= 0.88 * best, "pixel {i}: {ci} vs {best}");
+        }
     }
 
     #[test]
