@@ -230,8 +230,17 @@ fn largest_component(m: &[bool], w: usize, h: usize) -> (Vec<bool>, usize) {
 /// ones, 4-connected), so blobs of missing depth inside the cloth stay cloth.
 fn fill_missing(mut class: Vec<bool>, valid: &[bool], w: usize, h: usize) -> Vec<bool> {
     let mut done = valid.to_vec();
-    let mut queue: std::collections::VecDeque<usize> =
-        (0..valid.len()).filter(|&i| valid[i]).collect();
+    // Seeds: the valid pixels next to a missing one (the rest never reach a missing pixel first).
+    let mut queue: std::collections::VecDeque<usize> = (0..valid.len())
+        .filter(|&i| {
+            let (x, y) = (i % w, i / w);
+            valid[i]
+                && ((x > 0 && !valid[i - 1])
+                    || (x + 1 < w && !valid[i + 1])
+                    || (y > 0 && !valid[i - w])
+                    || (y + 1 < h && !valid[i + w]))
+        })
+        .collect();
     while let Some(i) = queue.pop_front() {
         let (x, y) = (i % w, i / w);
         for (ok, j) in [

@@ -200,3 +200,15 @@ fn narrow_cloth_is_feasible_only_along_its_length() {
         assert!(c.available_length_m > 0.4, "only the short edges are feasible: {c:?}");
     }
 }
+
+#[test]
+fn same_scene_and_seed_give_the_same_detection() {
+    let s = scene(7, true);
+    let (f1, _) = s.render().unwrap();
+    let (f2, _) = s.render().unwrap();
+    assert_eq!(f1.depth, f2.depth);
+    let p = DetectParams::default();
+    assert_eq!(detect(&f1, &p).unwrap(), detect(&f2, &p).unwrap());
+    let (f3, _) = Scene { seed: 8, ..s }.render().unwrap();
+    assert_ne!(f1.depth, f3.depth, "the seed drives the noise");
+}
