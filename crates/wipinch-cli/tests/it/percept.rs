@@ -234,3 +234,53 @@ fn polyester_needs_more_fabric_than_the_handkerchief() {
         "polyester only along 430 mm"
     );
 }
+
+#[test]
+fn without_a_pose_the_plane_frame_is_a_rigid_motion_of_the_world() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scene(d, &["--camera-tilt-deg", "20", "--cloth-rotation-deg", "40"]);
+    let mask = d.join("mask.png");
+    let world = detect_json(
+        d,
+        "depth.png",
+        &["--mask", mask.to_str().unwrap(), "--max-candidates", "1000"],
+    );
+    let toml = std::fs::read_to_string(d.join("camera.toml")).unwrap();
+    std::fs::write(d.join("camera.toml"), &toml[..toml.find("[pose]").unwrap()]).unwrap();
+    let plane = detect_json(
+        d,
+        "depth.png",
+        &["--mask", mask.to_str().unwrap(), "--max-candidates", "1000"],
+    );
+    // A grey image that shows the same cloth gives the same fabric as the mask (Otsu).
+    let from_image = detect_json(
+        d,
+        "depth.png",
+        &["--image", mask.to_str().unwrap(), "--max-candidates", "1000"],
+    );
+    assert_eq!(plane["candidates"], from_image["candidates"]);
+    assert_eq!(world["frame"], "world");
+    assert_eq!(plane["frame"], "plane");
+    assert!((plane["plane"]["normal"][2].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!(plane["plane"]["offset_m"].as_f64().unwrap().abs() < 1e-9);
+    let pts = |v: &Value| -> Vec<[f64; 3]> {
+        let mut c: Vec<&Value> = v["candidates"].as_array().unwrap().iter().collect();
+        // Same candidates in both runs; sort by pixel so they pair up.
+        c.sort_by(|a, b| {
+            a["pixel"][0].as_f64().unwrap().total_cmp(&b["pixel"][0].as_f64().unwrap())
+        });
+        c.iter().map(|c| [0, 1, 2].map(|k| c["point_m"][k].as_f64().unwrap())).collect()
+    };
+    let (a, b) = (pts(&world), pts(&plane));
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 20);
+    let dist = |p: [f64; 3], q: [f64; 3]| {
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    for k in 1..a.len() {
+        assert!((dist(a[0], a[k]) - dist(b[0], b[k])).abs() < 1e-9, "pairwise distances differ");
+    }
+    // In the plane frame the camera is straight above the origin.
+    assert!(b.iter().all(|p| p[2].abs() < 1e-9));
+}
