@@ -331,7 +331,7 @@ pub(crate) fn along_loop(
         let (best, by_view) =
             sampler.strip(point, t, d, 0.5 * span, lanes, ds, entry, p.max_strip_length_m);
         let valid_fraction = sampler.valid_fraction(point, d, best, 2.0 * px_m);
-        let pixel = cam.project(frame.point(point, frame.lift_m)).unwrap_or([f64::NAN; 2]);
+        let Some(pixel) = cam.project(frame.point(point, frame.lift_m)) else { continue };
         out.push(Raw {
             point,
             direction: d,

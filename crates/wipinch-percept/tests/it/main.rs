@@ -1,3 +1,4 @@
 //! Integration tests of wipinch-percept: accuracy against the generator's ground truth.
 
 mod accuracy;
+mod robustness;
