@@ -3,11 +3,11 @@
 //! # Camera TOML schema
 //!
 //! ```toml
-//! fx_px = 611.0        # focal lengths [px]
+//! fx_px = 611.0        # focal lengths \[px\]
 //! fy_px = 611.0
-//! cx_px = 319.5        # principal point [px]; pixel centres have integer coordinates
+//! cx_px = 319.5        # principal point \[px\]; pixel centres have integer coordinates
 //! cy_px = 239.5
-//! width_px = 640       # image size [px]
+//! width_px = 640       # image size \[px\]
 //! height_px = 480
 //! depth_unit_mm = 1.0  # optional: millimetres per depth count (1.0 = the common u16 mm PNG)
 //!
@@ -28,28 +28,28 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Intrinsics {
-    /// Focal length along x [px].
+    /// Focal length along x \[px\].
     pub fx_px: f64,
-    /// Focal length along y [px].
+    /// Focal length along y \[px\].
     pub fy_px: f64,
-    /// Principal point x [px].
+    /// Principal point x \[px\].
     pub cx_px: f64,
-    /// Principal point y [px].
+    /// Principal point y \[px\].
     pub cy_px: f64,
-    /// Image width [px].
+    /// Image width \[px\].
     pub width_px: u32,
-    /// Image height [px].
+    /// Image height \[px\].
     pub height_px: u32,
 }
 
 /// The camera's pose in the table/robot ("world") frame: `x_world = rotation · x_camera + position_m`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
-    /// Camera centre in the world frame [m].
+    /// Camera centre in the world frame \[m\].
     pub position_m: [f64; 3],
     /// `world_R_camera`, row-major.
     pub rotation: [[f64; 3]; 3],
-    /// The roll, pitch, yaw it was built from [deg].
+    /// The roll, pitch, yaw it was built from \[deg\].
     pub rpy_deg: [f64; 3],
 }
 

@@ -10,14 +10,14 @@ use crate::plane::Plane;
 use crate::region::{CELL_UNKNOWN, CELL_VALID, Regions};
 use crate::{DetectParams, Rejections};
 
-/// The plane frame: 2D coordinates `(u, v)` [m] on the table, `origin` below the camera.
+/// The plane frame: 2D coordinates `(u, v)` \[m\] on the table, `origin` below the camera.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PlaneFrame {
     pub(crate) plane: Plane,
     pub(crate) origin: V3,
     pub(crate) e1: V3,
     pub(crate) e2: V3,
-    /// Height of the surface the outline is traced on (the fabric's top) [m].
+    /// Height of the surface the outline is traced on (the fabric's top) \[m\].
     pub(crate) lift_m: f64,
 }
 
@@ -31,7 +31,7 @@ impl PlaneFrame {
         Self { plane, origin, e1, e2, lift_m }
     }
 
-    /// Camera-frame point of 2D plane coordinates at height `h` [m].
+    /// Camera-frame point of 2D plane coordinates at height `h` \[m\].
     pub(crate) fn point(&self, q: V2, h: f64) -> V3 {
         add3(
             add3(self.origin, scale3(self.plane.normal, h)),

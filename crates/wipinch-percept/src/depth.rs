@@ -6,9 +6,9 @@ use std::io::Cursor;
 /// A depth image: one `u16` count per pixel, row-major, 0 = missing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DepthImage {
-    /// Width [px].
+    /// Width \[px\].
     pub width: u32,
-    /// Height [px].
+    /// Height \[px\].
     pub height: u32,
     /// Depth counts (see [`crate::Camera::depth_unit_mm`]), row-major.
     pub data: Vec<u16>,
@@ -17,9 +17,9 @@ pub struct DepthImage {
 /// A binary mask (true = fabric) or any per-pixel flag, row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mask {
-    /// Width [px].
+    /// Width \[px\].
     pub width: u32,
-    /// Height [px].
+    /// Height \[px\].
     pub height: u32,
     /// One flag per pixel.
     pub data: Vec<bool>,
@@ -28,9 +28,9 @@ pub struct Mask {
 /// An 8-bit grey image, row-major (colour inputs are converted to luma).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GreyImage {
-    /// Width [px].
+    /// Width \[px\].
     pub width: u32,
-    /// Height [px].
+    /// Height \[px\].
     pub height: u32,
     /// Luma, 0–255.
     pub data: Vec<u8>,

@@ -126,38 +126,38 @@ pub struct DetectParams {
     /// the paper's own spread (μ2 = 1.07 measured vs 1.00 on another board moves `L_e` from
     /// 14.8 to 15.4 cm) and the usual scatter of static-friction measurements.
     pub mu2_safety: f64,
-    /// Extra length added to the required one [m]: the detector's available-length tolerance
+    /// Extra length added to the required one \[m\]: the detector's available-length tolerance
     /// (5 mm), so a candidate kept here still holds with a true length 5 mm shorter.
     pub length_margin_m: f64,
-    /// Finger (strip) width [m]. 20 mm: a typical gripper pad, narrower than the paper's 3 cm strip.
+    /// Finger (strip) width \[m\]. 20 mm: a typical gripper pad, narrower than the paper's 3 cm strip.
     pub finger_width_m: f64,
-    /// Distance from the edge to the first fingertip [m]. 10 mm keeps the pad clear of the frayed
+    /// Distance from the edge to the first fingertip \[m\]. 10 mm keeps the pad clear of the frayed
     /// edge and of the edge-position error (p95 ≤ 4 mm).
     pub edge_margin_m: f64,
-    /// Spacing of candidates along the outline [m]. 5 mm: denser than the finger width.
+    /// Spacing of candidates along the outline \[m\]. 5 mm: denser than the finger width.
     pub sampling_step_m: f64,
-    /// Length of the arc window of the edge-line fit [m]. 40 mm: ~30 pixels at 1.3 mm/px, enough
+    /// Length of the arc window of the edge-line fit \[m\]. 40 mm: ~30 pixels at 1.3 mm/px, enough
     /// for a sub-degree direction from a staircase outline, short enough to stay off corners.
     pub edge_window_m: f64,
-    /// Largest turn of the outline within the window [deg]; more is a corner. 20°.
+    /// Largest turn of the outline within the window \[deg\]; more is a corner. 20°.
     pub max_turn_deg: f64,
-    /// Largest RMS distance of the window's outline points from their line [m]. 1.5 mm ≈ 1 pixel.
+    /// Largest RMS distance of the window's outline points from their line \[m\]. 1.5 mm ≈ 1 pixel.
     pub max_edge_rms_m: f64,
-    /// The strip is cast no farther than this [m] (a longer chord is reported as this).
+    /// The strip is cast no farther than this \[m\] (a longer chord is reported as this).
     pub max_strip_length_m: f64,
-    /// Radius of the box filter applied to heights [px]. 2 (5 × 5) divides the noise by 5.
+    /// Radius of the box filter applied to heights \[px\]. 2 (5 × 5) divides the noise by 5.
     pub smoothing_radius_px: usize,
-    /// Radius of the open/close that cleans the fabric mask [px]. 1 removes single-pixel specks.
+    /// Radius of the open/close that cleans the fabric mask \[px\]. 1 removes single-pixel specks.
     pub morph_radius_px: usize,
-    /// Fabric found by height must stand at least this high above the table [m]. 1.5 mm.
+    /// Fabric found by height must stand at least this high above the table \[m\]. 1.5 mm.
     pub min_fabric_height_m: f64,
-    /// Anything higher is an object, not fabric [m]. 30 mm.
+    /// Anything higher is an object, not fabric \[m\]. 30 mm.
     pub max_fabric_height_m: f64,
     /// A height step above the fabric layer of at least this marks a fold, a second layer or an
-    /// object [m]. 1.5 mm: a folded flap of cloth stands a few mm; raised to 4σ of the smoothed
+    /// object \[m\]. 1.5 mm: a folded flap of cloth stands a few mm; raised to 4σ of the smoothed
     /// heights when the depth is noisier.
     pub min_step_m: f64,
-    /// A fabric region smaller than this is "no fabric" [px].
+    /// A fabric region smaller than this is "no fabric" \[px\].
     pub min_fabric_area_px: usize,
     /// Table-plane fit.
     pub plane: PlaneParams,
@@ -192,7 +192,7 @@ impl Default for DetectParams {
 }
 
 impl DetectParams {
-    /// The required strip length [m]: Eq. 15 at `μ2·(1 − mu2_safety)`, plus `length_margin_m`.
+    /// The required strip length \[m\]: Eq. 15 at `μ2·(1 − mu2_safety)`, plus `length_margin_m`.
     pub fn required_length_m(&self) -> f64 {
         let f = &self.specimen.fabric;
         let mu2 = Mu(self.specimen.mu2_floor.0 * (1.0 - self.mu2_safety));
@@ -229,25 +229,25 @@ impl DetectParams {
 /// A ranked pinch pose in the output frame (see [`Detection::frame`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Candidate {
-    /// The edge point, on the table surface [m].
+    /// The edge point, on the table surface \[m\].
     pub point_m: [f64; 3],
     /// Inward unit direction, in the table plane: the fingers line up along it.
     pub direction: [f64; 3],
-    /// Heading of `direction` about the frame's z axis [rad].
+    /// Heading of `direction` about the frame's z axis \[rad\].
     pub yaw_rad: f64,
-    /// Single-layer fabric along the finger-wide strip from the edge point [m].
+    /// Single-layer fabric along the finger-wide strip from the edge point \[m\].
     pub available_length_m: f64,
-    /// Strip length needed: Eq. 15 with the safety margins of [`DetectParams`] [m].
+    /// Strip length needed: Eq. 15 with the safety margins of [`DetectParams`] \[m\].
     pub required_length_m: f64,
-    /// `available_length_m − required_length_m` [m].
+    /// `available_length_m − required_length_m` \[m\].
     pub margin_m: f64,
     /// Ranking score (weighted sum of terms in `[0, 1]`, see [`ScoreWeights`]).
     pub score: f64,
-    /// The edge point in the image [px].
+    /// The edge point in the image \[px\].
     pub pixel: [f64; 2],
-    /// The two fingertip contact points, `edge_margin_m` and `edge_margin_m + L` inward [m].
+    /// The two fingertip contact points, `edge_margin_m` and `edge_margin_m + L` inward \[m\].
     pub fingertips_m: [[f64; 3]; 2],
-    /// RMS distance of the outline from the fitted edge line [m].
+    /// RMS distance of the outline from the fitted edge line \[m\].
     pub edge_rms_m: f64,
     /// Fraction of the strip with valid depth.
     pub valid_depth_fraction: f64,
@@ -275,7 +275,7 @@ pub struct Rejections {
 pub struct PlaneOut {
     /// Unit normal, pointing up (toward the camera).
     pub normal: [f64; 3],
-    /// Offset [m].
+    /// Offset \[m\].
     pub offset_m: f64,
 }
 
@@ -289,7 +289,7 @@ pub struct Detection {
     pub plane: PlaneOut,
     /// The table plane in the camera frame, with fit statistics.
     pub plane_camera: PlaneFit,
-    /// Median height of the fabric above the table [m].
+    /// Median height of the fabric above the table \[m\].
     pub fabric_height_m: f64,
     /// Feasible candidates, best first.
     pub candidates: Vec<Candidate>,

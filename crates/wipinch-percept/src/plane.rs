@@ -16,12 +16,12 @@ use serde::Serialize;
 pub struct Plane {
     /// Unit normal, pointing toward the camera (camera frame).
     pub normal: [f64; 3],
-    /// The camera centre's distance to the plane [m] (> 0).
+    /// The camera centre's distance to the plane \[m\] (> 0).
     pub offset_m: f64,
 }
 
 impl Plane {
-    /// Signed height of a camera-frame point above the plane [m].
+    /// Signed height of a camera-frame point above the plane \[m\].
     pub fn height_m(&self, x: V3) -> f64 {
         dot3(self.normal, x) + self.offset_m
     }
@@ -43,7 +43,7 @@ pub struct PlaneFit {
     /// The plane.
     pub plane: Plane,
     /// Per-pixel depth noise σ at the median depth (from neighbouring-pixel differences, at
-    /// least half a depth step) [m].
+    /// least half a depth step) \[m\].
     pub sigma_m: f64,
     /// Fraction of the sampled valid pixels that lie on the plane.
     pub inlier_fraction: f64,
@@ -57,7 +57,7 @@ pub struct PlaneParams {
     /// with distance²). 2.5: keeps 99 % of a Gaussian table while a 3 mm cloth above a table
     /// with σ ≤ 1 mm falls out of the fit, so the cloth does not pull the plane up.
     pub inlier_sigmas: f64,
-    /// The inlier band never exceeds this [m]. 12 mm is 2.5σ of a noisy stereo camera at
+    /// The inlier band never exceeds this \[m\]. 12 mm is 2.5σ of a noisy stereo camera at
     /// 1.5 m; a wider band would accept any random cloud as a plane.
     pub max_band_m: f64,
     /// RANSAC hypotheses. 200 finds a plane covering ≥ 30 % of the pixels with probability
@@ -85,7 +85,7 @@ impl Default for PlaneParams {
     }
 }
 
-/// Per-pixel depth noise at the median depth [m], with the median depth: the RMS of horizontal
+/// Per-pixel depth noise at the median depth \[m\], with the median depth: the RMS of horizontal
 /// neighbour differences (which cancel any smooth surface) over √2, trimmed at 4√2 times a MAD
 /// estimate to drop depth steps. The RMS, not the MAD, because with σ near the depth step the
 /// differences are small integers and their median is too coarse.

@@ -154,7 +154,7 @@ pub fn write_ply(points: &[[f64; 3]]) -> Vec<u8> {
     out
 }
 
-/// The valid pixels of a depth image as camera-frame points [m].
+/// The valid pixels of a depth image as camera-frame points \[m\].
 pub fn points_from_depth(depth: &DepthImage, camera: &Camera) -> Vec<[f64; 3]> {
     let w = depth.width as usize;
     let unit = camera.depth_unit_mm * 1e-3;
@@ -171,7 +171,7 @@ pub fn points_from_depth(depth: &DepthImage, camera: &Camera) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// Projects camera-frame points [m] into a depth image (nearest pixel, nearest point wins).
+/// Projects camera-frame points \[m\] into a depth image (nearest pixel, nearest point wins).
 pub fn depth_from_points(points: &[[f64; 3]], camera: &Camera) -> DepthImage {
     let i = camera.intrinsics;
     let (w, h) = (i.width_px as usize, i.height_px as usize);

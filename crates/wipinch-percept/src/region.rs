@@ -24,14 +24,14 @@ pub(crate) struct Regions {
     pub(crate) raised: Vec<bool>,
     /// Pixels with a depth measurement.
     pub(crate) valid: Vec<bool>,
-    /// Median height of the fabric above the table [m] (its apparent thickness).
+    /// Median height of the fabric above the table \[m\] (its apparent thickness).
     pub(crate) layer_height_m: f64,
     /// When the fabric was found by height: smoothed height minus the threshold, positive on
     /// fabric, NaN where unknown. The outline is placed at its zero crossing (sub-pixel).
     pub(crate) edge_field: Option<Vec<f32>>,
     /// `CELL_*` per pixel: what a strip cast over it sees.
     pub(crate) cell: Vec<u8>,
-    /// Euclidean distance [px] from each pixel centre to the nearest `CELL_OTHER` pixel centre
+    /// Euclidean distance \[px\] from each pixel centre to the nearest `CELL_OTHER` pixel centre
     /// or past the image border (lets a strip skip ahead through open fabric).
     pub(crate) clearance_px: Vec<f32>,
 }
@@ -259,7 +259,7 @@ fn fill_missing(mut class: Vec<bool>, valid: &[bool], w: usize, h: usize) -> Vec
     class
 }
 
-/// A lower bound of the distance [px] to the nearest `CELL_OTHER` pixel centre or beyond the
+/// A lower bound of the distance \[px\] to the nearest `CELL_OTHER` pixel centre or beyond the
 /// image border: the 3-4 chamfer distance (two raster passes), which exceeds the Euclidean one
 /// by at most 5.5 %, divided by 3 · 1.06.
 fn clearance(cell: &[u8], w: usize, h: usize) -> Vec<f32> {

@@ -18,9 +18,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Hole {
-    /// Centre in the cloth's own frame (origin at the cloth centre) [m].
+    /// Centre in the cloth's own frame (origin at the cloth centre) \[m\].
     pub centre_m: [f64; 2],
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius_m: f64,
 }
 
@@ -31,7 +31,7 @@ pub struct Hole {
 pub struct Fold {
     /// Index of the folded corner in the cloth polygon.
     pub corner: usize,
-    /// Leg length along each adjacent edge [m].
+    /// Leg length along each adjacent edge \[m\].
     pub leg_m: f64,
 }
 
@@ -39,11 +39,11 @@ pub struct Fold {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxObject {
-    /// Footprint centre in the world frame [m].
+    /// Footprint centre in the world frame \[m\].
     pub centre_m: [f64; 2],
-    /// Size along its own x, y and height [m].
+    /// Size along its own x, y and height \[m\].
     pub size_m: [f64; 3],
-    /// Rotation about z [deg].
+    /// Rotation about z \[deg\].
     pub yaw_deg: f64,
 }
 
@@ -54,48 +54,48 @@ pub struct BoxObject {
 pub struct Scene {
     /// Seed of all random draws (noise, dropout, speckle, blobs).
     pub seed: u64,
-    /// Image width [px].
+    /// Image width \[px\].
     pub width_px: u32,
-    /// Image height [px].
+    /// Image height \[px\].
     pub height_px: u32,
-    /// Focal length x [px] (611: an RGB-D camera at 640 × 480).
+    /// Focal length x \[px\] (611: an RGB-D camera at 640 × 480).
     pub fx_px: f64,
-    /// Focal length y [px].
+    /// Focal length y \[px\].
     pub fy_px: f64,
-    /// Camera height above the table [m].
+    /// Camera height above the table \[m\].
     pub camera_height_m: f64,
-    /// Tilt of the optical axis from straight down, about the camera's x axis [deg].
+    /// Tilt of the optical axis from straight down, about the camera's x axis \[deg\].
     pub camera_tilt_deg: f64,
-    /// Rotation of the camera about the world z axis [deg].
+    /// Rotation of the camera about the world z axis \[deg\].
     pub camera_yaw_deg: f64,
-    /// The table point on the optical axis [m].
+    /// The table point on the optical axis \[m\].
     pub look_at_m: [f64; 2],
-    /// Cloth rectangle size [m] (ignored when `cloth_polygon_m` is given). Default: the paper's
+    /// Cloth rectangle size \[m\] (ignored when `cloth_polygon_m` is given). Default: the paper's
     /// 450 × 430 mm handkerchief.
     pub cloth_size_m: [f64; 2],
-    /// A custom cloth polygon in the cloth frame [m], counter-clockwise.
+    /// A custom cloth polygon in the cloth frame \[m\], counter-clockwise.
     pub cloth_polygon_m: Option<Vec<[f64; 2]>>,
-    /// Cloth centre in the world frame [m].
+    /// Cloth centre in the world frame \[m\].
     pub cloth_centre_m: [f64; 2],
-    /// Cloth rotation about z [deg].
+    /// Cloth rotation about z \[deg\].
     pub cloth_rotation_deg: f64,
-    /// Cloth thickness (its height above the table) [mm].
+    /// Cloth thickness (its height above the table) \[mm\].
     pub thickness_mm: f64,
     /// Holes in the cloth.
     pub holes: Vec<Hole>,
     /// An optional folded corner.
     pub fold: Option<Fold>,
-    /// Height of the folded flap's top above the table [mm]: real folded cloth does not lie flat.
+    /// Height of the folded flap's top above the table \[mm\]: real folded cloth does not lie flat.
     pub fold_height_mm: f64,
     /// Boxes on the table.
     pub clutter: Vec<BoxObject>,
-    /// Depth noise σ at 1 m [mm]; σ grows with distance² (stereo).
+    /// Depth noise σ at 1 m \[mm\]; σ grows with distance² (stereo).
     pub noise_mm_at_1m: f64,
     /// Fraction of pixels dropped at random (depth 0).
     pub dropout: f64,
     /// Probability that a pixel at a depth step is missing or a flying pixel.
     pub edge_speckle: f64,
-    /// Depth difference to a 4-neighbour that counts as a step [mm].
+    /// Depth difference to a 4-neighbour that counts as a step \[mm\].
     pub speckle_step_mm: f64,
     /// Number of round blobs of missing depth (radius 3–8 px).
     pub missing_blobs: usize,
@@ -134,7 +134,7 @@ impl Default for Scene {
     }
 }
 
-/// Ground truth of a rendered scene, in the world frame (table at z = 0) [m].
+/// Ground truth of a rendered scene, in the world frame (table at z = 0) \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Truth {
     /// The cloth outline (after folding), counter-clockwise.
@@ -147,7 +147,7 @@ pub struct Truth {
     pub obstacles_m: Vec<Vec<[f64; 2]>>,
     /// The table normal in the camera frame (toward the camera).
     pub table_normal_camera: [f64; 3],
-    /// The camera's height above the table [m].
+    /// The camera's height above the table \[m\].
     pub camera_height_m: f64,
 }
 
@@ -168,7 +168,7 @@ impl Truth {
             && !self.obstacles_m.iter().any(|o| inside_polygon(o, p))
     }
 
-    /// Distance from `p` to the nearest cloth edge (outline or hole) [m].
+    /// Distance from `p` to the nearest cloth edge (outline or hole) \[m\].
     pub fn edge_distance_m(&self, p: [f64; 2]) -> f64 {
         std::iter::once(&self.outline_m)
             .chain(&self.holes_m)
@@ -202,7 +202,7 @@ impl Truth {
         best.1
     }
 
-    /// Exact single-layer length along `d` from `p` (the first crossing of any boundary) [m].
+    /// Exact single-layer length along `d` from `p` (the first crossing of any boundary) \[m\].
     pub fn chord_m(&self, p: [f64; 2], d: [f64; 2]) -> f64 {
         self.boundaries()
             .filter_map(|poly| ray_polygon_hit(poly, p, d))
@@ -210,7 +210,7 @@ impl Truth {
     }
 
     /// The available length of a strip `width_m` wide: the minimum chord over `lanes` evenly
-    /// spaced parallel rays across it, from the edge line through `p` [m]. A lane that starts
+    /// spaced parallel rays across it, from the edge line through `p` \[m\]. A lane that starts
     /// just outside the cloth (within 20 mm) is followed until it enters.
     pub fn strip_chord_m(&self, p: [f64; 2], d: [f64; 2], width_m: f64, lanes: usize) -> f64 {
         let t = [d[1], -d[0]];
