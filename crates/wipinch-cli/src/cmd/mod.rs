@@ -3,7 +3,9 @@
 
 mod analyze;
 mod classify;
+mod detect;
 mod fabrics;
+mod scene;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs};
@@ -16,6 +18,8 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Classify(a) => classify::run(&a),
+        Command::Detect(a) => detect::run(&a),
+        Command::Scene(a) => scene::run(&a),
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod analyze;
 mod classify;
+mod percept;
 
 use assert_cmd::Command;
 
