@@ -262,6 +262,14 @@ impl Truth {
     }
 }
 
+/// A point on the table: each coordinate within ±100 m (finite).
+fn check_position(field: &'static str, p: V2) -> Result<(), Error> {
+    for v in p {
+        check_range(field, v, -100.0, 100.0)?;
+    }
+    Ok(())
+}
+
 fn rot2(deg: f64, p: V2) -> V2 {
     let (s, c) = deg.to_radians().sin_cos();
     [c * p[0] - s * p[1], s * p[0] + c * p[1]]
@@ -284,16 +292,29 @@ impl Scene {
         check_range("speckle_step_mm", self.speckle_step_mm, 0.0, 1000.0)?;
         check_range("cloth_size_m[0]", self.cloth_size_m[0], 0.01, 10.0)?;
         check_range("cloth_size_m[1]", self.cloth_size_m[1], 0.01, 10.0)?;
+        check_range("cloth_rotation_deg", self.cloth_rotation_deg, -360.0, 360.0)?;
+        for (field, p) in [("look_at_m", self.look_at_m), ("cloth_centre_m", self.cloth_centre_m)] {
+            check_position(field, p)?;
+        }
         if let Some(p) = &self.cloth_polygon_m {
             check_range("cloth_polygon_m (vertices)", p.len() as f64, 3.0, 1e5)?;
+            for &v in p {
+                check_position("cloth_polygon_m", v)?;
+            }
+        }
+        if let Some(f) = &self.fold {
+            check_range("fold.leg_m", f.leg_m, 1e-3, 10.0)?;
         }
         for h in &self.holes {
             check_range("holes.radius_m", h.radius_m, 1e-3, 1.0)?;
+            check_position("holes.centre_m", h.centre_m)?;
         }
         for b in &self.clutter {
             for v in b.size_m {
                 check_range("clutter.size_m", v, 1e-3, 5.0)?;
             }
+            check_position("clutter.centre_m", b.centre_m)?;
+            check_range("clutter.yaw_deg", b.yaw_deg, -360.0, 360.0)?;
         }
         Ok(())
     }

@@ -182,6 +182,16 @@ fn bad_inputs_are_named_with_exit_code_2() {
     let err =
         stderr_of(wipinch().args(["scene", "--out"]).arg(d.join("x")).arg("--config").arg(&cfg), 2);
     assert!(err.contains("cloth_colour"), "{err}");
+    // Non-finite scene numbers, from a flag or the TOML, are named.
+    let err = stderr_of(
+        wipinch().args(["scene", "--out"]).arg(d.join("y")).args(["--cloth-rotation-deg", "nan"]),
+        2,
+    );
+    assert!(err.contains("cloth_rotation_deg") && err.contains("NaN"), "{err}");
+    std::fs::write(&cfg, "cloth_centre_m = [0.0, inf]\n").unwrap();
+    let err =
+        stderr_of(wipinch().args(["scene", "--out"]).arg(d.join("z")).arg("--config").arg(&cfg), 2);
+    assert!(err.contains("cloth_centre_m"), "{err}");
 }
 
 #[test]
