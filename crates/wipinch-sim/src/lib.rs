@@ -1,0 +1,39 @@
+//! # wipinch-sim
+//!
+//! A planar (x–z) simulator of a fabric strip on a table, pressed and dragged by two rigid flat
+//! finger pads: does a wrinkle form under wiping deformation, and does it keep standing after
+//! release (SPEC §2, §4)?
+//!
+//! - The strip is a discrete elastic rod ([`rod`]): nearly inextensible, bending from the
+//!   turning angle at each interior node, gravity, lumped masses.
+//! - Each time step is a backward-Euler energy minimisation ([`solver`]) solved by Newton with
+//!   a line search on a hand-written banded LDLᵀ ([`linalg::banded`]).
+//! - Contact is hard (bounds on single degrees of freedom) and friction is exact Coulomb
+//!   friction by an active-set stick/slip/separation loop per node ([`world`]): a node in stick
+//!   does not move relative to its surface at all.
+//! - [`trial`] runs the paper's press → wipe → release → settle sequence with adaptive steps.
+//!
+//! ```no_run
+//! use wipinch_sim::{Scenario, SimParams, run_outcome};
+//! let mut scenario = Scenario::default(); // the paper's handkerchief, L = 6 cm, l = 3 cm
+//! scenario.strip.segment_length_mm = 2.0;
+//! let outcome = run_outcome(&scenario, &SimParams::default())?;
+//! assert!(outcome.formed && outcome.stands);
+//! # Ok::<(), wipinch_sim::Error>(())
+//! ```
+#![warn(missing_docs)]
+// Numeric kernels index several arrays by the same degree of freedom; index loops read clearer.
+#![allow(clippy::needless_range_loop)]
+
+mod error;
+pub mod linalg;
+pub mod rod;
+pub mod scenario;
+pub(crate) mod solver;
+pub mod trial;
+pub mod world;
+
+pub use error::Error;
+pub use scenario::{Control, FabricSpec, InlineFabric, Scenario, SimParams};
+pub use trial::{Frame, FramePad, Outcome, Phase, Run, run, run_outcome};
+pub use world::{ContactState, Floor, Pad, PadPose, StepSettings, World};

@@ -1,0 +1,250 @@
+//! A symmetric banded matrix stored by its lower band, with an in-place LDLᵀ factorisation.
+//!
+//! With degrees of freedom ordered `x0, z0, x1, z1, …` a discrete rod whose energy couples three
+//! consecutive nodes has half-bandwidth 5, so factor and solve cost O(n·p²).
+
+/// A symmetric `n × n` matrix with entries only where `|i − j| ≤ p`, stored row by row as the
+/// lower band: row `i` holds columns `i − p ..= i`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Banded {
+    n: usize,
+    p: usize,
+    data: Vec<f64>,
+}
+
+/// The factorisation met a pivot that is not clearly positive: the matrix is not positive
+/// definite (or is numerically singular).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("matrix is not positive definite: pivot {pivot:e} at row {row}")]
+pub struct NotPositiveDefinite {
+    /// Row of the failed pivot.
+    pub row: usize,
+    /// The pivot value.
+    pub pivot: f64,
+}
+
+impl Banded {
+    /// A zero matrix of size `n` and half-bandwidth `p`.
+    pub fn zeros(n: usize, p: usize) -> Self {
+        Self { n, p, data: vec![0.0; n * (p + 1)] }
+    }
+
+    /// Size of the matrix.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Half-bandwidth.
+    pub fn bandwidth(&self) -> usize {
+        self.p
+    }
+
+    /// Sets every entry to zero.
+    pub fn clear(&mut self) {
+        self.data.fill(0.0);
+    }
+
+    fn idx(&self, i: usize, j: usize) -> usize {
+        debug_assert!(j <= i && i - j <= self.p && i < self.n);
+        i * (self.p + 1) + (j + self.p - i)
+    }
+
+    /// Entry `(i, j)` (either triangle); zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j > self.p { 0.0 } else { self.data[self.idx(i, j)] }
+    }
+
+    /// Adds `v` to entry `(i, j)` and, by symmetry, `(j, i)`.
+    ///
+    /// # Panics
+    /// If `(i, j)` lies outside the band.
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        assert!(i - j <= self.p, "entry ({i}, {j}) outside half-bandwidth {}", self.p);
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+
+    /// Replaces row and column `i` by those of the identity (used to eliminate a fixed degree
+    /// of freedom without leaving the band).
+    pub fn set_identity_row(&mut self, i: usize) {
+        let lo = i.saturating_sub(self.p);
+        for j in lo..i {
+            let k = self.idx(i, j);
+            self.data[k] = 0.0;
+        }
+        for r in i + 1..(i + self.p + 1).min(self.n) {
+            let k = self.idx(r, i);
+            self.data[k] = 0.0;
+        }
+        let k = self.idx(i, i);
+        self.data[k] = 1.0;
+    }
+
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        for i in 0..self.n {
+            for j in i.saturating_sub(self.p)..=i {
+                let a = self.data[self.idx(i, j)];
+                y[i] += a * x[j];
+                if j != i {
+                    y[j] += a * x[i];
+                }
+            }
+        }
+        y
+    }
+
+    /// Factorises in place into `L D Lᵀ` (unit lower `L` in the strict lower band, `D` on the
+    /// diagonal). Fails at the first pivot `≤ rel_tol ×` the largest diagonal entry seen so far.
+    pub fn factor_ldlt(&mut self, rel_tol: f64) -> Result<(), NotPositiveDefinite> {
+        let (n, p) = (self.n, self.p);
+        let mut scale = 0.0_f64;
+        for j in 0..n {
+            let jlo = j.saturating_sub(p);
+            // d_j = a_jj − Σ_k L_jk² d_k
+            let mut d = self.data[self.idx(j, j)];
+            scale = scale.max(d.abs());
+            for k in jlo..j {
+                let l = self.data[self.idx(j, k)];
+                d -= l * l * self.data[self.idx(k, k)];
+            }
+            if d.is_nan() || d <= rel_tol * scale {
+                return Err(NotPositiveDefinite { row: j, pivot: d });
+            }
+            let jj = self.idx(j, j);
+            self.data[jj] = d;
+            for i in j + 1..(j + p + 1).min(n) {
+                let ilo = i.saturating_sub(p);
+                let mut s = self.data[self.idx(i, j)];
+                for k in ilo.max(jlo)..j {
+                    s -= self.data[self.idx(i, k)]
+                        * self.data[self.idx(j, k)]
+                        * self.data[self.idx(k, k)];
+                }
+                let ij = self.idx(i, j);
+                self.data[ij] = s / d;
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `A x = b` in place with a matrix already factorised by [`Banded::factor_ldlt`].
+    pub fn solve_factored(&self, b: &mut [f64]) {
+        let (n, p) = (self.n, self.p);
+        for i in 0..n {
+            let mut s = b[i];
+            for k in i.saturating_sub(p)..i {
+                s -= self.data[self.idx(i, k)] * b[k];
+            }
+            b[i] = s;
+        }
+        for (i, bi) in b.iter_mut().enumerate() {
+            *bi /= self.data[self.idx(i, i)];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for r in i + 1..(i + p + 1).min(n) {
+                s -= self.data[self.idx(r, i)] * b[r];
+            }
+            b[i] = s;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Dense Gaussian elimination with partial pivoting: the independent reference.
+    fn dense_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for c in 0..n {
+            let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
+            a.swap(c, piv);
+            b.swap(c, piv);
+            for r in c + 1..n {
+                let f = a[r][c] / a[c][c];
+                for k in c..n {
+                    a[r][k] -= f * a[c][k];
+                }
+                b[r] -= f * b[c];
+            }
+        }
+        let mut x = vec![0.0; n];
+        for r in (0..n).rev() {
+            let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
+            x[r] = (b[r] - s) / a[r][r];
+        }
+        x
+    }
+
+    proptest! {
+        #[test]
+        fn banded_ldlt_matches_dense_solve(
+            n in 1usize..40,
+            p in 0usize..7,
+            vals in prop::collection::vec(-1.0f64..1.0, 40 * 8),
+            rhs in prop::collection::vec(-1.0f64..1.0, 40),
+        ) {
+            // A = B Bᵀ-like diagonally dominant SPD band matrix.
+            let mut a = Banded::zeros(n, p);
+            let mut dense = vec![vec![0.0; n]; n];
+            for i in 0..n {
+                for j in i.saturating_sub(p)..i {
+                    let v = vals[i * 8 + (i - j)];
+                    a.add(i, j, v);
+                    dense[i][j] += v;
+                    dense[j][i] += v;
+                }
+            }
+            for i in 0..n {
+                let d = 1.0 + (0..n).map(|j| dense[i][j].abs()).sum::<f64>();
+                a.add(i, i, d);
+                dense[i][i] += d;
+            }
+            let b = rhs[..n].to_vec();
+            let reference = dense_solve(dense, b.clone());
+            let y = a.mul_vec(&reference);
+            for i in 0..n {
+                prop_assert!((y[i] - b[i]).abs() < 1e-12);
+            }
+            let mut x = b;
+            a.factor_ldlt(1e-14).unwrap();
+            a.solve_factored(&mut x);
+            for i in 0..n {
+                prop_assert!((x[i] - reference[i]).abs() < 1e-12, "{} vs {}", x[i], reference[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn indefinite_matrix_is_reported() {
+        let mut a = Banded::zeros(3, 1);
+        a.add(0, 0, 1.0);
+        a.add(1, 0, 2.0);
+        a.add(1, 1, 1.0);
+        a.add(2, 2, 1.0);
+        let err = a.factor_ldlt(1e-14).unwrap_err();
+        assert_eq!(err.row, 1);
+        assert!(err.pivot < 0.0);
+    }
+
+    #[test]
+    fn identity_row_keeps_other_entries() {
+        let mut a = Banded::zeros(3, 2);
+        for i in 0..3 {
+            for j in 0..=i {
+                a.add(i, j, 1.0 + (i + j) as f64);
+            }
+        }
+        a.set_identity_row(1);
+        assert_eq!(a.get(1, 1), 1.0);
+        assert_eq!(a.get(1, 0), 0.0);
+        assert_eq!(a.get(2, 1), 0.0);
+        assert_eq!(a.get(2, 0), 3.0);
+    }
+}

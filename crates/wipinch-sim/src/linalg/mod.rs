@@ -1,0 +1,5 @@
+//! Linear algebra for the step solver: a symmetric banded matrix and its LDLᵀ factorisation.
+
+pub mod banded;
+
+pub use banded::{Banded, NotPositiveDefinite};

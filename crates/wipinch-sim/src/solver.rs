@@ -1,0 +1,295 @@
+//! One constrained minimisation: Newton's method with a backtracking line search on the step
+//! potential, fixed degrees of freedom eliminated in the banded system, and one-sided bounds on
+//! vertical degrees of freedom handled as blocking constraints (a bound that stops the line
+//! search becomes active and fixes its degree of freedom at the bound).
+//!
+//! The potential is the backward-Euler incremental potential
+//! `Φ(q) = Σ m_k |q_k − q̃_k|² / (2h²) + E_elastic(q) + Σ m_k g z_k − f_ext · q`,
+//! whose minimiser is the implicit-Euler step `M (q − q̃)/h² = f(q)` with `q̃ = q_n + h v_n`;
+//! without inertia it is the static equilibrium.
+
+use crate::linalg::Banded;
+use crate::rod::{BANDWIDTH, Rod};
+
+/// Which vertical bound of a node is active (its `z` is fixed at that bound).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum ZBound {
+    /// No bound active.
+    #[default]
+    Free,
+    /// At the floor (lower bound).
+    Lower,
+    /// At a pad face (upper bound).
+    Upper,
+}
+
+/// Newton settings (a subset of [`crate::SimParams`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NewtonSettings {
+    pub(crate) max_iterations: usize,
+    pub(crate) force_tol_n: f64,
+}
+
+/// Why a minimisation failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum NewtonFailure {
+    /// The residual force stayed above tolerance.
+    NotConverged { residual_n: f64 },
+    /// A non-finite value appeared.
+    NonFinite,
+}
+
+/// The data of one minimisation; buffers are reused between calls.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    /// `1/h²` and the inertial target `q̃`; `None` for a static solve.
+    pub(crate) inertia: Option<(f64, Vec<f64>)>,
+    pub(crate) gravity_m_s2: f64,
+    /// Constant external force per degree of freedom [N].
+    pub(crate) ext_n: Vec<f64>,
+    /// Degrees of freedom held at their current value.
+    pub(crate) fixed: Vec<bool>,
+    /// Per node: lower and upper bound on `z` [m] (±∞ when absent).
+    pub(crate) lower_m: Vec<f64>,
+    pub(crate) upper_m: Vec<f64>,
+    /// Per node: which bound is active.
+    pub(crate) active: Vec<ZBound>,
+    /// Per node: smoothed friction terms `(anchor x [m], weight μλ [N])`, each adding
+    /// `μλ · huber(x − anchor)` with corner width [`Problem::smoothing_m`]; empty for an exact pass.
+    pub(crate) smoothed: Vec<Vec<(f64, f64)>>,
+    /// Corner width of the smoothed friction [m].
+    pub(crate) smoothing_m: f64,
+    hess: Banded,
+    backup: Banded,
+    grad: Vec<f64>,
+    dir: Vec<f64>,
+    trial: Vec<f64>,
+}
+
+impl Problem {
+    pub(crate) fn new(nodes: usize) -> Self {
+        let n = 2 * nodes;
+        Self {
+            inertia: None,
+            gravity_m_s2: 0.0,
+            ext_n: vec![0.0; n],
+            fixed: vec![false; n],
+            lower_m: vec![f64::NEG_INFINITY; nodes],
+            upper_m: vec![f64::INFINITY; nodes],
+            active: vec![ZBound::Free; nodes],
+            smoothed: vec![Vec::new(); nodes],
+            smoothing_m: 1e-8,
+            hess: Banded::zeros(n, BANDWIDTH),
+            backup: Banded::zeros(n, BANDWIDTH),
+            grad: vec![0.0; n],
+            dir: vec![0.0; n],
+            trial: vec![0.0; n],
+        }
+    }
+
+    fn is_free(&self, i: usize) -> bool {
+        !(self.fixed[i] || i % 2 == 1 && self.active[i / 2] != ZBound::Free)
+    }
+
+    /// The step potential Φ(q) [J].
+    pub(crate) fn potential(&self, rod: &Rod, q: &[f64]) -> f64 {
+        let mut e = rod.elastic_energy(q);
+        for (k, &m) in rod.node_masses_kg.iter().enumerate() {
+            e += m * self.gravity_m_s2 * q[2 * k + 1];
+        }
+        e -= self.ext_n.iter().zip(q).map(|(f, x)| f * x).sum::<f64>();
+        let eps = self.smoothing_m;
+        for (k, terms) in self.smoothed.iter().enumerate() {
+            for &(a, w) in terms {
+                let u = (q[2 * k] - a).abs();
+                e += w * if u <= eps { 0.5 * u * u / eps } else { u - 0.5 * eps };
+            }
+        }
+        if let Some((inv_h2, target)) = &self.inertia {
+            for (k, &m) in rod.node_masses_kg.iter().enumerate() {
+                let dx = q[2 * k] - target[2 * k];
+                let dz = q[2 * k + 1] - target[2 * k + 1];
+                e += 0.5 * m * inv_h2 * (dx * dx + dz * dz);
+            }
+        }
+        e
+    }
+
+    /// ∇Φ(q) into `grad` and, if asked, ∇²Φ(q) into the internal Hessian.
+    fn derivatives(&mut self, rod: &Rod, q: &[f64], with_hessian: bool) {
+        self.grad.fill(0.0);
+        if with_hessian {
+            self.hess.clear();
+        }
+        let hess = if with_hessian { Some(&mut self.hess) } else { None };
+        rod.add_elastic_derivatives(q, &mut self.grad, hess);
+        for (k, &m) in rod.node_masses_kg.iter().enumerate() {
+            self.grad[2 * k + 1] += m * self.gravity_m_s2;
+        }
+        for (g, f) in self.grad.iter_mut().zip(&self.ext_n) {
+            *g -= f;
+        }
+        let eps = self.smoothing_m;
+        for (k, terms) in self.smoothed.iter().enumerate() {
+            for &(a, w) in terms {
+                let u = q[2 * k] - a;
+                if u.abs() <= eps {
+                    self.grad[2 * k] += w * u / eps;
+                    if with_hessian {
+                        self.hess.add(2 * k, 2 * k, w / eps);
+                    }
+                } else {
+                    self.grad[2 * k] += w * u.signum();
+                }
+            }
+        }
+        if let Some((inv_h2, target)) = &self.inertia {
+            for (k, &m) in rod.node_masses_kg.iter().enumerate() {
+                for a in 0..2 {
+                    let i = 2 * k + a;
+                    self.grad[i] += m * inv_h2 * (q[i] - target[i]);
+                    if with_hessian {
+                        self.hess.add(i, i, m * inv_h2);
+                    }
+                }
+            }
+        }
+    }
+
+    /// ∇Φ(q): at a solution, the entries of fixed degrees of freedom are the constraint forces
+    /// that hold them [N].
+    pub(crate) fn gradient(&mut self, rod: &Rod, q: &[f64]) -> &[f64] {
+        self.derivatives(rod, q, false);
+        &self.grad
+    }
+
+    /// Minimises Φ over the free degrees of freedom starting from `q` (which must satisfy the
+    /// fixed values and active bounds). Returns the number of Newton iterations.
+    pub(crate) fn minimize(
+        &mut self,
+        rod: &Rod,
+        q: &mut [f64],
+        settings: NewtonSettings,
+    ) -> Result<usize, NewtonFailure> {
+        let n = q.len();
+        let mut residual = f64::INFINITY;
+        for it in 0..settings.max_iterations {
+            self.derivatives(rod, q, true);
+            residual =
+                (0..n).filter(|&i| self.is_free(i)).fold(0.0, |r, i| r.max(self.grad[i].abs()));
+            if !residual.is_finite() {
+                return Err(NewtonFailure::NonFinite);
+            }
+            if residual <= settings.force_tol_n {
+                return Ok(it);
+            }
+            for i in 0..n {
+                if self.is_free(i) {
+                    self.dir[i] = -self.grad[i];
+                } else {
+                    self.dir[i] = 0.0;
+                    self.hess.set_identity_row(i);
+                }
+            }
+            self.factor_with_shift()?;
+            self.hess.solve_factored(&mut self.dir);
+            // A Newton correction below 1e-15 m is round-off: the residual cannot improve.
+            if self.dir.iter().all(|d| d.abs() < 1e-15) && residual <= 1e3 * settings.force_tol_n {
+                return Ok(it);
+            }
+            // Blocking bounds along the direction.
+            let mut alpha_max = 1.0_f64;
+            let mut blocker: Option<(usize, ZBound)> = None;
+            for k in 0..n / 2 {
+                if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
+                    continue;
+                }
+                let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
+                if dz < 0.0 && self.lower_m[k].is_finite() {
+                    let a = ((self.lower_m[k] - z) / dz).max(0.0);
+                    if a < alpha_max {
+                        alpha_max = a;
+                        blocker = Some((k, ZBound::Lower));
+                    }
+                } else if dz > 0.0 && self.upper_m[k].is_finite() {
+                    let a = ((self.upper_m[k] - z) / dz).max(0.0);
+                    if a < alpha_max {
+                        alpha_max = a;
+                        blocker = Some((k, ZBound::Upper));
+                    }
+                }
+            }
+            let phi0 = self.potential(rod, q);
+            let slope: f64 = (0..n).map(|i| self.grad[i] * self.dir[i]).sum();
+            let mut alpha = alpha_max;
+            let mut accepted = false;
+            if blocker.is_some() && alpha_max < 1e-6 {
+                // Already (almost) at the bound: step onto it and activate it.
+                for i in 0..n {
+                    self.trial[i] = q[i] + alpha * self.dir[i];
+                }
+                accepted = true;
+            }
+            for _ in 0..40 {
+                if accepted {
+                    break;
+                }
+                for i in 0..n {
+                    self.trial[i] = q[i] + alpha * self.dir[i];
+                }
+                let phi = self.potential(rod, &self.trial);
+                if !phi.is_finite() {
+                    return Err(NewtonFailure::NonFinite);
+                }
+                if phi <= phi0 + 1e-4 * alpha * slope + 1e-13 * phi0.abs() {
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // No decrease possible: only round-off is left if the residual is small.
+                if residual <= 1e3 * settings.force_tol_n {
+                    return Ok(it);
+                }
+                return Err(NewtonFailure::NotConverged { residual_n: residual });
+            }
+            q.copy_from_slice(&self.trial);
+            if let Some((k, b)) = blocker.filter(|_| alpha == alpha_max) {
+                self.active[k] = b;
+            }
+            // Snap active bounds and clip round-off overshoot of the free ones.
+            for k in 0..n / 2 {
+                let z = &mut q[2 * k + 1];
+                match self.active[k] {
+                    ZBound::Lower => *z = self.lower_m[k],
+                    ZBound::Upper => *z = self.upper_m[k],
+                    ZBound::Free => *z = z.max(self.lower_m[k]).min(self.upper_m[k]),
+                }
+            }
+        }
+        Err(NewtonFailure::NotConverged { residual_n: residual })
+    }
+
+    /// Factorises the Hessian; if it is not positive definite, adds a growing diagonal shift to
+    /// the free degrees of freedom (Levenberg–Marquardt) until it is.
+    fn factor_with_shift(&mut self) -> Result<(), NewtonFailure> {
+        let n = self.hess.n();
+        let scale = (0..n).fold(0.0_f64, |s, i| s.max(self.hess.get(i, i).abs())).max(1e-300);
+        self.backup.clone_from(&self.hess);
+        let mut shift = 0.0;
+        for _ in 0..30 {
+            if self.hess.factor_ldlt(1e-14).is_ok() {
+                return Ok(());
+            }
+            shift = if shift == 0.0 { 1e-10 * scale } else { shift * 10.0 };
+            self.hess.clone_from(&self.backup);
+            for i in 0..n {
+                if self.is_free(i) {
+                    self.hess.add(i, i, shift);
+                }
+            }
+        }
+        Err(NewtonFailure::NonFinite)
+    }
+}

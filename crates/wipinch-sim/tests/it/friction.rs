@@ -1,0 +1,57 @@
+//! Exact static friction: a strip pulled below the friction limit does not creep; above it, it
+//! slides with the Coulomb acceleration.
+
+use crate::{G, Q, settings, straight};
+use wipinch_sim::Floor;
+
+fn pulled_strip(factor: f64, mu: f64) -> wipinch_sim::World {
+    let (segments, len) = (50, 0.05);
+    let mut w = straight(segments, len, Q, 1.5e-4);
+    w.floor = Some(Floor { mu_static: mu, mu_kinetic: mu });
+    let weight = Q * len;
+    w.loads_n[2 * segments] = factor * mu * weight;
+    w
+}
+
+#[test]
+fn static_hold_below_the_friction_limit_has_no_creep() {
+    let mu = 1.07;
+    let mut w = pulled_strip(0.95, mu);
+    let s = settings(60);
+    let mut at_one_second = None;
+    for step in 1..=1000 {
+        w.step(0.01, &[], &s).expect("step converges");
+        if step == 100 {
+            at_one_second = Some(w.q.clone());
+        }
+    }
+    let q1 = at_one_second.unwrap();
+    let drift = w.q.iter().zip(&q1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(drift <= 1e-6, "drift from 1 s to 10 s: {drift} m");
+    assert!(w.min_gap_m() >= -1e-9);
+}
+
+#[test]
+fn sliding_above_the_limit_accelerates_at_the_coulomb_rate() {
+    let mu = 1.07;
+    let mut w = pulled_strip(1.05, mu);
+    let s = settings(60);
+    let mass: f64 = w.rod.node_masses_kg.iter().sum();
+    let weight = mass * G;
+    let f = 1.05 * mu * weight;
+    let expected = (f - mu * weight) / mass;
+    let v_cm = |w: &wipinch_sim::World| {
+        w.rod.node_masses_kg.iter().enumerate().map(|(k, m)| m * w.v[2 * k]).sum::<f64>() / mass
+    };
+    let h = 0.002;
+    for _ in 0..250 {
+        w.step(h, &[], &s).expect("step converges");
+    }
+    let v0 = v_cm(&w);
+    for _ in 0..250 {
+        w.step(h, &[], &s).expect("step converges");
+    }
+    let a = (v_cm(&w) - v0) / (250.0 * h);
+    assert!((a / expected - 1.0).abs() < 0.01, "a = {a} vs {expected}");
+    assert!(w.min_gap_m() >= -1e-9);
+}

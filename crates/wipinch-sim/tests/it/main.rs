@@ -1,0 +1,26 @@
+//! Integration tests of wipinch-sim: each physics check against an independent reference
+//! computed in the test (closed forms, elliptic integrals, a shooting solution).
+
+mod friction;
+mod statics;
+mod trial;
+
+use wipinch_sim::rod::Rod;
+use wipinch_sim::{StepSettings, World};
+
+/// The handkerchief strip (SPEC §3): EI = K′·w [N·m²] and weight per length q = ρ·w [N/m].
+pub(crate) const EI: f64 = 0.043 * 3.0 * 9.80665e-3 * 1e-4;
+pub(crate) const Q: f64 = 0.010 * 3.0 * 9.80665e-3 * 1e2;
+pub(crate) const G: f64 = 9.80665;
+
+pub(crate) fn settings(max_newton_iterations: usize) -> StepSettings {
+    StepSettings { max_newton_iterations, force_tol_n: 1e-11, max_passes: 60 }
+}
+
+/// A straight strip of `segments` segments from `x0` along +x at height `z`.
+pub(crate) fn straight(segments: usize, length_m: f64, weight_per_len: f64, z: f64) -> World {
+    let rod = Rod::uniform(segments, length_m, weight_per_len / G, EI, 500.0);
+    let ds = length_m / segments as f64;
+    let q = (0..=segments).flat_map(|k| [k as f64 * ds, z]).collect();
+    World::new(rod, q, 3e-4, G)
+}
