@@ -19,6 +19,8 @@ pub(crate) enum Command {
     Fabrics(FabricsArgs),
     /// Can this fabric be pinched with this hand? The paper's Eqs. 6–17 with margins.
     Analyze(AnalyzeArgs),
+    /// Simulate the pinch trial (press, wipe, release, settle): does a wrinkle form and stand?
+    Simulate(SimulateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -76,4 +78,31 @@ pub(crate) struct AnalyzeArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    /// Scenario TOML (schema: crates/wipinch-sim/scenarios/default.toml); default: the paper's.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub(crate) scenario: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) fabric: FabricArgs,
+    /// Override the strip length L_e (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) strip_length: Option<Cm>,
+    /// Override the pinch length L, the initial pad distance (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) pinch_length: Option<Cm>,
+    /// Override the travel L − l of the moving finger (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) finger_travel: Option<Cm>,
+    /// Override the segment length of the discretisation (mm | cm | m).
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) segment_length: Option<Cm>,
+    /// Print one JSON object (the outcome) instead of a summary.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write the full run (scenario, outcome, frames every 0.02 s) as JSON to this file.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) out: Option<PathBuf>,
 }

@@ -3,6 +3,7 @@
 
 mod analyze;
 mod fabrics;
+mod simulate;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs};
@@ -14,6 +15,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }
 

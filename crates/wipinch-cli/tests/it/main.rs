@@ -1,1 +1,2 @@
 mod analyze;
+mod simulate;
