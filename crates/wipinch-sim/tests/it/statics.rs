@@ -85,6 +85,7 @@ fn euler_critical_load_clamped_clamped_n100() {
     let p_cr = 4.0 * PI * PI * EI / (l_eff * l_eff);
     let (ratio, _) = elastica_reference(0.999);
     assert!(ratio < 1.001, "d/L = 0.999 is just past buckling");
+    eprintln!("Euler N=100: P/P_cr = {:.6}", p / p_cr);
     assert!((p / p_cr - 1.0).abs() < 5e-3, "P/P_cr = {}", p / p_cr);
 }
 
@@ -94,6 +95,11 @@ fn post_buckled_elastica_load_and_rise_n200() {
         let (p, h, l_eff) = clamped_clamped(200, d);
         let p_cr = 4.0 * PI * PI * EI / (l_eff * l_eff);
         let (ratio, rise) = elastica_reference(d);
+        eprintln!(
+            "elastica d/L {d:.4}: P/P_cr {:.5} (exact {ratio:.5}), h/L {:.5} (exact {rise:.5})",
+            p / p_cr,
+            h / l_eff
+        );
         assert!((p / p_cr / ratio - 1.0).abs() < 5e-3, "d/L {d}: P/P_cr {} vs {ratio}", p / p_cr);
         assert!((h / l_eff / rise - 1.0).abs() < 5e-3, "d/L {d}: h/L {} vs {rise}", h / l_eff);
     }
@@ -158,6 +164,7 @@ fn heavy_cantilever_tip_deflection() {
         w.solve_static(&settings(300)).expect("cantilever converges");
         let (z_ref, x_ref) = heavy_cantilever(overhang);
         let drop = -w.q[2 * segments + 1];
+        eprintln!("cantilever {overhang}c: drop {:.6e} m vs shooting {:.6e} m", drop, z_ref * c);
         assert!(
             (drop / (z_ref * c) - 1.0).abs() < 5e-3,
             "ℓ = {overhang}c: drop {drop} vs {}",
@@ -191,6 +198,7 @@ fn lift_off_length_with_clamped_horizontal_end() {
     let lift_off_x = 0.5 * (w.q[2 * last_contact] + w.q[2 * last_contact + 2]);
     let a = w.q[2 * segments] - 0.5 * ds - lift_off_x;
     let a_ref = (72.0 * EI * lift / Q).powf(0.25);
+    eprintln!("lift-off: a = {a:.5e} m vs (72 EI h/q)^(1/4) = {a_ref:.5e} m");
     assert!(lift / a_ref <= 0.05, "linear theory needs h/a ≤ 0.05");
     assert!((a / a_ref - 1.0).abs() < 0.02, "detached length {a} vs {a_ref}");
     let _ = G;

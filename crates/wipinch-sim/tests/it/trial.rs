@@ -10,13 +10,6 @@ fn scenario(segment_mm: f64, strip_cm: f64) -> Scenario {
     s
 }
 
-#[test]
-fn default_scenario_forms_a_wrinkle_that_stands() {
-    let long = run_outcome(&scenario(2.0, 20.0), &SimParams::default()).unwrap();
-    assert!(long.formed && long.stands, "{long:?}");
-    assert!(long.min_gap_m >= -1e-9 && long.max_strain <= 1e-4, "{long:?}");
-}
-
 /// Validation 9b. Known problem: in the simulator the released wrinkle of a 10 cm strip peels
 /// up the cloth that was under the pads into a wide, low-thrust arch and keeps standing, where
 /// Eq. 15 (L_e ≥ 14.8 cm) and the issue expect a collapse. Kept, ignored, until resolved.
@@ -38,5 +31,28 @@ fn same_scenario_gives_bit_identical_runs() {
     assert!(a.frames.len() > 10);
     for f in &a.frames {
         assert!(f.nodes_m.iter().flatten().all(|v| v.is_finite()));
+    }
+}
+
+/// Validation 7 at test-suite cost: halving the segment length (2 mm → 1 mm) changes the
+/// post-release peak height of the default scenario by less than 1 %. (1 mm → 0.5 mm is
+/// measured by `wipinch simulate --segment-length 0.5mm`; see the crate notes.)
+#[test]
+fn halving_the_segment_length_changes_the_peak_height_below_one_percent() {
+    let params = SimParams::default();
+    let coarse = run_outcome(&scenario(2.0, 20.0), &params).unwrap();
+    let fine = run_outcome(&scenario(1.0, 20.0), &params).unwrap();
+    let change = (coarse.peak_height_after_mm / fine.peak_height_after_mm - 1.0).abs();
+    assert!(
+        change < 0.01,
+        "{} mm vs {} mm",
+        coarse.peak_height_after_mm,
+        fine.peak_height_after_mm
+    );
+    // Validations 6 and 9a: the default scenario (1 mm) forms a wrinkle that stands, with no
+    // penetration and strain ≤ 1e-4.
+    for o in [&coarse, &fine] {
+        assert!(o.formed && o.stands, "{o:?}");
+        assert!(o.min_gap_m >= -1e-9 && o.max_strain <= 1e-4, "{o:?}");
     }
 }
