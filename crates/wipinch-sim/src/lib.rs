@@ -13,6 +13,10 @@
 //!   does not move relative to its surface at all.
 //! - [`trial`] runs the paper's press → wipe → release → settle sequence with adaptive steps.
 //!
+//! Known limitations: no self-contact of the strip and no finger bodies (only the flat pad
+//! faces); bending is elastic (no KES hysteresis); the release phase, where the wrinkle's feet
+//! peel off the rising pads, needs many small steps (see the benchmark `full_trial`).
+//!
 //! ```no_run
 //! use wipinch_sim::{Scenario, SimParams, run_outcome};
 //! let mut scenario = Scenario::default(); // the paper's handkerchief, L = 6 cm, l = 3 cm

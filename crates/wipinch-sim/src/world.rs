@@ -9,7 +9,12 @@
 //! a slipping node feels the constant force `−μ_k λ_n sign(slip)`. After each solve the states
 //! are checked (stick force outside the cone → slip; slip reversed → stick; floor or pad
 //! pulling → separate; bound reached → contact) and the step is solved again until nothing
-//! changes. Normal forces of slipping contacts are lagged by one pass.
+//! changes. Two devices keep the number of passes small: when a stuck node breaks loose, the
+//! stuck nodes beyond it are released as far as their cumulative friction cannot absorb its
+//! excess force (a nearly inextensible strip passes the load on), and when the first pass finds
+//! changes, one pass with Huber-rounded friction (corner 1e-8 m) predicts the stick/slip set of
+//! the whole strip at once. Both only propose states; the exact pass that follows checks them.
+//! Normal forces used by slip forces are re-solved for up to three passes, then lagged by one.
 //!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
