@@ -6,6 +6,7 @@ mod classify;
 mod detect;
 mod fabrics;
 mod scene;
+mod simulate;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs};
@@ -20,6 +21,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Classify(a) => classify::run(&a),
         Command::Detect(a) => detect::run(&a),
         Command::Scene(a) => scene::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }
 

@@ -3,6 +3,7 @@
 mod analyze;
 mod classify;
 mod percept;
+mod simulate;
 
 use assert_cmd::Command;
 
