@@ -97,3 +97,42 @@ fn bad_input_exits_2_with_a_message_naming_it() {
         assert!(stderr(&o).contains(name), "{}", stderr(&o));
     }
 }
+
+/// Issue 4: the simulator's default scenario, classified from its `--out` run file, is `static`
+/// while pressing and `wiping-deformation` while wiping. The default press phase lasts 0.2 s, as
+/// long as the default minimum duration, so the test uses D = 0.1 s (5 frames at 0.02 s) to keep
+/// it from being merged as a blip. One frame of slack at each phase boundary: a sample belongs to
+/// the motion that brought it there.
+#[test]
+fn default_simulation_press_is_static_and_wipe_is_wiping_deformation() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run.json");
+    let sim = crate::wipinch().arg("simulate").arg("--out").arg(&run).output().unwrap();
+    assert!(sim.status.success(), "{}", String::from_utf8_lossy(&sim.stderr));
+    let out = crate::wipinch()
+        .arg("classify")
+        .arg(&run)
+        .args(["--min-duration", "0.1s", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let frames: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&run).unwrap()).unwrap();
+    let phases: Vec<&str> =
+        frames["frames"].as_array().unwrap().iter().map(|f| f["phase"].as_str().unwrap()).collect();
+    let mut label = vec![""; phases.len()];
+    for s in v["segments"].as_array().unwrap() {
+        let (a, b) = (s["first_sample"].as_u64().unwrap(), s["end_sample"].as_u64().unwrap());
+        for l in &mut label[a as usize..b as usize] {
+            *l = s["motion"].as_str().unwrap();
+        }
+    }
+    for (phase, expected) in [("press", "static"), ("wipe", "wiping-deformation")] {
+        let idx: Vec<usize> = (0..phases.len()).filter(|&k| phases[k] == phase).collect();
+        assert!(idx.len() >= 5, "{phase}: {} frames", idx.len());
+        for &k in &idx[1..idx.len() - 1] {
+            assert_eq!(label[k], expected, "frame {k} ({phase})");
+        }
+    }
+}
