@@ -21,7 +21,7 @@
 use crate::{EI, G, Q};
 use wipinch_mech::Catalogue;
 use wipinch_mech::equations::required_strip_length;
-use wipinch_sim::{Frame, Scenario, SimParams, run};
+use wipinch_sim::{FabricSpec, Frame, InlineFabric, Scenario, SimParams, run, run_outcome};
 
 /// The handkerchief's floor friction μ2 (SPEC §3; also in the catalogue, checked below).
 const MU2: f64 = 1.07;
@@ -182,8 +182,8 @@ struct Settled {
     excess: f64,
     /// Apex height above the flat strip [m].
     height: f64,
-    /// Largest deviation of any node from the reference profile at the same arc distance
-    /// from the apex [m].
+    /// Largest deviation of any node's height from the reference profile at the same arc
+    /// distance from the apex [m].
     profile_error: f64,
     /// Arc length between the last floor nodes either side of the arch [m].
     detached: f64,
@@ -199,9 +199,12 @@ fn settled(frame: &Frame, seg: f64, half_t: f64, arch: Option<&Arch>) -> Settled
     let right = (apex..n.len()).find(|&k| on_floor(k)).unwrap();
     let strain = |s: usize| (n[s + 1][0] - n[s][0]).hypot(n[s + 1][1] - n[s][1]) / seg - 1.0;
     let ea = SimParams::default().axial_stiffness_n;
+    // The apex need not sit on a node: place it by a parabola through the top three.
+    let [zl, zc, zr] = [n[apex - 1][1], n[apex][1], n[apex + 1][1]];
+    let s_apex = (apex as f64 + 0.5 * (zl - zr) / (zl - 2.0 * zc + zr)) * seg;
     let profile_error = arch.map_or(0.0, |a| {
         (0..n.len())
-            .map(|k| (n[k][1] - half_t - a.height_at(k.abs_diff(apex) as f64 * seg)).abs())
+            .map(|k| (n[k][1] - half_t - a.height_at((k as f64 * seg - s_apex).abs())).abs())
             .fold(0.0, f64::max)
     });
     Settled {
@@ -213,16 +216,25 @@ fn settled(frame: &Frame, seg: f64, half_t: f64, arch: Option<&Arch>) -> Settled
     }
 }
 
-/// Runs the default scenario (2 mm segments) with an `length_cm` strip and checks the settled
-/// wrinkle against the reference arch with the same excess length and the weight-on-feet stand
-/// criterion; returns whether the paper's flat-part-only criterion would let it stand.
-fn simulated_arch_against_reference(length_cm: f64) -> bool {
+/// How a simulated arch compares with the reference.
+struct Comparison {
+    /// |H_sim / H_ref − 1|.
+    thrust_error: f64,
+    /// Largest node height deviation from the reference profile over the reference height.
+    profile_error: f64,
+    /// Whether the paper's flat-part-only criterion (Eq. 13/14) would let it stand.
+    flat_only_holds: bool,
+}
+
+/// Runs the default scenario with an `length_cm` strip and checks the settled wrinkle against
+/// the reference arch with the same excess length and the weight-on-feet stand criterion.
+fn simulated_arch_against_reference(length_cm: f64, segment_mm: f64) -> Comparison {
     let mut sc = Scenario::default();
-    sc.strip.segment_length_mm = 2.0;
+    sc.strip.segment_length_mm = segment_mm;
     sc.strip.length_cm = length_cm;
     let params = SimParams { frame_interval_s: Some(100.0), ..SimParams::default() };
     let r = run(&sc, &params).unwrap();
-    let (seg, half_t) = (2e-3, 0.5 * sc.strip.thickness_mm * 1e-3);
+    let (seg, half_t) = (segment_mm * 1e-3, 0.5 * sc.strip.thickness_mm * 1e-3);
     let frame = r.frames.last().unwrap();
     let first = settled(frame, seg, half_t, None);
     let arch = arch_with_excess(first.excess);
@@ -233,7 +245,7 @@ fn simulated_arch_against_reference(length_cm: f64) -> bool {
     let capacity = MU2 * Q * (arch.a + flat);
     let flat_only = MU2 * Q * flat; // the paper's Eq. 13 with the same thrust
     eprintln!(
-        "L_e {length_cm} cm: sim excess {:.2} mm, height {:.2} mm, detached {:.1} mm, thrust \
+        "L_e {length_cm} cm, {segment_mm} mm segments: sim excess {:.2} mm, height {:.2} mm, detached {:.1} mm, thrust \
          {:.4} gf, profile error {:.3} mm, slips {:.3}/{:.3} mm, stands {} | reference a {:.2} \
          mm (2a {:.1} mm), height {:.2} mm, H {:.4} gf = {:.2} EI/a², flat end {:.1} mm, foot \
          capacity {:.4} gf (flat part only {:.4} gf)",
@@ -254,39 +266,52 @@ fn simulated_arch_against_reference(length_cm: f64) -> bool {
         capacity / G * 1e3,
         flat_only / G * 1e3,
     );
-    // Shape. Halving the segment length changes the simulated peak height by < 1 % (trial.rs),
-    // so the 2 mm discretisation error is about 1 % of the height: allow 2 % for the height and
-    // for every node's deviation from the reference profile.
-    assert!((sim.height / height - 1.0).abs() < 0.02, "{} vs {height}", sim.height);
-    assert!(sim.profile_error < 0.02 * height, "{} m", sim.profile_error);
+    // Shape. Halving the segment length changes the simulated peak height by < 1 % (trial.rs)
+    // and the test below shows the errors against this reference shrinking at second order
+    // (2 → 1 mm: 0.029 → 0.011 mm in profile), so they are the rod's discretisation error:
+    // bound the height by 1 % and every node's height by 0.5 % of it (≥ 4× margin at 2 mm; a
+    // 5 % error in EI, which moves the profile by 1.4 %, fails this).
+    let profile_error = sim.profile_error / height;
+    assert!((sim.height / height - 1.0).abs() < 0.01, "{} vs {height}", sim.height);
+    assert!(profile_error < 0.005, "{profile_error}");
     // Lift-off: within 2 mm of the foot the reference rises only q a (2 mm)³/(6 EI) ≈ 0.01 mm,
     // below what a 2 mm rod resolves, so the last floor nodes may sit up to a segment inside
     // the reference feet on either side.
     assert!((sim.detached - 2.0 * arch.a).abs() <= 2.0 * seg + 1e-9, "{}", sim.detached);
-    // Thrust: the simulator's (from the apex strain, EA = 500 N) is the reference's. 5 %: the
-    // 1 % shape error enters H ∝ EI/a² twice, plus the solver's 1e-9 N residual.
-    assert!((sim.thrust / arch.thrust - 1.0).abs() < 0.05, "{} vs {}", sim.thrust, arch.thrust);
+    // Thrust: the simulator's (from the apex strain, EA = 500 N) is the reference's. 2 %: the
+    // shape error enters H ∝ EI/a² about twice; the solver's 1e-9 N residual is 1e-6 of H.
+    let thrust_error = (sim.thrust / arch.thrust - 1.0).abs();
+    assert!(thrust_error < 0.02, "{} vs {}", sim.thrust, arch.thrust);
     // Stand: the reference foot can hold the thrust iff the simulator says the wrinkle stands
     // (and then the ends barely move: stick, not a slow creep).
     assert!(flat > 0.0, "the arch does not fit in the strip");
     assert_eq!(arch.thrust <= capacity, r.outcome.stands, "{:?}", r.outcome);
     assert!(r.outcome.slip_left_mm.max(r.outcome.slip_right_mm) < 0.1, "{:?}", r.outcome);
-    // What the paper's criterion (Eq. 13/14: flat part only) says with the same thrust.
-    arch.thrust <= flat_only
+    Comparison { thrust_error, profile_error, flat_only_holds: arch.thrust <= flat_only }
 }
 
 #[test]
 fn ten_cm_strip_settles_into_the_heavy_elastica_arch_and_stands_on_its_feet() {
     // The paper's criterion says the opposite: the 5 mm flat ends alone cannot hold H.
-    assert!(!simulated_arch_against_reference(10.0));
+    assert!(!simulated_arch_against_reference(10.0, 2.0).flat_only_holds);
+}
+
+/// The simulator converges to the reference: halving the segment length (2 → 1 mm, 5 s)
+/// shrinks both the thrust and the profile error.
+#[test]
+fn halving_the_segment_length_brings_the_simulated_arch_closer_to_the_reference() {
+    let coarse = simulated_arch_against_reference(10.0, 2.0);
+    let fine = simulated_arch_against_reference(10.0, 1.0);
+    assert!(fine.thrust_error < 0.5 * coarse.thrust_error, "{}", fine.thrust_error);
+    assert!(fine.profile_error < 0.5 * coarse.profile_error, "{}", fine.profile_error);
 }
 
 /// The 20 cm strip: same arch, more friction. 32 s in the dev profile (the release phase
 /// takes 3300 steps), so run on demand; `ten_cm_…` checks the same thing at 0.2 s.
 #[test]
-#[ignore = "slow (32 s): the 20 cm release phase; run with --ignored"]
+#[ignore = "slow (32 s): run with `cargo nextest run --run-ignored all arch`"]
 fn twenty_cm_strip_settles_into_the_same_arch_and_stands() {
-    assert!(simulated_arch_against_reference(20.0));
+    assert!(simulated_arch_against_reference(20.0, 2.0).flat_only_holds);
 }
 
 /// The shortest strip that can hold the arch the wipe makes (L − l = 3 cm of strip taken in),
@@ -323,6 +348,7 @@ fn weight_on_feet_lets_a_much_shorter_strip_stand_than_eq_15() {
         let na = a.a * 1.02;
         a = solve(na, (a.k0 * a.a / na, a.thrust * (a.a / na).powi(2)), STEPS);
     }
+    assert!(family.windows(2).all(|p| p[1].thrust < p[0].thrust), "H falls with a");
     let best = family.iter().min_by(|x, y| need(x).total_cmp(&need(y))).unwrap();
     eprintln!(
         "wiped arch (excess 30 mm): 2a {:.1} mm, H {:.4} gf, needs L_e ≥ {:.1} cm (friction \
@@ -342,4 +368,30 @@ fn weight_on_feet_lets_a_much_shorter_strip_stand_than_eq_15() {
     assert!((eq15 - 0.148).abs() < 5e-4, "{eq15}");
     assert!(wiped_need < 0.10 && 0.10 < eq15, "{wiped_need}");
     assert!(need(best) <= wiped_need);
+}
+
+/// The other direction of "stands iff the feet hold": on a slippery floor (μ2 = 0.6) no arch of
+/// the family that fits in a 10 cm strip (a ≤ 5 cm, H ≥ H(5 cm)) can be held by the whole
+/// half strip's weight, so the simulated wrinkle must collapse.
+#[test]
+fn on_a_floor_too_slippery_for_every_arch_the_ten_cm_wrinkle_collapses() {
+    let (mu2, l_e) = (0.6, 0.10);
+    let mut a = arch_with_excess(0.030);
+    while a.a < 0.5 * l_e {
+        let na = (a.a * 1.02).min(0.5 * l_e);
+        a = solve(na, (a.k0 * a.a / na, a.thrust * (a.a / na).powi(2)), STEPS);
+    }
+    // H falls with a (checked along the way in `weight_on_feet_…`): the least μ2 any fitting
+    // arch needs is that of the one filling the strip.
+    let least_mu2 = 2.0 * a.thrust / (Q * l_e);
+    eprintln!("least μ2 for any arch on a 10 cm strip: {least_mu2:.3}");
+    assert!(mu2 < least_mu2, "{least_mu2}");
+    let mut sc = Scenario::default();
+    sc.strip.segment_length_mm = 2.0;
+    sc.strip.length_cm = l_e * 100.0;
+    let mut f = InlineFabric::from_specimen(&sc.specimen().unwrap());
+    f.mu2_floor = mu2;
+    sc.fabric = FabricSpec::Inline(f);
+    let o = run_outcome(&sc, &SimParams::default()).unwrap();
+    assert!(o.formed && !o.stands && o.peak_height_after_mm < 1.0, "{o:?}");
 }
