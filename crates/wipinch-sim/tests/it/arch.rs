@@ -17,6 +17,14 @@
 //! give tan(ka) = ka, i.e. H = 20.19 EI/a² = 80.8 EI/(2a)². This, not Eq. 11's clamped–clamped
 //! 4π² EI/(2a)², is the weightless limit of a strip that lifts off a floor (its feet have zero
 //! moment); the shooter is checked against it and its closed-form height.
+//!
+//! Findings (handkerchief, 30 mm of strip wiped in): the simulator's settled arch is this
+//! reference's (height, profile, thrust agree to < 1 %, converging at second order in the
+//! segment length), and it stands on a 10 cm strip because the foot carries half the arch's
+//! weight: H ≈ 0.132 gf against μ2 q L_e/2 = 0.161 gf. Eq. 15 (14.8 cm) counts only the flat
+//! parts. The static criterion is necessary, not sufficient: the simulated release (the feet
+//! peeling off the cloth under the pads through narrower, higher-thrust shapes) collapses the
+//! 10 cm wrinkle already at μ2 = 0.95 (static threshold 0.88); measured, not asserted here.
 
 use crate::{EI, G, Q};
 use wipinch_mech::Catalogue;
@@ -25,7 +33,7 @@ use wipinch_sim::{FabricSpec, Frame, InlineFabric, Scenario, SimParams, run, run
 
 /// The handkerchief's floor friction μ2 (SPEC §3; also in the catalogue, checked below).
 const MU2: f64 = 1.07;
-/// RK4 steps over the half arch: the step-halving test shows 1e-9 relative change at 1000.
+/// RK4 steps over the half arch: halving them changes H and the height by < 1e-8 (tested).
 const STEPS: usize = 2000;
 
 /// One equilibrium of the half arch, SI units.
@@ -132,21 +140,27 @@ impl Arch {
     }
 }
 
+/// The family member at half length `a`, from the neighbour `p` (H ∝ 1/a², κ0 ∝ 1/a).
+fn next(p: &Arch, a: f64) -> Arch {
+    solve(a, (p.k0 * p.a / a, p.thrust * (p.a / a).powi(2)), STEPS)
+}
+
+/// The start of the continuation: a = 5 mm, from the linear solution.
+fn small_arch() -> Arch {
+    let (k0, h, _) = linear(0.005);
+    solve(0.005, (k0, h), STEPS)
+}
+
 /// Continuation in a from the linear limit up to the arch whose excess length is `excess`
 /// (then bisection on a between the two bracketing family members).
 fn arch_with_excess(excess: f64) -> Arch {
-    let a0 = 0.005;
-    let (k0, h, _) = linear(a0);
-    let mut prev = solve(a0, (k0, h), STEPS);
-    let next_guess = |p: &Arch, a: f64| (p.k0 * p.a / a, p.thrust * (p.a / a).powi(2));
+    let mut prev = small_arch();
     loop {
-        let a = prev.a * 1.05;
-        let cur = solve(a, next_guess(&prev, a), STEPS);
+        let cur = next(&prev, prev.a * 1.05);
         if cur.excess() >= excess {
             let (mut lo, mut hi) = (prev, cur);
             while hi.a - lo.a > 1e-9 {
-                let mid = 0.5 * (lo.a + hi.a);
-                let m = solve(mid, next_guess(&lo, mid), STEPS);
+                let m = next(&lo, 0.5 * (lo.a + hi.a));
                 if m.excess() < excess { lo = m } else { hi = m }
             }
             return lo;
@@ -245,10 +259,10 @@ fn simulated_arch_against_reference(length_cm: f64, segment_mm: f64) -> Comparis
     let capacity = MU2 * Q * (arch.a + flat);
     let flat_only = MU2 * Q * flat; // the paper's Eq. 13 with the same thrust
     eprintln!(
-        "L_e {length_cm} cm, {segment_mm} mm segments: sim excess {:.2} mm, height {:.2} mm, detached {:.1} mm, thrust \
-         {:.4} gf, profile error {:.3} mm, slips {:.3}/{:.3} mm, stands {} | reference a {:.2} \
-         mm (2a {:.1} mm), height {:.2} mm, H {:.4} gf = {:.2} EI/a², flat end {:.1} mm, foot \
-         capacity {:.4} gf (flat part only {:.4} gf)",
+        "L_e {length_cm} cm, {segment_mm} mm segments: sim excess {:.2} mm, height {:.2} mm, \
+         detached {:.1} mm, thrust {:.4} gf, profile error {:.3} mm, slips {:.3}/{:.3} mm, \
+         stands {} | reference a {:.2} mm (2a {:.1} mm), height {:.2} mm, H {:.4} gf = {:.2} \
+         EI/a², flat end {:.1} mm, foot capacity {:.4} gf (flat part only {:.4} gf)",
         sim.excess * 1e3,
         sim.height * 1e3,
         sim.detached * 1e3,
@@ -334,19 +348,10 @@ fn weight_on_feet_lets_a_much_shorter_strip_stand_than_eq_15() {
     let wiped = arch_with_excess(0.030);
     let wiped_need = need(&wiped);
     // The whole family: friction governs small arches (H ∝ 1/a²), fit governs large ones.
-    let mut family = Vec::new();
-    let mut a = solve(
-        0.005,
-        {
-            let (k, h, _) = linear(0.005);
-            (k, h)
-        },
-        STEPS,
-    );
-    while a.a < 0.06 {
-        family.push(a);
-        let na = a.a * 1.02;
-        a = solve(na, (a.k0 * a.a / na, a.thrust * (a.a / na).powi(2)), STEPS);
+    let mut family = vec![small_arch()];
+    while family.last().unwrap().a < 0.06 {
+        let p = *family.last().unwrap();
+        family.push(next(&p, p.a * 1.02));
     }
     assert!(family.windows(2).all(|p| p[1].thrust < p[0].thrust), "H falls with a");
     let best = family.iter().min_by(|x, y| need(x).total_cmp(&need(y))).unwrap();
@@ -378,8 +383,7 @@ fn on_a_floor_too_slippery_for_every_arch_the_ten_cm_wrinkle_collapses() {
     let (mu2, l_e) = (0.6, 0.10);
     let mut a = arch_with_excess(0.030);
     while a.a < 0.5 * l_e {
-        let na = (a.a * 1.02).min(0.5 * l_e);
-        a = solve(na, (a.k0 * a.a / na, a.thrust * (a.a / na).powi(2)), STEPS);
+        a = next(&a, (a.a * 1.02).min(0.5 * l_e));
     }
     // H falls with a (checked along the way in `weight_on_feet_…`): the least μ2 any fitting
     // arch needs is that of the one filling the strip.
