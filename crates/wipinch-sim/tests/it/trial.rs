@@ -10,11 +10,13 @@ fn scenario(segment_mm: f64, strip_cm: f64) -> Scenario {
     s
 }
 
-/// Validation 9b. Known problem: in the simulator the released wrinkle of a 10 cm strip peels
-/// up the cloth that was under the pads into a wide, low-thrust arch and keeps standing, where
-/// Eq. 15 (L_e ≥ 14.8 cm) and the issue expect a collapse. Kept, ignored, until resolved.
+/// Validation 9b as the issue states it. It does not hold for an elastic strip at μ2 = 1.07: the
+/// released wrinkle peels up the cloth under the pads into a wide arch whose weight rests on its
+/// feet, and the independent heavy-elastica reference in `arch.rs` agrees with the simulator that
+/// it stands (thrust 0.132 gf against a foot capacity of 0.161 gf; Eq. 15 counts only the flat
+/// parts). `arch.rs` tests the collapse at μ2 = 0.6 instead. Kept so the expectation is revisited.
 #[test]
-#[ignore = "known problem: the simulated 10 cm strip keeps standing"]
+#[ignore = "contradicted by the heavy-elastica reference in arch.rs: a 10 cm strip stands at μ2 = 1.07"]
 fn ten_cm_strip_does_not_stand() {
     let short = run_outcome(&scenario(2.0, 10.0), &SimParams::default()).unwrap();
     assert!(!short.stands, "{short:?}");
