@@ -65,7 +65,7 @@ impl Rod {
         let mut e = 0.0;
         for (s, &l0) in self.rest_lengths_m.iter().enumerate() {
             let d = seg(q, s);
-            let len = d[0].hypot(d[1]);
+            let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
             e += 0.5 * self.axial_stiffness_n * (len - l0).powi(2) / l0;
         }
         for k in 1..self.nodes() - 1 {
@@ -87,7 +87,7 @@ impl Rod {
         let ea = self.axial_stiffness_n;
         for (s, &l0) in self.rest_lengths_m.iter().enumerate() {
             let d = seg(q, s);
-            let len = d[0].hypot(d[1]);
+            let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
             let u = [d[0] / len, d[1] / len];
             let f = ea * (len - l0) / l0;
             for a in 0..2 {
@@ -122,7 +122,7 @@ impl Rod {
             if let Some(h) = hess.as_deref_mut() {
                 for i in 0..6 {
                     for j in 0..=i {
-                        h.add(base + i, base + j, kb * dphi[i] * dphi[j]);
+                        h.add_lower(base + i, base + j, kb * dphi[i] * dphi[j]);
                     }
                 }
                 // φ ∇²φ: −H(e_a) on edge k−1, +H(e_b) on edge k.
@@ -166,10 +166,10 @@ fn add_edge_block(h: &mut Banded, s: usize, k: &[[f64; 2]; 2], scale: f64) {
         for b in 0..2 {
             let v = scale * k[a][b];
             if a >= b {
-                h.add(a0 + a, a0 + b, v);
-                h.add(b0 + a, b0 + b, v);
+                h.add_lower(a0 + a, a0 + b, v);
+                h.add_lower(b0 + a, b0 + b, v);
             }
-            h.add(b0 + a, a0 + b, -v);
+            h.add_lower(b0 + a, a0 + b, -v);
         }
     }
 }

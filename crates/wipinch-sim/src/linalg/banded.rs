@@ -66,6 +66,14 @@ impl Banded {
         self.data[k] += v;
     }
 
+    /// Adds `v` to entry `(i, j)` of the lower band (`j ≤ i ≤ j + p`, checked only in debug
+    /// builds) and, by symmetry, `(j, i)`: the unchecked form of [`Banded::add`] for kernels.
+    #[inline]
+    pub fn add_lower(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+
     /// Replaces row and column `i` by those of the identity (used to eliminate a fixed degree
     /// of freedom without leaving the band).
     pub fn set_identity_row(&mut self, i: usize) {
@@ -100,56 +108,62 @@ impl Banded {
     /// Factorises in place into `L D Lᵀ` (unit lower `L` in the strict lower band, `D` on the
     /// diagonal). Fails at the first pivot `≤ rel_tol ×` the largest diagonal entry seen so far.
     pub fn factor_ldlt(&mut self, rel_tol: f64) -> Result<(), NotPositiveDefinite> {
-        let (n, p) = (self.n, self.p);
+        let (n, w) = (self.n, self.p + 1);
+        let p = self.p;
+        // Row by row: with u_k = L_ik d_k, L_ij d_j = a_ij − Σ_{k<j} u_k L_jk and
+        // d_i = a_ii − Σ_{k<i} u_k L_ik (k over the band of row i).
+        let mut u = vec![0.0; w];
         let mut scale = 0.0_f64;
-        for j in 0..n {
-            let jlo = j.saturating_sub(p);
-            // d_j = a_jj − Σ_k L_jk² d_k
-            let mut d = self.data[self.idx(j, j)];
+        for i in 0..n {
+            let lo = i.saturating_sub(p);
+            let (done, rest) = self.data.split_at_mut(i * w);
+            let row = &mut rest[..w];
+            for j in lo..i {
+                let rj = &done[j * w..(j + 1) * w];
+                // Column k of row j sits at offset k + p − j.
+                let mut s = row[j + p - i];
+                for k in lo..j {
+                    s -= u[k - lo] * rj[k + p - j];
+                }
+                u[j - lo] = s;
+                row[j + p - i] = s / rj[p];
+            }
+            let mut d = row[p];
             scale = scale.max(d.abs());
-            for k in jlo..j {
-                let l = self.data[self.idx(j, k)];
-                d -= l * l * self.data[self.idx(k, k)];
+            for k in lo..i {
+                d -= u[k - lo] * row[k + p - i];
             }
             if d.is_nan() || d <= rel_tol * scale {
-                return Err(NotPositiveDefinite { row: j, pivot: d });
+                return Err(NotPositiveDefinite { row: i, pivot: d });
             }
-            let jj = self.idx(j, j);
-            self.data[jj] = d;
-            for i in j + 1..(j + p + 1).min(n) {
-                let ilo = i.saturating_sub(p);
-                let mut s = self.data[self.idx(i, j)];
-                for k in ilo.max(jlo)..j {
-                    s -= self.data[self.idx(i, k)]
-                        * self.data[self.idx(j, k)]
-                        * self.data[self.idx(k, k)];
-                }
-                let ij = self.idx(i, j);
-                self.data[ij] = s / d;
-            }
+            row[p] = d;
         }
         Ok(())
     }
 
     /// Solves `A x = b` in place with a matrix already factorised by [`Banded::factor_ldlt`].
     pub fn solve_factored(&self, b: &mut [f64]) {
-        let (n, p) = (self.n, self.p);
+        let (n, p, w) = (self.n, self.p, self.p + 1);
         for i in 0..n {
+            let lo = i.saturating_sub(p);
+            let row = &self.data[i * w..(i + 1) * w];
             let mut s = b[i];
-            for k in i.saturating_sub(p)..i {
-                s -= self.data[self.idx(i, k)] * b[k];
+            for k in lo..i {
+                s -= row[k + p - i] * b[k];
             }
             b[i] = s;
         }
-        for (i, bi) in b.iter_mut().enumerate() {
-            *bi /= self.data[self.idx(i, i)];
+        for i in 0..n {
+            b[i] /= self.data[i * w + p];
         }
         for i in (0..n).rev() {
-            let mut s = b[i];
-            for r in i + 1..(i + p + 1).min(n) {
-                s -= self.data[self.idx(r, i)] * b[r];
+            // Lᵀ x = y: row i of Lᵀ is column i of L; scatter instead of gather.
+            let lo = i.saturating_sub(p);
+            let row = &self.data[i * w..(i + 1) * w];
+            let bi = b[i];
+            for k in lo..i {
+                b[k] -= row[k + p - i] * bi;
             }
-            b[i] = s;
         }
     }
 }
