@@ -156,10 +156,10 @@ impl Problem {
         }
     }
 
-    /// ∇Φ(q): at a solution, the entries of fixed degrees of freedom are the constraint forces
-    /// that hold them [N].
-    pub(crate) fn gradient(&mut self, rod: &Rod, q: &[f64]) -> &[f64] {
-        self.derivatives(rod, q, false);
+    /// ∇Φ at the point [`Problem::minimize`] returned successfully: the entries of fixed degrees
+    /// of freedom are the constraint forces that hold them [N]. (Every successful exit of
+    /// `minimize` has just evaluated the derivatives at the point it returns.)
+    pub(crate) fn solution_gradient(&self) -> &[f64] {
         &self.grad
     }
 

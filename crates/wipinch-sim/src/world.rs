@@ -537,7 +537,7 @@ impl World {
                     NewtonFailure::NonFinite => StepError::NonFinite,
                 })?;
             let active = pb.active.clone();
-            let g = pb.gradient(&self.rod, &q).to_vec();
+            let g = pb.solution_gradient().to_vec();
             if smooth {
                 // Take the stick/slip states from the smoothed solution, then solve exactly.
                 smooth = false;
