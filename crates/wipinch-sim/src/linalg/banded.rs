@@ -108,62 +108,82 @@ impl Banded {
     /// Factorises in place into `L D Lᵀ` (unit lower `L` in the strict lower band, `D` on the
     /// diagonal). Fails at the first pivot `≤ rel_tol ×` the largest diagonal entry seen so far.
     pub fn factor_ldlt(&mut self, rel_tol: f64) -> Result<(), NotPositiveDefinite> {
-        let (n, w) = (self.n, self.p + 1);
-        let p = self.p;
-        // Row by row: with u_k = L_ik d_k, L_ij d_j = a_ij − Σ_{k<j} u_k L_jk and
-        // d_i = a_ii − Σ_{k<i} u_k L_ik (k over the band of row i).
-        let mut u = vec![0.0; w];
-        let mut scale = 0.0_f64;
-        for i in 0..n {
-            let lo = i.saturating_sub(p);
-            let (done, rest) = self.data.split_at_mut(i * w);
-            let row = &mut rest[..w];
-            for j in lo..i {
-                let rj = &done[j * w..(j + 1) * w];
-                // Column k of row j sits at offset k + p − j.
-                let mut s = row[j + p - i];
-                for k in lo..j {
-                    s -= u[k - lo] * rj[k + p - j];
-                }
-                u[j - lo] = s;
-                row[j + p - i] = s / rj[p];
-            }
-            let mut d = row[p];
-            scale = scale.max(d.abs());
-            for k in lo..i {
-                d -= u[k - lo] * row[k + p - i];
-            }
-            if d.is_nan() || d <= rel_tol * scale {
-                return Err(NotPositiveDefinite { row: i, pivot: d });
-            }
-            row[p] = d;
+        // The rod's bandwidth gets its own copy with constant loop bounds.
+        match self.p {
+            crate::rod::BANDWIDTH => factor_rows(&mut self.data, crate::rod::BANDWIDTH, rel_tol),
+            p => factor_rows(&mut self.data, p, rel_tol),
         }
-        Ok(())
     }
 
     /// Solves `A x = b` in place with a matrix already factorised by [`Banded::factor_ldlt`].
     pub fn solve_factored(&self, b: &mut [f64]) {
-        let (n, p, w) = (self.n, self.p, self.p + 1);
-        for i in 0..n {
-            let lo = i.saturating_sub(p);
-            let row = &self.data[i * w..(i + 1) * w];
-            let mut s = b[i];
-            for k in lo..i {
-                s -= row[k + p - i] * b[k];
-            }
-            b[i] = s;
+        match self.p {
+            crate::rod::BANDWIDTH => solve_rows(&self.data, crate::rod::BANDWIDTH, b),
+            p => solve_rows(&self.data, p, b),
         }
-        for i in 0..n {
-            b[i] /= self.data[i * w + p];
-        }
-        for i in (0..n).rev() {
-            // Lᵀ x = y: row i of Lᵀ is column i of L; scatter instead of gather.
-            let lo = i.saturating_sub(p);
-            let row = &self.data[i * w..(i + 1) * w];
-            let bi = b[i];
-            for k in lo..i {
-                b[k] -= row[k + p - i] * bi;
+    }
+}
+
+/// Row-wise banded `L D Lᵀ` of the rows `data` (row `i` holds columns `i − p ..= i` at offsets
+/// `0 ..= p`). With `u_k = L_ik d_k`: `L_ij d_j = a_ij − Σ_{k<j} u_k L_jk` and
+/// `d_i = a_ii − Σ_{k<i} u_k L_ik`, `k` over the band of row `i`.
+#[inline(always)]
+fn factor_rows(data: &mut [f64], p: usize, rel_tol: f64) -> Result<(), NotPositiveDefinite> {
+    let w = p + 1;
+    let mut u = vec![0.0; w];
+    let mut scale = 0.0_f64;
+    for i in 0..data.len() / w {
+        // Offset a holds column j = i − p + a; the first rows start at a0 > 0.
+        let a0 = p.saturating_sub(i);
+        let (done, rest) = data.split_at_mut(i * w);
+        let row = &mut rest[..w];
+        for a in a0..p {
+            let j = i + a - p;
+            let rj = &done[j * w..(j + 1) * w];
+            let mut s = row[a];
+            for b in a0..a {
+                s -= u[b] * rj[b + p - a];
             }
+            u[a] = s;
+            row[a] = s / rj[p];
+        }
+        let mut d = row[p];
+        scale = scale.max(d.abs());
+        for b in a0..p {
+            d -= u[b] * row[b];
+        }
+        if d.is_nan() || d <= rel_tol * scale {
+            return Err(NotPositiveDefinite { row: i, pivot: d });
+        }
+        row[p] = d;
+    }
+    Ok(())
+}
+
+/// `L D Lᵀ x = b` in place for rows factorised by [`factor_rows`].
+#[inline(always)]
+fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
+    let w = p + 1;
+    let n = data.len() / w;
+    for i in 0..n {
+        let a0 = p.saturating_sub(i);
+        let row = &data[i * w..(i + 1) * w];
+        let mut s = b[i];
+        for a in a0..p {
+            s -= row[a] * b[i + a - p];
+        }
+        b[i] = s;
+    }
+    for i in 0..n {
+        b[i] /= data[i * w + p];
+    }
+    for i in (0..n).rev() {
+        // Lᵀ x = y: row i of Lᵀ is column i of L; scatter instead of gather.
+        let a0 = p.saturating_sub(i);
+        let row = &data[i * w..(i + 1) * w];
+        let bi = b[i];
+        for a in a0..p {
+            b[i + a - p] -= row[a] * bi;
         }
     }
 }
