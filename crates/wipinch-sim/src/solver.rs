@@ -173,6 +173,9 @@ impl Problem {
     ) -> Result<usize, NewtonFailure> {
         let n = q.len();
         let mut residual = f64::INFINITY;
+        // Φ at `q` when the last line search evaluated it there (snapping moves `q` only by
+        // round-off).
+        let mut phi_q: Option<f64> = None;
         for it in 0..settings.max_iterations {
             self.derivatives(rod, q, true);
             residual =
@@ -219,7 +222,10 @@ impl Problem {
                     }
                 }
             }
-            let phi0 = self.potential(rod, q);
+            let phi0 = match phi_q.take() {
+                Some(phi) => phi,
+                None => self.potential(rod, q),
+            };
             let slope: f64 = (0..n).map(|i| self.grad[i] * self.dir[i]).sum();
             let mut alpha = alpha_max;
             let mut accepted = false;
@@ -243,6 +249,7 @@ impl Problem {
                 }
                 if phi <= phi0 + 1e-4 * alpha * slope + 1e-13 * phi0.abs() {
                     accepted = true;
+                    phi_q = Some(phi);
                     break;
                 }
                 alpha *= 0.5;
