@@ -84,29 +84,9 @@ impl Rod {
         grad: &mut [f64],
         mut hess: Option<&mut Banded>,
     ) {
-        let ea = self.axial_stiffness_n;
-        for (s, &l0) in self.rest_lengths_m.iter().enumerate() {
-            let d = seg(q, s);
-            let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
-            let u = [d[0] / len, d[1] / len];
-            let f = ea * (len - l0) / l0;
-            for a in 0..2 {
-                grad[2 * s + a] -= f * u[a];
-                grad[2 * s + 2 + a] += f * u[a];
-            }
-            if let Some(h) = hess.as_deref_mut() {
-                // ∂²E/∂e² = EA/ℓ̄ [u uᵀ + (|e| − ℓ̄)/|e| (I − u uᵀ)]
-                let t = (len - l0) / len;
-                let mut k = [[0.0; 2]; 2];
-                for a in 0..2 {
-                    for b in 0..2 {
-                        let id = if a == b { 1.0 } else { 0.0 };
-                        k[a][b] = ea / l0 * (u[a] * u[b] + t * (id - u[a] * u[b]));
-                    }
-                }
-                add_edge_block(h, s, &k, 1.0);
-            }
-        }
+        // Weight of the angle Hessian H(e_s) on each edge block (φ ∇²φ of both hinges at its
+        // ends), so that each edge block is added once.
+        let mut angle_weight = vec![0.0; self.rest_lengths_m.len()];
         for k in 1..self.nodes() - 1 {
             let (ea_, eb) = (seg(q, k - 1), seg(q, k));
             let phi = turning_angle(ea_, eb);
@@ -126,8 +106,33 @@ impl Rod {
                     }
                 }
                 // φ ∇²φ: −H(e_a) on edge k−1, +H(e_b) on edge k.
-                add_edge_block(h, k - 1, &angle_hessian(ea_), -kb * phi);
-                add_edge_block(h, k, &angle_hessian(eb), kb * phi);
+                angle_weight[k - 1] -= kb * phi;
+                angle_weight[k] += kb * phi;
+            }
+        }
+        let ea = self.axial_stiffness_n;
+        for (s, &l0) in self.rest_lengths_m.iter().enumerate() {
+            let d = seg(q, s);
+            let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            let u = [d[0] / len, d[1] / len];
+            let f = ea * (len - l0) / l0;
+            for a in 0..2 {
+                grad[2 * s + a] -= f * u[a];
+                grad[2 * s + 2 + a] += f * u[a];
+            }
+            if let Some(h) = hess.as_deref_mut() {
+                // ∂²E/∂e² = EA/ℓ̄ [u uᵀ + (|e| − ℓ̄)/|e| (I − u uᵀ)], plus the bending part.
+                let t = (len - l0) / len;
+                let ha = angle_hessian(d);
+                let mut k = [[0.0; 2]; 2];
+                for a in 0..2 {
+                    for b in 0..2 {
+                        let id = if a == b { 1.0 } else { 0.0 };
+                        k[a][b] = ea / l0 * (u[a] * u[b] + t * (id - u[a] * u[b]))
+                            + angle_weight[s] * ha[a][b];
+                    }
+                }
+                add_edge_block(h, s, &k);
             }
         }
     }
@@ -158,13 +163,13 @@ fn angle_hessian(e: [f64; 2]) -> [[f64; 2]; 2] {
     [[xz, d], [d, -xz]]
 }
 
-/// Adds `scale · K` for a 2×2 block `K` acting on the edge vector of segment `s` (nodes `s` and
+/// Adds a 2×2 block `K` acting on the edge vector of segment `s` (nodes `s` and
 /// `s + 1`): the node block pattern is `[[K, −K], [−K, K]]`.
-fn add_edge_block(h: &mut Banded, s: usize, k: &[[f64; 2]; 2], scale: f64) {
+fn add_edge_block(h: &mut Banded, s: usize, k: &[[f64; 2]; 2]) {
     let (a0, b0) = (2 * s, 2 * s + 2);
     for a in 0..2 {
         for b in 0..2 {
-            let v = scale * k[a][b];
+            let v = k[a][b];
             if a >= b {
                 h.add_lower(a0 + a, a0 + b, v);
                 h.add_lower(b0 + a, b0 + b, v);
