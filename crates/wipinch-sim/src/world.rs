@@ -16,15 +16,14 @@
 //! the whole strip at once. Both only propose states; the exact pass that follows checks them.
 //! Normal forces used by slip forces are re-solved for up to three passes, then lagged by one.
 //!
-//! From the fourth pass on (`FREEZE_PASSES`), the normal forces of nodes already in contact
-//! are frozen at their values from the pass before: with fixed normal forces the friction
-//! problem of the step is a fixed convex problem, so the stick/slip set cannot keep flipping
-//! because the normal forces moved with it (this chatter is what made the release phase, where
-//! the wrinkle's feet push up against the rising pads, take thousands of tiny steps). If a
-//! contact state set then repeats within the step, one more Huber-rounded pass predicts the
-//! stick/slip set again (once per step). Stick stays exact (a stuck node does not move); the
-//! friction cone of a step that needed more than three passes is checked against normal forces
-//! lagged by those passes.
+//! When a contact state set repeats within a step, or from pass `FREEZE_PASSES` (6) on, the
+//! normal forces of nodes already in contact are frozen at their values from the pass before
+//! and one more Huber-rounded pass predicts the stick/slip set again. With fixed normal forces
+//! the step's friction problem is a fixed convex one, so the stick/slip set cannot keep
+//! flipping because the normal forces moved with it — the chatter that made the release phase,
+//! where the wrinkle's feet push up against the rising pads, take thousands of tiny steps.
+//! Stick stays exact (a stuck node does not move); in such a step the friction cone is checked
+//! against normal forces lagged by the passes since the freeze.
 //!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
@@ -36,8 +35,9 @@ use crate::rod::Rod;
 use crate::solver::{NewtonFailure, NewtonSettings, Problem, ZBound};
 use serde::Serialize;
 
-/// The active-set pass from which normal forces are frozen within a step (see the module docs).
-const FREEZE_PASSES: usize = 4;
+/// The active-set pass from which normal forces are frozen within a step at the latest (see
+/// the module docs).
+const FREEZE_PASSES: usize = 6;
 
 /// A rigid flat floor at `z = 0` with Coulomb friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -453,7 +453,7 @@ impl World {
         let mut unstuck: Vec<(usize, f64, f64)> = Vec::new();
         let mut smooth = false;
         let mut seen: Vec<Vec<_>> = Vec::new();
-        let mut resmoothed = false;
+        let mut frozen = false;
         loop {
             if stats.passes == settings.max_passes {
                 return Err(StepError::ActiveSetCycling { passes: stats.passes });
@@ -609,8 +609,8 @@ impl World {
                 if !friction {
                     continue;
                 }
-                if stats.passes >= FREEZE_PASSES && landed.is_none() {
-                    // Normal forces are frozen: friction is then a fixed convex problem.
+                if frozen && landed.is_none() {
+                    // Frozen normal forces: friction is then a fixed convex problem.
                     (c.floor_n, c.pad_n) = (floor_n0, pad_n0);
                 }
                 // Slip forces used a lagged normal force: solve again if it moved noticeably
@@ -699,9 +699,9 @@ impl World {
                 .collect();
             let repeated = seen.contains(&signature);
             seen.push(signature);
-            let cycling = repeated && stats.passes >= FREEZE_PASSES && !resmoothed;
+            let cycling = (repeated || stats.passes + 1 >= FREEZE_PASSES) && !frozen;
+            frozen |= cycling;
             if changes > 0 && friction && (stats.passes == 1 || cycling) {
-                resmoothed |= cycling;
                 smooth = true;
             }
             if changes == 0 && !lagging {
