@@ -16,6 +16,15 @@
 //! the whole strip at once. Both only propose states; the exact pass that follows checks them.
 //! Normal forces used by slip forces are re-solved for up to three passes, then lagged by one.
 //!
+//! When a contact state set repeats within a step, or from pass `FREEZE_PASSES` (6) on, the
+//! normal forces of nodes already in contact are frozen at their values from the pass before
+//! and one more Huber-rounded pass predicts the stick/slip set again. With fixed normal forces
+//! the step's friction problem is a fixed convex one, so the stick/slip set cannot keep
+//! flipping because the normal forces moved with it — the chatter that made the release phase,
+//! where the wrinkle's feet push up against the rising pads, take thousands of tiny steps.
+//! Stick stays exact (a stuck node does not move); in such a step the friction cone is checked
+//! against normal forces lagged by the passes since the freeze.
+//!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
 //! flat pad on a rigid floor). A node under a pad that is also on the floor therefore has two
@@ -25,6 +34,10 @@
 use crate::rod::Rod;
 use crate::solver::{NewtonFailure, NewtonSettings, Problem, ZBound};
 use serde::Serialize;
+
+/// The active-set pass from which normal forces are frozen within a step at the latest (see
+/// the module docs).
+const FREEZE_PASSES: usize = 6;
 
 /// A rigid flat floor at `z = 0` with Coulomb friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -439,6 +452,8 @@ impl World {
         let mut released = vec![false; nn];
         let mut unstuck: Vec<(usize, f64, f64)> = Vec::new();
         let mut smooth = false;
+        let mut seen: Vec<Vec<_>> = Vec::new();
+        let mut frozen = false;
         loop {
             if stats.passes == settings.max_passes {
                 return Err(StepError::ActiveSetCycling { passes: stats.passes });
@@ -522,7 +537,7 @@ impl World {
                     NewtonFailure::NonFinite => StepError::NonFinite,
                 })?;
             let active = pb.active.clone();
-            let g = pb.gradient(&self.rod, &q).to_vec();
+            let g = pb.solution_gradient().to_vec();
             if smooth {
                 // Take the stick/slip states from the smoothed solution, then solve exactly.
                 smooth = false;
@@ -593,6 +608,10 @@ impl World {
                 }
                 if !friction {
                     continue;
+                }
+                if frozen && landed.is_none() {
+                    // Frozen normal forces: friction is then a fixed convex problem.
+                    (c.floor_n, c.pad_n) = (floor_n0, pad_n0);
                 }
                 // Slip forces used a lagged normal force: solve again if it moved noticeably
                 // (for a few passes; after that the lag of one pass is accepted).
@@ -674,7 +693,15 @@ impl World {
                 }
             }
             stats.state_changes += changes;
-            if changes > 0 && friction && stats.passes == 1 {
+            let signature: Vec<_> = contacts
+                .iter()
+                .map(|c| (c.floor, c.pad, c.stuck, c.floor_dir as i8, c.pad_dir as i8))
+                .collect();
+            let repeated = seen.contains(&signature);
+            seen.push(signature);
+            let cycling = (repeated || stats.passes + 1 >= FREEZE_PASSES) && !frozen;
+            frozen |= cycling;
+            if changes > 0 && friction && (stats.passes == 1 || cycling) {
                 smooth = true;
             }
             if changes == 0 && !lagging {
