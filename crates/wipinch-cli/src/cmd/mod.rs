@@ -53,22 +53,22 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
                 .clone()
         }
     };
-    if let Some(v) = args.mu1 {
-        s.mu1_pad = v;
-    }
-    if let Some(v) = args.mu2 {
-        s.mu2_floor = v;
-    }
-    if let Some(v) = args.areal_weight {
-        s.fabric.areal_weight = v;
-    }
-    if let Some(v) = args.bending_rigidity {
-        s.fabric.bending_rigidity = v;
-    }
-    if let Some(v) = args.width {
-        s.fabric.width = v;
-    }
+    apply_overrides(args, &mut s);
     Ok(s)
+}
+
+/// Applies `--mu1 --mu2 --areal-weight --bending-rigidity --width`; returns whether any was given.
+pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) -> bool {
+    fn set<T: Copy>(target: &mut T, v: Option<T>) -> bool {
+        v.map(|v| *target = v).is_some()
+    }
+    let f = &mut s.fabric;
+    // `|` (not `||`): every override is applied.
+    set(&mut s.mu1_pad, args.mu1)
+        | set(&mut s.mu2_floor, args.mu2)
+        | set(&mut f.areal_weight, args.areal_weight)
+        | set(&mut f.bending_rigidity, args.bending_rigidity)
+        | set(&mut f.width, args.width)
 }
 
 /// Writes `value` as pretty JSON and a newline to stdout.

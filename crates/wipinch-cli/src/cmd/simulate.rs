@@ -20,21 +20,13 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
         None => Scenario::default(),
     };
     let f = &args.fabric;
-    let overrides = f.mu1.is_some()
-        || f.mu2.is_some()
-        || f.areal_weight.is_some()
-        || f.bending_rigidity.is_some()
-        || f.width.is_some();
     if f.fabric.is_some() || f.fabric_file.is_some() {
         sc.fabric = FabricSpec::Inline(InlineFabric::from_specimen(&super::specimen(f)?));
-    } else if overrides {
+    } else {
         let mut s = sc.specimen().map_err(|e| bad_input(e.to_string()))?;
-        s.mu1_pad = f.mu1.unwrap_or(s.mu1_pad);
-        s.mu2_floor = f.mu2.unwrap_or(s.mu2_floor);
-        s.fabric.areal_weight = f.areal_weight.unwrap_or(s.fabric.areal_weight);
-        s.fabric.bending_rigidity = f.bending_rigidity.unwrap_or(s.fabric.bending_rigidity);
-        s.fabric.width = f.width.unwrap_or(s.fabric.width);
-        sc.fabric = FabricSpec::Inline(InlineFabric::from_specimen(&s));
+        if super::apply_overrides(f, &mut s) {
+            sc.fabric = FabricSpec::Inline(InlineFabric::from_specimen(&s));
+        }
     }
     if let Some(v) = args.strip_length {
         sc.strip.length_cm = v.0;

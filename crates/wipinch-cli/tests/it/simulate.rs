@@ -89,3 +89,18 @@ fn bad_input_names_the_field_and_exits_2() {
     assert!(err.contains("width_cm"), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+/// `--mu2` reaches the simulator, and a collapse is reported with its phase: on a low-friction
+/// floor (μ2 = 0.6, below the 0.70 any arch on a 10 cm strip needs, see wipinch-sim `arch.rs`) the
+/// released wrinkle falls during the release.
+#[test]
+fn low_floor_friction_collapses_during_release() {
+    let out =
+        wipinch().arg("simulate").args(FAST).args(["--mu2", "0.6", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["formed"].as_bool(), v["stands"].as_bool()), (Some(true), Some(false)), "{v}");
+    assert_eq!(v["collapse_phase"], "release", "{v}");
+    let t = v["collapse_time_s"].as_f64().unwrap();
+    assert!(t > 3.2 && t < 4.2, "collapse at {t} s, release runs 3.2–4.2 s");
+}
