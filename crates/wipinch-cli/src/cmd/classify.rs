@@ -12,8 +12,7 @@ use wipinch_mech::taxonomy::{
 
 pub(crate) fn run(args: &ClassifyArgs) -> Result<()> {
     let shown = args.file.display().to_string();
-    let text = std::fs::read_to_string(&args.file)
-        .map_err(|e| bad_input(format!("FILE {shown}: cannot read: {e}")))?;
+    let text = super::read_text("FILE", &args.file)?;
     let rec = Recording::parse(&text, None).map_err(|e| bad_input(format!("{shown}: {e}")))?;
     let params =
         ClassifyParams { tolerance: args.tolerance, min_duration_s: args.min_duration.value() };

@@ -31,8 +31,7 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
     let mut s = match (&args.fabric, &args.fabric_file) {
         (_, Some(path)) => {
             let shown = path.display().to_string();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| bad_input(format!("--fabric-file {shown}: cannot read: {e}")))?;
+            let text = read_text("--fabric-file", path)?;
             let cat = Catalogue::from_toml(&text, Some(&shown))
                 .map_err(|e| bad_input(format!("--fabric-file {shown}: {e}")))?;
             match cat.specimens() {
@@ -69,6 +68,12 @@ pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) -> bool {
         | set(&mut f.areal_weight, args.areal_weight)
         | set(&mut f.bending_rigidity, args.bending_rigidity)
         | set(&mut f.width, args.width)
+}
+
+/// Reads a text input file; a missing or unreadable file is bad input named by `what` (the flag).
+pub(crate) fn read_text(what: &str, path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| bad_input(format!("{what} {}: cannot read: {e}", path.display())))
 }
 
 /// Writes `value` as pretty JSON and a newline to stdout.

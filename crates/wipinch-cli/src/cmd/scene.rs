@@ -11,8 +11,7 @@ fn scene(args: &SceneArgs) -> Result<Scene> {
     let mut s = match &args.config {
         Some(path) => {
             let shown = path.display();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| bad_input(format!("--config {shown}: cannot read: {e}")))?;
+            let text = super::read_text("--config", path)?;
             Scene::from_toml(&text).map_err(|e| bad_input(format!("--config {shown}: {e}")))?
         }
         None => Scene::default(),

@@ -13,8 +13,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
     let mut sc = match &args.scenario {
         Some(path) => {
             let shown = path.display();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| bad_input(format!("scenario {shown}: cannot read: {e}")))?;
+            let text = super::read_text("scenario", path)?;
             Scenario::from_toml(&text).map_err(|e| bad_input(format!("scenario {shown}: {e}")))?
         }
         None => Scenario::default(),
