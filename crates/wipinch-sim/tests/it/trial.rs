@@ -58,3 +58,18 @@ fn halving_the_segment_length_changes_the_peak_height_below_one_percent() {
         assert!(o.min_gap_m >= -1e-9 && o.max_strain <= 1e-4, "{o:?}");
     }
 }
+
+/// Convergence in time: halving the largest step (20 ms → 10 ms) changes the default scenario's
+/// post-release peak height by less than 1 % and keeps the verdict. (Larger steps than the default
+/// are not safe: at 0.5 mm segments a 50 ms step lets the feet slide ≈ 2 mm during the release.)
+#[test]
+fn halving_the_time_step_changes_the_peak_height_below_one_percent() {
+    let sc = scenario(2.0, 20.0);
+    let coarse = SimParams::default();
+    let fine = SimParams { max_step_s: coarse.max_step_s / 2.0, ..SimParams::default() };
+    let (a, b) = (run_outcome(&sc, &coarse).unwrap(), run_outcome(&sc, &fine).unwrap());
+    let change = (a.peak_height_after_mm / b.peak_height_after_mm - 1.0).abs();
+    assert!(change < 0.01, "{} mm vs {} mm", a.peak_height_after_mm, b.peak_height_after_mm);
+    assert!(a.stands && b.stands, "{a:?} {b:?}");
+    assert!(b.steps > a.steps, "the finer run takes more steps");
+}
