@@ -43,7 +43,7 @@ pub(crate) struct FabricArgs {
     /// Catalogue fabric name (see `wipinch fabrics`).
     #[arg(long, value_name = "NAME", conflicts_with = "fabric_file")]
     pub(crate) fabric: Option<String>,
-    /// A TOML file with one [[fabric]] table in the catalogue's schema.
+    /// A TOML file with one [\[fabric\]] table in the catalogue's schema.
     #[arg(long, value_name = "PATH")]
     pub(crate) fabric_file: Option<PathBuf>,
     /// Override μ1, pad–fabric static friction (> 0).
@@ -110,7 +110,7 @@ pub(crate) struct DetectArgs {
     /// Depth image: 16-bit PNG (0 = missing), or a .ply point cloud in the camera frame.
     #[arg(value_name = "DEPTH")]
     pub(crate) depth: PathBuf,
-    /// Camera TOML: fx_px, fy_px, cx_px, cy_px, width_px, height_px, optional depth_unit_mm and [pose].
+    /// Camera TOML: fx_px, fy_px, cx_px, cy_px, width_px, height_px, optional depth_unit_mm and \[pose\].
     #[arg(long, value_name = "PATH")]
     pub(crate) camera: PathBuf,
     /// Aligned fabric mask PNG (fabric where luma ≥ 128).
@@ -166,13 +166,13 @@ pub(crate) struct SceneArgs {
     /// Seed of the noise, dropout and speckle.
     #[arg(long)]
     pub(crate) seed: Option<u64>,
-    /// Cloth rotation about the table normal [deg].
+    /// Cloth rotation about the table normal \[deg\].
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) cloth_rotation_deg: Option<f64>,
     /// Camera height above the table (mm | cm | m).
     #[arg(long, value_parser = args::quantity::<Cm>)]
     pub(crate) camera_height: Option<Cm>,
-    /// Camera tilt from straight down [deg].
+    /// Camera tilt from straight down \[deg\].
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) camera_tilt_deg: Option<f64>,
     /// Cloth thickness (mm | cm | m).

@@ -17,9 +17,9 @@ pub struct Fabric {
     pub areal_weight: GfPerCm2,
     /// Bending rigidity per unit width K′ [gf·cm²/cm] (KES-FB2 B).
     pub bending_rigidity: GfCm2PerCm,
-    /// Strip width w [cm].
+    /// Strip width w \[cm\].
     pub width: Cm,
-    /// Thickness, if known [cm].
+    /// Thickness, if known \[cm\].
     pub thickness: Option<Cm>,
     /// KES surface friction coefficient (MIU), if measured.
     pub kes_friction: Option<Mu>,
@@ -38,7 +38,7 @@ pub struct Specimen {
     pub mu2_floor: Mu,
 }
 
-/// One `[[fabric]]` table of a catalogue TOML file, exactly as written.
+/// One `[\[fabric\]]` table of a catalogue TOML file, exactly as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FabricRecord {
@@ -120,7 +120,7 @@ impl Catalogue {
         Self::from_toml(EMBEDDED, None).expect("the embedded catalogue is valid (tested)")
     }
 
-    /// Parses a catalogue: one or more `[[fabric]]` tables (see `data/fabrics.toml` for the schema).
+    /// Parses a catalogue: one or more `[\[fabric\]]` tables (see `data/fabrics.toml` for the schema).
     /// `origin` (e.g. a path) is only used in error messages.
     pub fn from_toml(text: &str, origin: Option<&str>) -> Result<Self, Error> {
         let file: CatalogueFile = toml::from_str(text).map_err(|e| Error::FabricToml {

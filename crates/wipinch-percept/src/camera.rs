@@ -11,7 +11,7 @@
 //! height_px = 480
 //! depth_unit_mm = 1.0  # optional: millimetres per depth count (1.0 = the common u16 mm PNG)
 //!
-//! [pose]               # optional: the camera in the table/robot frame ("world")
+//! \[pose\]               # optional: the camera in the table/robot frame ("world")
 //! position_m = [0.0, 0.0, 0.8]
 //! rpy_deg = [180.0, 0.0, 0.0]   # world_R_camera = Rz(yaw)·Ry(pitch)·Rx(roll); [180,0,0] looks straight down
 //! ```

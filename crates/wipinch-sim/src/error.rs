@@ -28,11 +28,11 @@ pub enum Error {
         "simulation failed at t = {time_s:.6} s (phase {phase}) with step {step_s:.3e} s: {reason}"
     )]
     StepFailed {
-        /// Simulated time at the start of the failing step [s].
+        /// Simulated time at the start of the failing step \[s\].
         time_s: f64,
         /// Phase of the trial.
         phase: &'static str,
-        /// The last step size tried [s].
+        /// The last step size tried \[s\].
         step_s: f64,
         /// Why the last try failed.
         reason: String,

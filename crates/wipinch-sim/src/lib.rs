@@ -6,7 +6,7 @@
 //!
 //! - The strip is a discrete elastic rod ([`rod`]): nearly inextensible, bending from the
 //!   turning angle at each interior node, gravity, lumped masses.
-//! - Each time step is a backward-Euler energy minimisation ([`solver`]) solved by Newton with
+//! - Each time step is a backward-Euler energy minimisation (`solver`) solved by Newton with
 //!   a line search on a hand-written banded LDLᵀ ([`linalg::banded`]).
 //! - Contact is hard (bounds on single degrees of freedom) and friction is exact Coulomb
 //!   friction by an active-set stick/slip/separation loop per node ([`world`]): a node in stick

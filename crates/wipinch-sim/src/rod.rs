@@ -16,13 +16,13 @@ pub const BANDWIDTH: usize = 5;
 /// Material and rest geometry of a strip discretised into segments.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rod {
-    /// Rest length of each segment [m].
+    /// Rest length of each segment \[m\].
     pub rest_lengths_m: Vec<f64>,
-    /// Lumped mass of each node [kg] (half of each adjacent segment).
+    /// Lumped mass of each node \[kg\] (half of each adjacent segment).
     pub node_masses_kg: Vec<f64>,
     /// Bending stiffness EI = K′·w [N·m²].
     pub bending_stiffness_nm2: f64,
-    /// Axial stiffness EA [N].
+    /// Axial stiffness EA \[N\].
     pub axial_stiffness_n: f64,
 }
 
@@ -53,14 +53,14 @@ impl Rod {
         self.node_masses_kg.len()
     }
 
-    /// Voronoi length of node `k` [m]: half of each adjacent segment.
+    /// Voronoi length of node `k` \[m\]: half of each adjacent segment.
     pub fn voronoi_length_m(&self, k: usize) -> f64 {
         let left = if k > 0 { self.rest_lengths_m[k - 1] } else { 0.0 };
         let right = self.rest_lengths_m.get(k).copied().unwrap_or(0.0);
         0.5 * (left + right)
     }
 
-    /// Elastic energy (stretching + bending) of the node positions `q` [J].
+    /// Elastic energy (stretching + bending) of the node positions `q` \[J\].
     pub fn elastic_energy(&self, q: &[f64]) -> f64 {
         let mut e = 0.0;
         for (s, &l0) in self.rest_lengths_m.iter().enumerate() {

@@ -9,7 +9,7 @@
 //!
 //! ```toml
 //! fabric = "handkerchief"          # a catalogue name (`wipinch fabrics`), or an inline table:
-//! # [fabric]
+//! # \[fabric\]
 //! # name = "my-cotton"
 //! # areal_weight_g_per_cm2 = 0.010
 //! # bending_rigidity_gf_cm2_per_cm = 0.043
@@ -78,7 +78,7 @@ pub struct InlineFabric {
     pub areal_weight_g_per_cm2: f64,
     /// K′, KES bending rigidity per width [gf·cm²/cm].
     pub bending_rigidity_gf_cm2_per_cm: f64,
-    /// Strip width w [cm].
+    /// Strip width w \[cm\].
     pub width_cm: f64,
     /// μ1, static friction pad–fabric.
     pub mu1_pad: f64,
@@ -131,16 +131,16 @@ impl Default for FabricSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StripSpec {
-    /// Total strip length L_e [cm]. Default 20 cm: the paper's buckling experiments.
+    /// Total strip length L_e \[cm\]. Default 20 cm: the paper's buckling experiments.
     pub length_cm: f64,
-    /// Thickness t [mm]. Default 0.3 mm, a cotton handkerchief.
+    /// Thickness t \[mm\]. Default 0.3 mm, a cotton handkerchief.
     pub thickness_mm: f64,
-    /// Strip centre minus the midpoint of the fingers [cm]. Default 0: centred (paper).
+    /// Strip centre minus the midpoint of the fingers \[cm\]. Default 0: centred (paper).
     pub offset_cm: f64,
-    /// Segment length [mm]. Default 1 mm: ≈16 segments per bending length of the handkerchief,
+    /// Segment length \[mm\]. Default 1 mm: ≈16 segments per bending length of the handkerchief,
     /// converged to < 1 % in peak height.
     pub segment_length_mm: f64,
-    /// Height of an initial cosine ripple of the cloth between the pads [mm]. Default 1 mm. A
+    /// Height of an initial cosine ripple of the cloth between the pads \[mm\]. Default 1 mm. A
     /// heavy strip lying perfectly flat on a rigid floor cannot lift off under any compression
     /// (its weight makes the flat state a constrained minimum), so a real wrinkle always starts
     /// from such a ripple.
@@ -173,19 +173,19 @@ pub enum Control {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FingerSpec {
-    /// L, initial distance between the pad centres [cm]. Default 6 cm (paper).
+    /// L, initial distance between the pad centres \[cm\]. Default 6 cm (paper).
     pub pinch_length_cm: f64,
-    /// L − l, travel of finger i toward finger j [cm]. Default 3 cm (paper: l = 3 cm).
+    /// L − l, travel of finger i toward finger j \[cm\]. Default 3 cm (paper: l = 3 cm).
     pub travel_cm: f64,
-    /// Length of each flat pad face [mm]. Default 10 mm, a small silicone pad.
+    /// Length of each flat pad face \[mm\]. Default 10 mm, a small silicone pad.
     pub pad_length_mm: f64,
-    /// m1, mass of each finger [g]. Default 50 g, a light gripper finger (the paper gives none).
+    /// m1, mass of each finger \[g\]. Default 50 g, a light gripper finger (the paper gives none).
     pub mass_g: f64,
     /// Vertical control while in contact. Default force (the paper presses with the finger).
     pub control: Control,
-    /// F_N, extra pressing force of finger i [gf]. Default 0: its weight only (paper).
+    /// F_N, extra pressing force of finger i \[gf\]. Default 0: its weight only (paper).
     pub press_force_gf: f64,
-    /// F_Nj, extra pressing force of finger j [gf]. Default 0: its weight only (paper).
+    /// F_Nj, extra pressing force of finger j \[gf\]. Default 0: its weight only (paper).
     pub hold_force_gf: f64,
 }
 
@@ -217,21 +217,21 @@ pub struct FrictionSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotionSpec {
-    /// Start height of the pad faces above the cloth [mm]. Default 0: the pads start touching
+    /// Start height of the pad faces above the cloth \[mm\]. Default 0: the pads start touching
     /// the cloth, so that the ripple between them is trapped (a shallow ripple cannot carry
     /// its own weight and would flatten before the pads arrive).
     pub approach_height_mm: f64,
     /// Descent speed [cm/s]. Default 1 cm/s (the paper's speeds).
     pub press_speed_cm_s: f64,
-    /// Time pressing before the wipe [s]. Default 0.2 s, lets the cloth settle.
+    /// Time pressing before the wipe \[s\]. Default 0.2 s, lets the cloth settle.
     pub press_hold_s: f64,
     /// Speed of finger i during the wipe [cm/s]. Default 1 cm/s (paper).
     pub wipe_speed_cm_s: f64,
     /// Lift speed of both pads [cm/s]. Default 1 cm/s (paper).
     pub release_speed_cm_s: f64,
-    /// Lift height [cm]. Default 1 cm: well clear of the cloth.
+    /// Lift height \[cm\]. Default 1 cm: well clear of the cloth.
     pub lift_height_cm: f64,
-    /// Time after the lift before judging [s]. Default 1 s.
+    /// Time after the lift before judging \[s\]. Default 1 s.
     pub settle_s: f64,
 }
 
@@ -253,12 +253,12 @@ impl Default for MotionSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Criteria {
-    /// A wrinkle formed if its peak height before release is at least this [mm]. Default 3 mm:
+    /// A wrinkle formed if its peak height before release is at least this \[mm\]. Default 3 mm:
     /// about what a gripper jaw needs to slide under.
     pub min_wrinkle_height_mm: f64,
     /// It stands if it keeps at least this fraction of that height after settling… Default 0.5.
     pub min_height_kept: f64,
-    /// …and neither strip end slid more than this after release [mm]. Default 2 mm.
+    /// …and neither strip end slid more than this after release \[mm\]. Default 2 mm.
     pub max_end_slip_mm: f64,
 }
 
@@ -290,23 +290,23 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
-    /// Axial stiffness EA of the strip [N]. Default 500 N: strain ≤ 2e-5 under the ≈ 0.01 N
+    /// Axial stiffness EA of the strip \[N\]. Default 500 N: strain ≤ 2e-5 under the ≈ 0.01 N
     /// the scenarios put along the strip, while keeping the step systems well conditioned.
     pub axial_stiffness_n: f64,
-    /// Largest time step [s]. Default 20 ms: the motion is quasi-static at 1 cm/s (0.2 mm per step).
+    /// Largest time step \[s\]. Default 20 ms: the motion is quasi-static at 1 cm/s (0.2 mm per step).
     pub max_step_s: f64,
-    /// Smallest time step before a run fails [s]. Default 1 µs.
+    /// Smallest time step before a run fails \[s\]. Default 1 µs.
     pub min_step_s: f64,
-    /// First time step [s]. Default 2 ms.
+    /// First time step \[s\]. Default 2 ms.
     pub first_step_s: f64,
     /// Newton iteration limit per active-set pass. Default 40.
     pub max_newton_iterations: usize,
-    /// Residual force tolerance [N]. Default 1e-9 N (3e-5 of the weight of a 1 mm node of the
+    /// Residual force tolerance \[N\]. Default 1e-9 N (3e-5 of the weight of a 1 mm node of the
     /// handkerchief).
     pub force_tol_n: f64,
     /// Active-set pass limit per step. Default 40.
     pub max_passes: usize,
-    /// Store a frame at least this often [s]; `None` stores none (sweeps). Default 0.02 s.
+    /// Store a frame at least this often \[s\]; `None` stores none (sweeps). Default 0.02 s.
     pub frame_interval_s: Option<f64>,
 }
 

@@ -45,19 +45,19 @@ pub(crate) struct Problem {
     /// `1/h²` and the inertial target `q̃`; `None` for a static solve.
     pub(crate) inertia: Option<(f64, Vec<f64>)>,
     pub(crate) gravity_m_s2: f64,
-    /// Constant external force per degree of freedom [N].
+    /// Constant external force per degree of freedom \[N\].
     pub(crate) ext_n: Vec<f64>,
     /// Degrees of freedom held at their current value.
     pub(crate) fixed: Vec<bool>,
-    /// Per node: lower and upper bound on `z` [m] (±∞ when absent).
+    /// Per node: lower and upper bound on `z` \[m\] (±∞ when absent).
     pub(crate) lower_m: Vec<f64>,
     pub(crate) upper_m: Vec<f64>,
     /// Per node: which bound is active.
     pub(crate) active: Vec<ZBound>,
-    /// Per node: smoothed friction terms `(anchor x [m], weight μλ [N])`, each adding
+    /// Per node: smoothed friction terms `(anchor x \[m\], weight μλ \[N\])`, each adding
     /// `μλ · huber(x − anchor)` with corner width [`Problem::smoothing_m`]; empty for an exact pass.
     pub(crate) smoothed: Vec<Vec<(f64, f64)>>,
-    /// Corner width of the smoothed friction [m].
+    /// Corner width of the smoothed friction \[m\].
     pub(crate) smoothing_m: f64,
     hess: Banded,
     backup: Banded,
@@ -91,7 +91,7 @@ impl Problem {
         !(self.fixed[i] || i % 2 == 1 && self.active[i / 2] != ZBound::Free)
     }
 
-    /// The step potential Φ(q) [J].
+    /// The step potential Φ(q) \[J\].
     pub(crate) fn potential(&self, rod: &Rod, q: &[f64]) -> f64 {
         let mut e = rod.elastic_energy(q);
         for (k, &m) in rod.node_masses_kg.iter().enumerate() {
@@ -157,7 +157,7 @@ impl Problem {
     }
 
     /// ∇Φ at the point [`Problem::minimize`] returned successfully: the entries of fixed degrees
-    /// of freedom are the constraint forces that hold them [N]. (Every successful exit of
+    /// of freedom are the constraint forces that hold them \[N\]. (Every successful exit of
     /// `minimize` has just evaluated the derivatives at the point it returns.)
     pub(crate) fn solution_gradient(&self) -> &[f64] {
         &self.grad

@@ -43,27 +43,27 @@ pub struct Outcome {
     /// Formed, kept `criteria.min_height_kept` of its height after settling, and neither end
     /// slid more than `criteria.max_end_slip_mm` after release began.
     pub stands: bool,
-    /// Highest rise of the strip's centreline above its lying height at the end of the wipe [mm].
+    /// Highest rise of the strip's centreline above its lying height at the end of the wipe \[mm\].
     pub peak_height_before_mm: f64,
-    /// The same at the end of the settle phase [mm].
+    /// The same at the end of the settle phase \[mm\].
     pub peak_height_after_mm: f64,
-    /// Distance the left end slid from the start of the release to the end [mm].
+    /// Distance the left end slid from the start of the release to the end \[mm\].
     pub slip_left_mm: f64,
-    /// Distance the right end slid from the start of the release to the end [mm].
+    /// Distance the right end slid from the start of the release to the end \[mm\].
     pub slip_right_mm: f64,
-    /// Distance the left end moved during the wipe (dragged along by finger i) [mm].
+    /// Distance the left end moved during the wipe (dragged along by finger i) \[mm\].
     pub wipe_slip_left_mm: f64,
-    /// Distance the right end moved during the wipe [mm].
+    /// Distance the right end moved during the wipe \[mm\].
     pub wipe_slip_right_mm: f64,
-    /// Smallest clearance of any node to the floor or a pad face over the run [m]; ≥ −1e-9.
+    /// Smallest clearance of any node to the floor or a pad face over the run \[m\]; ≥ −1e-9.
     pub min_gap_m: f64,
     /// Largest axial strain of any segment over the run.
     pub max_strain: f64,
     /// Phase in which the stand criterion was first violated, if it formed but did not stand.
     pub collapse_phase: Option<Phase>,
-    /// Time at which the stand criterion was first violated [s].
+    /// Time at which the stand criterion was first violated \[s\].
     pub collapse_time_s: Option<f64>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub sim_time_s: f64,
     /// Accepted time steps.
     pub steps: usize,
@@ -76,11 +76,11 @@ pub struct Outcome {
 /// One pad in a stored frame.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FramePad {
-    /// Centre of the flat bottom face `[x, z]` [m].
+    /// Centre of the flat bottom face `[x, z]` \[m\].
     pub center_m: [f64; 2],
-    /// Normal force the pad puts on the cloth [N].
+    /// Normal force the pad puts on the cloth \[N\].
     pub normal_force_n: f64,
-    /// Tangential force the pad puts on the cloth, along +x [N].
+    /// Tangential force the pad puts on the cloth, along +x \[N\].
     pub tangential_force_n: f64,
     /// Whether any node touches the pad.
     pub in_contact: bool,
@@ -89,11 +89,11 @@ pub struct FramePad {
 /// A stored state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Frame {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
     /// Phase.
     pub phase: Phase,
-    /// Every node `[x, z]` [m] (z of the centreline; the floor is z = 0).
+    /// Every node `[x, z]` \[m\] (z of the centreline; the floor is z = 0).
     pub nodes_m: Vec<[f64; 2]>,
     /// Pad 0 = finger i (moving), pad 1 = finger j (holding).
     pub pads: Vec<FramePad>,
@@ -106,7 +106,7 @@ pub struct Frame {
 pub struct Run {
     /// The outcome.
     pub outcome: Outcome,
-    /// Frames are stored at the first step ending at or after each multiple of this [s].
+    /// Frames are stored at the first step ending at or after each multiple of this \[s\].
     pub frame_interval_s: Option<f64>,
     /// Stored frames (first and last state included), empty without a frame interval.
     pub frames: Vec<Frame>,

@@ -1,5 +1,5 @@
 //! The simulated world — a strip, a rigid flat floor, rigid flat pads, clamps and loads — and
-//! its time step: a backward-Euler minimisation ([`crate::solver`]) inside an active-set loop
+//! its time step: a backward-Euler minimisation (`solver`) inside an active-set loop
 //! over the contact state of every node.
 //!
 //! Contact is hard: the floor bounds `z ≥ t/2`, a pad bounds `z ≤ z_pad − t/2` for the nodes
@@ -51,19 +51,19 @@ pub struct Floor {
 /// Where a pad is and how it is driven vertically.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PadPose {
-    /// Horizontal position of the centre of the flat bottom face [m].
+    /// Horizontal position of the centre of the flat bottom face \[m\].
     pub center_x_m: f64,
-    /// Height of the bottom face above the floor [m] (ignored while pressing).
+    /// Height of the bottom face above the floor \[m\] (ignored while pressing).
     pub bottom_z_m: f64,
     /// `Some(N)`: force control — the pad rests on the cloth and presses the nodes under it onto
-    /// the floor with total normal force `N` [N]. `None`: position control at `bottom_z_m`.
+    /// the floor with total normal force `N` \[N\]. `None`: position control at `bottom_z_m`.
     pub press_force_n: Option<f64>,
 }
 
 /// A rigid pad with a flat bottom face, driven kinematically.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pad {
-    /// Length of the flat face along x [m].
+    /// Length of the flat face along x \[m\].
     pub length_m: f64,
     /// Static friction coefficient pad–strip.
     pub mu_static: f64,
@@ -92,9 +92,9 @@ pub enum ContactState {
 /// Force the strip receives from one pad over the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PadForce {
-    /// Total normal (pressing) force on the strip [N], ≥ 0.
+    /// Total normal (pressing) force on the strip \[N\], ≥ 0.
     pub normal_n: f64,
-    /// Total tangential force on the strip along +x [N]. Where a node sticks to both the pad
+    /// Total tangential force on the strip along +x \[N\]. Where a node sticks to both the pad
     /// and the floor the split between them is statically indeterminate; it is taken in
     /// proportion to their friction capacities.
     pub tangential_n: f64,
@@ -118,7 +118,7 @@ pub struct StepStats {
 pub enum StepError {
     /// Newton's method did not bring the residual force below tolerance.
     NotConverged {
-        /// Remaining residual force [N].
+        /// Remaining residual force \[N\].
         residual_n: f64,
     },
     /// The contact states kept changing.
@@ -149,7 +149,7 @@ impl std::fmt::Display for StepError {
 pub struct StepSettings {
     /// Newton iteration limit per pass.
     pub max_newton_iterations: usize,
-    /// Convergence tolerance on the residual force of every free degree of freedom [N].
+    /// Convergence tolerance on the residual force of every free degree of freedom \[N\].
     pub force_tol_n: f64,
     /// Active-set pass limit per step.
     pub max_passes: usize,
@@ -177,13 +177,13 @@ struct NodeContact {
 pub struct World {
     /// The strip's material and rest geometry.
     pub rod: Rod,
-    /// Node positions `[x0, z0, x1, z1, …]` [m]; `z` is the height of the strip's centreline.
+    /// Node positions `[x0, z0, x1, z1, …]` \[m\]; `z` is the height of the strip's centreline.
     pub q: Vec<f64>,
     /// Node velocities [m/s].
     pub v: Vec<f64>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t_s: f64,
-    /// Strip thickness [m]: the centreline keeps `t/2` from the floor and from pad faces.
+    /// Strip thickness \[m\]: the centreline keeps `t/2` from the floor and from pad faces.
     pub thickness_m: f64,
     /// Gravitational acceleration [m/s²], acting along −z.
     pub gravity_m_s2: f64,
@@ -191,9 +191,9 @@ pub struct World {
     pub floor: Option<Floor>,
     /// The pads.
     pub pads: Vec<Pad>,
-    /// Prescribed degrees of freedom `(index into q, value [m])` (clamps).
+    /// Prescribed degrees of freedom `(index into q, value \[m\])` (clamps).
     pub clamps: Vec<(usize, f64)>,
-    /// Constant applied force per degree of freedom [N].
+    /// Constant applied force per degree of freedom \[N\].
     pub loads_n: Vec<f64>,
     contacts: Vec<NodeContact>,
     pad_forces: Vec<PadForce>,
@@ -247,7 +247,7 @@ impl World {
             .collect()
     }
 
-    /// Normal force of the floor on every node after the last step [N].
+    /// Normal force of the floor on every node after the last step \[N\].
     pub fn floor_normal_forces_n(&self) -> Vec<f64> {
         self.contacts.iter().map(|c| if c.floor { c.floor_n } else { 0.0 }).collect()
     }
@@ -269,7 +269,7 @@ impl World {
             .collect()
     }
 
-    /// The smallest clearance between a node and the floor or a pad face [m] (negative means
+    /// The smallest clearance between a node and the floor or a pad face \[m\] (negative means
     /// penetration).
     pub fn min_gap_m(&self) -> f64 {
         let half = 0.5 * self.thickness_m;

@@ -27,7 +27,7 @@ struct Channel {
     group: Group,
     /// Components per sample (the point dimension, or 1 for a distance).
     dims: usize,
-    /// `values[k * dims + d]` [cm].
+    /// `values[k * dims + d]` \[cm\].
     values: Vec<f64>,
     /// Whether the channel is defined at each sample (its fingers touch the object).
     active: Option<Vec<bool>>,
@@ -229,7 +229,7 @@ impl Sums {
     }
 }
 
-/// Per-sample largest windowed change of each group [cm]; `None` where no channel of the group is
+/// Per-sample largest windowed change of each group \[cm\]; `None` where no channel of the group is
 /// active.
 #[derive(Debug, Clone, Copy, Default)]
 struct Rates {

@@ -61,7 +61,7 @@
 //! **CSV.** Lines starting with `#` and blank lines are ignored; the first other line is the
 //! header. Columns:
 //!
-//! - `t_s` — time [s] (required);
+//! - `t_s` — time \[s\] (required);
 //! - `tip<i>_<axis>_<unit>` and `obj<i>_<axis>_<unit>` — fingertip and object point of finger
 //!   `<i>` (required for every finger; axes `x`, `y` and optionally `z`, the same for all points);
 //! - `floor<i>_<axis>_<unit>` — the floor point of finger `<i>` (optional; default: the object
@@ -110,7 +110,7 @@ pub type PointCm = [f64; 3];
 /// [`Recording::validate`], or read one with [`Recording::parse`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
-    /// Sample times [s], strictly increasing.
+    /// Sample times \[s\], strictly increasing.
     pub times_s: Vec<f64>,
     /// 2 or 3: the dimension of the points as given (2-D points have `z = 0`).
     pub dimension: usize,
@@ -128,11 +128,11 @@ pub struct Recording {
 pub struct FingerTrack {
     /// The finger's name (`"0"`, `"i"`, …).
     pub name: String,
-    /// `Pf_i`: the point on the fingertip [cm].
+    /// `Pf_i`: the point on the fingertip \[cm\].
     pub tip_cm: Vec<PointCm>,
-    /// `Pd_i`: the material point of the object under the fingertip [cm].
+    /// `Pd_i`: the material point of the object under the fingertip \[cm\].
     pub object_cm: Vec<PointCm>,
-    /// `P_i`: the floor point under the finger [cm]; `None` = the object point at the first
+    /// `P_i`: the floor point under the finger \[cm\]; `None` = the object point at the first
     /// sample (Eq. 1), held fixed.
     pub floor_cm: Option<Vec<PointCm>>,
     /// Whether the finger touches the object at each sample; `None` = always.
@@ -144,7 +144,7 @@ pub struct FingerTrack {
 pub struct PointTrack {
     /// The point's name.
     pub name: String,
-    /// Its position at each sample [cm].
+    /// Its position at each sample \[cm\].
     pub track_cm: Vec<PointCm>,
 }
 
@@ -186,7 +186,7 @@ impl std::fmt::Display for Motion {
 /// The classifier's tunables.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ClassifyParams {
-    /// δ: two points are "equal" in Eqs. 1–5 when they differ by no more than this [cm].
+    /// δ: two points are "equal" in Eqs. 1–5 when they differ by no more than this \[cm\].
     ///
     /// Default 0.5 mm. Optical motion capture and tracked fiducial markers are noisy at about
     /// 0.1 mm RMS per coordinate and robot encoders far less, so δ = 0.5 mm puts typical marker
@@ -194,7 +194,7 @@ pub struct ClassifyParams {
     /// It is also about the thickness of the cloth the paper handles (0.2–0.4 mm), far below the
     /// motions that matter (a 30 mm wipe, a 60 mm pinch length).
     pub tolerance: Cm,
-    /// D [s]: the time over which "before" and "after" are compared, and the shortest segment
+    /// D \[s\]: the time over which "before" and "after" are compared, and the shortest segment
     /// kept; shorter blips are merged into their neighbours.
     ///
     /// Default 0.2 s: the phases of a pinch (press, wipe, release) each last well over half a
@@ -211,7 +211,7 @@ impl Default for ClassifyParams {
     }
 }
 
-/// Changes of the four channel groups within a segment [cm] (the largest over the group's
+/// Changes of the four channel groups within a segment \[cm\] (the largest over the group's
 /// channels). `None` where the group has no channel (one finger: no fingertip distance; no
 /// finger in contact: no slip).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -244,10 +244,10 @@ pub struct Segment {
     pub first_sample: usize,
     /// Index one past its last sample.
     pub end_sample: usize,
-    /// Start time [s]: the time of the sample before `first_sample` (the "before" state), or of
+    /// Start time \[s\]: the time of the sample before `first_sample` (the "before" state), or of
     /// sample 0 for the first segment.
     pub t_start_s: f64,
-    /// End time [s]: the time of its last sample (the next segment's start time).
+    /// End time \[s\]: the time of its last sample (the next segment's start time).
     pub t_end_s: f64,
     /// The motion.
     pub motion: Motion,

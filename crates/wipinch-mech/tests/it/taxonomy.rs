@@ -8,7 +8,7 @@ use wipinch_mech::taxonomy::{
     ClassifyParams, FingerTrack, Motion, PointCm, PointTrack, Recording, classify,
 };
 
-/// Tolerance used throughout [cm] (the default, 0.5 mm).
+/// Tolerance used throughout \[cm\] (the default, 0.5 mm).
 const TOL: f64 = 0.05;
 /// Finger speed in the scenes [cm/s]: 10 mm/s, i.e. 4 δ per 0.2 s window.
 const SPEED: f64 = 1.0;

@@ -39,11 +39,11 @@ const STEPS: usize = 2000;
 /// One equilibrium of the half arch, SI units.
 #[derive(Debug, Clone, Copy)]
 struct Arch {
-    /// Detached half length a [m] (arc length apex → lift-off).
+    /// Detached half length a \[m\] (arc length apex → lift-off).
     a: f64,
     /// Apex curvature θ′(0) [1/m] (negative: the arch is concave down).
     k0: f64,
-    /// Horizontal thrust H [N].
+    /// Horizontal thrust H \[N\].
     thrust: f64,
 }
 
@@ -119,15 +119,15 @@ impl Arch {
     fn profile(&self) -> Vec<[f64; 4]> {
         profile(self.a, self.k0, self.thrust, STEPS)
     }
-    /// Height of the apex above the flat strip [m].
+    /// Height of the apex above the flat strip \[m\].
     fn height(&self) -> f64 {
         -self.profile().last().unwrap()[3]
     }
-    /// Excess length 2a − span [m]: how much strip the arch has taken in.
+    /// Excess length 2a − span \[m\]: how much strip the arch has taken in.
     fn excess(&self) -> f64 {
         2.0 * (self.a - self.profile().last().unwrap()[2])
     }
-    /// Height above the floor at arc distance `s` from the apex [m] (linear interpolation).
+    /// Height above the floor at arc distance `s` from the apex \[m\] (linear interpolation).
     fn height_at(&self, s: f64) -> f64 {
         let p = self.profile();
         if s >= self.a {
@@ -192,16 +192,16 @@ fn shooter_matches_the_linear_heavy_arch_and_converges_in_the_step() {
 
 /// The settled wrinkle of a simulated trial, measured from the last frame.
 struct Settled {
-    /// Excess length L_e − (x_last − x_first) [m].
+    /// Excess length L_e − (x_last − x_first) \[m\].
     excess: f64,
-    /// Apex height above the flat strip [m].
+    /// Apex height above the flat strip \[m\].
     height: f64,
     /// Largest deviation of any node's height from the reference profile at the same arc
-    /// distance from the apex [m].
+    /// distance from the apex \[m\].
     profile_error: f64,
-    /// Arc length between the last floor nodes either side of the arch [m].
+    /// Arc length between the last floor nodes either side of the arch \[m\].
     detached: f64,
-    /// Thrust from the axial strain of the two segments at the apex [N].
+    /// Thrust from the axial strain of the two segments at the apex \[N\].
     thrust: f64,
 }
 

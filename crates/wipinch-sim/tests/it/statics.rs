@@ -37,7 +37,7 @@ fn elastica_reference(d_over_l: f64) -> (f64, f64) {
 
 /// Clamps both ends of a weightless strip (two nodes each, so the clamp sits mid-edge and the
 /// effective length is L − Δs) at clamp distance `d_over_l · L_eff`, solves, and returns
-/// (compressive load P [N], midpoint rise [m], L_eff [m]).
+/// (compressive load P \[N\], midpoint rise \[m\], L_eff \[m\]).
 fn clamped_clamped(segments: usize, d_over_l: f64) -> (f64, f64, f64) {
     let len = 0.1;
     let ds = len / segments as f64;
