@@ -64,6 +64,8 @@ pub(crate) struct Problem {
     grad: Vec<f64>,
     dir: Vec<f64>,
     trial: Vec<f64>,
+    /// Per degree of freedom: free in the current Newton iteration (see [`Problem::is_free`]).
+    free: Vec<bool>,
 }
 
 impl Problem {
@@ -84,6 +86,7 @@ impl Problem {
             grad: vec![0.0; n],
             dir: vec![0.0; n],
             trial: vec![0.0; n],
+            free: vec![false; n],
         }
     }
 
@@ -178,8 +181,10 @@ impl Problem {
         let mut phi_q: Option<f64> = None;
         for it in 0..settings.max_iterations {
             self.derivatives(rod, q, true);
-            residual =
-                (0..n).filter(|&i| self.is_free(i)).fold(0.0, |r, i| r.max(self.grad[i].abs()));
+            for i in 0..n {
+                self.free[i] = self.is_free(i);
+            }
+            residual = (0..n).filter(|&i| self.free[i]).fold(0.0, |r, i| r.max(self.grad[i].abs()));
             if !residual.is_finite() {
                 return Err(NewtonFailure::NonFinite);
             }
@@ -187,7 +192,7 @@ impl Problem {
                 return Ok(it);
             }
             for i in 0..n {
-                if self.is_free(i) {
+                if self.free[i] {
                     self.dir[i] = -self.grad[i];
                 } else {
                     self.dir[i] = 0.0;
@@ -292,7 +297,7 @@ impl Problem {
             shift = if shift == 0.0 { 1e-10 * scale } else { shift * 10.0 };
             self.hess.clone_from(&self.backup);
             for i in 0..n {
-                if self.is_free(i) {
+                if self.free[i] {
                     self.hess.add(i, i, shift);
                 }
             }

@@ -141,16 +141,16 @@ fn factor_rows(data: &mut [f64], p: usize, rel_tol: f64) -> Result<(), NotPositi
             let j = i + a - p;
             let rj = &done[j * w..(j + 1) * w];
             let mut s = row[a];
-            for b in a0..a {
-                s -= u[b] * rj[b + p - a];
+            for (ub, r) in u[a0..a].iter().zip(&rj[a0 + p - a..p]) {
+                s -= ub * r;
             }
             u[a] = s;
             row[a] = s / rj[p];
         }
         let mut d = row[p];
         scale = scale.max(d.abs());
-        for b in a0..p {
-            d -= u[b] * row[b];
+        for (ub, r) in u[a0..p].iter().zip(&row[a0..p]) {
+            d -= ub * r;
         }
         if d.is_nan() || d <= rel_tol * scale {
             return Err(NotPositiveDefinite { row: i, pivot: d });
@@ -169,8 +169,8 @@ fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
         let a0 = p.saturating_sub(i);
         let row = &data[i * w..(i + 1) * w];
         let mut s = b[i];
-        for a in a0..p {
-            s -= row[a] * b[i + a - p];
+        for (r, x) in row[a0..p].iter().zip(&b[i + a0 - p..i]) {
+            s -= r * x;
         }
         b[i] = s;
     }
@@ -182,8 +182,8 @@ fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
         let a0 = p.saturating_sub(i);
         let row = &data[i * w..(i + 1) * w];
         let bi = b[i];
-        for a in a0..p {
-            b[i + a - p] -= row[a] * bi;
+        for (x, r) in b[i + a0 - p..i].iter_mut().zip(&row[a0..p]) {
+            *x -= r * bi;
         }
     }
 }
