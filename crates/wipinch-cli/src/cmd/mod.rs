@@ -76,6 +76,17 @@ pub(crate) fn read_text(what: &str, path: &std::path::Path) -> Result<String> {
         .map_err(|e| bad_input(format!("{what} {}: cannot read: {e}", path.display())))
 }
 
+/// Parses the TOML file at `path` with `parse`, or returns `T::default()` without one; read and
+/// parse errors are bad input named by `what` (the flag or argument).
+pub(crate) fn toml_or_default<T: Default, E: std::fmt::Display>(
+    what: &str,
+    path: Option<&std::path::Path>,
+    parse: impl FnOnce(&str) -> Result<T, E>,
+) -> Result<T> {
+    let Some(path) = path else { return Ok(T::default()) };
+    parse(&read_text(what, path)?).map_err(|e| bad_input(format!("{what} {}: {e}", path.display())))
+}
+
 /// Writes `value` as pretty JSON and a newline to stdout.
 pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {
     use std::io::Write;

@@ -8,14 +8,7 @@ use wipinch_percept::synth::{BoxObject, Fold, Hole, Scene};
 
 /// Validates the flags into a scene.
 fn scene(args: &SceneArgs) -> Result<Scene> {
-    let mut s = match &args.config {
-        Some(path) => {
-            let shown = path.display();
-            let text = super::read_text("--config", path)?;
-            Scene::from_toml(&text).map_err(|e| bad_input(format!("--config {shown}: {e}")))?
-        }
-        None => Scene::default(),
-    };
+    let mut s = super::toml_or_default("--config", args.config.as_deref(), Scene::from_toml)?;
     if let Some(v) = args.seed {
         s.seed = v;
     }

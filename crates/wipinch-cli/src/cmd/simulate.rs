@@ -10,14 +10,7 @@ use wipinch_sim::{FabricSpec, InlineFabric, Scenario, SimParams};
 
 /// Builds the scenario from the file (or the default) and the flags.
 fn scenario(args: &SimulateArgs) -> Result<Scenario> {
-    let mut sc = match &args.scenario {
-        Some(path) => {
-            let shown = path.display();
-            let text = super::read_text("scenario", path)?;
-            Scenario::from_toml(&text).map_err(|e| bad_input(format!("scenario {shown}: {e}")))?
-        }
-        None => Scenario::default(),
-    };
+    let mut sc = super::toml_or_default("scenario", args.scenario.as_deref(), Scenario::from_toml)?;
     let f = &args.fabric;
     if f.fabric.is_some() || f.fabric_file.is_some() {
         sc.fabric = FabricSpec::Inline(InlineFabric::from_specimen(&super::specimen(f)?));
