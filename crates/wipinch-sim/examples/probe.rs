@@ -10,7 +10,7 @@ fn main() {
     let mut params = SimParams::default();
     let mut mms = Vec::new();
     let mut repeat = 1usize;
-    let (mut strip_cm, mut mu2) = (None, None);
+    let (mut strip_cm, mut mu2, mut seed_mm) = (None, None, None);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |unit: &str| -> f64 {
@@ -24,6 +24,7 @@ fn main() {
             "--tol-n" => params.force_tol_n = value("N"),
             "--strip-cm" => strip_cm = Some(value("cm")),
             "--mu2" => mu2 = Some(value("(no unit)")),
+            "--seed-mm" => seed_mm = Some(value("mm")),
             "--repeat" => repeat = value("runs") as usize,
             _ => mms.push(a.parse().unwrap_or_else(|_| panic!("not a segment length in mm: {a}"))),
         }
@@ -33,6 +34,9 @@ fn main() {
         scenario.strip.segment_length_mm = mm;
         if let Some(cm) = strip_cm {
             scenario.strip.length_cm = cm;
+        }
+        if let Some(mm) = seed_mm {
+            scenario.strip.seed_bump_mm = mm;
         }
         if let Some(mu2) = mu2 {
             let mut f = InlineFabric::from_specimen(&scenario.specimen().expect("fabric"));

@@ -2,7 +2,10 @@
 //! the step potential, fixed degrees of freedom eliminated from the banded system, and one-sided
 //! bounds on vertical degrees of freedom (a node the search clips at its bound, or that the
 //! Newton direction pushes into the bound it sits on, gets that bound as an active constraint
-//! that fixes its degree of freedom).
+//! that fixes its degree of freedom). The full Newton step's trial point gets a second-order
+//! correction that restores the segment lengths the step predicts to first order
+//! ([`Problem::restore_lengths`]): without it, the stretch a rotating segment picks up costs
+//! nearly inextensible strips an extra iteration per solve.
 //!
 //! The potential is the backward-Euler incremental potential
 //! `Φ(q) = Σ m_k |q_k − q̃_k|² / (2h²) + E_elastic(q) + Σ m_k g z_k − f_ext · q`,
@@ -76,6 +79,11 @@ pub(crate) struct Problem {
     rhs: Vec<f64>,
     /// The gradient of the free degrees of freedom at the line search's start.
     slope_grad: Vec<f64>,
+    /// Per node: 1 for each free degree of freedom (`x`, `z`), else 0.
+    weights: Vec<[f64; 2]>,
+    /// Per segment: the tridiagonal system of [`Problem::restore_lengths`] (diagonal,
+    /// coupling to the next segment, right-hand side then multiplier) and the unit direction.
+    soc: Vec<[f64; 5]>,
     scratch: RodScratch,
 }
 
@@ -101,6 +109,8 @@ impl Problem {
             free: Vec::with_capacity(n),
             rhs: Vec::with_capacity(n),
             slope_grad: Vec::with_capacity(n),
+            weights: vec![[0.0; 2]; nodes],
+            soc: vec![[0.0; 5]; nodes.saturating_sub(1)],
             scratch: RodScratch::default(),
         }
     }
@@ -332,6 +342,9 @@ impl Problem {
                 for i in span.clone() {
                     self.trial[i] = q[i] + alpha * self.dir[i];
                 }
+                if attempt == 0 && !self.smoothing {
+                    self.restore_lengths(rod, q, nodes.clone());
+                }
                 let mut clipped = false;
                 for k in nodes.clone() {
                     if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
@@ -392,16 +405,83 @@ impl Problem {
         Err(NewtonFailure::NotConverged { residual_n: residual })
     }
 
+    /// Second-order correction of the trial point of a Newton step. A step that turns a
+    /// segment by δφ also stretches it by about ℓ δφ²/2, and the stiff axial term turns that
+    /// into a residual force of about EA δφ²/2 that would cost another iteration (the
+    /// stagnation of Newton's method on nearly inextensible rods). This moves the free degrees
+    /// of freedom by the smallest correction (one linearised projection with unit weights, as
+    /// in fast projection for inextensible cloth) that gives every segment touching `nodes`
+    /// the length the step predicts to first order, `ê(q) · e(trial)`. The excess length is
+    /// `|e|(1 − cos δφ) ≈ (e(q) × e(trial))² / (2ℓ³)`, with the rest length ℓ (the strain is
+    /// below 1e-4, and the correction only needs to be right to first order). The segments'
+    /// system is tridiagonal; a segment whose free degrees of freedom cannot change its length
+    /// is left alone.
+    fn restore_lengths(&mut self, rod: &Rod, q: &[f64], nodes: Range<usize>) {
+        let nn = q.len() / 2;
+        if nn < 2 || nodes.is_empty() {
+            return;
+        }
+        let segs = nodes.start.saturating_sub(1)..nodes.end.min(nn - 1);
+        let (t, w, soc) = (&mut self.trial, &self.weights, &mut self.soc);
+        let rest = rod.rest_lengths_m();
+        // Per segment, after forward elimination: [1 / pivot, coupling to the next segment,
+        // right-hand side (then the multiplier), direction x, z].
+        for s in segs.clone() {
+            let (a, b) = (2 * s, 2 * s + 2);
+            let e0 = [q[b] - q[a], q[b + 1] - q[a + 1]];
+            let e1 = [t[b] - t[a], t[b + 1] - t[a + 1]];
+            let inv_l = 1.0 / rest[s];
+            let cross = e0[0] * e1[1] - e0[1] * e1[0];
+            let n = [e1[0] * inv_l, e1[1] * inv_l];
+            let (wa, wb) = (w[s], w[s + 1]);
+            let mut diag = n[0] * n[0] * (wa[0] + wb[0]) + n[1] * n[1] * (wa[1] + wb[1]);
+            let mut rhs =
+                if diag > 1e-6 { 0.5 * cross * cross * inv_l * inv_l * inv_l } else { 0.0 };
+            diag += 1e-9;
+            if s > segs.start {
+                let prev = &mut soc[s - 1];
+                let off = -(prev[3] * n[0] * wa[0] + prev[4] * n[1] * wa[1]);
+                prev[1] = off;
+                let m = off * prev[0];
+                diag -= m * off;
+                rhs -= m * prev[2];
+            }
+            soc[s] = [1.0 / diag, 0.0, rhs, n[0], n[1]];
+        }
+        let mut next_lambda = 0.0;
+        for r in soc[segs.clone()].iter_mut().rev() {
+            r[2] = (r[2] - r[1] * next_lambda) * r[0];
+            next_lambda = r[2];
+        }
+        // Node k moves by −W_k (n_{k−1} λ_{k−1} − n_k λ_k).
+        for k in nodes {
+            let mut f = [0.0; 2];
+            if k > segs.start {
+                let r = &soc[k - 1];
+                f = [r[3] * r[2], r[4] * r[2]];
+            }
+            if k < segs.end {
+                let r = &soc[k];
+                f = [f[0] - r[3] * r[2], f[1] - r[4] * r[2]];
+            }
+            t[2 * k] -= w[k][0] * f[0];
+            t[2 * k + 1] -= w[k][1] * f[1];
+        }
+    }
+
     /// The free degrees of freedom into `free`.
     fn collect_free(&mut self, n: usize) {
         self.free.clear();
-        for k in 0..n / 2 {
-            if !self.fixed[2 * k] {
+        let nodes = self.fixed[..n].chunks_exact(2).zip(&self.active).zip(&mut self.weights);
+        for (k, ((fixed, &active), w)) in nodes.enumerate() {
+            let (x, z) = (!fixed[0], !fixed[1] && active == ZBound::Free);
+            if x {
                 self.free.push(2 * k);
             }
-            if !self.fixed[2 * k + 1] && self.active[k] == ZBound::Free {
+            if z {
                 self.free.push(2 * k + 1);
             }
+            *w = [f64::from(u8::from(x)), f64::from(u8::from(z))];
         }
     }
 
@@ -426,5 +506,56 @@ impl Problem {
             shift *= 10.0;
         }
         Err(NewtonFailure::NonFinite)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bent chain at its rest lengths with node 0 clamped: the linearised step that turns
+    /// every segment (a bending step) stretches each by about ℓ δφ²/2; the correction takes
+    /// out that second-order stretch and leaves the clamped node alone.
+    #[test]
+    fn length_correction_removes_the_stretch_of_a_linearised_rotation() {
+        let segments = 7;
+        let l = 0.002;
+        let rod = Rod::uniform(segments, segments as f64 * l, 0.003, 1e-7, 700.0);
+        let mut q = vec![0.0; 2 * (segments + 1)];
+        for s in 0..segments {
+            let angle = 0.3 * (s as f64 * 0.9).sin();
+            q[2 * s + 2] = q[2 * s] + l * angle.cos();
+            q[2 * s + 3] = q[2 * s + 1] + l * angle.sin();
+        }
+        let mut pb = Problem::new(segments + 1);
+        pb.fixed[0] = true;
+        pb.fixed[1] = true;
+        pb.collect_free(q.len());
+        // Each segment turns by its own δφ (a bending step), linearised: e + δφ e⊥.
+        pb.trial.copy_from_slice(&q);
+        let mut prev_shift = [0.0, 0.0];
+        for s in 0..segments {
+            let dphi = 0.02 + 0.01 * s as f64;
+            let e = crate::rod::seg(&q, s);
+            prev_shift = [prev_shift[0] - dphi * e[1], prev_shift[1] + dphi * e[0]];
+            pb.trial[2 * s + 2] = q[2 * s + 2] + prev_shift[0];
+            pb.trial[2 * s + 3] = q[2 * s + 3] + prev_shift[1];
+        }
+        let stretch = |t: &[f64]| {
+            (0..segments)
+                .map(|s| {
+                    let e = crate::rod::seg(t, s);
+                    (e[0].hypot(e[1]) - l).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        let before = stretch(&pb.trial);
+        pb.restore_lengths(&rod, &q, 0..segments + 1);
+        let after = stretch(&pb.trial);
+        assert!(before > 1e-7, "the linearised step stretches: {before:e} m");
+        // What is left is higher order by δφ² (δφ ≤ 0.08 here).
+        let dphi_max: f64 = 0.02 + 0.01 * (segments - 1) as f64;
+        assert!(after < dphi_max.powi(2) * before, "stretch {before:e} m → {after:e} m");
+        assert_eq!((pb.trial[0], pb.trial[1]), (q[0], q[1]));
     }
 }
