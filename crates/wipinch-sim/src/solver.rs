@@ -288,7 +288,7 @@ impl Problem {
             // pushes into is activated at once and the direction solved again with the same
             // derivatives (nothing moved).
             loop {
-                residual = self.free.iter().fold(0.0, |r, &i| r.max(self.grad[i].abs()));
+                residual = max_abs_at(&self.grad, &self.free);
                 if !residual.is_finite() {
                     return Err(NewtonFailure::NonFinite);
                 }
@@ -330,7 +330,7 @@ impl Problem {
             }
             // Projected line search: trial points are clipped to the bounds, and every node
             // clipped at the accepted point activates its bound. In the quadratic regime of
-            // Newton's method (residual within 1e3 × tolerance) a full step that meets no bound
+            // Newton's method (residual within 1e4 × tolerance) a full step that meets no bound
             // is taken without evaluating the potential. The full step's potential comes with
             // its derivatives, which the next iteration uses if the step is accepted.
             let mut alpha = 1.0;
@@ -339,8 +339,9 @@ impl Problem {
             self.slope_grad.clear();
             self.slope_grad.extend(self.free.iter().map(|&i| self.grad[i]));
             for attempt in 0..40 {
-                for i in span.clone() {
-                    self.trial[i] = q[i] + alpha * self.dir[i];
+                let (qs, dirs) = (&q[span.clone()], &self.dir[span.clone()]);
+                for ((t, &qi), &d) in self.trial[span.clone()].iter_mut().zip(qs).zip(dirs) {
+                    *t = qi + alpha * d;
                 }
                 if attempt == 0 && !self.smoothing {
                     self.restore_lengths(rod, q, nodes.clone());
@@ -355,7 +356,7 @@ impl Problem {
                         }
                     }
                 }
-                if attempt == 0 && !clipped && residual <= 1e3 * settings.force_tol_n {
+                if attempt == 0 && !clipped && residual <= 1e4 * settings.force_tol_n {
                     accepted = true;
                     expect_converged = true;
                     break;
@@ -509,6 +510,27 @@ impl Problem {
     }
 }
 
+/// The largest `|v_i|` over the indices `idx` (NaN if one of them is NaN), with four
+/// independent running maxima.
+fn max_abs_at(v: &[f64], idx: &[usize]) -> f64 {
+    let (mut m, mut nan) = ([0.0_f64; 4], false);
+    let chunks = idx.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for (m, &i) in m.iter_mut().zip(c) {
+            let a = v[i].abs();
+            nan |= a.is_nan();
+            *m = if a > *m { a } else { *m };
+        }
+    }
+    for (m, &i) in m.iter_mut().zip(tail) {
+        let a = v[i].abs();
+        nan |= a.is_nan();
+        *m = if a > *m { a } else { *m };
+    }
+    if nan { f64::NAN } else { m[0].max(m[1]).max(m[2].max(m[3])) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -516,6 +538,19 @@ mod tests {
     /// A bent chain at its rest lengths with node 0 clamped: the linearised step that turns
     /// every segment (a bending step) stretches each by about ℓ δφ²/2; the correction takes
     /// out that second-order stretch and leaves the clamped node alone.
+    #[test]
+    fn max_abs_at_finds_the_largest_magnitude_and_propagates_nan() {
+        let v: [f64; 7] = [0.5, -3.0, 2.0, 1.0, -0.25, 7.5, -8.0];
+        for n in 0..=v.len() {
+            let idx: Vec<usize> = (0..n).collect();
+            let expected = v[..n].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            assert_eq!(max_abs_at(&v, &idx), expected, "first {n}");
+        }
+        assert_eq!(max_abs_at(&v, &[6, 0]), 8.0);
+        assert!(max_abs_at(&[1.0, f64::NAN, 2.0, 0.0, 0.0], &[0, 1, 2, 3, 4]).is_nan());
+        assert!(max_abs_at(&[1.0, f64::NAN], &[0, 1]).is_nan());
+    }
+
     #[test]
     fn length_correction_removes_the_stretch_of_a_linearised_rotation() {
         let segments = 7;
