@@ -295,8 +295,8 @@ pub struct SimParams {
     /// 0.5 mm segments (500 N gave 1.1e-4 at 0.5 mm), and the step systems stay well conditioned.
     pub axial_stiffness_n: f64,
     /// Largest time step \[s\]. Default 0.1 s: press, wipe and settle are quasi-static (1 mm of
-    /// finger travel per step at 1 cm/s); each phase starts at `first_step_s`, and steps whose
-    /// contact states take many passes shrink.
+    /// finger travel per step at 1 cm/s); each phase that starts with an event starts at
+    /// `first_step_s`, and steps whose contact states take many passes shrink.
     pub max_step_s: f64,
     /// Largest pad lift per step during the release while a pad still touches the cloth \[mm\].
     /// Default 0.2 mm (20 ms at 1 cm/s): the release decides whether the wrinkle stands. On the
@@ -306,7 +306,8 @@ pub struct SimParams {
     pub release_lift_per_step_mm: f64,
     /// Smallest time step before a run fails \[s\]. Default 1 µs.
     pub min_step_s: f64,
-    /// First time step of each phase \[s\]. Default 2 ms.
+    /// First time step of the press, wipe and release (and of the settle phase if a pad still
+    /// touches the cloth) \[s\]. Default 2 ms.
     pub first_step_s: f64,
     /// Newton iteration limit per active-set pass. Default 40.
     pub max_newton_iterations: usize,

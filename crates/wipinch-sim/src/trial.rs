@@ -1,8 +1,9 @@
 //! The pinch trial (SPEC §4, steps b–e): press, wipe, release, settle — with adaptive time
 //! steps, the outcome (did a wrinkle form, does it stand) and optional stored frames.
 //!
-//! Steps: each phase starts at `first_step_s` (its start is an event: the pads begin to press,
-//! drag or lift); a step whose contact states settle within six active-set passes lets the next
+//! Steps: press, wipe and release start at `first_step_s` (their start is an event: the pads
+//! begin to press, drag or lift), and so does the settle phase if a pad still touches the
+//! cloth; a step whose contact states settle within six active-set passes lets the next
 //! grow by half, up to `max_step_s` (0.1 s: the motion is quasi-static) or, in the release while
 //! a pad still touches the cloth, `release_lift_per_step_mm` of lift; ten or more passes halve
 //! it; a failed step is retried at half the size down to `min_step_s`.
@@ -335,8 +336,12 @@ pub fn run(scenario: &Scenario, params: &SimParams) -> Result<Run, Error> {
     let ends = |w: &World| [w.q[0], w.q[2 * last]];
     for (phase, duration) in s.phases {
         phase_end += duration;
-        // Each phase starts with an event (the pads start to press, drag or lift): small steps.
-        h = h.min(params.first_step_s);
+        // Press, wipe and release start with an event (the pads start to press, drag or lift):
+        // small steps. The settle phase starts with one only if a pad still touches the cloth.
+        let touching = s.world.pad_forces().iter().any(|f| f.in_contact);
+        if phase != Phase::Settle || touching {
+            h = h.min(params.first_step_s);
+        }
         // The release decides whether the wrinkle stands: while a pad still touches the cloth
         // its steps are limited by the lift.
         let release_step =
