@@ -256,15 +256,18 @@ fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
     }
 }
 
-/// [`solve_rows`] for a bandwidth known at compile time (full-band rows with constant bounds).
+/// [`solve_rows`] for a bandwidth known at compile time. Both substitutions run as gathers
+/// over the `P` values solved last, kept in a window of locals (no store is read back), and
+/// sum the products that do not wait for the value solved just before first; the scaling by
+/// `D⁻¹` is folded into the forward pass.
 fn solve_fixed<const P: usize>(data: &[f64], b: &mut [f64]) {
     let w = P + 1;
     let n = data.len() / w;
-    if n <= P {
+    if n <= 2 * P {
         return solve_rows(data, P, b);
     }
-    let head = P;
-    for i in 0..head {
+    // L y = b. `win[a]` holds y of row i − P + a.
+    for i in 0..P {
         let row = &data[i * w..(i + 1) * w];
         let mut s = b[i];
         for a in P - i..P {
@@ -272,33 +275,37 @@ fn solve_fixed<const P: usize>(data: &[f64], b: &mut [f64]) {
         }
         b[i] = s;
     }
-    for i in head..n {
-        let row = &data[i * w..(i + 1) * w];
-        let x = &b[i - P..i];
-        // Only the last product waits for the row just solved: sum the others first.
-        let mut far = 0.0;
-        for a in 0..P - 1 {
-            far += row[a] * x[a];
-        }
-        b[i] = (b[i] - far) - row[P - 1] * x[P - 1];
-    }
-    for i in 0..n {
+    let mut win: [f64; P] = b[..P].try_into().expect("n > P");
+    for i in 0..P {
         b[i] *= data[i * w + P];
     }
-    for i in (head..n).rev() {
-        let row = &data[i * w..(i + 1) * w];
-        let bi = b[i];
-        let x = &mut b[i - P..i];
-        for a in 0..P {
-            x[a] -= row[a] * bi;
+    for (i, row) in data.chunks_exact(w).enumerate().skip(P) {
+        let mut far = 0.0;
+        for a in 0..P - 1 {
+            far += row[a] * win[a];
         }
+        let y = (b[i] - far) - row[P - 1] * win[P - 1];
+        win = std::array::from_fn(|a| if a + 1 < P { win[a + 1] } else { y });
+        b[i] = y * row[P];
     }
-    for i in (0..head).rev() {
-        let row = &data[i * w..(i + 1) * w];
-        let bi = b[i];
-        for a in P - i..P {
-            b[i + a - P] -= row[a] * bi;
+    // Lᵀ x = z. Row i of Lᵀ is column i of L: L(i + 1 + a, i) sits at offset P − 1 − a of
+    // row i + 1 + a. `next[a]` holds x of row i + 1 + a.
+    for i in (n - P..n).rev() {
+        let mut s = b[i];
+        for r in i + 1..n {
+            s -= data[r * w + P - (r - i)] * b[r];
         }
+        b[i] = s;
+    }
+    let mut next: [f64; P] = b[n - P..].try_into().expect("n > P");
+    for i in (0..n - P).rev() {
+        let mut far = 0.0;
+        for a in 1..P {
+            far += data[(i + 1 + a) * w + P - 1 - a] * next[a];
+        }
+        let x = (b[i] - far) - data[(i + 1) * w + P - 1] * next[0];
+        next = std::array::from_fn(|a| if a == 0 { x } else { next[a - 1] });
+        b[i] = x;
     }
 }
 
