@@ -209,18 +209,25 @@ fn factor_fixed<const P: usize>(data: &mut [f64], rel_tol: f64) -> Result<(), No
         let mut u = [0.0; P];
         for a in 0..P {
             // Row i − P + a of the window holds L of the columns i − 2P + a ..= i − P + a.
-            let mut s = win[P * w + a];
-            for b in 0..a {
-                s -= u[b] * win[a * w + P - a + b];
+            // The product with the u just computed (b = a − 1) waits for it: sum the others
+            // first.
+            let mut far = 0.0;
+            for b in 0..a.saturating_sub(1) {
+                far += u[b] * win[a * w + P - a + b];
+            }
+            let mut s = win[P * w + a] - far;
+            if a > 0 {
+                s -= u[a - 1] * win[a * w + P - 1];
             }
             u[a] = s;
             win[P * w + a] = s * win[a * w + P];
         }
-        let mut d = win[P * w + P];
-        scale = scale.max(d.abs());
-        for a in 0..P {
-            d -= u[a] * win[P * w + a];
+        let mut far = 0.0;
+        for a in 0..P - 1 {
+            far += u[a] * win[P * w + a];
         }
+        let d = (win[P * w + P] - far) - u[P - 1] * win[P * w + P - 1];
+        scale = scale.max(win[P * w + P].abs());
         if d.is_nan() || d <= rel_tol * scale {
             return Err(NotPositiveDefinite { row: i, pivot: d });
         }
