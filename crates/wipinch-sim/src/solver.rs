@@ -263,8 +263,13 @@ impl Problem {
         // A full Newton step in the quadratic regime usually converges: then the whole gradient
         // is evaluated first, without the Hessian.
         let mut expect_converged = false;
+        // Whether a bound was activated since the free set was last collected.
+        let mut free_stale = true;
         for it in 0..settings.max_iterations {
-            self.collect_free(n);
+            if free_stale {
+                self.collect_free(n);
+                free_stale = false;
+            }
             let nodes = match (self.free.first(), self.free.last()) {
                 (Some(&lo), Some(&hi)) => lo / 2..hi / 2 + 1,
                 _ => 0..0,
@@ -397,8 +402,10 @@ impl Problem {
                     let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
                     if dz < 0.0 && z == self.lower_m[k] {
                         self.active[k] = ZBound::Lower;
+                        free_stale = true;
                     } else if dz > 0.0 && z == self.upper_m[k] {
                         self.active[k] = ZBound::Upper;
+                        free_stale = true;
                     }
                 }
             }
