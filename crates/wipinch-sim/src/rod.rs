@@ -143,110 +143,125 @@ impl Rod {
     }
 
     /// Adds the derivatives of [`Rod::elastic_energy_near`] and returns that energy \[J\]: the
-    /// entries of the nodes in `nodes` are complete, those of their neighbours partial.
-    /// `scratch` is reused storage.
+    /// gradient entries of the nodes in `nodes`, and the Hessian rows of those nodes (every
+    /// entry whose row and column both belong to them), are complete; nothing else is
+    /// touched. `scratch` is reused storage.
     ///
-    /// Two passes: first every segment's geometry and every hinge's moment `EI φ / ℓ̄_k` (all
-    /// independent, so the divisions and square roots overlap), then the assembly. The Hessian
-    /// block of a segment carries the `φ ∇²φ` weight of both hinges at its ends.
+    /// Each node's entries are gathered from per-segment terms instead of scattered element by
+    /// element, so every entry is written once (no read-modify-write chains between
+    /// neighbouring elements). With the angle gradient `g_s` of segment `s`, the hinge moments
+    /// `m_k = EI φ_k / ℓ̄_k` and the tension `f_s e_s` (`f_s = EA (|e_s| − ℓ̄_s) / (ℓ̄_s |e_s|)`),
+    /// node `k` gets `V_k − V_{k−1}` with `V_s = (m_{s+1} − m_s) g_s − f_s e_s`. With
+    /// `A, B, C = g_{k−2}, g_{k−1}, g_k`, hinge stiffnesses `κ_h = EI / ℓ̄_h` and the segment
+    /// blocks `K_s` (stretching plus `(m_s − m_{s+1})` times the Hessian of the segment's angle):
+    /// - `H_kk = κ_{k−1} B Bᵀ + κ_k (B + C)(B + C)ᵀ + κ_{k+1} C Cᵀ + K_{k−1} + K_k`,
+    /// - `H_k,k−1 = −κ_{k−1} B (A + B)ᵀ − κ_k (B + C) Bᵀ − K_{k−1}`,
+    /// - `H_k,k−2 = κ_{k−1} B Aᵀ`.
     pub(crate) fn add_elastic_derivatives_near(
         &self,
         q: &[f64],
         nodes: Range<usize>,
         grad: &mut [f64],
-        mut hess: Option<&mut Banded>,
+        hess: Option<&mut Banded>,
         scratch: &mut RodScratch,
     ) -> f64 {
-        let (segs, hinges) = self.elements_near(nodes);
+        let (segs, hinges) = self.elements_near(nodes.clone());
         if let Some(h) = hess.as_deref() {
             assert_eq!(h.bandwidth(), BANDWIDTH, "rod Hessians have half-bandwidth {BANDWIDTH}");
         }
+        if nodes.is_empty() {
+            return 0.0;
+        }
         let lo = segs.start.min(hinges.start.saturating_sub(1));
         let hi = segs.end.max(hinges.end);
-        let RodScratch { segments: geo, moments } = scratch;
+        let RodScratch { segments: geo, moments, terms } = scratch;
         geo.clear();
         geo.extend((lo..hi).map(|s| Segment::of(q, s)));
-        // moments[s − lo]: EI φ / ℓ̄ of the hinge at node s (between segments s − 1 and s).
+        // moments[h − lo]: m of the hinge at node h (zero where no hinge is evaluated).
         moments.clear();
         moments.resize(hi - lo + 1, 0.0);
         let mut energy = 0.0;
-        for s in hinges.clone() {
-            let phi = turning_angle(&geo[s - 1 - lo], &geo[s - lo]);
-            moments[s - lo] = self.hinge_stiffness[s] * phi;
-            energy += 0.5 * moments[s - lo] * phi;
+        for h in hinges {
+            let phi = turning_angle(&geo[h - 1 - lo], &geo[h - lo]);
+            moments[h - lo] = self.hinge_stiffness[h] * phi;
+            energy += 0.5 * moments[h - lo] * phi;
         }
-        for s in hinges {
-            let (p, cur, m) = (&geo[s - 1 - lo], &geo[s - lo], moments[s - lo]);
-            let (ga, gb) = (p.angle_gradient(), cur.angle_gradient());
-            // ∂φ/∂x_{s−1} = g_a, ∂φ/∂x_s = −g_a − g_b, ∂φ/∂x_{s+1} = g_b
-            let dphi = [ga[0], ga[1], -ga[0] - gb[0], -ga[1] - gb[1], gb[0], gb[1]];
-            let base = 2 * (s - 1);
-            let g: &mut [f64; 6] = (&mut grad[base..base + 6]).try_into().expect("6 dofs");
-            for i in 0..6 {
-                g[i] += m * dphi[i];
+        // terms[s + 2 − lo]: the terms of segment s, zero for segments that do not exist (two
+        // before the first, one after the last) and V, K outside `segs`.
+        terms.clear();
+        terms.resize(hi - lo + 3, SegmentTerms::default());
+        for s in lo..hi {
+            let (cur, t) = (&geo[s - lo], &mut terms[s + 2 - lo]);
+            t.g = cur.angle_gradient();
+            if !segs.contains(&s) {
+                continue;
             }
-            if let Some(h) = hess.as_deref_mut() {
-                // Rows base..base+6; entry (base + i, base + j), j ≤ i, at offset 5 − (i − j).
-                let kb = self.hinge_stiffness[s];
-                let win: &mut [f64; 36] =
-                    h.band_rows_mut(base..base + 6).try_into().expect("hinge rows");
-                for i in 0..6 {
-                    let ki = kb * dphi[i];
-                    for j in 0..=i {
-                        win[5 * i + 5 + j] += ki * dphi[j];
-                    }
-                }
-            }
-        }
-        for s in segs {
-            let cur = &geo[s - lo];
+            let c = self.axial_per_length[s];
             let stretch = cur.len - self.rest_lengths_m[s];
-            energy += 0.5 * self.axial_per_length[s] * stretch * stretch;
-            // Tension EA (|e| − ℓ̄)/ℓ̄ along u = e/|e|.
-            let f = self.axial_per_length[s] * stretch * cur.inv_len;
-            let g: &mut [f64; 4] = (&mut grad[2 * s..2 * s + 4]).try_into().expect("4 dofs");
-            for a in 0..2 {
-                g[a] -= f * cur.e[a];
-                g[2 + a] += f * cur.e[a];
+            energy += 0.5 * c * stretch * stretch;
+            let f = c * stretch * cur.inv_len;
+            let dm = moments[s + 1 - lo] - moments[s - lo];
+            t.v = [dm * t.g[0] - f * cur.e[0], dm * t.g[1] - f * cur.e[1]];
+            if hess.is_some() {
+                let tt = stretch * cur.inv_len;
+                let u = [cur.e[0] * cur.inv_len, cur.e[1] * cur.inv_len];
+                let ha = cur.angle_hessian();
+                let k = |a: usize, b: usize| {
+                    let id = if a == b { 1.0 } else { 0.0 };
+                    c * (u[a] * u[b] + tt * (id - u[a] * u[b])) - dm * ha[a][b]
+                };
+                t.k = [k(0, 0), k(1, 0), k(1, 1)];
             }
-            if let Some(h) = hess.as_deref_mut() {
-                // φ ∇²φ: +H(e) from the hinge at its start, −H(e) from the one at its end.
-                let weight = moments[s - lo] - moments[s + 1 - lo];
-                self.add_segment_block(h, s, cur, weight);
-            }
+        }
+        let kappa = |h: usize| self.hinge_stiffness.get(h).copied().unwrap_or(0.0);
+        for k in nodes.clone() {
+            let (prev, cur) = (&terms[k + 1 - lo], &terms[k + 2 - lo]);
+            grad[2 * k] += cur.v[0] - prev.v[0];
+            grad[2 * k + 1] += cur.v[1] - prev.v[1];
+        }
+        let Some(h) = hess else { return energy };
+        let rows = h.band_rows_mut(2 * nodes.start..2 * nodes.end);
+        for (k, rows) in nodes.zip(rows.chunks_exact_mut(2 * (BANDWIDTH + 1))) {
+            let (ta, tb, tc) = (&terms[k - lo], &terms[k + 1 - lo], &terms[k + 2 - lo]);
+            let (a, b, c) = (ta.g, tb.g, tc.g);
+            let kb = [if k > 0 { kappa(k - 1) } else { 0.0 }, kappa(k), kappa(k + 1)];
+            let bc = [b[0] + c[0], b[1] + c[1]];
+            let ab = [a[0] + b[0], a[1] + b[1]];
+            let sym = |r: usize, s: usize| {
+                kb[0] * b[r] * b[s] + kb[1] * bc[r] * bc[s] + kb[2] * c[r] * c[s]
+            };
+            let kk = |t: &SegmentTerms, r: usize, s: usize| t.k[r + s];
+            // (r, s): row r of node k, column s of node k − 1 or k − 2.
+            let near =
+                |r: usize, s: usize| -kb[0] * b[r] * ab[s] - kb[1] * bc[r] * b[s] - kk(tb, r, s);
+            let far = |r: usize, s: usize| kb[0] * b[r] * a[s];
+            let (x, z) = rows.split_at_mut(BANDWIDTH + 1);
+            // Row 2k holds columns 2k − 5 ..= 2k, row 2k + 1 columns 2k − 4 ..= 2k + 1.
+            x[1] += far(0, 0);
+            x[2] += far(0, 1);
+            x[3] += near(0, 0);
+            x[4] += near(0, 1);
+            x[5] += sym(0, 0) + kk(tb, 0, 0) + kk(tc, 0, 0);
+            z[0] += far(1, 0);
+            z[1] += far(1, 1);
+            z[2] += near(1, 0);
+            z[3] += near(1, 1);
+            z[4] += sym(1, 0) + kk(tb, 1, 0) + kk(tc, 1, 0);
+            z[5] += sym(1, 1) + kk(tb, 1, 1) + kk(tc, 1, 1);
         }
         energy
     }
+}
 
-    /// Adds the Hessian block of segment `s`: stretching
-    /// `∂²E/∂e² = EA/ℓ̄ [u uᵀ + (|e| − ℓ̄)/|e| (I − u uᵀ)]` plus `weight ×` the Hessian of the
-    /// segment's angle, on the node pattern `[[K, −K], [−K, K]]`.
-    fn add_segment_block(&self, h: &mut Banded, s: usize, seg: &Segment, weight: f64) {
-        let c = self.axial_per_length[s];
-        let t = (seg.len - self.rest_lengths_m[s]) * seg.inv_len;
-        let u = [seg.e[0] * seg.inv_len, seg.e[1] * seg.inv_len];
-        let ha = seg.angle_hessian();
-        let mut k = [[0.0; 2]; 2];
-        for a in 0..2 {
-            for b in 0..2 {
-                let id = if a == b { 1.0 } else { 0.0 };
-                k[a][b] = c * (u[a] * u[b] + t * (id - u[a] * u[b])) + weight * ha[a][b];
-            }
-        }
-        // Rows 2s..2s+4, six stored entries each; entry (r, c) at 6r + 5 − (r − c).
-        let win: &mut [f64; 24] =
-            h.band_rows_mut(2 * s..2 * s + 4).try_into().expect("segment rows in the band");
-        for a in 0..2 {
-            for b in 0..2 {
-                let v = k[a][b];
-                if a >= b {
-                    win[6 * a + 5 - a + b] += v;
-                    win[6 * (2 + a) + 5 - a + b] += v;
-                }
-                win[6 * (2 + a) + 3 - a + b] -= v;
-            }
-        }
-    }
+/// One segment's share of the derivative kernel (see [`Rod::add_elastic_derivatives_near`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct SegmentTerms {
+    /// Gradient of the segment's angle with respect to its edge vector.
+    g: [f64; 2],
+    /// `V_s`: bending and tension force terms.
+    v: [f64; 2],
+    /// The symmetric block `K_s` as `[xx, zx, zz]`.
+    k: [f64; 3],
 }
 
 /// Storage reused by [`Rod`]'s derivative kernel.
@@ -254,6 +269,7 @@ impl Rod {
 pub(crate) struct RodScratch {
     segments: Vec<Segment>,
     moments: Vec<f64>,
+    terms: Vec<SegmentTerms>,
 }
 
 /// One segment's edge vector `e = x_{s+1} − x_s`, its length, `1/|e|` and `1/|e|²`.
@@ -393,11 +409,17 @@ mod tests {
             );
             let e_near = rod.elastic_energy_near(&q, nodes.clone());
             assert!((e - e_near).abs() <= 1e-14 * e_near.abs(), "energy {e} vs {e_near}");
+            // Complete where row and column both belong to `nodes`; untouched elsewhere.
             let dofs = 2 * nodes.start..2 * nodes.end;
-            for i in dofs.clone() {
-                assert_eq!(gn[i], g[i], "grad {i} for {nodes:?}");
-                for j in 0..n {
-                    assert_eq!(hn.get(i, j), h.get(i, j), "hess {i},{j} for {nodes:?}");
+            for i in 0..n {
+                let expected = if dofs.contains(&i) { g[i] } else { 0.0 };
+                assert_eq!(gn[i], expected, "grad {i} for {nodes:?}");
+                for j in 0..=i {
+                    let inside = dofs.contains(&i) && dofs.contains(&j);
+                    let expected = if inside { h.get(i, j) } else { 0.0 };
+                    if inside || !dofs.contains(&i) {
+                        assert_eq!(hn.get(i, j), expected, "hess {i},{j} for {nodes:?}");
+                    }
                 }
             }
             // Moving only those nodes changes the full energy by what the near part changes.
