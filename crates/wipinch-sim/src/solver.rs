@@ -433,7 +433,11 @@ impl Problem {
         let (t, w, soc) = (&mut self.trial, &self.weights, &mut self.soc);
         let rest = rod.rest_lengths_m();
         // Per segment, after forward elimination: [1 / pivot, coupling to the next segment,
-        // right-hand side (then the multiplier), direction x, z].
+        // right-hand side (then the multiplier), direction x, z]. The pivots are ratios of the
+        // continuants p_s = a_s p_{s−1} − o_{s−1}² p_{s−2} (leading minors), whose recurrence
+        // has no division on it; they are rescaled when they grow or shrink too far.
+        let (mut p1, mut p2) = (1.0, 0.0);
+        let (mut prev_inv_d, mut prev_rhs, mut prev_n) = (0.0, 0.0, [0.0; 2]);
         for s in segs.clone() {
             let (a, b) = (2 * s, 2 * s + 2);
             let e0 = [q[b] - q[a], q[b + 1] - q[a + 1]];
@@ -442,19 +446,24 @@ impl Problem {
             let cross = e0[0] * e1[1] - e0[1] * e1[0];
             let n = [e1[0] * inv_l, e1[1] * inv_l];
             let (wa, wb) = (w[s], w[s + 1]);
-            let mut diag = n[0] * n[0] * (wa[0] + wb[0]) + n[1] * n[1] * (wa[1] + wb[1]);
+            let diag = n[0] * n[0] * (wa[0] + wb[0]) + n[1] * n[1] * (wa[1] + wb[1]);
             let mut rhs =
                 if diag > 1e-6 { 0.5 * cross * cross * inv_l * inv_l * inv_l } else { 0.0 };
-            diag += 1e-9;
+            // Coupling to the segment before through their shared node (zero for the first).
+            let off = -(prev_n[0] * n[0] * wa[0] + prev_n[1] * n[1] * wa[1]);
+            let p = (diag + 1e-9) * p1 - off * off * p2;
+            let inv_d = p1 / p;
+            rhs -= off * prev_inv_d * prev_rhs;
             if s > segs.start {
-                let prev = &mut soc[s - 1];
-                let off = -(prev[3] * n[0] * wa[0] + prev[4] * n[1] * wa[1]);
-                prev[1] = off;
-                let m = off * prev[0];
-                diag -= m * off;
-                rhs -= m * prev[2];
+                soc[s - 1][1] = off;
             }
-            soc[s] = [1.0 / diag, 0.0, rhs, n[0], n[1]];
+            soc[s] = [inv_d, 0.0, rhs, n[0], n[1]];
+            (p2, p1) = (p1, p);
+            if !(1e-100..=1e100).contains(&p.abs()) {
+                let f = 1.0 / p.abs();
+                (p1, p2) = (p1 * f, p2 * f);
+            }
+            (prev_inv_d, prev_rhs, prev_n) = (inv_d, rhs, n);
         }
         let mut next_lambda = 0.0;
         for r in soc[segs.clone()].iter_mut().rev() {
