@@ -123,6 +123,21 @@ impl Rod {
         e
     }
 
+    /// The first interior node where the strip turns by more than `limit_rad` (between π/2
+    /// and π), with its turning angle \[rad\]: `a · b < cos(limit) |a| |b|` for the segments
+    /// `a`, `b` meeting there, checked without square roots.
+    pub(crate) fn turn_beyond(&self, q: &[f64], limit_rad: f64) -> Option<(usize, f64)> {
+        let c = limit_rad.cos();
+        debug_assert!(c <= 0.0, "the limit is beyond a right angle");
+        (1..self.nodes().saturating_sub(1)).find_map(|k| {
+            let (a, b) = (seg(q, k - 1), seg(q, k));
+            let dot = a[0] * b[0] + a[1] * b[1];
+            let norms2 = (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1]);
+            (dot < 0.0 && dot * dot > c * c * norms2)
+                .then(|| (k, (a[0] * b[1] - a[1] * b[0]).atan2(dot)))
+        })
+    }
+
     /// Segments and interior hinges with a node in `nodes`.
     fn elements_near(&self, nodes: Range<usize>) -> (Range<usize>, Range<usize>) {
         let n = self.nodes();

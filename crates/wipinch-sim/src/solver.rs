@@ -351,16 +351,13 @@ impl Problem {
                 if attempt == 0 && !self.smoothing {
                     self.restore_lengths(rod, q, nodes.clone());
                 }
-                let mut clipped = false;
-                for k in nodes.clone() {
-                    if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
-                        let z = &mut self.trial[2 * k + 1];
-                        if *z < self.lower_m[k] || *z > self.upper_m[k] {
-                            *z = z.max(self.lower_m[k]).min(self.upper_m[k]);
-                            clipped = true;
-                        }
-                    }
-                }
+                let clipped = self.clip_trial(nodes.clone());
+                // The decrease the acceptance test asks for, from the step actually taken (with
+                // its length correction); the potential may never rise.
+                let decrease: f64 = (self.free.iter().zip(&self.slope_grad))
+                    .map(|(&i, g)| g * (self.trial[i] - q[i]))
+                    .sum::<f64>()
+                    .min(0.0);
                 if attempt == 0 && !clipped && residual <= 1e4 * settings.force_tol_n {
                     accepted = true;
                     expect_converged = true;
@@ -372,9 +369,6 @@ impl Problem {
                 } else {
                     self.potential(rod, &trial, erange.clone())
                 };
-                let decrease: f64 = (self.free.iter().zip(&self.slope_grad))
-                    .map(|(&i, g)| g * (trial[i] - q[i]))
-                    .sum();
                 self.trial = trial;
                 if !phi.is_finite() {
                     return Err(NewtonFailure::NonFinite);
@@ -413,6 +407,21 @@ impl Problem {
         Err(NewtonFailure::NotConverged { residual_n: residual })
     }
 
+    /// Clips the free `z` of the trial point to the bounds; whether any was clipped.
+    fn clip_trial(&mut self, nodes: Range<usize>) -> bool {
+        let mut clipped = false;
+        for k in nodes {
+            if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
+                let z = &mut self.trial[2 * k + 1];
+                if *z < self.lower_m[k] || *z > self.upper_m[k] {
+                    *z = z.max(self.lower_m[k]).min(self.upper_m[k]);
+                    clipped = true;
+                }
+            }
+        }
+        clipped
+    }
+
     /// Second-order correction of the trial point of a Newton step. A step that turns a
     /// segment by δφ also stretches it by about ℓ δφ²/2, and the stiff axial term turns that
     /// into a residual force of about EA δφ²/2 that would cost another iteration (the
@@ -423,8 +432,11 @@ impl Problem {
     /// `|e|(1 − cos δφ) ≈ (e(q) × e(trial))² / (2ℓ³)`, with the rest length ℓ (the strain is
     /// below 1e-4, and the correction only needs to be right to first order). The segments'
     /// system is tridiagonal; a segment whose free degrees of freedom cannot change its length
-    /// is left alone.
+    /// is left alone. Steps that turn a segment by more than about 0.1 rad, and corrections
+    /// larger than the step, are left uncorrected.
     fn restore_lengths(&mut self, rod: &Rod, q: &[f64], nodes: Range<usize>) {
+        // Only small turns are corrected: the excess length is second order only for them.
+        const MAX_TURN: f64 = 0.1;
         let nn = q.len() / 2;
         if nn < 2 || nodes.is_empty() {
             return;
@@ -444,6 +456,9 @@ impl Problem {
             let e1 = [t[b] - t[a], t[b + 1] - t[a + 1]];
             let inv_l = 1.0 / rest[s];
             let cross = e0[0] * e1[1] - e0[1] * e1[0];
+            if cross.abs() * inv_l * inv_l > MAX_TURN {
+                return;
+            }
             let n = [e1[0] * inv_l, e1[1] * inv_l];
             let (wa, wb) = (w[s], w[s + 1]);
             let diag = n[0] * n[0] * (wa[0] + wb[0]) + n[1] * n[1] * (wa[1] + wb[1]);
@@ -470,8 +485,10 @@ impl Problem {
             r[2] = (r[2] - r[1] * next_lambda) * r[0];
             next_lambda = r[2];
         }
-        // Node k moves by −W_k (n_{k−1} λ_{k−1} − n_k λ_k).
-        for k in nodes {
+        // Node k moves by −W_k (n_{k−1} λ_{k−1} − n_k λ_k). A correction larger than the step
+        // is not second order (a nearly straight chain between fixed nodes makes the system
+        // nearly singular): then the trial point is left as it is.
+        let correction = |k: usize| {
             let mut f = [0.0; 2];
             if k > segs.start {
                 let r = &soc[k - 1];
@@ -481,8 +498,21 @@ impl Problem {
                 let r = &soc[k];
                 f = [f[0] - r[3] * r[2], f[1] - r[4] * r[2]];
             }
-            t[2 * k] -= w[k][0] * f[0];
-            t[2 * k + 1] -= w[k][1] * f[1];
+            [w[k][0] * f[0], w[k][1] * f[1]]
+        };
+        let (mut largest, mut step) = (0.0_f64, 0.0_f64);
+        for k in nodes.clone() {
+            let c = correction(k);
+            largest = largest.max(c[0].abs()).max(c[1].abs());
+            step = step.max((t[2 * k] - q[2 * k]).abs()).max((t[2 * k + 1] - q[2 * k + 1]).abs());
+        }
+        if largest > step || largest.is_nan() {
+            return;
+        }
+        for k in nodes {
+            let c = correction(k);
+            t[2 * k] -= c[0];
+            t[2 * k + 1] -= c[1];
         }
     }
 

@@ -25,6 +25,10 @@
 //! pass's slip forces use the previous step's normal forces, so a step that changes no contact
 //! state slides with slip forces lagged by one step.
 //!
+//! A step whose solution turns the strip by more than 2 rad at one node (folding it back
+//! onto itself, which needs self-contact the model does not have) fails like one that does not
+//! converge, and the trial retries it smaller.
+//!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
 //! flat pad on a rigid floor). A node under a pad that is also on the floor therefore has two
@@ -39,6 +43,11 @@ use serde::Serialize;
 /// predicts the whole stick/slip set; one or two changes are settled faster by another exact
 /// pass (measured on the default trial: 13 % fewer instructions at 2 mm, 9 % at 1 mm).
 const SMOOTH_AFTER_CHANGES: usize = 2;
+
+/// A turning angle beyond this \[rad\] (about 115°) at one node folds the strip back onto
+/// itself, which the model (no self-contact) cannot represent: such a step fails, and is retried
+/// smaller. The strips simulated here turn by at most a few tenths of a radian per node.
+const FOLD_RAD: f64 = 2.0;
 
 /// A rigid flat floor at `z = 0` with Coulomb friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,6 +138,14 @@ pub enum StepError {
     },
     /// A non-finite number appeared.
     NonFinite,
+    /// The solution folds the strip back onto itself at a node (self-contact is not
+    /// modelled, so such a state is not a valid answer).
+    Folded {
+        /// The node.
+        node: usize,
+        /// Its turning angle \[rad\].
+        angle_rad: f64,
+    },
 }
 
 impl std::fmt::Display for StepError {
@@ -141,6 +158,12 @@ impl std::fmt::Display for StepError {
                 write!(f, "contact states still changing after {passes} passes")
             }
             Self::NonFinite => write!(f, "a non-finite value appeared"),
+            Self::Folded { node, angle_rad } => write!(
+                f,
+                "the strip folds onto itself at node {node} (turning angle {:.0}°; self-contact \
+                 is not modelled)",
+                angle_rad.to_degrees()
+            ),
         }
     }
 }
@@ -699,6 +722,9 @@ impl World {
                 self.pad_forces = self.measure_pad_forces(&contacts, &g, &shifts, friction);
                 break;
             }
+        }
+        if let Some((node, angle_rad)) = self.rod.turn_beyond(&q, FOLD_RAD) {
+            return Err(StepError::Folded { node, angle_rad });
         }
         if let Some(h) = h_s {
             let inv_h = 1.0 / h;

@@ -57,3 +57,26 @@ fn sliding_above_the_limit_accelerates_at_the_coulomb_rate() {
     assert!((a / expected - 1.0).abs() < 0.01, "a = {a} vs {expected}");
     assert!(w.min_gap_m() >= -1e-9);
 }
+
+/// A step whose solution folds the strip back onto itself at a node is refused (the model has
+/// no self-contact): a strip doubled back at its middle node, stepped so briefly that inertia
+/// keeps it doubled, fails with `Folded` at that node.
+#[test]
+fn a_step_that_leaves_the_strip_folded_is_refused() {
+    let (segments, len) = (10, 0.01);
+    let mut w = straight(segments, len, Q, 1.5e-4);
+    let ds = len / segments as f64;
+    for k in 0..=segments {
+        // Out along x to node 5, then back just above the way out.
+        let (x, z) = if k <= 5 { (k as f64 * ds, 0.0) } else { ((10 - k) as f64 * ds, 1e-5) };
+        w.q[2 * k] = x;
+        w.q[2 * k + 1] = z + 0.01;
+    }
+    match w.step(1e-7, &[], &settings(40)) {
+        Err(wipinch_sim::world::StepError::Folded { node, angle_rad }) => {
+            assert_eq!(node, 5);
+            assert!(angle_rad.abs() > 3.0, "{angle_rad}");
+        }
+        other => panic!("expected a fold at node 5, got {other:?}"),
+    }
+}

@@ -99,3 +99,37 @@ fn halving_the_time_step_changes_the_peak_height_below_one_percent() {
     assert!(a.stands && b.stands, "{a:?} {b:?}");
     assert!(b.steps > a.steps, "the finer run takes more steps");
 }
+
+/// Once the pads let go nothing does work on the strip (a rising pad only takes energy from
+/// cloth that pushes it up, friction only dissipates), so its bending plus gravitational energy
+/// can never rise above the energy it had when the release began (stretching and motion only
+/// add to what it has). Checked on a trial that collapses violently: the stiff KES cotton on
+/// its slippery KES friction, 10 cm strip, 1 mm segments. Frames interpolate positions within a
+/// step, which shortens turning segments' chords, so only the bending energy is compared, with
+/// 10 % slack. (A solver path that converged to a strip folded back onto itself at one node
+/// broke this 25-fold in the first release step.)
+#[test]
+fn a_collapsing_wrinkle_never_gains_energy_after_release() {
+    use wipinch_sim::{FabricSpec, Phase, rod::Rod};
+    let mut sc = scenario(1.0, 10.0);
+    sc.fabric = FabricSpec::Catalogue("kes-cotton".into());
+    let params = SimParams { frame_interval_s: Some(0.01), ..SimParams::default() };
+    let run = run(&sc, &params).unwrap();
+    assert!(run.outcome.formed && !run.outcome.stands, "{:?}", run.outcome);
+    let f = sc.specimen().unwrap().fabric;
+    let mass_per_len = f.areal_weight.kg_per_m2() * f.width.m();
+    let ei = f.bending_rigidity.times_width(f.width).newton_m2();
+    let nodes = run.frames[0].nodes_m.len();
+    // No axial stiffness: the elastic energy is the bending energy alone.
+    let rod = Rod::uniform(nodes - 1, 0.10, mass_per_len, ei, 0.0);
+    let energy = |frame: &wipinch_sim::Frame| {
+        let q: Vec<f64> = frame.nodes_m.iter().flatten().copied().collect();
+        let lift: f64 = frame.nodes_m.iter().zip(rod.node_masses_kg()).map(|(p, m)| m * p[1]).sum();
+        rod.elastic_energy(&q) + 9.80665 * lift
+    };
+    let start = run.frames.iter().position(|f| f.phase == Phase::Release).unwrap() - 1;
+    let e0 = energy(&run.frames[start]);
+    let highest = run.frames[start..].iter().map(energy).fold(0.0, f64::max);
+    eprintln!("bending + gravity: {e0:.4e} J at release, at most {highest:.4e} J after");
+    assert!(highest <= 1.1 * e0, "{highest:.4e} J after the release began, {e0:.4e} J at it");
+}
