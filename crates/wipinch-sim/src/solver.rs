@@ -505,14 +505,15 @@ impl Problem {
             let c = correction(k);
             largest = largest.max(c[0].abs()).max(c[1].abs());
             step = step.max((t[2 * k] - q[2 * k]).abs()).max((t[2 * k + 1] - q[2 * k + 1]).abs());
-        }
-        if largest > step || largest.is_nan() {
-            return;
-        }
-        for k in nodes {
-            let c = correction(k);
             t[2 * k] -= c[0];
             t[2 * k + 1] -= c[1];
+        }
+        if largest > step || largest.is_nan() {
+            for k in nodes {
+                let c = correction(k);
+                t[2 * k] += c[0];
+                t[2 * k + 1] += c[1];
+            }
         }
     }
 
