@@ -266,7 +266,7 @@ fn max_strain(w: &World) -> f64 {
         .enumerate()
         .map(|(s, &l0)| {
             let d = crate::rod::seg(&w.q, s);
-            (d[0].hypot(d[1]) / l0 - 1.0).abs()
+            ((d[0] * d[0] + d[1] * d[1]).sqrt() / l0 - 1.0).abs()
         })
         .fold(0.0, f64::max)
 }
