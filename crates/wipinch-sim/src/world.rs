@@ -41,7 +41,8 @@ use serde::Serialize;
 
 /// A first pass that changes more contact states than this is followed by a smoothed pass that
 /// predicts the whole stick/slip set; one or two changes are settled faster by another exact
-/// pass (measured on the default trial: 10 % fewer instructions at 2 mm, 9 % at 1 mm, than never smoothing).
+/// pass (measured on the default trial: 10 % fewer instructions at 2 mm and 9 % at 1 mm than
+/// never smoothing).
 const SMOOTH_AFTER_CHANGES: usize = 2;
 
 /// A turning angle beyond this \[rad\] (about 115°) at one node folds the strip back onto
