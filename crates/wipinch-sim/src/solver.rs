@@ -81,8 +81,9 @@ pub(crate) struct Problem {
     slope_grad: Vec<f64>,
     /// Per node: 1 for each free degree of freedom (`x`, `z`), else 0.
     weights: Vec<[f64; 2]>,
-    /// Per segment: the tridiagonal system of [`Problem::restore_lengths`] (diagonal,
-    /// coupling to the next segment, right-hand side then multiplier) and the unit direction.
+    /// Per segment: the eliminated tridiagonal system of [`Problem::restore_lengths`]
+    /// (reciprocal pivot, coupling to the next segment, right-hand side then multiplier) and
+    /// the segment's direction.
     soc: Vec<[f64; 5]>,
     scratch: RodScratch,
 }
@@ -561,17 +562,8 @@ impl Problem {
 /// independent running maxima.
 fn max_abs_at(v: &[f64], idx: &[usize]) -> f64 {
     let (mut m, mut nan) = ([0.0_f64; 4], false);
-    let chunks = idx.chunks_exact(4);
-    let tail = chunks.remainder();
-    for c in chunks {
-        for (m, &i) in m.iter_mut().zip(c) {
-            let a = v[i].abs();
-            nan |= a.is_nan();
-            *m = if a > *m { a } else { *m };
-        }
-    }
-    for (m, &i) in m.iter_mut().zip(tail) {
-        let a = v[i].abs();
+    for (j, &i) in idx.iter().enumerate() {
+        let (a, m) = (v[i].abs(), &mut m[j % 4]);
         nan |= a.is_nan();
         *m = if a > *m { a } else { *m };
     }
@@ -582,9 +574,6 @@ fn max_abs_at(v: &[f64], idx: &[usize]) -> f64 {
 mod tests {
     use super::*;
 
-    /// A bent chain at its rest lengths with node 0 clamped: the linearised step that turns
-    /// every segment (a bending step) stretches each by about ℓ δφ²/2; the correction takes
-    /// out that second-order stretch and leaves the clamped node alone.
     #[test]
     fn max_abs_at_finds_the_largest_magnitude_and_propagates_nan() {
         let v: [f64; 7] = [0.5, -3.0, 2.0, 1.0, -0.25, 7.5, -8.0];
@@ -598,6 +587,9 @@ mod tests {
         assert!(max_abs_at(&[1.0, f64::NAN], &[0, 1]).is_nan());
     }
 
+    /// A bent chain at its rest lengths with node 0 clamped: the linearised step that turns
+    /// every segment (a bending step) stretches each by about ℓ δφ²/2; the correction takes
+    /// out that second-order stretch and leaves the clamped node alone.
     #[test]
     fn length_correction_removes_the_stretch_of_a_linearised_rotation() {
         let segments = 7;
