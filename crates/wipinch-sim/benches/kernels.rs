@@ -21,17 +21,10 @@ fn kernels(c: &mut Criterion) {
     let mut group = c.benchmark_group("kernels_201_nodes");
     group.bench_function("energy", |b| b.iter(|| rod.elastic_energy(black_box(&q))));
     group.bench_function("gradient", |b| {
-        b.iter(|| {
-            grad.fill(0.0);
-            rod.add_elastic_derivatives(black_box(&q), &mut grad, None)
-        })
+        b.iter(|| rod.elastic_derivatives(black_box(&q), &mut grad, None))
     });
     group.bench_function("gradient_hessian", |b| {
-        b.iter(|| {
-            grad.fill(0.0);
-            hess.clear();
-            rod.add_elastic_derivatives(black_box(&q), &mut grad, Some(&mut hess))
-        })
+        b.iter(|| rod.elastic_derivatives(black_box(&q), &mut grad, Some(&mut hess)))
     });
     for i in 0..n {
         hess.add(i, i, 1e3);

@@ -150,17 +150,17 @@ impl Rod {
         (segs, hinges)
     }
 
-    /// Adds the gradient of [`Rod::elastic_energy`] to `grad` and, if given, its exact Hessian
-    /// to `hess`.
-    pub fn add_elastic_derivatives(&self, q: &[f64], grad: &mut [f64], hess: Option<&mut Banded>) {
+    /// Writes the gradient of [`Rod::elastic_energy`] into `grad` and, if given, its exact
+    /// Hessian into `hess` (every entry is overwritten).
+    pub fn elastic_derivatives(&self, q: &[f64], grad: &mut [f64], hess: Option<&mut Banded>) {
         let scratch = &mut RodScratch::default();
-        self.add_elastic_derivatives_near(q, 0..self.nodes(), grad, hess, scratch);
+        self.elastic_derivatives_near(q, 0..self.nodes(), grad, hess, scratch);
     }
 
-    /// Adds the derivatives of [`Rod::elastic_energy_near`] and returns that energy \[J\]: the
-    /// gradient entries of the nodes in `nodes`, and the Hessian rows of those nodes (every
-    /// entry whose row and column both belong to them), are complete; nothing else is
-    /// touched. `scratch` is reused storage.
+    /// Writes the derivatives of [`Rod::elastic_energy_near`] and returns that energy \[J\]:
+    /// the gradient entries of the nodes in `nodes` and the Hessian rows of those nodes are
+    /// overwritten (complete for every entry whose row and column both belong to them);
+    /// nothing else is touched. `scratch` is reused storage.
     ///
     /// Each node's entries are gathered from per-segment terms instead of scattered element by
     /// element, so every entry is written once (no read-modify-write chains between
@@ -172,7 +172,7 @@ impl Rod {
     /// - `H_kk = κ_{k−1} B Bᵀ + κ_k (B + C)(B + C)ᵀ + κ_{k+1} C Cᵀ + K_{k−1} + K_k`,
     /// - `H_k,k−1 = −κ_{k−1} B (A + B)ᵀ − κ_k (B + C) Bᵀ − K_{k−1}`,
     /// - `H_k,k−2 = κ_{k−1} B Aᵀ`.
-    pub(crate) fn add_elastic_derivatives_near(
+    pub(crate) fn elastic_derivatives_near(
         &self,
         q: &[f64],
         nodes: Range<usize>,
@@ -231,8 +231,8 @@ impl Rod {
         let kappa = |h: usize| self.hinge_stiffness.get(h).copied().unwrap_or(0.0);
         for k in nodes.clone() {
             let (prev, cur) = (&terms[k + 1 - lo], &terms[k + 2 - lo]);
-            grad[2 * k] += cur.v[0] - prev.v[0];
-            grad[2 * k + 1] += cur.v[1] - prev.v[1];
+            grad[2 * k] = cur.v[0] - prev.v[0];
+            grad[2 * k + 1] = cur.v[1] - prev.v[1];
         }
         let Some(h) = hess else { return energy };
         let rows = h.band_rows_mut(2 * nodes.start..2 * nodes.end);
@@ -252,23 +252,29 @@ impl Rod {
             let far = |r: usize, s: usize| kb[0] * b[r] * a[s];
             let (x, z) = rows.split_at_mut(BANDWIDTH + 1);
             // Row 2k holds columns 2k − 5 ..= 2k, row 2k + 1 columns 2k − 4 ..= 2k + 1.
-            x[1] += far(0, 0);
-            x[2] += far(0, 1);
-            x[3] += near(0, 0);
-            x[4] += near(0, 1);
-            x[5] += sym(0, 0) + kk(tb, 0, 0) + kk(tc, 0, 0);
-            z[0] += far(1, 0);
-            z[1] += far(1, 1);
-            z[2] += near(1, 0);
-            z[3] += near(1, 1);
-            z[4] += sym(1, 0) + kk(tb, 1, 0) + kk(tc, 1, 0);
-            z[5] += sym(1, 1) + kk(tb, 1, 1) + kk(tc, 1, 1);
+            // (Column 2k − 5 belongs to node k − 3, which node k does not touch.)
+            x.copy_from_slice(&[
+                0.0,
+                far(0, 0),
+                far(0, 1),
+                near(0, 0),
+                near(0, 1),
+                sym(0, 0) + kk(tb, 0, 0) + kk(tc, 0, 0),
+            ]);
+            z.copy_from_slice(&[
+                far(1, 0),
+                far(1, 1),
+                near(1, 0),
+                near(1, 1),
+                sym(1, 0) + kk(tb, 1, 0) + kk(tc, 1, 0),
+                sym(1, 1) + kk(tb, 1, 1) + kk(tc, 1, 1),
+            ]);
         }
         energy
     }
 }
 
-/// One segment's share of the derivative kernel (see [`Rod::add_elastic_derivatives_near`]).
+/// One segment's share of the derivative kernel (see [`Rod::elastic_derivatives_near`]).
 #[derive(Debug, Clone, Copy, Default)]
 struct SegmentTerms {
     /// Gradient of the segment's angle with respect to its edge vector.
@@ -382,7 +388,7 @@ mod tests {
         let n = q.len();
         let mut g = vec![0.0; n];
         let mut h = Banded::zeros(n, BANDWIDTH);
-        rod.add_elastic_derivatives(&q, &mut g, Some(&mut h));
+        rod.elastic_derivatives(&q, &mut g, Some(&mut h));
         let eps = 1e-7;
         for i in 0..n {
             let mut qp = q.clone();
@@ -392,8 +398,8 @@ mod tests {
             let fd = (rod.elastic_energy(&qp) - rod.elastic_energy(&qm)) / (2.0 * eps);
             assert!((fd - g[i]).abs() <= 1e-6 * (1.0 + g[i].abs()), "grad {i}: {fd} vs {}", g[i]);
             let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
-            rod.add_elastic_derivatives(&qp, &mut gp, None);
-            rod.add_elastic_derivatives(&qm, &mut gm, None);
+            rod.elastic_derivatives(&qp, &mut gp, None);
+            rod.elastic_derivatives(&qm, &mut gm, None);
             for j in 0..n {
                 let fd = (gp[j] - gm[j]) / (2.0 * eps);
                 let hij = h.get(i, j);
@@ -411,17 +417,12 @@ mod tests {
         let q = wavy(10);
         let n = q.len();
         let (mut g, mut h) = (vec![0.0; n], Banded::zeros(n, BANDWIDTH));
-        rod.add_elastic_derivatives(&q, &mut g, Some(&mut h));
+        rod.elastic_derivatives(&q, &mut g, Some(&mut h));
         for nodes in [0..0, 0..3, 3..6, 7..10, 0..10, 9..10] {
             let (mut gn, mut hn) = (vec![0.0; n], Banded::zeros(n, BANDWIDTH));
             let scratch = &mut RodScratch::default();
-            let e = rod.add_elastic_derivatives_near(
-                &q,
-                nodes.clone(),
-                &mut gn,
-                Some(&mut hn),
-                scratch,
-            );
+            let e =
+                rod.elastic_derivatives_near(&q, nodes.clone(), &mut gn, Some(&mut hn), scratch);
             let e_near = rod.elastic_energy_near(&q, nodes.clone());
             assert!((e - e_near).abs() <= 1e-14 * e_near.abs(), "energy {e} vs {e_near}");
             // Complete where row and column both belong to `nodes`; untouched elsewhere.

@@ -151,7 +151,7 @@ impl Problem {
     }
 
     /// ∇Φ(q) into `grad` and, if asked, ∇²Φ(q) into the internal Hessian: complete for the
-    /// nodes in `nodes`, partial for the two beyond it on each side, stale elsewhere. Returns
+    /// nodes in `nodes` (the Hessian rows of those nodes), stale elsewhere. Returns
     /// the part of Φ(q) that [`Problem::potential`] gives for `nodes` \[J\].
     fn derivatives(
         &mut self,
@@ -160,20 +160,10 @@ impl Problem {
         nodes: Range<usize>,
         with_hessian: bool,
     ) -> f64 {
-        // The entries the terms near `nodes` write: two nodes beyond it on each side.
-        let span = 2 * nodes.start.saturating_sub(2)..2 * (nodes.end + 2).min(rod.nodes());
-        self.grad[span.clone()].fill(0.0);
-        if with_hessian {
-            self.hess.clear_rows(span);
-        }
+        // The rod kernel overwrites the entries of `nodes`; the terms below add to them.
         let hess = if with_hessian { Some(&mut self.hess) } else { None };
-        let elastic = rod.add_elastic_derivatives_near(
-            q,
-            nodes.clone(),
-            &mut self.grad,
-            hess,
-            &mut self.scratch,
-        );
+        let elastic =
+            rod.elastic_derivatives_near(q, nodes.clone(), &mut self.grad, hess, &mut self.scratch);
         let masses = &rod.node_masses_kg()[nodes.clone()];
         let (dofs, g) = (2 * nodes.start..2 * nodes.end, self.gravity_m_s2);
         let (qs, ext) = (&q[dofs.clone()], &self.ext_n[dofs.clone()]);

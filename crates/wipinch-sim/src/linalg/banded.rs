@@ -39,22 +39,11 @@ impl Banded {
         self.p
     }
 
-    /// Sets every entry to zero.
-    pub fn clear(&mut self) {
-        self.data.fill(0.0);
-    }
-
     /// The stored lower band of the rows in `rows`, row after row (`p + 1` entries each: row
     /// `i` holds columns `i − p ..= i`), for kernels that write a block at once.
     pub fn band_rows_mut(&mut self, rows: std::ops::Range<usize>) -> &mut [f64] {
         let w = self.p + 1;
         &mut self.data[rows.start * w..rows.end * w]
-    }
-
-    /// Sets the entries of the rows in `rows` (within the lower band) to zero.
-    pub fn clear_rows(&mut self, rows: std::ops::Range<usize>) {
-        let w = self.p + 1;
-        self.data[rows.start * w..rows.end * w].fill(0.0);
     }
 
     fn idx(&self, i: usize, j: usize) -> usize {

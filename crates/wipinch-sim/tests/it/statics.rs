@@ -73,7 +73,7 @@ fn clamped_clamped(segments: usize, d_over_l: f64) -> (f64, f64, f64) {
     }
     w.solve_static(&settings(200)).expect("static solve converges");
     let mut grad = vec![0.0; w.q.len()];
-    w.rod.add_elastic_derivatives(&w.q, &mut grad, None);
+    w.rod.elastic_derivatives(&w.q, &mut grad, None);
     // Force the strip puts on the right clamp along +x (it pushes outward: compression).
     let p = -(grad[2 * (n - 1)] + grad[2 * n]);
     (p, w.q[2 * (n / 2) + 1], l_eff)
