@@ -13,8 +13,8 @@
 //!   does not move relative to its surface at all.
 //! - [`trial`] runs the paper's press → wipe → release → settle sequence with adaptive steps.
 //!
-//! Known limitations: no self-contact of the strip and no finger bodies (only the flat pad
-//! faces); bending is elastic (no KES hysteresis); within a step the friction cone is checked
+//! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
+//! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is elastic (no KES hysteresis); within a step the friction cone is checked
 //! against the normal forces of the step's first pass ([`world`]).
 //!
 //! ```no_run

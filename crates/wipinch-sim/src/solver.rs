@@ -267,7 +267,7 @@ impl Problem {
             };
             if expect_converged {
                 self.derivatives(rod, q, 0..nn, false);
-                if self.free.iter().all(|&i| self.grad[i].abs() <= settings.force_tol_n) {
+                if max_abs_at(&self.grad, &self.free) <= settings.force_tol_n {
                     return Ok(it);
                 }
                 at_q = None;

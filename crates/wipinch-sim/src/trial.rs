@@ -334,18 +334,17 @@ pub fn run(scenario: &Scenario, params: &SimParams) -> Result<Run, Error> {
     let mut collapse: Option<(Phase, f64)> = None;
     let mut phase_end = 0.0;
     let ends = |w: &World| [w.q[0], w.q[2 * last]];
+    let touching = |w: &World| w.pad_forces().iter().any(|f| f.in_contact);
+    // The release decides whether the wrinkle stands: while a pad still touches the cloth its
+    // steps are limited by the lift.
+    let release_step = params.max_step_s.min(params.release_lift_per_step_mm / 1e3 / s.lift_speed);
     for (phase, duration) in s.phases {
         phase_end += duration;
         // Press, wipe and release start with an event (the pads start to press, drag or lift):
         // small steps. The settle phase starts with one only if a pad still touches the cloth.
-        let touching = s.world.pad_forces().iter().any(|f| f.in_contact);
-        if phase != Phase::Settle || touching {
+        if phase != Phase::Settle || touching(&s.world) {
             h = h.min(params.first_step_s);
         }
-        // The release decides whether the wrinkle stands: while a pad still touches the cloth
-        // its steps are limited by the lift.
-        let release_step =
-            params.max_step_s.min(params.release_lift_per_step_mm / 1e3 / s.lift_speed);
         match phase {
             Phase::Wipe => ends_wipe = ends(&s.world),
             Phase::Release => {
@@ -355,10 +354,9 @@ pub fn run(scenario: &Scenario, params: &SimParams) -> Result<Run, Error> {
             _ => {}
         }
         while s.world.t_s < phase_end - 1e-12 {
-            let (q_start, t_start) = match params.frame_interval_s {
-                Some(_) => (s.world.q.clone(), s.world.t_s),
-                None => (Vec::new(), s.world.t_s),
-            };
+            let t_start = s.world.t_s;
+            let q_start =
+                if params.frame_interval_s.is_some() { s.world.q.clone() } else { Vec::new() };
             let remaining = phase_end - s.world.t_s;
             let mut h_try = if remaining <= h * 1.000_001 {
                 remaining
@@ -391,8 +389,7 @@ pub fn run(scenario: &Scenario, params: &SimParams) -> Result<Run, Error> {
             // Large steps while the contact states settle in one or two passes, smaller ones
             // while they keep changing (slip onset, lift-off).
             h = if stats.passes <= 6 {
-                let touching = s.world.pad_forces().iter().any(|f| f.in_contact);
-                let max_step = if phase == Phase::Release && touching {
+                let max_step = if phase == Phase::Release && touching(&s.world) {
                     release_step
                 } else {
                     params.max_step_s

@@ -13,7 +13,8 @@
 //! stuck nodes beyond it are released as far as their cumulative friction cannot absorb its
 //! excess force (a nearly inextensible strip passes the load on), and when the first pass finds
 //! more than a couple of changes, one pass with Huber-rounded friction (corner 1e-8 m) predicts
-//! the stick/slip set of the whole strip at once. Both only propose states; the exact pass that follows checks them.
+//! the stick/slip set of the whole strip at once. Both only propose states; the exact pass that
+//! follows checks them.
 //!
 //! Normal forces are measured in the first exact pass of a step and frozen for the passes that
 //! follow (a node that lands within the step takes its normal force from the pass that found
