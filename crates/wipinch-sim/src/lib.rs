@@ -14,8 +14,9 @@
 //! - [`trial`] runs the paper's press → wipe → release → settle sequence with adaptive steps.
 //!
 //! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
-//! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is elastic (no KES hysteresis); within a step the friction cone is checked
-//! against the normal forces of the step's first pass ([`world`]).
+//! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is
+//! elastic (no KES hysteresis); within a step the friction cone is checked against the normal
+//! forces of the step's first pass ([`world`]).
 //!
 //! ```no_run
 //! use wipinch_sim::{Scenario, SimParams, run_outcome};
