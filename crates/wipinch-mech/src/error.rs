@@ -1,19 +1,31 @@
-//! The mechanics crate's error type.
+//! The mechanics crate's error type, and the out-of-range error every wipinch crate shares.
+
+/// A number outside its allowed range: the one shape every wipinch crate reports it in.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value} is not allowed: it must be {allowed}")]
+pub struct OutOfRange {
+    /// The field (TOML key, flag or parameter name, with its context).
+    pub field: String,
+    /// The value given.
+    pub value: f64,
+    /// What is allowed, in words.
+    pub allowed: String,
+}
+
+impl OutOfRange {
+    /// `field` = `value` is not allowed; `allowed` says what is.
+    pub fn new(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
+        Self { field: field.into(), value, allowed: allowed.into() }
+    }
+}
 
 /// Everything that can go wrong in `wipinch-mech`.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A numeric field is outside its allowed range.
-    #[error("{field} = {value} is not allowed: it must be {allowed}")]
-    OutOfRange {
-        /// The field (TOML key or parameter name).
-        field: String,
-        /// The value given.
-        value: f64,
-        /// What is allowed, in words.
-        allowed: &'static str,
-    },
+    #[error(transparent)]
+    OutOfRange(#[from] OutOfRange),
     /// No fabric of this name in the catalogue.
     #[error("unknown fabric `{name}`{}; known fabrics: {}", did_you_mean(.suggestions), .known.join(", "))]
     UnknownFabric {

@@ -1,15 +1,15 @@
 //! Fabric properties, the contact data of the paper's setup, and the embedded catalogue
 //! (`data/fabrics.toml`, every specimen of SPEC §3).
 
-use crate::Error;
-use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mu};
+use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mm, Mu};
+use crate::{Error, OutOfRange};
 use serde::{Deserialize, Serialize};
 
 /// The paper's silicone-rubber pad on the handkerchief (Table 1), used when a specimen gives no μ1.
 pub const DEFAULT_MU1_PAD: Mu = Mu(2.07);
 
 /// The material of a fabric strip.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Fabric {
     /// Catalogue name.
     pub name: String,
@@ -19,8 +19,8 @@ pub struct Fabric {
     pub bending_rigidity: GfCm2PerCm,
     /// Strip width w \[cm\].
     pub width: Cm,
-    /// Thickness, if known \[cm\].
-    pub thickness: Option<Cm>,
+    /// Thickness, if known \[mm\].
+    pub thickness: Option<Mm>,
     /// KES surface friction coefficient (MIU), if measured.
     pub kes_friction: Option<Mu>,
     /// Where the numbers come from.
@@ -28,7 +28,12 @@ pub struct Fabric {
 }
 
 /// A fabric with the friction coefficients of the setup it was measured in.
+///
+/// It reads and writes as one `[[fabric]]` table of the catalogue's schema (see
+/// `data/fabrics.toml`), validated on the way in, so a scenario or a run file carries every
+/// field of a fabric file unchanged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "FabricRecord", into = "FabricRecord")]
 pub struct Specimen {
     /// The material.
     pub fabric: Fabric,
@@ -39,7 +44,7 @@ pub struct Specimen {
 }
 
 /// One `[\[fabric\]]` table of a catalogue TOML file, exactly as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FabricRecord {
     name: String,
@@ -49,8 +54,11 @@ struct FabricRecord {
     bending_rigidity_gf_cm2_per_cm: f64,
     width_cm: f64,
     mu2_floor: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
     mu1_pad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     thickness_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     kes_friction: Option<f64>,
 }
 
@@ -60,49 +68,80 @@ struct CatalogueFile {
     fabric: Vec<FabricRecord>,
 }
 
-fn positive(field: &str, name: &str, v: f64) -> Result<f64, Error> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(Error::OutOfRange {
-            field: format!("fabric `{name}`: {field}"),
-            value: v,
-            allowed: "a finite number greater than zero",
-        })
+impl TryFrom<FabricRecord> for Specimen {
+    type Error = Error;
+
+    fn try_from(r: FabricRecord) -> Result<Self, Error> {
+        let specimen = Specimen {
+            fabric: Fabric {
+                name: r.name.trim().to_string(),
+                areal_weight: GfPerCm2(r.areal_weight_g_per_cm2),
+                bending_rigidity: GfCm2PerCm(r.bending_rigidity_gf_cm2_per_cm),
+                width: Cm(r.width_cm),
+                thickness: r.thickness_mm.map(Mm),
+                kes_friction: r.kes_friction.map(Mu),
+                source: r.source,
+            },
+            mu1_pad: r.mu1_pad.map_or(DEFAULT_MU1_PAD, Mu),
+            mu2_floor: Mu(r.mu2_floor),
+        };
+        specimen.validate()?;
+        Ok(specimen)
     }
 }
 
-impl FabricRecord {
-    fn validate(self) -> Result<Specimen, Error> {
-        let n = self.name.trim().to_string();
-        if n.is_empty() {
+impl From<Specimen> for FabricRecord {
+    fn from(s: Specimen) -> Self {
+        let f = s.fabric;
+        Self {
+            name: f.name,
+            source: f.source,
+            areal_weight_g_per_cm2: f.areal_weight.0,
+            bending_rigidity_gf_cm2_per_cm: f.bending_rigidity.0,
+            width_cm: f.width.0,
+            mu2_floor: s.mu2_floor.0,
+            mu1_pad: Some(s.mu1_pad.0),
+            thickness_mm: f.thickness.map(|t| t.0),
+            kes_friction: f.kes_friction.map(|m| m.0),
+        }
+    }
+}
+
+impl Specimen {
+    /// Checks every field: a non-empty name and finite, positive numbers. The one validation
+    /// of a fabric, whether it comes from a file, a scenario or flags.
+    pub fn validate(&self) -> Result<(), Error> {
+        let f = &self.fabric;
+        let n = f.name.as_str();
+        if n.trim().is_empty() {
             return Err(Error::FabricToml {
                 origin: None,
                 message: "`name` must not be empty".into(),
             });
         }
-        let opt = |field: &str, v: Option<f64>| v.map(|v| positive(field, &n, v)).transpose();
-        Ok(Specimen {
-            fabric: Fabric {
-                areal_weight: GfPerCm2(positive(
-                    "areal_weight_g_per_cm2",
-                    &n,
-                    self.areal_weight_g_per_cm2,
-                )?),
-                bending_rigidity: GfCm2PerCm(positive(
-                    "bending_rigidity_gf_cm2_per_cm",
-                    &n,
-                    self.bending_rigidity_gf_cm2_per_cm,
-                )?),
-                width: Cm(positive("width_cm", &n, self.width_cm)?),
-                thickness: opt("thickness_mm", self.thickness_mm)?.map(|mm| Cm(mm / 10.0)),
-                kes_friction: opt("kes_friction", self.kes_friction)?.map(Mu),
-                source: self.source,
-                name: n.clone(),
-            },
-            mu1_pad: opt("mu1_pad", self.mu1_pad)?.map_or(DEFAULT_MU1_PAD, Mu),
-            mu2_floor: Mu(positive("mu2_floor", &n, self.mu2_floor)?),
-        })
+        let positive = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(OutOfRange::new(
+                    format!("fabric `{n}`: {field}"),
+                    v,
+                    "a finite number greater than zero",
+                ))
+            }
+        };
+        positive("areal_weight_g_per_cm2", f.areal_weight.0)?;
+        positive("bending_rigidity_gf_cm2_per_cm", f.bending_rigidity.0)?;
+        positive("width_cm", f.width.0)?;
+        positive("mu2_floor", self.mu2_floor.0)?;
+        positive("mu1_pad", self.mu1_pad.0)?;
+        if let Some(t) = f.thickness {
+            positive("thickness_mm", t.0)?;
+        }
+        if let Some(m) = f.kes_friction {
+            positive("kes_friction", m.0)?;
+        }
+        Ok(())
     }
 }
 
@@ -129,7 +168,7 @@ impl Catalogue {
         })?;
         let mut specimens: Vec<Specimen> = Vec::with_capacity(file.fabric.len());
         for rec in file.fabric {
-            let s = rec.validate().map_err(|e| match e {
+            let s = Specimen::try_from(rec).map_err(|e| match e {
                 Error::FabricToml { message, .. } => {
                     Error::FabricToml { origin: origin.map(str::to_string), message }
                 }

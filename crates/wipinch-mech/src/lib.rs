@@ -19,9 +19,11 @@ pub mod analysis;
 pub mod equations;
 mod error;
 pub mod fabric;
+mod phase;
 pub mod taxonomy;
 pub mod units;
 
 pub use analysis::{Check, Feasibility, Setup, pinch_length_interval};
-pub use error::Error;
+pub use error::{Error, OutOfRange};
 pub use fabric::{Catalogue, Fabric, Specimen};
+pub use phase::Phase;

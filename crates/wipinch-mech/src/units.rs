@@ -189,6 +189,15 @@ quantity!(
     Cm, "length", "cm", [("mm", 0.1), ("m", 100.0)]
 );
 quantity!(
+    /// A length in millimetres (thicknesses, segment lengths, heights: the unit they are
+    /// measured and written in).
+    Mm, "length", "mm", [("cm", 10.0), ("m", 1000.0)]
+);
+quantity!(
+    /// A speed in centimetres per second.
+    CmPerS, "speed", "cm/s", [("mm/s", 0.1), ("m/s", 100.0)]
+);
+quantity!(
     /// A force in gram-force (1 gf = 9.80665 mN).
     Gf, "force", "gf", [("mN", 1.0 / (NEWTON_PER_GF * 1e3)), ("N", 1.0 / NEWTON_PER_GF)]
 );
@@ -213,6 +222,12 @@ quantity!(
     Seconds, "duration", "s", [("ms", 1e-3)]
 );
 
+/// The factor that converts a value written in `unit` (one of `Q::UNITS`, e.g. `"mm"`) to
+/// `Q`'s paper unit, or `None` for a unit of another quantity.
+pub fn unit_factor<Q: Quantity>(unit: &str) -> Option<f64> {
+    Q::UNITS.iter().find(|(u, _)| *u == unit).map(|&(_, f)| f)
+}
+
 /// A friction coefficient (dimensionless, > 0).
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, Deserialize)]
 #[serde(transparent)]
@@ -236,6 +251,8 @@ impl fmt::Display for Mu {
 
 // ---- SI conversion: the one place -------------------------------------------------------------
 
+// Divisions by the exact factor (not products with an inexact 1e-2) are correctly rounded.
+
 impl Cm {
     /// From metres.
     pub fn from_m(m: f64) -> Self {
@@ -243,11 +260,44 @@ impl Cm {
     }
     /// In metres.
     pub fn m(self) -> f64 {
-        self.0 * 1e-2
+        self.0 / 100.0
     }
     /// In millimetres.
     pub fn mm(self) -> f64 {
         self.0 * 10.0
+    }
+    /// The same length in millimetres.
+    pub fn to_mm(self) -> Mm {
+        Mm(self.0 * 10.0)
+    }
+}
+
+impl Mm {
+    /// From metres.
+    pub fn from_m(m: f64) -> Self {
+        Self(m * 1e3)
+    }
+    /// In metres.
+    pub fn m(self) -> f64 {
+        self.0 / 1000.0
+    }
+    /// The same length in centimetres.
+    pub fn to_cm(self) -> Cm {
+        Cm(self.0 / 10.0)
+    }
+}
+
+impl CmPerS {
+    /// In metres per second.
+    pub fn m_per_s(self) -> f64 {
+        self.0 / 100.0
+    }
+}
+
+impl Seconds {
+    /// In seconds (the SI unit itself).
+    pub fn s(self) -> f64 {
+        self.0
     }
 }
 

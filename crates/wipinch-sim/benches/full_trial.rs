@@ -3,6 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use wipinch_mech::units::Mm;
 use wipinch_sim::{Scenario, SimParams, run_outcome};
 
 fn full_trial(c: &mut Criterion) {
@@ -10,7 +11,7 @@ fn full_trial(c: &mut Criterion) {
     group.sample_size(10);
     for mm in [1.0, 2.0] {
         let mut scenario = Scenario::default();
-        scenario.strip.segment_length_mm = mm;
+        scenario.strip.segment_length = Mm(mm);
         let params = SimParams::default();
         group.bench_function(format!("{mm}mm"), |b| {
             b.iter(|| run_outcome(black_box(&scenario), &params).expect("default trial runs"))

@@ -4,7 +4,8 @@
 //! scenario or the solver tunables (see the source).
 
 use std::time::Instant;
-use wipinch_sim::{FabricSpec, InlineFabric, Scenario, SimParams, run_outcome};
+use wipinch_mech::units::{Cm, Mm, Mu};
+use wipinch_sim::{Scenario, SimParams, run_outcome};
 
 fn main() {
     let mut params = SimParams::default();
@@ -19,7 +20,7 @@ fn main() {
         };
         match a.as_str() {
             "--max-step-ms" => params.max_step_s = value("ms") / 1e3,
-            "--release-lift-mm" => params.release_lift_per_step_mm = value("mm"),
+            "--release-lift-mm" => params.release_lift_per_step = Mm(value("mm")),
             "--ea-n" => params.axial_stiffness_n = value("N"),
             "--tol-n" => params.force_tol_n = value("N"),
             "--strip-cm" => strip_cm = Some(value("cm")),
@@ -31,17 +32,15 @@ fn main() {
     }
     for mm in if mms.is_empty() { vec![1.0, 2.0] } else { mms } {
         let mut scenario = Scenario::default();
-        scenario.strip.segment_length_mm = mm;
+        scenario.strip.segment_length = Mm(mm);
         if let Some(cm) = strip_cm {
-            scenario.strip.length_cm = cm;
+            scenario.strip.length = Cm(cm);
         }
         if let Some(mm) = seed_mm {
-            scenario.strip.seed_bump_mm = mm;
+            scenario.strip.seed_bump = Mm(mm);
         }
         if let Some(mu2) = mu2 {
-            let mut f = InlineFabric::from_specimen(&scenario.specimen().expect("fabric"));
-            f.mu2_floor = mu2;
-            scenario.fabric = FabricSpec::Inline(f);
+            scenario.fabric.mu2_floor = Mu(mu2);
         }
         let mut times = Vec::new();
         let mut o = None;
@@ -65,10 +64,10 @@ fn main() {
             o.newton_iterations as f64 / o.steps as f64,
             o.formed,
             o.stands,
-            o.peak_height_before_mm,
-            o.peak_height_after_mm,
-            o.slip_left_mm,
-            o.slip_right_mm,
+            o.peak_height_before.0,
+            o.peak_height_after.0,
+            o.slip_left.0,
+            o.slip_right.0,
             o.min_gap_m,
             o.max_strain,
             o.collapse_time_s

@@ -1,26 +1,22 @@
 //! The simulator's error type.
 
+use crate::world::StepError;
+use wipinch_mech::{OutOfRange, Phase};
+
 /// Everything that can go wrong in `wipinch-sim`.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A scenario field is outside its allowed range.
-    #[error("scenario field `{field}` = {value} is not allowed: it must be {allowed}")]
-    OutOfRange {
-        /// The TOML key (dotted path).
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// What is allowed, in words.
-        allowed: String,
-    },
+    /// A scenario field or solver tunable is outside its allowed range.
+    #[error("scenario field {0}")]
+    OutOfRange(#[from] OutOfRange),
     /// The scenario TOML could not be parsed (syntax, unknown or missing key, wrong type).
     #[error("invalid scenario TOML: {message}")]
     ScenarioToml {
         /// The parser's message (names the key and the line).
         message: String,
     },
-    /// The fabric could not be resolved.
+    /// The fabric could not be resolved or is invalid.
     #[error("scenario field `fabric`: {0}")]
     Fabric(#[from] wipinch_mech::Error),
     /// A step would not converge even at the smallest allowed step size.
@@ -31,10 +27,19 @@ pub enum Error {
         /// Simulated time at the start of the failing step \[s\].
         time_s: f64,
         /// Phase of the trial.
-        phase: &'static str,
+        phase: Phase,
         /// The last step size tried \[s\].
         step_s: f64,
         /// Why the last try failed.
-        reason: String,
+        reason: StepError,
     },
+    /// A run file could not be read (JSON syntax, unknown key, wrong format or version).
+    #[error("invalid run file: {message}")]
+    RunFile {
+        /// What is wrong, naming the key.
+        message: String,
+    },
+    /// Writing a run to its sink failed.
+    #[error("writing the run failed: {0}")]
+    Output(#[from] std::io::Error),
 }

@@ -11,7 +11,11 @@
 //! - Contact is hard (bounds on single degrees of freedom) and friction is exact Coulomb
 //!   friction by an active-set stick/slip/separation loop per node ([`world`]): a node in stick
 //!   does not move relative to its surface at all.
-//! - [`trial`] runs the paper's press → wipe → release → settle sequence with adaptive steps.
+//! - [`trial`] runs the strip under a [`PadTrajectory`] (the paper's press → wipe → release →
+//!   settle is [`PinchMotion`]) with adaptive steps, handing every state to a [`RunObserver`].
+//! - [`run_file`] is the simulator's contract with its readers: the typed, versioned
+//!   [`RunFile`], written as the run goes ([`RunFileWriter`]) and read back through the same
+//!   type.
 //!
 //! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
 //! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is
@@ -19,9 +23,10 @@
 //! forces of the step's first pass ([`world`]).
 //!
 //! ```no_run
+//! use wipinch_mech::units::Mm;
 //! use wipinch_sim::{Scenario, SimParams, run_outcome};
 //! let mut scenario = Scenario::default(); // the paper's handkerchief, L = 6 cm, l = 3 cm
-//! scenario.strip.segment_length_mm = 2.0;
+//! scenario.strip.segment_length = Mm(2.0);
 //! let outcome = run_outcome(&scenario, &SimParams::default())?;
 //! assert!(outcome.formed && outcome.stands);
 //! # Ok::<(), wipinch_sim::Error>(())
@@ -33,12 +38,20 @@
 mod error;
 pub mod linalg;
 pub mod rod;
+pub mod run_file;
 pub mod scenario;
 pub(crate) mod solver;
 pub mod trial;
 pub mod world;
 
 pub use error::Error;
-pub use scenario::{Control, FabricSpec, InlineFabric, Scenario, SimParams};
-pub use trial::{Frame, FramePad, Outcome, Phase, Run, run, run_outcome};
-pub use world::{ContactState, Floor, Pad, PadPose, StepSettings, World};
+pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, StepState};
+pub use scenario::{Control, Scenario, SimParams};
+pub use trial::{
+    Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, Stage, run, run_outcome, simulate,
+    simulate_with,
+};
+pub use wipinch_mech::Phase;
+pub use world::{
+    ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepError, StepSettings, World,
+};

@@ -16,6 +16,31 @@ use crate::linalg::Banded;
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
 use std::ops::Range;
 
+/// Corner width of the Huber-rounded friction of a smoothed pass \[m\]: far below a node's
+/// motion in a step (µm and more), so the rounded law only blurs stick/slip within 10 nm.
+pub(crate) const FRICTION_SMOOTHING_M: f64 = 1e-8;
+/// A Newton correction below this \[m\] is round-off (1e-15 m ≈ 1e-13 of a strip's length).
+const ROUND_OFF_STEP_M: f64 = 1e-15;
+/// When no progress is possible, a residual within this multiple of the tolerance is
+/// round-off and counts as converged.
+const ROUND_OFF_RESIDUAL: f64 = 1e3;
+/// Within this multiple of the tolerance Newton's method is in its quadratic regime: a full step
+/// that meets no bound is taken without evaluating the potential.
+const QUADRATIC_REGIME: f64 = 1e4;
+/// Halvings of the line search before it gives up (2⁻⁴⁰ of a Newton step is round-off).
+const MAX_BACKTRACKS: usize = 40;
+/// Sufficient-decrease (Armijo) constant of the line search: the usual small value.
+const ARMIJO: f64 = 1e-4;
+/// Relative slack on the potential in the line search: Φ is summed over thousands of terms,
+/// so differences below ~1e-13 of it are round-off.
+const POTENTIAL_ROUND_OFF: f64 = 1e-13;
+/// Smallest pivot of the LDLᵀ factorisation relative to its diagonal entry.
+const PIVOT_TOL: f64 = 1e-14;
+/// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
+const FIRST_SHIFT: f64 = 1e-10;
+/// The shift grows tenfold up to this many times (to 1e20 of the first: always positive).
+const MAX_SHIFTS: usize = 30;
+
 /// Which vertical bound of a node is active (its `z` is fixed at that bound).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) enum ZBound {
@@ -48,22 +73,21 @@ pub(crate) enum NewtonFailure {
 #[derive(Debug, Clone)]
 pub(crate) struct Problem {
     /// `1/h²` and the inertial target `q̃`; `None` for a static solve.
-    pub(crate) inertia: Option<(f64, Vec<f64>)>,
-    pub(crate) gravity_m_s2: f64,
+    inertia: Option<(f64, Vec<f64>)>,
+    gravity_m_s2: f64,
     /// Constant external force per degree of freedom \[N\].
-    pub(crate) ext_n: Vec<f64>,
+    ext_n: Vec<f64>,
     /// Degrees of freedom held at their current value.
-    pub(crate) fixed: Vec<bool>,
+    fixed: Vec<bool>,
     /// Per node: lower and upper bound on `z` \[m\] (±∞ when absent).
-    pub(crate) lower_m: Vec<f64>,
-    pub(crate) upper_m: Vec<f64>,
+    lower_m: Vec<f64>,
+    upper_m: Vec<f64>,
     /// Per node: which bound is active.
-    pub(crate) active: Vec<ZBound>,
+    active: Vec<ZBound>,
     /// Per node: smoothed friction terms `(anchor x \[m\], weight μλ \[N\])`, each adding
-    /// `μλ · huber(x − anchor)` with corner width [`Problem::smoothing_m`]; empty for an exact pass.
-    pub(crate) smoothed: Vec<Vec<(f64, f64)>>,
-    /// Corner width of the smoothed friction \[m\].
-    pub(crate) smoothing_m: f64,
+    /// `μλ · huber(x − anchor)` with corner width [`FRICTION_SMOOTHING_M`]; empty for an exact
+    /// pass.
+    smoothed: Vec<Vec<(f64, f64)>>,
     /// Whether any node has smoothed friction terms (set by [`Problem::minimize`]).
     smoothing: bool,
     hess: Banded,
@@ -100,7 +124,6 @@ impl Problem {
             upper_m: vec![f64::INFINITY; nodes],
             active: vec![ZBound::Free; nodes],
             smoothed: vec![Vec::new(); nodes],
-            smoothing_m: 1e-8,
             smoothing: false,
             hess: Banded::zeros(n, BANDWIDTH),
             sys: Banded::zeros(n, BANDWIDTH),
@@ -114,6 +137,73 @@ impl Problem {
             soc: vec![[0.0; 5]; nodes.saturating_sub(1)],
             scratch: RodScratch::default(),
         }
+    }
+
+    /// A static solve (`None`) or a backward-Euler step: `1/h²` and the inertial target `q̃`.
+    pub(crate) fn set_inertia(&mut self, inertia: Option<(f64, Vec<f64>)>) {
+        self.inertia = inertia;
+    }
+
+    /// Gravitational acceleration along −z \[m/s²\].
+    pub(crate) fn set_gravity(&mut self, g_m_s2: f64) {
+        self.gravity_m_s2 = g_m_s2;
+    }
+
+    /// Starts a pass: no degree of freedom fixed, the external forces `loads_n` \[N\].
+    pub(crate) fn reset(&mut self, loads_n: &[f64]) {
+        self.fixed.fill(false);
+        self.ext_n.copy_from_slice(loads_n);
+    }
+
+    /// Holds degree of freedom `dof` at its current value.
+    pub(crate) fn fix(&mut self, dof: usize) {
+        self.fixed[dof] = true;
+    }
+
+    /// Frees degree of freedom `dof` again.
+    pub(crate) fn unfix(&mut self, dof: usize) {
+        self.fixed[dof] = false;
+    }
+
+    /// Adds a constant force `f_n` \[N\] on degree of freedom `dof`.
+    pub(crate) fn add_force(&mut self, dof: usize, f_n: f64) {
+        self.ext_n[dof] += f_n;
+    }
+
+    /// The bounds `lower_m ≤ z ≤ upper_m` of node `k` \[m\] (±∞ for none).
+    pub(crate) fn set_bounds(&mut self, k: usize, lower_m: f64, upper_m: f64) {
+        self.lower_m[k] = lower_m;
+        self.upper_m[k] = upper_m;
+    }
+
+    /// The lower bound on `z` of node `k` \[m\].
+    pub(crate) fn lower_m(&self, k: usize) -> f64 {
+        self.lower_m[k]
+    }
+
+    /// The upper bound on `z` of node `k` \[m\].
+    pub(crate) fn upper_m(&self, k: usize) -> f64 {
+        self.upper_m[k]
+    }
+
+    /// Which bound of node `k` is active at the start of the solve.
+    pub(crate) fn set_active(&mut self, k: usize, bound: ZBound) {
+        self.active[k] = bound;
+    }
+
+    /// Which bound of each node is active (after a solve: the bounds it ended on).
+    pub(crate) fn active(&self) -> &[ZBound] {
+        &self.active
+    }
+
+    /// Removes node `k`'s smoothed friction terms (an exact pass has none).
+    pub(crate) fn clear_smoothed(&mut self, k: usize) {
+        self.smoothed[k].clear();
+    }
+
+    /// Adds a smoothed friction term `weight_n · huber(x_k − anchor_m)` to node `k`.
+    pub(crate) fn push_smoothed(&mut self, k: usize, anchor_m: f64, weight_n: f64) {
+        self.smoothed[k].push((anchor_m, weight_n));
     }
 
     /// The part of the step potential Φ(q) \[J\] that changes when only the nodes in `nodes`
@@ -139,7 +229,7 @@ impl Problem {
             }
         }
         if self.smoothing {
-            let eps = self.smoothing_m;
+            let eps = FRICTION_SMOOTHING_M;
             for k in nodes {
                 for &(a, w) in &self.smoothed[k] {
                     let u = (q[2 * k] - a).abs();
@@ -196,7 +286,7 @@ impl Problem {
             }
         }
         if self.smoothing {
-            let eps = self.smoothing_m;
+            let eps = FRICTION_SMOOTHING_M;
             for k in nodes.clone() {
                 let ix = 2 * k;
                 for &(a, w) in &self.smoothed[k] {
@@ -299,9 +389,9 @@ impl Problem {
                 for (&i, &d) in self.free.iter().zip(&self.rhs) {
                     self.dir[i] = d;
                 }
-                // A Newton correction below 1e-15 m is round-off: the residual cannot improve.
-                if self.rhs.iter().all(|d| d.abs() < 1e-15)
-                    && residual <= 1e3 * settings.force_tol_n
+                // A round-off correction: the residual cannot improve.
+                if self.rhs.iter().all(|d| d.abs() < ROUND_OFF_STEP_M)
+                    && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
                     return self.converged(rod, q, it);
                 }
@@ -326,15 +416,15 @@ impl Problem {
             }
             // Projected line search: trial points are clipped to the bounds, and every node
             // clipped at the accepted point activates its bound. In the quadratic regime of
-            // Newton's method (residual within 1e4 × tolerance) a full step that meets no bound
-            // is taken without evaluating the potential. The full step's potential comes with
+            // Newton's method a full step that meets no bound is taken without evaluating the
+            // potential. The full step's potential comes with
             // its derivatives, which the next iteration uses if the step is accepted.
             let mut alpha = 1.0;
             let mut accepted = false;
             expect_converged = false;
             self.slope_grad.clear();
             self.slope_grad.extend(self.free.iter().map(|&i| self.grad[i]));
-            for attempt in 0..40 {
+            for attempt in 0..MAX_BACKTRACKS {
                 let (qs, dirs) = (&q[span.clone()], &self.dir[span.clone()]);
                 for ((t, &qi), &d) in self.trial[span.clone()].iter_mut().zip(qs).zip(dirs) {
                     *t = qi + alpha * d;
@@ -349,7 +439,7 @@ impl Problem {
                     .map(|(&i, g)| g * (self.trial[i] - q[i]))
                     .sum::<f64>()
                     .min(0.0);
-                if attempt == 0 && !clipped && residual <= 1e4 * settings.force_tol_n {
+                if attempt == 0 && !clipped && residual <= QUADRATIC_REGIME * settings.force_tol_n {
                     accepted = true;
                     expect_converged = true;
                     break;
@@ -364,7 +454,7 @@ impl Problem {
                 if !phi.is_finite() {
                     return Err(NewtonFailure::NonFinite);
                 }
-                if phi <= phi_q + 1e-4 * decrease + 1e-13 * phi_q.abs() {
+                if phi <= phi_q + ARMIJO * decrease + POTENTIAL_ROUND_OFF * phi_q.abs() {
                     accepted = true;
                     if attempt == 0 {
                         at_q = Some((phi, erange.clone()));
@@ -375,7 +465,7 @@ impl Problem {
             }
             if !accepted {
                 // No decrease possible: only round-off is left if the residual is small.
-                if residual <= 1e3 * settings.force_tol_n {
+                if residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n {
                     return self.converged(rod, q, it);
                 }
                 return Err(NewtonFailure::NotConverged { residual_n: residual });
@@ -428,6 +518,13 @@ impl Problem {
     fn restore_lengths(&mut self, rod: &Rod, q: &[f64], nodes: Range<usize>) {
         // Only small turns are corrected: the excess length is second order only for them.
         const MAX_TURN: f64 = 0.1;
+        // A segment whose free degrees of freedom move its length less than this (relative) is
+        // held by fixed nodes: its length is left alone.
+        const MIN_MOBILITY: f64 = 1e-6;
+        // Added to every pivot so that a segment between fixed nodes keeps the system regular.
+        const REGULARISATION: f64 = 1e-9;
+        // The continuants are rescaled when they leave this range (far from overflow).
+        const CONTINUANT_RANGE: std::ops::RangeInclusive<f64> = 1e-100..=1e100;
         let nn = q.len() / 2;
         if nn < 2 || nodes.is_empty() {
             return;
@@ -454,10 +551,10 @@ impl Problem {
             let (wa, wb) = (w[s], w[s + 1]);
             let diag = n[0] * n[0] * (wa[0] + wb[0]) + n[1] * n[1] * (wa[1] + wb[1]);
             let mut rhs =
-                if diag > 1e-6 { 0.5 * cross * cross * inv_l * inv_l * inv_l } else { 0.0 };
+                if diag > MIN_MOBILITY { 0.5 * cross * cross * inv_l * inv_l * inv_l } else { 0.0 };
             // Coupling to the segment before through their shared node (zero for the first).
             let off = -(prev_n[0] * n[0] * wa[0] + prev_n[1] * n[1] * wa[1]);
-            let p = (diag + 1e-9) * p1 - off * off * p2;
+            let p = (diag + REGULARISATION) * p1 - off * off * p2;
             let inv_d = p1 / p;
             rhs -= off * prev_inv_d * prev_rhs;
             if s > segs.start {
@@ -465,7 +562,7 @@ impl Problem {
             }
             soc[s] = [inv_d, 0.0, rhs, n[0], n[1]];
             (p2, p1) = (p1, p);
-            if !(1e-100..=1e100).contains(&p.abs()) {
+            if !CONTINUANT_RANGE.contains(&p.abs()) {
                 let f = 1.0 / p.abs();
                 (p1, p2) = (p1 * f, p2 * f);
             }
@@ -528,18 +625,18 @@ impl Problem {
     /// definite, adds a growing diagonal shift (Levenberg–Marquardt) until it is.
     fn factor_with_shift(&mut self) -> Result<(), NewtonFailure> {
         self.sys.set_principal_submatrix(&self.hess, &self.free);
-        if self.sys.factor_ldlt(1e-14).is_ok() {
+        if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
             return Ok(());
         }
         let m = self.sys.n();
         let scale = self.free.iter().fold(0.0_f64, |s, &i| s.max(self.hess.get(i, i).abs()));
-        let mut shift = 1e-10 * scale.max(1e-300);
-        for _ in 0..30 {
+        let mut shift = FIRST_SHIFT * scale.max(f64::MIN_POSITIVE);
+        for _ in 0..MAX_SHIFTS {
             self.sys.set_principal_submatrix(&self.hess, &self.free);
             for a in 0..m {
                 self.sys.add_lower(a, a, shift);
             }
-            if self.sys.factor_ldlt(1e-14).is_ok() {
+            if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
                 return Ok(());
             }
             shift *= 10.0;
@@ -592,8 +689,8 @@ mod tests {
             q[2 * s + 3] = q[2 * s + 1] + l * angle.sin();
         }
         let mut pb = Problem::new(segments + 1);
-        pb.fixed[0] = true;
-        pb.fixed[1] = true;
+        pb.fix(0);
+        pb.fix(1);
         pb.collect_free(q.len());
         // Each segment turns by its own δφ (a bending step), linearised: e + δφ e⊥.
         pb.trial.copy_from_slice(&q);

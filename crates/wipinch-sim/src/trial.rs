@@ -1,67 +1,119 @@
-//! The pinch trial (SPEC §4, steps b–e): press, wipe, release, settle — with adaptive time
-//! steps, the outcome (did a wrinkle form, does it stand) and optional stored frames.
+//! The pinch trial (SPEC §4, steps b–e): the strip set up from a scenario, driven by a
+//! [`PadTrajectory`] (today's press → wipe → release → settle is [`PinchMotion`]) with adaptive
+//! time steps, the outcome (did a wrinkle form, does it stand), and the states it passes through
+//! handed to a [`RunObserver`] as they are computed.
 //!
-//! Steps: press, wipe and release start at `first_step_s` (their start is an event: the pads
-//! begin to press, drag or lift), and so does the settle phase if a pad still touches the
-//! cloth; a step whose contact states settle within six active-set passes lets the next
-//! grow by half, up to `max_step_s` (0.1 s: the motion is quasi-static) or, in the release while
-//! a pad still touches the cloth, `release_lift_per_step_mm` of lift; ten or more passes halve
-//! it; a failed step is retried at half the size down to `min_step_s`.
+//! Steps: each stage starts at `first_step_s` (its start is an event: the pads begin to press,
+//! drag or lift), except the settle stage when no pad touches the cloth any more; a step whose
+//! contact states settle within six active-set passes lets the next grow by half, up to
+//! `max_step_s` (0.1 s: the motion is quasi-static) or, in the release while a pad still touches
+//! the cloth, `release_lift_per_step_mm` of lift; ten or more passes halve it; a failed step is
+//! retried at half the size down to `min_step_s`.
 
 use crate::Error;
 use crate::rod::Rod;
+use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
-use crate::world::{ContactState, Floor, Pad, PadPose, StepSettings, World};
-use serde::Serialize;
-use wipinch_mech::units::{G_STANDARD, Gf, Grams};
+use crate::world::{Floor, Pad, PadControl, PadPose, StepSettings, StepStats, World};
+use serde::{Deserialize, Serialize};
+use wipinch_mech::Phase;
+use wipinch_mech::units::{G_STANDARD, Mm};
 
-/// A phase of the trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Phase {
-    /// Both pads descend onto the cloth and press.
-    Press,
-    /// Finger i moves toward finger j, which holds.
-    Wipe,
-    /// Both pads lift straight up.
-    Release,
-    /// Nothing touches the cloth but the floor.
-    Settle,
+/// Times within this \[s\] are the same instant: the round-off of sums of step sizes.
+const SAME_TIME_S: f64 = 1e-12;
+/// A remaining stage time within this relative margin of the step size is taken in one step
+/// (instead of leaving a sliver of round-off size).
+const LAST_STEP_SLACK: f64 = 1e-6;
+/// A step that settled its contact states within this many passes lets the next one grow.
+const EASY_PASSES: usize = 6;
+/// A step that took this many passes or more halves the next one.
+const HARD_PASSES: usize = 10;
+/// Growth factor of the step size after an easy step.
+const STEP_GROWTH: f64 = 1.5;
+
+/// One stage of a pad trajectory: the trial phase it belongs to and when it ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// The phase (decides what the outcome measures: the wipe's end slips, the height at the
+    /// release, the stand criterion from the release on).
+    pub phase: Phase,
+    /// End time of the stage \[s\], measured from the start of the trial.
+    pub end_s: f64,
 }
 
-impl Phase {
-    /// Lower-case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Press => "press",
-            Self::Wipe => "wipe",
-            Self::Release => "release",
-            Self::Settle => "settle",
-        }
+/// The pads' commanded motion: every pad's pose and control mode at any time, in stages.
+/// [`PinchMotion`] is the paper's press → wipe → release → settle; a planned hand trajectory
+/// can drive the simulator through the same interface.
+pub trait PadTrajectory {
+    /// The stages in time order; the trial ends with the last. Each starts with small steps.
+    fn stages(&self) -> &[Stage];
+    /// The commanded pose of every pad at time `t_s` (one per pad, in the world's pad order).
+    fn poses(&self, t_s: f64) -> Vec<PadPose>;
+    /// How fast the pads lift in the release stage [m/s]: while a pad still touches the cloth,
+    /// release steps are limited to `release_lift_per_step_mm` of lift.
+    fn lift_speed_m_s(&self) -> f64;
+}
+
+/// Receives a trial's states as they are computed, in time order.
+pub trait RunObserver {
+    /// Whether to build a [`StepState`] for every accepted solver step (a copy of the state and
+    /// its contact forces); frames are built whenever `frame_interval_s` is set.
+    fn wants_steps(&self) -> bool;
+    /// One state. An error stops the trial.
+    fn record(&mut self, record: Record) -> std::io::Result<()>;
+}
+
+/// An observer that keeps nothing (for sweeps).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Discard;
+
+impl RunObserver for Discard {
+    fn wants_steps(&self) -> bool {
+        false
+    }
+    fn record(&mut self, _: Record) -> std::io::Result<()> {
+        Ok(())
     }
 }
 
-/// What a trial found. Lengths in the key names' units; "left" is the end of the strip on the
-/// side of the moving finger i (node 0), "right" the end beyond the holding finger j.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+impl RunObserver for Vec<Record> {
+    fn wants_steps(&self) -> bool {
+        true
+    }
+    fn record(&mut self, record: Record) -> std::io::Result<()> {
+        self.push(record);
+        Ok(())
+    }
+}
+
+/// What a trial found. "Left" is the end of the strip on the side of the moving finger i
+/// (node 0), "right" the end beyond the holding finger j.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Outcome {
     /// The peak height before release reached `criteria.min_wrinkle_height_mm`.
     pub formed: bool,
     /// Formed, kept `criteria.min_height_kept` of its height after settling, and neither end
     /// slid more than `criteria.max_end_slip_mm` after release began.
     pub stands: bool,
-    /// Highest rise of the strip's centreline above its lying height at the end of the wipe \[mm\].
-    pub peak_height_before_mm: f64,
-    /// The same at the end of the settle phase \[mm\].
-    pub peak_height_after_mm: f64,
-    /// Distance the left end slid from the start of the release to the end \[mm\].
-    pub slip_left_mm: f64,
-    /// Distance the right end slid from the start of the release to the end \[mm\].
-    pub slip_right_mm: f64,
-    /// Distance the left end moved during the wipe (dragged along by finger i) \[mm\].
-    pub wipe_slip_left_mm: f64,
-    /// Distance the right end moved during the wipe \[mm\].
-    pub wipe_slip_right_mm: f64,
+    /// Highest rise of the strip's centreline above its lying height at the end of the wipe.
+    #[serde(rename = "peak_height_before_mm")]
+    pub peak_height_before: Mm,
+    /// The same at the end of the settle phase.
+    #[serde(rename = "peak_height_after_mm")]
+    pub peak_height_after: Mm,
+    /// Distance the left end slid from the start of the release to the end.
+    #[serde(rename = "slip_left_mm")]
+    pub slip_left: Mm,
+    /// Distance the right end slid from the start of the release to the end.
+    #[serde(rename = "slip_right_mm")]
+    pub slip_right: Mm,
+    /// Distance the left end moved during the wipe (dragged along by finger i).
+    #[serde(rename = "wipe_slip_left_mm")]
+    pub wipe_slip_left: Mm,
+    /// Distance the right end moved during the wipe.
+    #[serde(rename = "wipe_slip_right_mm")]
+    pub wipe_slip_right: Mm,
     /// Smallest clearance of any node to the floor or a pad face over the run \[m\]; ≥ −1e-9.
     pub min_gap_m: f64,
     /// Largest axial strain of any segment over the run.
@@ -80,195 +132,188 @@ pub struct Outcome {
     pub newton_iterations: usize,
 }
 
-/// One pad in a stored frame.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FramePad {
-    /// Centre of the flat bottom face `[x, z]` \[m\].
-    pub center_m: [f64; 2],
-    /// Normal force the pad puts on the cloth \[N\].
-    pub normal_force_n: f64,
-    /// Tangential force the pad puts on the cloth, along +x \[N\].
-    pub tangential_force_n: f64,
-    /// Whether any node touches the pad.
-    pub in_contact: bool,
-}
-
-/// A stored state.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Frame {
-    /// Time \[s\].
-    pub t_s: f64,
-    /// Phase.
-    pub phase: Phase,
-    /// Every node `[x, z]` \[m\] (z of the centreline; the floor is z = 0).
-    pub nodes_m: Vec<[f64; 2]>,
-    /// Pad 0 = finger i (moving), pad 1 = finger j (holding).
-    pub pads: Vec<FramePad>,
-    /// Contact state per node.
-    pub contacts: Vec<ContactState>,
-}
-
-/// A finished trial.
+/// The paper's pad motion: both pads come down onto the cloth and press, finger i travels
+/// toward finger j while j holds, both lift straight up, then nothing touches the cloth.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Run {
-    /// The outcome.
-    pub outcome: Outcome,
-    /// Frames are stored at every multiple of this \[s\] (plus the final state). Node positions
-    /// and pad poses are those at the frame's time (backward Euler moves every node at constant
-    /// velocity within a step, so they are interpolated linearly); contact states and pad
-    /// forces are those of the step that contains it.
-    pub frame_interval_s: Option<f64>,
-    /// Stored frames (first and last state included), empty without a frame interval.
-    pub frames: Vec<Frame>,
-}
-
-/// Runs a trial and returns only its outcome (no frames: for sweeps).
-pub fn run_outcome(scenario: &Scenario, params: &SimParams) -> Result<Outcome, Error> {
-    let params = SimParams { frame_interval_s: None, ..params.clone() };
-    Ok(run(scenario, &params)?.outcome)
-}
-
-/// The trial set up in SI units.
-struct Setup {
-    world: World,
-    half_t: f64,
-    phases: [(Phase, f64); 4],
+pub struct PinchMotion {
+    stages: [Stage; 4],
+    /// The cloth's top surface on the floor \[m\] (where the pressing pads' faces are).
+    cloth_top_m: f64,
     descent_s: f64,
     approach_m: f64,
-    x_i0: f64,
-    x_j: f64,
-    wipe_speed: f64,
+    x_i0_m: f64,
+    x_j_m: f64,
+    wipe_speed_m_s: f64,
     travel_m: f64,
-    lift_speed: f64,
+    lift_speed_m_s: f64,
     lift_m: f64,
+    /// The pressing force of each pad in force control \[N\].
     press_n: [Option<f64>; 2],
 }
 
-impl Setup {
-    fn new(sc: &Scenario, params: &SimParams) -> Result<Self, Error> {
-        sc.validate()?;
-        params.validate()?;
-        let spec = sc.specimen()?;
-        let f = &spec.fabric;
-        let w = f.width.m();
-        let ei = f.bending_rigidity.times_width(f.width).newton_m2();
-        let mass_per_len = f.areal_weight.kg_per_m2() * w;
-        let len = sc.strip.length_cm / 100.0;
-        let segments =
-            (sc.strip.length_cm * 10.0 / sc.strip.segment_length_mm).round().max(2.0) as usize;
-        let rod = Rod::uniform(segments, len, mass_per_len, ei, params.axial_stiffness_n);
-        let t = sc.strip.thickness_mm / 1000.0;
-        let half_t = 0.5 * t;
-        let big_l = sc.fingers.pinch_length_cm / 100.0;
-        let pad = sc.fingers.pad_length_mm / 1000.0;
-        let (x_i0, x_j) = (-0.5 * big_l, 0.5 * big_l);
-        // Strip with a cosine ripple between the pads' inner edges, by arc length.
-        let x_start = sc.strip.offset_cm / 100.0 - 0.5 * len;
-        let (bump_a, bump_w) = (x_i0 + 0.5 * pad - x_start, big_l - pad);
-        let b = sc.strip.seed_bump_mm / 1000.0;
-        let ds = len / segments as f64;
-        let z_of = |s: f64| {
-            let u = (s - bump_a) / bump_w;
-            if (0.0..=1.0).contains(&u) {
-                half_t + 0.5 * b * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
-            } else {
-                half_t
-            }
-        };
-        let mut q = Vec::with_capacity(2 * (segments + 1));
-        let (mut x, mut z_prev) = (x_start, half_t);
-        for k in 0..=segments {
-            let z = z_of(k as f64 * ds);
-            if k > 0 {
-                x += (ds * ds - (z - z_prev).powi(2)).sqrt();
-            }
-            q.extend([x, z]);
-            z_prev = z;
-        }
-        let mut world = World::new(rod, q, t, G_STANDARD);
-        let mu2 = spec.mu2_floor.0;
-        let mu1 = spec.mu1_pad.0;
-        world.floor =
-            Some(Floor { mu_static: mu2, mu_kinetic: sc.friction.mu2_kinetic.unwrap_or(mu2) });
-        let approach_m = sc.motion.approach_height_mm / 1000.0;
-        let weight = Grams(sc.fingers.mass_g).weight();
-        let press_n = match sc.fingers.control {
+impl PinchMotion {
+    /// The motion a scenario describes (pad 0 = finger i at −L/2, pad 1 = finger j at +L/2).
+    pub fn new(sc: &Scenario) -> Self {
+        let (fi, mo) = (&sc.fingers, &sc.motion);
+        let big_l = fi.pinch_length.m();
+        let descent_s = mo.approach_height.to_cm().0 / mo.press_speed.0;
+        let travel_m = fi.travel.m();
+        let wipe_speed_m_s = mo.wipe_speed.m_per_s();
+        let lift_speed_m_s = mo.release_speed.m_per_s();
+        let lift_m = mo.lift_height.m();
+        let weight = fi.mass.weight();
+        let press_n = match fi.control {
             Control::Force => [
-                Some((weight + Gf(sc.fingers.press_force_gf)).newtons()),
-                Some((weight + Gf(sc.fingers.hold_force_gf)).newtons()),
+                Some((weight + fi.press_force).newtons()),
+                Some((weight + fi.hold_force).newtons()),
             ],
             Control::Position => [None, None],
         };
-        for x in [x_i0, x_j] {
-            world.pads.push(Pad {
-                length_m: pad,
-                mu_static: mu1,
-                mu_kinetic: sc.friction.mu1_kinetic.unwrap_or(mu1),
-                pose: PadPose { center_x_m: x, bottom_z_m: t + approach_m, press_force_n: None },
-            });
-        }
-        let mo = &sc.motion;
-        let descent_s = mo.approach_height_mm / 10.0 / mo.press_speed_cm_s;
-        let travel_m = sc.fingers.travel_cm / 100.0;
-        let wipe_speed = mo.wipe_speed_cm_s / 100.0;
-        let lift_speed = mo.release_speed_cm_s / 100.0;
-        let lift_m = mo.lift_height_cm / 100.0;
-        Ok(Self {
-            world,
-            half_t,
-            phases: [
-                (Phase::Press, descent_s + mo.press_hold_s),
-                (Phase::Wipe, travel_m / wipe_speed),
-                (Phase::Release, lift_m / lift_speed),
-                (Phase::Settle, mo.settle_s),
-            ],
+        let durations = [
+            (Phase::Press, descent_s + mo.press_hold.s()),
+            (Phase::Wipe, travel_m / wipe_speed_m_s),
+            (Phase::Release, lift_m / lift_speed_m_s),
+            (Phase::Settle, mo.settle.s()),
+        ];
+        let mut end_s = 0.0;
+        let stages = durations.map(|(phase, d)| {
+            end_s += d;
+            Stage { phase, end_s }
+        });
+        Self {
+            stages,
+            cloth_top_m: sc.thickness().m(),
             descent_s,
-            approach_m,
-            x_i0,
-            x_j,
-            wipe_speed,
+            approach_m: mo.approach_height.m(),
+            x_i0_m: -0.5 * big_l,
+            x_j_m: 0.5 * big_l,
+            wipe_speed_m_s,
             travel_m,
-            lift_speed,
+            lift_speed_m_s,
             lift_m,
             press_n,
-        })
-    }
-
-    /// Pad poses at time `t` (absolute).
-    fn poses(&self, t: f64) -> [PadPose; 2] {
-        let thick = 2.0 * self.half_t;
-        let t_wipe = self.phases[0].1;
-        let t_release = t_wipe + self.phases[1].1;
-        let mut out = [0, 1].map(|p| {
-            let (bottom, press) = if t < self.descent_s {
-                (thick + self.approach_m * (1.0 - t / self.descent_s), None)
-            } else if t <= t_release + 1e-12 {
-                (thick, self.press_n[p])
-            } else {
-                (thick + (self.lift_speed * (t - t_release)).min(self.lift_m), None)
-            };
-            PadPose { center_x_m: self.x_j, bottom_z_m: bottom, press_force_n: press }
-        });
-        let moved = (self.wipe_speed * (t - t_wipe).max(0.0)).min(self.travel_m);
-        out[0].center_x_m = self.x_i0 + moved;
-        out
+        }
     }
 }
 
-fn peak_height(w: &World, half_t: f64) -> f64 {
-    (0..w.rod.nodes()).map(|k| w.q[2 * k + 1] - half_t).fold(f64::NEG_INFINITY, f64::max)
+impl PadTrajectory for PinchMotion {
+    fn stages(&self) -> &[Stage] {
+        &self.stages
+    }
+
+    fn lift_speed_m_s(&self) -> f64 {
+        self.lift_speed_m_s
+    }
+
+    fn poses(&self, t: f64) -> Vec<PadPose> {
+        let top = self.cloth_top_m;
+        let (t_wipe, t_release) = (self.stages[0].end_s, self.stages[1].end_s);
+        let moved = (self.wipe_speed_m_s * (t - t_wipe).max(0.0)).min(self.travel_m);
+        [self.x_i0_m + moved, self.x_j_m]
+            .into_iter()
+            .zip(self.press_n)
+            .map(|(center_x_m, press)| {
+                let (bottom_z_m, control) = if t < self.descent_s {
+                    (top + self.approach_m * (1.0 - t / self.descent_s), PadControl::Position)
+                } else if t <= t_release + SAME_TIME_S {
+                    let control =
+                        press.map_or(PadControl::Position, |press_n| PadControl::Force { press_n });
+                    (top, control)
+                } else {
+                    let lift = (self.lift_speed_m_s * (t - t_release)).min(self.lift_m);
+                    (top + lift, PadControl::Position)
+                };
+                PadPose { center_x_m, bottom_z_m, control }
+            })
+            .collect()
+    }
+}
+
+/// The strip of a scenario on its floor, with the two pads at `poses` (SI units).
+fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
+    let f = &sc.fabric.fabric;
+    let w = f.width.m();
+    let ei = f.bending_rigidity.times_width(f.width).newton_m2();
+    let mass_per_len = f.areal_weight.kg_per_m2() * w;
+    let len = sc.strip.length.m();
+    let segments =
+        (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round().max(2.0) as usize;
+    let rod = Rod::uniform(segments, len, mass_per_len, ei, params.axial_stiffness_n);
+    let t = sc.thickness().m();
+    let half_t = 0.5 * t;
+    let big_l = sc.fingers.pinch_length.m();
+    let pad = sc.fingers.pad_length.m();
+    // Strip with a cosine ripple between the pads' inner edges, by arc length.
+    let x_start = sc.strip.offset.m() - 0.5 * len;
+    let (bump_a, bump_w) = (-0.5 * big_l + 0.5 * pad - x_start, big_l - pad);
+    let b = sc.strip.seed_bump.m();
+    let ds = len / segments as f64;
+    let z_of = |s: f64| {
+        let u = (s - bump_a) / bump_w;
+        if (0.0..=1.0).contains(&u) {
+            half_t + 0.5 * b * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
+        } else {
+            half_t
+        }
+    };
+    let mut q = Vec::with_capacity(2 * (segments + 1));
+    let (mut x, mut z_prev) = (x_start, half_t);
+    for k in 0..=segments {
+        let z = z_of(k as f64 * ds);
+        if k > 0 {
+            x += (ds * ds - (z - z_prev).powi(2)).sqrt();
+        }
+        q.extend([x, z]);
+        z_prev = z;
+    }
+    let mut world = World::new(rod, q, t, G_STANDARD);
+    world.set_floor(Some(Floor {
+        mu_static: sc.fabric.mu2_floor.0,
+        mu_kinetic: sc.mu2_kinetic().0,
+    }));
+    for &pose in poses {
+        world.add_pad(Pad {
+            length_m: pad,
+            mu_static: sc.fabric.mu1_pad.0,
+            mu_kinetic: sc.mu1_kinetic().0,
+            pose,
+        });
+    }
+    world
+}
+
+fn peak_height(w: &World) -> f64 {
+    let half_t = 0.5 * w.thickness_m();
+    w.positions().chunks_exact(2).map(|p| p[1] - half_t).fold(f64::NEG_INFINITY, f64::max)
 }
 
 fn max_strain(w: &World) -> f64 {
-    w.rod
+    w.rod()
         .rest_lengths_m()
         .iter()
         .enumerate()
         .map(|(s, &l0)| {
-            let d = crate::rod::seg(&w.q, s);
+            let d = crate::rod::seg(w.positions(), s);
             ((d[0] * d[0] + d[1] * d[1]).sqrt() / l0 - 1.0).abs()
         })
         .fold(0.0, f64::max)
+}
+
+fn frame_pads(w: &World, poses: &[PadPose]) -> Vec<FramePad> {
+    poses
+        .iter()
+        .enumerate()
+        .map(|(p, pose)| {
+            let f = w.pad_forces().get(p).copied().unwrap_or_default();
+            FramePad {
+                center_m: [pose.center_x_m, pose.bottom_z_m],
+                control: pose.control,
+                normal_force_n: f.normal_n,
+                tangential_force_n: f.tangential_n,
+                in_contact: f.in_contact,
+            }
+        })
+        .collect()
 }
 
 /// The state at time `t_s` within the last step, which started from the positions `q_start`
@@ -281,186 +326,299 @@ fn frame(
     pads: &[PadPose],
     phase: Phase,
 ) -> Frame {
-    let span = w.t_s - t_start;
+    let span = w.time_s() - t_start;
     let u = if span > 0.0 { ((t_s - t_start) / span).clamp(0.0, 1.0) } else { 1.0 };
     Frame {
         t_s,
         phase,
         nodes_m: w
-            .q
+            .positions()
             .chunks(2)
             .zip(q_start.chunks(2))
             .map(|(p, p0)| [p0[0] + u * (p[0] - p0[0]), p0[1] + u * (p[1] - p0[1])])
             .collect(),
-        pads: pads
-            .iter()
-            .enumerate()
-            .map(|(p, pose)| {
-                let f = w.pad_forces().get(p).copied().unwrap_or_default();
-                FramePad {
-                    center_m: [pose.center_x_m, pose.bottom_z_m],
-                    normal_force_n: f.normal_n,
-                    tangential_force_n: f.tangential_n,
-                    in_contact: f.in_contact,
-                }
-            })
-            .collect(),
+        pads: frame_pads(w, pads),
         contacts: w.contact_states(),
     }
 }
 
-/// Runs the trial, storing frames every `params.frame_interval_s`.
-pub fn run(scenario: &Scenario, params: &SimParams) -> Result<Run, Error> {
-    let mut s = Setup::new(scenario, params)?;
-    let settings = StepSettings {
-        max_newton_iterations: params.max_newton_iterations,
-        force_tol_n: params.force_tol_n,
-        max_passes: params.max_passes,
-    };
-    let cr = &scenario.criteria;
-    let last = s.world.rod.nodes() - 1;
-    let mut frames = Vec::new();
-    // Frame k is the state at k × frame interval.
-    let mut next_frame = 0usize;
-    if params.frame_interval_s.is_some() {
-        frames.push(frame(&s.world, &s.world.q, 0.0, 0.0, &s.poses(0.0), Phase::Press));
-        next_frame = 1;
+/// The accepted step that ended at the world's time.
+fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState {
+    let poses: Vec<PadPose> = w.pads().iter().map(|p| p.pose).collect();
+    let forces = w.node_forces();
+    StepState {
+        t_s: w.time_s(),
+        step_s: h_s,
+        phase,
+        newton_iterations: stats.newton_iterations,
+        passes: stats.passes,
+        nodes_m: w.positions().chunks(2).map(|p| [p[0], p[1]]).collect(),
+        pads: frame_pads(w, &poses),
+        contacts: w.contact_states(),
+        floor_forces_n: forces.iter().map(|f| [f.floor_normal_n, f.floor_tangential_n]).collect(),
+        pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
     }
-    let mut h = params.first_step_s;
-    let (mut steps, mut rejected, mut newton) = (0, 0, 0);
-    let mut min_gap = s.world.min_gap_m();
-    let mut strain = max_strain(&s.world);
-    let (mut before, mut ends_wipe, mut ends_release) = (0.0, [0.0; 2], [0.0; 2]);
-    let mut collapse: Option<(Phase, f64)> = None;
-    let mut phase_end = 0.0;
-    let ends = |w: &World| [w.q[0], w.q[2 * last]];
-    let touching = |w: &World| w.pad_forces().iter().any(|f| f.in_contact);
-    // The release decides whether the wrinkle stands: while a pad still touches the cloth its
-    // steps are limited by the lift.
-    let release_step = params.max_step_s.min(params.release_lift_per_step_mm / 1e3 / s.lift_speed);
-    for (phase, duration) in s.phases {
-        phase_end += duration;
-        // Press, wipe and release start with an event (the pads start to press, drag or lift):
-        // small steps. The settle phase starts with one only if a pad still touches the cloth.
-        if phase != Phase::Settle || touching(&s.world) {
-            h = h.min(params.first_step_s);
+}
+
+/// A trial in progress: the world, what drives it, and what the outcome needs so far.
+struct Trial<'a> {
+    world: World,
+    trajectory: &'a dyn PadTrajectory,
+    scenario: &'a Scenario,
+    params: &'a SimParams,
+    settings: StepSettings,
+    observer: &'a mut dyn RunObserver,
+    /// The step size the next step tries \[s\].
+    h: f64,
+    /// Index of the next frame (frame k is the state at k × frame interval).
+    next_frame: usize,
+    steps: usize,
+    rejected: usize,
+    newton: usize,
+    min_gap: f64,
+    strain: f64,
+    /// Peak height at the start of the release \[m\].
+    before: f64,
+    /// Strip end positions at the start of the wipe and of the release \[m\].
+    ends_wipe: [f64; 2],
+    ends_release: [f64; 2],
+    collapse: Option<(Phase, f64)>,
+}
+
+impl Trial<'_> {
+    fn ends(&self) -> [f64; 2] {
+        let q = self.world.positions();
+        [q[0], q[q.len() - 2]]
+    }
+
+    fn touching(&self) -> bool {
+        self.world.pad_forces().iter().any(|f| f.in_contact)
+    }
+
+    /// Runs one stage to its end.
+    fn run_stage(&mut self, stage: Stage, release_step: f64) -> Result<(), Error> {
+        let phase = stage.phase;
+        // A stage starts with an event (the pads start to press, drag or lift): small steps.
+        // The settle stage starts with one only if a pad still touches the cloth.
+        if phase != Phase::Settle || self.touching() {
+            self.h = self.h.min(self.params.first_step_s);
         }
         match phase {
-            Phase::Wipe => ends_wipe = ends(&s.world),
+            Phase::Wipe => self.ends_wipe = self.ends(),
             Phase::Release => {
-                before = peak_height(&s.world, s.half_t);
-                ends_release = ends(&s.world);
+                self.before = peak_height(&self.world);
+                self.ends_release = self.ends();
             }
             _ => {}
         }
-        while s.world.t_s < phase_end - 1e-12 {
-            let t_start = s.world.t_s;
+        while self.world.time_s() < stage.end_s - SAME_TIME_S {
+            let t_start = self.world.time_s();
+            let recording_frames = self.params.frame_interval_s.is_some();
             let q_start =
-                if params.frame_interval_s.is_some() { s.world.q.clone() } else { Vec::new() };
-            let remaining = phase_end - s.world.t_s;
-            let mut h_try = if remaining <= h * 1.000_001 {
+                if recording_frames { self.world.positions().to_vec() } else { Vec::new() };
+            let remaining = stage.end_s - t_start;
+            let h = self.h;
+            let h_try = if remaining <= h * (1.0 + LAST_STEP_SLACK) {
                 remaining
             } else if remaining < 2.0 * h {
                 0.5 * remaining
             } else {
                 h
             };
-            let stats = loop {
-                let next = s.poses(s.world.t_s + h_try);
-                match s.world.step(h_try, &next, &settings) {
-                    Ok(stats) => break stats,
-                    Err(e) => {
-                        rejected += 1;
-                        if h_try <= params.min_step_s * 1.000_001 {
-                            return Err(Error::StepFailed {
-                                time_s: s.world.t_s,
-                                phase: phase.name(),
-                                step_s: h_try,
-                                reason: e.to_string(),
-                            });
-                        }
-                        h_try = (0.5 * h_try).max(params.min_step_s);
-                        h = h_try;
-                    }
-                }
-            };
-            steps += 1;
-            newton += stats.newton_iterations;
+            let (h_try, stats) = self.take_step(h_try, phase)?;
+            self.steps += 1;
+            self.newton += stats.newton_iterations;
             // Large steps while the contact states settle in one or two passes, smaller ones
             // while they keep changing (slip onset, lift-off).
-            h = if stats.passes <= 6 {
-                let max_step = if phase == Phase::Release && touching(&s.world) {
+            self.h = if stats.passes <= EASY_PASSES {
+                let max_step = if phase == Phase::Release && self.touching() {
                     release_step
                 } else {
-                    params.max_step_s
+                    self.params.max_step_s
                 };
-                (h_try.max(h) * 1.5).min(max_step)
-            } else if stats.passes >= 10 {
-                (0.5 * h_try).max(params.min_step_s)
+                (h_try.max(self.h) * STEP_GROWTH).min(max_step)
+            } else if stats.passes >= HARD_PASSES {
+                (0.5 * h_try).max(self.params.min_step_s)
             } else {
-                h_try.max(h)
+                h_try.max(self.h)
             };
-            if let Some(dt) = params.frame_interval_s {
-                while next_frame as f64 * dt <= s.world.t_s + 1e-12 {
-                    let t = next_frame as f64 * dt;
-                    frames.push(frame(&s.world, &q_start, t_start, t, &s.poses(t), phase));
-                    next_frame += 1;
+            if self.observer.wants_steps() {
+                self.observer.record(Record::Step(step_state(&self.world, h_try, stats, phase)))?;
+            }
+            if let Some(dt) = self.params.frame_interval_s {
+                while self.next_frame as f64 * dt <= self.world.time_s() + SAME_TIME_S {
+                    let t = self.next_frame as f64 * dt;
+                    let poses = self.trajectory.poses(t);
+                    let f = frame(&self.world, &q_start, t_start, t, &poses, phase);
+                    self.observer.record(Record::Frame(f))?;
+                    self.next_frame += 1;
                 }
             }
-            min_gap = min_gap.min(s.world.min_gap_m());
-            strain = strain.max(max_strain(&s.world));
-            if matches!(phase, Phase::Release | Phase::Settle) && collapse.is_none() {
-                let e = ends(&s.world);
-                let slip = (e[0] - ends_release[0]).abs().max((e[1] - ends_release[1]).abs());
-                let low = peak_height(&s.world, s.half_t) < cr.min_height_kept * before;
-                if slip * 1e3 > cr.max_end_slip_mm || low {
-                    collapse = Some((phase, s.world.t_s));
+            self.after_step(phase, h_try)?;
+        }
+        Ok(())
+    }
+
+    /// One accepted step of at most `h_try`, halving it after each failure (which also lowers
+    /// the size the next steps start from). Returns the size taken and its cost.
+    fn take_step(&mut self, mut h_try: f64, phase: Phase) -> Result<(f64, StepStats), Error> {
+        loop {
+            let next = self.trajectory.poses(self.world.time_s() + h_try);
+            match self.world.step(h_try, &next, &self.settings) {
+                Ok(stats) => return Ok((h_try, stats)),
+                Err(reason) => {
+                    self.rejected += 1;
+                    if h_try <= self.params.min_step_s * (1.0 + LAST_STEP_SLACK) {
+                        return Err(Error::StepFailed {
+                            time_s: self.world.time_s(),
+                            phase,
+                            step_s: h_try,
+                            reason,
+                        });
+                    }
+                    h_try = (0.5 * h_try).max(self.params.min_step_s);
+                    self.h = h_try;
                 }
-            }
-            if !s.world.q.iter().all(|v| v.is_finite()) {
-                return Err(Error::StepFailed {
-                    time_s: s.world.t_s,
-                    phase: phase.name(),
-                    step_s: h_try,
-                    reason: "non-finite node position".into(),
-                });
             }
         }
     }
-    if frames.last().is_some_and(|f| f.t_s < s.world.t_s - 1e-12) {
-        let t = s.world.t_s;
-        frames.push(frame(&s.world, &s.world.q, t, t, &s.poses(t), Phase::Settle));
+
+    /// Bookkeeping of an accepted step: gaps, strain, the stand criterion, finiteness.
+    fn after_step(&mut self, phase: Phase, h_try: f64) -> Result<(), Error> {
+        let cr = &self.scenario.criteria;
+        self.min_gap = self.min_gap.min(self.world.min_gap_m());
+        self.strain = self.strain.max(max_strain(&self.world));
+        if matches!(phase, Phase::Release | Phase::Settle) && self.collapse.is_none() {
+            let e = self.ends();
+            let r = self.ends_release;
+            let slip = (e[0] - r[0]).abs().max((e[1] - r[1]).abs());
+            let low = peak_height(&self.world) < cr.min_height_kept * self.before;
+            if Mm::from_m(slip) > cr.max_end_slip || low {
+                self.collapse = Some((phase, self.world.time_s()));
+            }
+        }
+        if !self.world.positions().iter().all(|v| v.is_finite()) {
+            return Err(Error::StepFailed {
+                time_s: self.world.time_s(),
+                phase,
+                step_s: h_try,
+                reason: crate::world::StepError::NonFinite,
+            });
+        }
+        Ok(())
     }
-    let end = ends(&s.world);
-    let after = peak_height(&s.world, s.half_t);
-    let slip_left = (end[0] - ends_release[0]).abs() * 1e3;
-    let slip_right = (end[1] - ends_release[1]).abs() * 1e3;
-    let formed = before * 1e3 >= cr.min_wrinkle_height_mm;
-    let stands = formed
-        && after >= cr.min_height_kept * before
-        && slip_left <= cr.max_end_slip_mm
-        && slip_right <= cr.max_end_slip_mm;
-    let collapse = collapse.filter(|_| formed && !stands);
-    Ok(Run {
-        outcome: Outcome {
+
+    fn outcome(&self) -> Outcome {
+        let cr = &self.scenario.criteria;
+        let end = self.ends();
+        let after = peak_height(&self.world);
+        let slip_left = Mm::from_m((end[0] - self.ends_release[0]).abs());
+        let slip_right = Mm::from_m((end[1] - self.ends_release[1]).abs());
+        let formed = Mm::from_m(self.before) >= cr.min_wrinkle_height;
+        let stands = formed
+            && after >= cr.min_height_kept * self.before
+            && slip_left <= cr.max_end_slip
+            && slip_right <= cr.max_end_slip;
+        let collapse = self.collapse.filter(|_| formed && !stands);
+        Outcome {
             formed,
             stands,
-            peak_height_before_mm: before * 1e3,
-            peak_height_after_mm: after * 1e3,
-            slip_left_mm: slip_left,
-            slip_right_mm: slip_right,
-            wipe_slip_left_mm: (ends_release[0] - ends_wipe[0]).abs() * 1e3,
-            wipe_slip_right_mm: (ends_release[1] - ends_wipe[1]).abs() * 1e3,
-            min_gap_m: min_gap,
-            max_strain: strain,
+            peak_height_before: Mm::from_m(self.before),
+            peak_height_after: Mm::from_m(after),
+            slip_left,
+            slip_right,
+            wipe_slip_left: Mm::from_m((self.ends_release[0] - self.ends_wipe[0]).abs()),
+            wipe_slip_right: Mm::from_m((self.ends_release[1] - self.ends_wipe[1]).abs()),
+            min_gap_m: self.min_gap,
+            max_strain: self.strain,
             collapse_phase: collapse.map(|c| c.0),
             collapse_time_s: collapse.map(|c| c.1),
-            sim_time_s: s.world.t_s,
-            steps,
-            rejected_steps: rejected,
-            newton_iterations: newton,
+            sim_time_s: self.world.time_s(),
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            newton_iterations: self.newton,
+        }
+    }
+}
+
+/// Runs the scenario's strip under `trajectory`, handing every state to `observer` as it is
+/// computed (frames every `params.frame_interval_s`, solver steps if the observer wants them).
+pub fn simulate_with(
+    scenario: &Scenario,
+    trajectory: &dyn PadTrajectory,
+    params: &SimParams,
+    observer: &mut dyn RunObserver,
+) -> Result<Outcome, Error> {
+    scenario.validate()?;
+    params.validate()?;
+    let poses = trajectory.poses(0.0);
+    let world = world(scenario, params, &poses);
+    // The release decides whether the wrinkle stands: while a pad still touches the cloth its
+    // steps are limited by the lift.
+    let lift = params.release_lift_per_step.m();
+    let release_step = params.max_step_s.min(lift / trajectory.lift_speed_m_s());
+    let mut trial = Trial {
+        min_gap: world.min_gap_m(),
+        strain: max_strain(&world),
+        world,
+        trajectory,
+        scenario,
+        params,
+        settings: StepSettings {
+            max_newton_iterations: params.max_newton_iterations,
+            force_tol_n: params.force_tol_n,
+            max_passes: params.max_passes,
         },
-        frame_interval_s: params.frame_interval_s,
-        frames,
-    })
+        observer,
+        h: params.first_step_s,
+        next_frame: 0,
+        steps: 0,
+        rejected: 0,
+        newton: 0,
+        before: 0.0,
+        ends_wipe: [0.0; 2],
+        ends_release: [0.0; 2],
+        collapse: None,
+    };
+    if params.frame_interval_s.is_some() {
+        let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, &poses, Phase::Press);
+        trial.observer.record(Record::Frame(f))?;
+        trial.next_frame = 1;
+    }
+    for &stage in trajectory.stages() {
+        trial.run_stage(stage, release_step)?;
+    }
+    // The final state, unless a frame already shows it.
+    let t = trial.world.time_s();
+    if params
+        .frame_interval_s
+        .is_some_and(|dt| (trial.next_frame - 1) as f64 * dt < t - SAME_TIME_S)
+    {
+        let phase = trajectory.stages().last().map_or(Phase::Settle, |s| s.phase);
+        let f = frame(&trial.world, trial.world.positions(), t, t, &trajectory.poses(t), phase);
+        trial.observer.record(Record::Frame(f))?;
+    }
+    Ok(trial.outcome())
+}
+
+/// Runs the scenario's own motion ([`PinchMotion`]), handing every state to `observer`.
+pub fn simulate(
+    scenario: &Scenario,
+    params: &SimParams,
+    observer: &mut dyn RunObserver,
+) -> Result<Outcome, Error> {
+    simulate_with(scenario, &PinchMotion::new(scenario), params, observer)
+}
+
+/// Runs a trial and keeps the whole run in memory: every solver step and every frame.
+pub fn run(scenario: &Scenario, params: &SimParams) -> Result<RunFile, Error> {
+    let mut records = Vec::new();
+    let outcome = simulate(scenario, params, &mut records)?;
+    Ok(RunFile::new(RunHeader::new(scenario, params), records, outcome))
+}
+
+/// Runs a trial and returns only its outcome (no frames, no steps kept: for sweeps).
+pub fn run_outcome(scenario: &Scenario, params: &SimParams) -> Result<Outcome, Error> {
+    let params = SimParams { frame_interval_s: None, ..params.clone() };
+    simulate(scenario, &params, &mut Discard)
 }

@@ -12,9 +12,9 @@
 //! changes. Two devices keep the number of passes small: when a stuck node breaks loose, the
 //! stuck nodes beyond it are released as far as their cumulative friction cannot absorb its
 //! excess force (a nearly inextensible strip passes the load on), and when the first pass finds
-//! more than a couple of changes, one pass with Huber-rounded friction (corner 1e-8 m) predicts
-//! the stick/slip set of the whole strip at once. Both only propose states; the exact pass that
-//! follows checks them.
+//! more than a couple of changes, one pass with Huber-rounded friction predicts the stick/slip
+//! set of the whole strip at once. Both only propose states; the exact pass that follows checks
+//! them.
 //!
 //! Normal forces are measured in the first exact pass of a step and frozen for the passes that
 //! follow (a node that lands within the step takes its normal force from the pass that found
@@ -37,19 +37,42 @@
 //! together, in which case their capacities add.
 
 use crate::rod::Rod;
-use crate::solver::{NewtonFailure, NewtonSettings, Problem, ZBound};
-use serde::Serialize;
+use crate::solver::{FRICTION_SMOOTHING_M, NewtonFailure, NewtonSettings, Problem, ZBound};
+use serde::{Deserialize, Serialize};
 
 /// A first pass that changes more contact states than this is followed by a smoothed pass that
 /// predicts the whole stick/slip set; one or two changes are settled faster by another exact
-/// pass (measured on the default trial: 10 % fewer instructions at 2 mm and 9 % at 1 mm than
-/// never smoothing).
+/// pass.
 const SMOOTH_AFTER_CHANGES: usize = 2;
 
 /// A turning angle beyond this \[rad\] (about 115°) at one node folds the strip back onto
 /// itself, which the model (no self-contact) cannot represent: such a step fails, and is retried
 /// smaller. The strips simulated here turn by at most a few tenths of a radian per node.
 const FOLD_RAD: f64 = 2.0;
+
+/// Positions within this \[m\] of a bound or an edge count as on it: the round-off of bound
+/// values (1e-12 m is 1e-10 of a strip's length, far below any physical gap).
+const ON_BOUND_M: f64 = 1e-12;
+
+/// A node within this \[m\] above a pad face's lower surface still counts as under the pad when
+/// pad membership is decided at the start of a step (the solver's bound tolerance).
+const UNDER_PAD_SLACK_M: f64 = 1e-9;
+
+/// A reaction pulling by more than this multiple of the force tolerance separates the contact;
+/// smaller ones are the solver's residual.
+const SEPARATION_TOL: f64 = 10.0;
+
+/// A stuck node breaks loose when its holding force exceeds its capacity by this relative
+/// slack plus [`SEPARATION_TOL`] force tolerances (round-off of μλ and of the residual).
+const CONE_SLACK: f64 = 1e-9;
+
+/// The smoothed pass converges to this multiple of the force tolerance: it only predicts the
+/// stick/slip set, which the exact pass after it checks.
+const SMOOTH_TOL: f64 = 100.0;
+
+/// Surface displacements within this \[m\] are the same motion (a node stuck to one surface is
+/// also stuck to another that moves with it; 1e-15 m is round-off).
+const SAME_MOTION_M: f64 = 1e-15;
 
 /// A rigid flat floor at `z = 0` with Coulomb friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,6 +83,20 @@ pub struct Floor {
     pub mu_kinetic: f64,
 }
 
+/// How a pad is driven vertically.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "mode")]
+pub enum PadControl {
+    /// Held at its pose's height.
+    Position,
+    /// Rests on the cloth and presses the nodes under it onto the floor with a total normal
+    /// force (its height is then the cloth's).
+    Force {
+        /// Total normal force \[N\].
+        press_n: f64,
+    },
+}
+
 /// Where a pad is and how it is driven vertically.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PadPose {
@@ -67,9 +104,18 @@ pub struct PadPose {
     pub center_x_m: f64,
     /// Height of the bottom face above the floor \[m\] (ignored while pressing).
     pub bottom_z_m: f64,
-    /// `Some(N)`: force control — the pad rests on the cloth and presses the nodes under it onto
-    /// the floor with total normal force `N` \[N\]. `None`: position control at `bottom_z_m`.
-    pub press_force_n: Option<f64>,
+    /// Position or force control.
+    pub control: PadControl,
+}
+
+impl PadPose {
+    /// The pressing force \[N\] in force control, `None` in position control.
+    pub fn press_force_n(&self) -> Option<f64> {
+        match self.control {
+            PadControl::Force { press_n } => Some(press_n),
+            PadControl::Position => None,
+        }
+    }
 }
 
 /// A rigid pad with a flat bottom face, driven kinematically.
@@ -86,7 +132,7 @@ pub struct Pad {
 }
 
 /// The contact state of one node, as written to run files.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactState {
     /// Touches nothing.
@@ -104,14 +150,34 @@ pub enum ContactState {
 /// Force the strip receives from one pad over the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PadForce {
-    /// Total normal (pressing) force on the strip \[N\], ≥ 0.
+    /// Total normal (pressing) force on the strip \[N\], ≥ 0: the sum of the nodes' pad normal
+    /// forces that push.
     pub normal_n: f64,
-    /// Total tangential force on the strip along +x \[N\]. Where a node sticks to both the pad
-    /// and the floor the split between them is statically indeterminate; it is taken in
-    /// proportion to their friction capacities.
+    /// Total tangential force on the strip along +x \[N\]: the sum of the nodes' pad tangential
+    /// forces.
     pub tangential_n: f64,
     /// Whether any node touches the pad.
     pub in_contact: bool,
+}
+
+/// The contact forces on one node over the last step \[N\]: what the floor and the pad touching
+/// it put on the strip (normal along +z from the floor and −z from a pad, so both are ≥ 0 when
+/// they push; tangential along +x). Zero for an interface the node does not touch.
+///
+/// A stuck interface carries the constraint force that holds the node; a sliding one the
+/// kinetic force `−μ_k λ_n sign(slip)`. Where a node sticks to the floor and to a pad that moves
+/// with it, the split of its holding force between them is statically indeterminate; it is
+/// taken in proportion to their friction capacities.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NodeForces {
+    /// Normal force of the floor \[N\].
+    pub floor_normal_n: f64,
+    /// Tangential force of the floor \[N\].
+    pub floor_tangential_n: f64,
+    /// Normal force of the pad \[N\].
+    pub pad_normal_n: f64,
+    /// Tangential force of the pad \[N\].
+    pub pad_tangential_n: f64,
 }
 
 /// What one accepted step cost.
@@ -126,48 +192,37 @@ pub struct StepStats {
 }
 
 /// Why a step failed (the caller retries with a smaller step).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StepError {
     /// Newton's method did not bring the residual force below tolerance.
+    #[error("Newton did not converge (residual force {residual_n:.3e} N)")]
     NotConverged {
         /// Remaining residual force \[N\].
         residual_n: f64,
     },
     /// The contact states kept changing.
+    #[error("contact states still changing after {passes} passes")]
     ActiveSetCycling {
         /// Passes tried.
         passes: usize,
     },
     /// A non-finite number appeared.
+    #[error("a non-finite value appeared")]
     NonFinite,
     /// The solution folds the strip back onto itself at a node (self-contact is not
     /// modelled, so such a state is not a valid answer).
+    #[error(
+        "the strip folds onto itself at node {node} (turning angle {:.0}°; self-contact is not \
+         modelled)",
+        angle_rad.to_degrees()
+    )]
     Folded {
         /// The node.
         node: usize,
         /// Its turning angle \[rad\].
         angle_rad: f64,
     },
-}
-
-impl std::fmt::Display for StepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::NotConverged { residual_n } => {
-                write!(f, "Newton did not converge (residual force {residual_n:.3e} N)")
-            }
-            Self::ActiveSetCycling { passes } => {
-                write!(f, "contact states still changing after {passes} passes")
-            }
-            Self::NonFinite => write!(f, "a non-finite value appeared"),
-            Self::Folded { node, angle_rad } => write!(
-                f,
-                "the strip folds onto itself at node {node} (turning angle {:.0}°; self-contact \
-                 is not modelled)",
-                angle_rad.to_degrees()
-            ),
-        }
-    }
 }
 
 /// Solver tunables used by [`World::step`].
@@ -201,27 +256,22 @@ struct NodeContact {
 /// A strip with its surroundings and its state.
 #[derive(Debug, Clone)]
 pub struct World {
-    /// The strip's material and rest geometry.
-    pub rod: Rod,
+    rod: Rod,
     /// Node positions `[x0, z0, x1, z1, …]` \[m\]; `z` is the height of the strip's centreline.
-    pub q: Vec<f64>,
+    q: Vec<f64>,
     /// Node velocities [m/s].
-    pub v: Vec<f64>,
-    /// Simulated time \[s\].
-    pub t_s: f64,
-    /// Strip thickness \[m\]: the centreline keeps `t/2` from the floor and from pad faces.
-    pub thickness_m: f64,
-    /// Gravitational acceleration [m/s²], acting along −z.
-    pub gravity_m_s2: f64,
-    /// The floor, if any.
-    pub floor: Option<Floor>,
-    /// The pads.
-    pub pads: Vec<Pad>,
+    v: Vec<f64>,
+    t_s: f64,
+    thickness_m: f64,
+    gravity_m_s2: f64,
+    floor: Option<Floor>,
+    pads: Vec<Pad>,
     /// Prescribed degrees of freedom `(index into q, value \[m\])` (clamps).
-    pub clamps: Vec<(usize, f64)>,
+    clamps: Vec<(usize, f64)>,
     /// Constant applied force per degree of freedom \[N\].
-    pub loads_n: Vec<f64>,
+    loads_n: Vec<f64>,
     contacts: Vec<NodeContact>,
+    node_forces: Vec<NodeForces>,
     pad_forces: Vec<PadForce>,
     /// Node accelerations over the last step [m/s²] (for the next step's initial guess).
     accel: Vec<f64>,
@@ -235,6 +285,31 @@ fn sign(x: f64) -> f64 {
         -1.0
     } else {
         0.0
+    }
+}
+
+/// What a step knows before its first pass: the start-of-step positions, the pads' motion
+/// over the step, pad membership and pressing shares.
+struct StepStart {
+    q0: Vec<f64>,
+    /// Horizontal motion of each pad over the step \[m\].
+    shifts: Vec<f64>,
+    /// The pad each node is under.
+    under: Vec<Option<usize>>,
+    /// Each node's share of its pad's pressing force \[N\].
+    press: Vec<f64>,
+    /// False for a static solve (no friction).
+    friction: bool,
+    tol: f64,
+}
+
+impl StepStart {
+    /// Motion over the step of surface `s` under node contact `c` \[m\].
+    fn shift_of(&self, c: &NodeContact, s: Surface) -> f64 {
+        match s {
+            Surface::Floor => 0.0,
+            Surface::Pad => c.pad.map_or(0.0, |p| self.shifts[p]),
+        }
     }
 }
 
@@ -255,10 +330,74 @@ impl World {
             clamps: Vec::new(),
             loads_n: vec![0.0; 2 * n],
             contacts: vec![NodeContact::default(); n],
+            node_forces: vec![NodeForces::default(); n],
             pad_forces: Vec::new(),
             accel: vec![0.0; 2 * n],
             problem: Problem::new(n),
         }
+    }
+
+    /// The strip's material and rest geometry.
+    pub fn rod(&self) -> &Rod {
+        &self.rod
+    }
+
+    /// Node positions `[x0, z0, x1, z1, …]` \[m\]; `z` is the height of the strip's centreline.
+    pub fn positions(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Moves the nodes to `q` (same layout as [`World::positions`]), keeping velocities and
+    /// contact states: for setting up an initial shape.
+    pub fn set_positions(&mut self, q: &[f64]) {
+        assert_eq!(q.len(), self.q.len(), "q must hold x and z of every node");
+        self.q.copy_from_slice(q);
+    }
+
+    /// Node velocities [m/s], same layout as the positions.
+    pub fn velocities(&self) -> &[f64] {
+        &self.v
+    }
+
+    /// Simulated time \[s\].
+    pub fn time_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// Strip thickness \[m\]: the centreline keeps `t/2` from the floor and from pad faces.
+    pub fn thickness_m(&self) -> f64 {
+        self.thickness_m
+    }
+
+    /// Sets the gravitational acceleration along −z [m/s²].
+    pub fn set_gravity(&mut self, g_m_s2: f64) {
+        self.gravity_m_s2 = g_m_s2;
+    }
+
+    /// Puts a floor at `z = 0` (or removes it).
+    pub fn set_floor(&mut self, floor: Option<Floor>) {
+        self.floor = floor;
+    }
+
+    /// Adds a pad; returns its index.
+    pub fn add_pad(&mut self, pad: Pad) -> usize {
+        self.pads.push(pad);
+        self.pads.len() - 1
+    }
+
+    /// The pads.
+    pub fn pads(&self) -> &[Pad] {
+        &self.pads
+    }
+
+    /// Holds degree of freedom `dof` (index into the positions) at `value_m`.
+    pub fn clamp(&mut self, dof: usize, value_m: f64) {
+        self.clamps.push((dof, value_m));
+    }
+
+    /// Applies the constant force `f_n` \[N\] on degree of freedom `dof`.
+    pub fn set_load(&mut self, dof: usize, f_n: f64) {
+        self.loads_n[dof] = f_n;
     }
 
     /// Contact state of every node after the last step.
@@ -278,7 +417,12 @@ impl World {
 
     /// Normal force of the floor on every node after the last step \[N\].
     pub fn floor_normal_forces_n(&self) -> Vec<f64> {
-        self.contacts.iter().map(|c| if c.floor { c.floor_n } else { 0.0 }).collect()
+        self.node_forces.iter().map(|f| f.floor_normal_n).collect()
+    }
+
+    /// The contact forces on every node over the last step.
+    pub fn node_forces(&self) -> &[NodeForces] {
+        &self.node_forces
     }
 
     /// Force on the strip from each pad over the last step.
@@ -289,11 +433,11 @@ impl World {
     /// Nodes below the face of pad `p` and within its length, for pose `pose`.
     fn under_pad(&self, p: usize, pose: &PadPose, q: &[f64]) -> Vec<usize> {
         let pad = &self.pads[p];
-        let face = if pose.press_force_n.is_some() { self.thickness_m } else { pose.bottom_z_m };
+        let face = if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
         (0..self.rod.nodes())
             .filter(|&k| {
-                (q[2 * k] - pose.center_x_m).abs() <= 0.5 * pad.length_m + 1e-12
-                    && q[2 * k + 1] <= face - 0.5 * self.thickness_m + 1e-9
+                (q[2 * k] - pose.center_x_m).abs() <= 0.5 * pad.length_m + ON_BOUND_M
+                    && q[2 * k + 1] <= face - 0.5 * self.thickness_m + UNDER_PAD_SLACK_M
             })
             .collect()
     }
@@ -309,7 +453,7 @@ impl World {
             }
         }
         for (p, pad) in self.pads.iter().enumerate() {
-            let face = if pad.pose.press_force_n.is_some() {
+            let face = if pad.pose.press_force_n().is_some() {
                 self.thickness_m
             } else {
                 pad.pose.bottom_z_m
@@ -351,23 +495,102 @@ impl World {
     ) -> Result<StepStats, StepError> {
         assert_eq!(next.len(), self.pads.len(), "one pose per pad");
         let nn = self.rod.nodes();
-        let half = 0.5 * self.thickness_m;
-        let friction = h_s.is_some();
         let q0 = self.q.clone();
-        let mut contacts = self.contacts.clone();
-        let shifts: Vec<f64> =
+        let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
-        let shift_of = |c: &NodeContact, s: Surface| match s {
-            Surface::Floor => 0.0,
-            Surface::Pad => c.pad.map_or(0.0, |p| shifts[p]),
+        let (under, press) = self.pad_membership(&q0, next);
+        let start = StepStart {
+            q0,
+            shifts,
+            under,
+            press,
+            friction: h_s.is_some(),
+            tol: settings.force_tol_n,
         };
+        self.set_bounds(&start.under, next);
+        let pred: Vec<f64> = match h_s {
+            Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
+            None => vec![0.0; 2 * nn],
+        };
+        let mut contacts = self.contacts.clone();
+        self.contacts_at_step_start(&mut contacts, &start, next, &pred);
+        let mut q = self.initial_guess(h_s, &start.q0, &pred);
+        let newton = NewtonSettings {
+            max_iterations: settings.max_newton_iterations,
+            force_tol_n: settings.force_tol_n,
+        };
+        let smooth_newton = NewtonSettings { force_tol_n: SMOOTH_TOL * start.tol, ..newton };
+        let mut stats = StepStats::default();
+        let mut released = vec![false; nn];
+        let mut smooth = false;
+        // Normal forces are frozen after the first exact pass (module docs).
+        let mut frozen = false;
+        loop {
+            if stats.passes == settings.max_passes {
+                return Err(StepError::ActiveSetCycling { passes: stats.passes });
+            }
+            stats.passes += 1;
+            self.prepare_pass(&contacts, &start, smooth, &mut q);
+            stats.newton_iterations += self
+                .problem
+                .minimize(&self.rod, &mut q, if smooth { smooth_newton } else { newton })
+                .map_err(|e| match e {
+                    NewtonFailure::NotConverged { residual_n } => {
+                        StepError::NotConverged { residual_n }
+                    }
+                    NewtonFailure::NonFinite => StepError::NonFinite,
+                })?;
+            let active = self.problem.active().to_vec();
+            let g = self.problem.solution_gradient().to_vec();
+            if smooth {
+                // Take the stick/slip states from the smoothed solution, then solve exactly.
+                smooth = false;
+                stick_slip_from_smoothed(&mut contacts, &q, &start);
+                continue;
+            }
+            let (changes, unstuck) =
+                self.check_states(&mut contacts, &start, &q, &g, &active, &mut released, frozen);
+            self.release_beyond(&mut contacts, &start, &g, unstuck);
+            stats.state_changes += changes;
+            if changes > SMOOTH_AFTER_CHANGES && start.friction && !frozen {
+                smooth = true;
+            }
+            frozen = true;
+            if changes == 0 {
+                self.node_forces = self.contact_forces(&contacts, &g, &start);
+                self.pad_forces = self.sum_pad_forces(&contacts);
+                break;
+            }
+        }
+        if let Some((node, angle_rad)) = self.rod.turn_beyond(&q, FOLD_RAD) {
+            return Err(StepError::Folded { node, angle_rad });
+        }
+        if let Some(h) = h_s {
+            let inv_h = 1.0 / h;
+            for i in 0..2 * nn {
+                let v = (q[i] - start.q0[i]) * inv_h;
+                self.accel[i] = (v - self.v[i]) * inv_h;
+                self.v[i] = v;
+            }
+            self.t_s += h;
+        }
+        self.q = q;
+        self.contacts = contacts;
+        for (pad, pose) in self.pads.iter_mut().zip(next) {
+            pad.pose = *pose;
+        }
+        Ok(stats)
+    }
 
-        // Which nodes are under which pad (start-of-step positions), and the pressing shares.
+    /// Which nodes are under which pad (start-of-step positions), and each one's share of its
+    /// pad's pressing force.
+    fn pad_membership(&self, q0: &[f64], next: &[PadPose]) -> (Vec<Option<usize>>, Vec<f64>) {
+        let nn = self.rod.nodes();
         let mut under: Vec<Option<usize>> = vec![None; nn];
         let mut press = vec![0.0; nn];
         for p in 0..self.pads.len() {
-            let members = self.under_pad(p, &self.pads[p].pose, &q0);
-            if let Some(force) = next[p].press_force_n {
+            let members = self.under_pad(p, &self.pads[p].pose, q0);
+            if let Some(force) = next[p].press_force_n() {
                 let total: f64 = members.iter().map(|&k| self.rod.voronoi_length_m(k)).sum();
                 for &k in &members {
                     press[k] = force * self.rod.voronoi_length_m(k) / total;
@@ -377,39 +600,51 @@ impl World {
                 under[k] = Some(p);
             }
         }
-        let pb = &mut self.problem;
-        for k in 0..nn {
-            pb.lower_m[k] = if self.floor.is_some() { half } else { f64::NEG_INFINITY };
-            pb.upper_m[k] = match under[k] {
-                Some(p) if next[p].press_force_n.is_some() => half,
+        (under, press)
+    }
+
+    /// The floor and pad bounds on each node's height for the step.
+    fn set_bounds(&mut self, under: &[Option<usize>], next: &[PadPose]) {
+        let half = 0.5 * self.thickness_m;
+        for (k, u) in under.iter().enumerate() {
+            let lower = if self.floor.is_some() { half } else { f64::NEG_INFINITY };
+            let upper = match *u {
+                Some(p) if next[p].press_force_n().is_some() => half,
                 Some(p) => next[p].bottom_z_m - half,
                 None => f64::INFINITY,
             };
+            self.problem.set_bounds(k, lower, upper);
         }
+    }
 
-        // Contact flags at the start of the step.
-        let pred: Vec<f64> = match h_s {
-            Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
-            None => vec![0.0; 2 * nn],
-        };
-        for k in 0..nn {
-            let c = &mut contacts[k];
+    /// Contact flags at the start of the step, and the tangential state of new interfaces
+    /// (from the predicted motion `pred`).
+    fn contacts_at_step_start(
+        &self,
+        contacts: &mut [NodeContact],
+        start: &StepStart,
+        next: &[PadPose],
+        pred: &[f64],
+    ) {
+        let half = 0.5 * self.thickness_m;
+        let (q0, pb) = (&start.q0, &self.problem);
+        for (k, c) in contacts.iter_mut().enumerate() {
             let old = *c;
-            if c.pad.is_some() && c.pad != under[k] {
+            if c.pad.is_some() && c.pad != start.under[k] {
                 c.pad = None;
             }
-            if let Some(p) = under[k] {
-                if next[p].press_force_n.is_some() {
+            if let Some(p) = start.under[k] {
+                if next[p].press_force_n().is_some() {
                     c.pad = Some(p);
                     c.floor = true;
-                    c.pad_n = press[k];
+                    c.pad_n = start.press[k];
                 } else if c.pad != Some(p) {
-                    if q0[2 * k + 1] >= pb.upper_m[k] - 1e-12 {
+                    if q0[2 * k + 1] >= pb.upper_m(k) - ON_BOUND_M {
                         c.pad = Some(p);
                     }
                 } else if next[p].bottom_z_m > self.pads[p].pose.bottom_z_m
-                    && (self.pads[p].pose.press_force_n.is_some()
-                        || c.pad_n <= 10.0 * settings.force_tol_n)
+                    && (self.pads[p].pose.press_force_n().is_some()
+                        || c.pad_n <= SEPARATION_TOL * start.tol)
                 {
                     // The face rises and nothing pushed against it: the node is free to stay
                     // behind (no adhesion). A node that pushed up on it stays in contact until
@@ -419,10 +654,10 @@ impl World {
             }
             if self.floor.is_none() {
                 c.floor = false;
-            } else if q0[2 * k + 1] <= half + 1e-12 {
+            } else if q0[2 * k + 1] <= half + ON_BOUND_M {
                 c.floor = true;
             }
-            if c.pad.is_some() && c.floor && pb.upper_m[k] > pb.lower_m[k] + 1e-12 {
+            if c.pad.is_some() && c.floor && pb.upper_m(k) > pb.lower_m(k) + ON_BOUND_M {
                 // Cannot touch both a raised pad face and the floor.
                 c.pad = None;
             }
@@ -431,7 +666,7 @@ impl World {
                 c.floor_n = (c.floor_n - old.pad_n).max(0.0);
                 c.pad_n = 0.0;
             }
-            if !friction {
+            if !start.friction {
                 c.stuck = None;
                 continue;
             }
@@ -447,8 +682,8 @@ impl World {
                     (Surface::Pad, c.pad.is_some(), old.pad.is_some() && old.pad == c.pad),
                 ] {
                     if present && (!was || lost) {
-                        let rel = pred[2 * k] - shift_of(c, s);
-                        if rel.abs() <= 1e-15 {
+                        let rel = pred[2 * k] - start.shift_of(c, s);
+                        if rel.abs() <= SAME_MOTION_M {
                             c.stuck = Some(s);
                             break;
                         }
@@ -460,322 +695,348 @@ impl World {
                 }
             }
         }
+    }
 
-        // Inertia target and initial guess.
-        let mut q = q0.clone();
+    /// The inertial target of the step (in the solver) and the initial guess: the trajectory
+    /// extrapolated to second order.
+    fn initial_guess(&mut self, h_s: Option<f64>, q0: &[f64], pred: &[f64]) -> Vec<f64> {
+        let nn = self.rod.nodes();
+        let mut q = q0.to_vec();
         match h_s {
             Some(h) => {
                 let target: Vec<f64> = (0..2 * nn).map(|i| q0[i] + pred[i]).collect();
-                // Initial guess: the trajectory extrapolated to second order.
                 for i in 0..2 * nn {
                     q[i] = target[i] + 0.5 * h * h * self.accel[i];
                 }
-                self.problem.inertia = Some((1.0 / (h * h), target));
+                self.problem.set_inertia(Some((1.0 / (h * h), target)));
             }
-            None => self.problem.inertia = None,
+            None => self.problem.set_inertia(None),
         }
-        self.problem.gravity_m_s2 = self.gravity_m_s2;
-        let newton = NewtonSettings {
-            max_iterations: settings.max_newton_iterations,
-            force_tol_n: settings.force_tol_n,
-        };
-        let tol = settings.force_tol_n;
-        // A smoothed pass only predicts the stick/slip set: a looser tolerance does.
-        let smooth_newton = NewtonSettings { force_tol_n: 100.0 * tol, ..newton };
-        let mut stats = StepStats::default();
-        let mut released = vec![false; nn];
-        let mut unstuck: Vec<(usize, f64, f64)> = Vec::new();
-        let mut smooth = false;
-        // Normal forces are frozen after the first exact pass (module docs).
-        let mut frozen = false;
-        loop {
-            if stats.passes == settings.max_passes {
-                return Err(StepError::ActiveSetCycling { passes: stats.passes });
+        self.problem.set_gravity(self.gravity_m_s2);
+        q
+    }
+
+    /// Sets up one pass's problem from the contact states: clamps, stuck nodes, pressing and
+    /// kinetic friction forces (or, in a smoothed pass, rounded friction terms), active bounds;
+    /// and puts `q` on the bounds and fixed values.
+    fn prepare_pass(
+        &mut self,
+        contacts: &[NodeContact],
+        start: &StepStart,
+        smooth: bool,
+        q: &mut [f64],
+    ) {
+        let q0 = &start.q0;
+        let pb = &mut self.problem;
+        pb.reset(&self.loads_n);
+        for &(d, val) in &self.clamps {
+            pb.fix(d);
+            q[d] = val;
+        }
+        for (k, c) in contacts.iter().enumerate() {
+            let bound = if c.floor {
+                ZBound::Lower
+            } else if c.pad.is_some() {
+                ZBound::Upper
+            } else {
+                ZBound::Free
+            };
+            pb.set_active(k, bound);
+            pb.add_force(2 * k + 1, -start.press[k]);
+            if let Some(s) = c.stuck {
+                pb.fix(2 * k);
+                q[2 * k] = q0[2 * k] + start.shift_of(c, s);
             }
-            stats.passes += 1;
-            let pb = &mut self.problem;
-            pb.fixed.fill(false);
-            pb.ext_n.copy_from_slice(&self.loads_n);
-            for &(d, val) in &self.clamps {
-                pb.fixed[d] = true;
-                q[d] = val;
-            }
-            for k in 0..nn {
-                let c = &contacts[k];
-                pb.active[k] = if c.floor {
-                    ZBound::Lower
-                } else if c.pad.is_some() {
-                    ZBound::Upper
-                } else {
-                    ZBound::Free
-                };
-                pb.ext_n[2 * k + 1] -= press[k];
-                if let Some(s) = c.stuck {
-                    pb.fixed[2 * k] = true;
-                    q[2 * k] = q0[2 * k] + shift_of(c, s);
-                }
-                pb.smoothed[k].clear();
-                if smooth {
-                    // Smoothed pass: every interface as a rounded Coulomb term, x free.
-                    pb.fixed[2 * k] = false;
-                    if c.floor {
-                        let mu = self.floor.map_or(0.0, |f| f.mu_static);
-                        pb.smoothed[k].push((q0[2 * k], mu * c.floor_n.max(0.0)));
-                    }
-                    if let Some(p) = c.pad {
-                        pb.smoothed[k].push((
-                            q0[2 * k] + shifts[p],
-                            self.pads[p].mu_static * c.pad_n.max(0.0),
-                        ));
-                    }
-                } else if friction {
-                    let xs = c.stuck.map(|s| shift_of(c, s));
-                    for (s, present, n, dir, mu) in [
-                        (
-                            Surface::Floor,
-                            c.floor,
-                            c.floor_n,
-                            c.floor_dir,
-                            self.floor.map(|f| f.mu_kinetic),
-                        ),
-                        (
-                            Surface::Pad,
-                            c.pad.is_some(),
-                            c.pad_n,
-                            c.pad_dir,
-                            c.pad.map(|p| self.pads[p].mu_kinetic),
-                        ),
-                    ] {
-                        if !present {
-                            continue;
-                        }
-                        let d = match xs {
-                            Some(xs) => sign(xs - shift_of(c, s)),
-                            None => dir,
-                        };
-                        pb.ext_n[2 * k] -= mu.unwrap_or(0.0) * n.max(0.0) * d;
-                    }
-                }
-                let z = &mut q[2 * k + 1];
-                *z = match pb.active[k] {
-                    ZBound::Lower => pb.lower_m[k],
-                    ZBound::Upper => pb.upper_m[k],
-                    ZBound::Free => z.max(pb.lower_m[k]).min(pb.upper_m[k]),
-                };
-            }
-            stats.newton_iterations += pb
-                .minimize(&self.rod, &mut q, if smooth { smooth_newton } else { newton })
-                .map_err(|e| match e {
-                    NewtonFailure::NotConverged { residual_n } => {
-                        StepError::NotConverged { residual_n }
-                    }
-                    NewtonFailure::NonFinite => StepError::NonFinite,
-                })?;
-            let active = pb.active.clone();
-            let g = pb.solution_gradient().to_vec();
+            pb.clear_smoothed(k);
             if smooth {
-                // Take the stick/slip states from the smoothed solution, then solve exactly.
-                smooth = false;
-                let eps = pb.smoothing_m;
-                for k in 0..nn {
-                    let c = &mut contacts[k];
-                    let dx = q[2 * k] - q0[2 * k];
-                    let u_floor = if c.floor { dx } else { f64::INFINITY };
-                    let u_pad = c.pad.map_or(f64::INFINITY, |p| dx - shifts[p]);
-                    c.stuck = if u_floor.abs() <= eps && u_floor.abs() <= u_pad.abs() {
-                        Some(Surface::Floor)
-                    } else if u_pad.abs() <= eps {
-                        Some(Surface::Pad)
-                    } else {
-                        None
-                    };
-                    if c.floor {
-                        c.floor_dir = sign(u_floor);
+                // Smoothed pass: every interface as a rounded Coulomb term, x free.
+                pb.unfix(2 * k);
+                if c.floor {
+                    let mu = self.floor.map_or(0.0, |f| f.mu_static);
+                    pb.push_smoothed(k, q0[2 * k], mu * c.floor_n.max(0.0));
+                }
+                if let Some(p) = c.pad {
+                    let weight = self.pads[p].mu_static * c.pad_n.max(0.0);
+                    pb.push_smoothed(k, q0[2 * k] + start.shifts[p], weight);
+                }
+            } else if start.friction {
+                let xs = c.stuck.map(|s| start.shift_of(c, s));
+                for (s, present, n, dir, mu) in [
+                    (
+                        Surface::Floor,
+                        c.floor,
+                        c.floor_n,
+                        c.floor_dir,
+                        self.floor.map(|f| f.mu_kinetic),
+                    ),
+                    (
+                        Surface::Pad,
+                        c.pad.is_some(),
+                        c.pad_n,
+                        c.pad_dir,
+                        c.pad.map(|p| self.pads[p].mu_kinetic),
+                    ),
+                ] {
+                    if !present {
+                        continue;
                     }
-                    if c.pad.is_some() {
-                        c.pad_dir = sign(u_pad);
+                    let d = match xs {
+                        Some(xs) => sign(xs - start.shift_of(c, s)),
+                        None => dir,
+                    };
+                    pb.add_force(2 * k, -(mu.unwrap_or(0.0) * n.max(0.0) * d));
+                }
+            }
+            let z = &mut q[2 * k + 1];
+            *z = match bound {
+                ZBound::Lower => pb.lower_m(k),
+                ZBound::Upper => pb.upper_m(k),
+                ZBound::Free => z.max(pb.lower_m(k)).min(pb.upper_m(k)),
+            };
+        }
+    }
+
+    /// Checks every node's contact state against the solution of an exact pass (`q`, the
+    /// gradient `g` whose fixed entries are the constraint forces, and the bounds the solve
+    /// ended on): landing, separation, breaking loose and sticking. Returns the number of
+    /// changes and the nodes that broke loose with their excess force and its sign.
+    #[allow(clippy::too_many_arguments)]
+    fn check_states(
+        &self,
+        contacts: &mut [NodeContact],
+        start: &StepStart,
+        q: &[f64],
+        g: &[f64],
+        active: &[ZBound],
+        released: &mut [bool],
+        frozen: bool,
+    ) -> (usize, Vec<(usize, f64, f64)>) {
+        let (pb, tol) = (&self.problem, start.tol);
+        let mut changes = 0;
+        let mut unstuck = Vec::new();
+        for (k, c) in contacts.iter_mut().enumerate() {
+            // Contacts found by the line search.
+            let mut landed = None;
+            if active[k] == ZBound::Lower && !c.floor {
+                if pb.upper_m(k) <= pb.lower_m(k) + ON_BOUND_M {
+                    c.pad = start.under[k];
+                }
+                c.floor = true;
+                landed = Some(Surface::Floor);
+            } else if active[k] == ZBound::Upper && c.pad.is_none() {
+                c.pad = start.under[k];
+                landed = Some(Surface::Pad);
+            }
+            let rz = g[2 * k + 1];
+            let (floor_n0, pad_n0) = (c.floor_n, c.pad_n);
+            let press = start.press[k];
+            if press > 0.0 {
+                c.floor_n = rz;
+                c.pad_n = press;
+            } else if c.floor && c.pad.is_some() {
+                (c.floor_n, c.pad_n) = if rz >= 0.0 { (rz, 0.0) } else { (0.0, -rz) };
+            } else if c.floor {
+                c.floor_n = rz;
+                if rz < -SEPARATION_TOL * tol && !released[k] && landed.is_none() {
+                    c.floor = false;
+                    released[k] = true;
+                    changes += 1;
+                }
+            } else if c.pad.is_some() {
+                c.pad_n = -rz;
+                if -rz < -SEPARATION_TOL * tol && !released[k] && landed.is_none() {
+                    c.pad = None;
+                    released[k] = true;
+                    changes += 1;
+                }
+            }
+            if !c.floor && c.stuck == Some(Surface::Floor)
+                || c.pad.is_none() && c.stuck == Some(Surface::Pad)
+            {
+                c.stuck = None;
+            }
+            if !start.friction {
+                continue;
+            }
+            if frozen && landed.is_none() {
+                // Frozen normal forces: friction is then a fixed convex problem.
+                (c.floor_n, c.pad_n) = (floor_n0, pad_n0);
+            }
+            let dx = q[2 * k] - start.q0[2 * k];
+            if let Some(s) = landed {
+                changes += 1;
+                if c.stuck.is_none() {
+                    let d = sign(dx - start.shift_of(c, s));
+                    match s {
+                        Surface::Floor => c.floor_dir = d,
+                        Surface::Pad => c.pad_dir = d,
                     }
                 }
                 continue;
             }
-            let mut changes = 0;
-            for k in 0..nn {
-                let c = &mut contacts[k];
-                // Contacts found by the line search.
-                let mut landed = None;
-                if active[k] == ZBound::Lower && !c.floor {
-                    if pb.upper_m[k] <= pb.lower_m[k] + 1e-12 {
-                        c.pad = under[k];
-                    }
-                    c.floor = true;
-                    landed = Some(Surface::Floor);
-                } else if active[k] == ZBound::Upper && c.pad.is_none() {
-                    c.pad = under[k];
-                    landed = Some(Surface::Pad);
-                }
-                let rz = g[2 * k + 1];
-                let (floor_n0, pad_n0) = (c.floor_n, c.pad_n);
-                if press[k] > 0.0 {
-                    c.floor_n = rz;
-                    c.pad_n = press[k];
-                } else if c.floor && c.pad.is_some() {
-                    (c.floor_n, c.pad_n) = if rz >= 0.0 { (rz, 0.0) } else { (0.0, -rz) };
-                } else if c.floor {
-                    c.floor_n = rz;
-                    if rz < -10.0 * tol && !released[k] && landed.is_none() {
-                        c.floor = false;
-                        released[k] = true;
-                        changes += 1;
-                    }
-                } else if c.pad.is_some() {
-                    c.pad_n = -rz;
-                    if -rz < -10.0 * tol && !released[k] && landed.is_none() {
-                        c.pad = None;
-                        released[k] = true;
-                        changes += 1;
-                    }
-                }
-                if !c.floor && c.stuck == Some(Surface::Floor)
-                    || c.pad.is_none() && c.stuck == Some(Surface::Pad)
-                {
-                    c.stuck = None;
-                }
-                if !friction {
-                    continue;
-                }
-                if frozen && landed.is_none() {
-                    // Frozen normal forces: friction is then a fixed convex problem.
-                    (c.floor_n, c.pad_n) = (floor_n0, pad_n0);
-                }
-                let dx = q[2 * k] - q0[2 * k];
-                if let Some(s) = landed {
-                    changes += 1;
-                    if c.stuck.is_none() {
-                        let d = sign(dx - shift_of(c, s));
-                        match s {
-                            Surface::Floor => c.floor_dir = d,
-                            Surface::Pad => c.pad_dir = d,
-                        }
-                    }
-                    continue;
-                }
-                match c.stuck {
-                    Some(_) => {
-                        let (cap, with_floor, with_pad) =
-                            stick_capacity(self.floor, &self.pads, c, &shifts);
-                        let rx = g[2 * k];
-                        if rx.abs() > cap * (1.0 + 1e-9) + 10.0 * tol {
-                            release_stick(c, with_floor, with_pad, rx, &shifts);
-                            changes += 1;
-                            unstuck.push((k, rx.abs() - cap, sign(rx)));
-                        }
-                    }
-                    None => {
-                        if c.floor && dx * c.floor_dir <= 0.0 {
-                            c.stuck = Some(Surface::Floor);
-                            changes += 1;
-                        } else if let Some(p) = c.pad
-                            && (dx - shifts[p]) * c.pad_dir <= 0.0
-                        {
-                            c.stuck = Some(Surface::Pad);
-                            changes += 1;
-                        }
-                    }
-                }
-            }
-            // A nearly inextensible strip passes the excess force of a node that broke loose to
-            // the stuck nodes beyond it: release them too, as far as their cumulative friction
-            // does not absorb it. This only predicts the next pass's states (the solve checks
-            // them), but saves one pass per node along a long sliding region.
-            for (k, excess, s) in std::mem::take(&mut unstuck) {
-                let stuck_at = |j: usize, cs: &[NodeContact]| cs[j].stuck.is_some();
-                let left_free = k == 0 || !stuck_at(k - 1, &contacts);
-                let right_free = k == nn - 1 || !stuck_at(k + 1, &contacts);
-                let step: isize = match (left_free, right_free) {
-                    (true, false) => 1,
-                    (false, true) => -1,
-                    _ => continue,
-                };
-                let mut excess = excess;
-                let mut j = k as isize + step;
-                while excess > 0.0 && j >= 0 && (j as usize) < nn {
-                    let ju = j as usize;
-                    let cj = contacts[ju];
-                    if cj.stuck.is_none() {
-                        break;
-                    }
+            match c.stuck {
+                Some(_) => {
                     let (cap, with_floor, with_pad) =
-                        stick_capacity(self.floor, &self.pads, &cj, &shifts);
-                    let demand = g[2 * ju] + excess * s;
-                    if demand.abs() <= cap {
-                        break;
+                        stick_capacity(self.floor, &self.pads, c, &start.shifts);
+                    let rx = g[2 * k];
+                    if rx.abs() > cap * (1.0 + CONE_SLACK) + SEPARATION_TOL * tol {
+                        release_stick(c, with_floor, with_pad, rx, &start.shifts);
+                        changes += 1;
+                        unstuck.push((k, rx.abs() - cap, sign(rx)));
                     }
-                    release_stick(&mut contacts[ju], with_floor, with_pad, demand, &shifts);
-                    excess = demand.abs() - cap;
-                    j += step;
+                }
+                None => {
+                    if c.floor && dx * c.floor_dir <= 0.0 {
+                        c.stuck = Some(Surface::Floor);
+                        changes += 1;
+                    } else if let Some(p) = c.pad
+                        && (dx - start.shifts[p]) * c.pad_dir <= 0.0
+                    {
+                        c.stuck = Some(Surface::Pad);
+                        changes += 1;
+                    }
                 }
             }
-            stats.state_changes += changes;
-            if changes > SMOOTH_AFTER_CHANGES && friction && !frozen {
-                smooth = true;
-            }
-            frozen = true;
-            if changes == 0 {
-                self.pad_forces = self.measure_pad_forces(&contacts, &g, &shifts, friction);
-                break;
-            }
         }
-        if let Some((node, angle_rad)) = self.rod.turn_beyond(&q, FOLD_RAD) {
-            return Err(StepError::Folded { node, angle_rad });
-        }
-        if let Some(h) = h_s {
-            let inv_h = 1.0 / h;
-            for i in 0..2 * nn {
-                let v = (q[i] - q0[i]) * inv_h;
-                self.accel[i] = (v - self.v[i]) * inv_h;
-                self.v[i] = v;
-            }
-            self.t_s += h;
-        }
-        self.q = q;
-        self.contacts = contacts;
-        for (pad, pose) in self.pads.iter_mut().zip(next) {
-            pad.pose = *pose;
-        }
-        Ok(stats)
+        (changes, unstuck)
     }
 
-    fn measure_pad_forces(
+    /// A nearly inextensible strip passes the excess force of a node that broke loose to the
+    /// stuck nodes beyond it: release them too, as far as their cumulative friction does not
+    /// absorb it. This only predicts the next pass's states (the solve checks them), but saves
+    /// one pass per node along a long sliding region.
+    fn release_beyond(
+        &self,
+        contacts: &mut [NodeContact],
+        start: &StepStart,
+        g: &[f64],
+        unstuck: Vec<(usize, f64, f64)>,
+    ) {
+        let nn = contacts.len();
+        for (k, excess, s) in unstuck {
+            let stuck_at = |j: usize, cs: &[NodeContact]| cs[j].stuck.is_some();
+            let left_free = k == 0 || !stuck_at(k - 1, contacts);
+            let right_free = k == nn - 1 || !stuck_at(k + 1, contacts);
+            let step: isize = match (left_free, right_free) {
+                (true, false) => 1,
+                (false, true) => -1,
+                _ => continue,
+            };
+            let mut excess = excess;
+            let mut j = k as isize + step;
+            while excess > 0.0 && j >= 0 && (j as usize) < nn {
+                let ju = j as usize;
+                let cj = contacts[ju];
+                if cj.stuck.is_none() {
+                    break;
+                }
+                let (cap, with_floor, with_pad) =
+                    stick_capacity(self.floor, &self.pads, &cj, &start.shifts);
+                let demand = g[2 * ju] + excess * s;
+                if demand.abs() <= cap {
+                    break;
+                }
+                release_stick(&mut contacts[ju], with_floor, with_pad, demand, &start.shifts);
+                excess = demand.abs() - cap;
+                j += step;
+            }
+        }
+    }
+
+    /// The contact forces on every node of an accepted solution (see [`NodeForces`]).
+    fn contact_forces(
         &self,
         contacts: &[NodeContact],
         g: &[f64],
-        shifts: &[f64],
-        friction: bool,
-    ) -> Vec<PadForce> {
-        let mut out = vec![PadForce::default(); self.pads.len()];
-        for (k, c) in contacts.iter().enumerate() {
-            let Some(p) = c.pad else { continue };
-            let pad = &self.pads[p];
-            let f = &mut out[p];
-            f.in_contact = true;
-            f.normal_n += c.pad_n.max(0.0);
-            if !friction {
-                continue;
-            }
-            let kinetic = |d: f64| -pad.mu_kinetic * c.pad_n.max(0.0) * d;
-            f.tangential_n += match c.stuck {
-                Some(Surface::Pad) | Some(Surface::Floor) if c.floor && shifts[p] == 0.0 => {
-                    let cap_pad = pad.mu_static * c.pad_n.max(0.0);
-                    let cap_floor = self.floor.map_or(0.0, |fl| fl.mu_static) * c.floor_n.max(0.0);
-                    let total = cap_pad + cap_floor;
-                    if total > 0.0 { g[2 * k] * cap_pad / total } else { 0.0 }
+        start: &StepStart,
+    ) -> Vec<NodeForces> {
+        let floor = self.floor.map_or(Floor { mu_static: 0.0, mu_kinetic: 0.0 }, |f| f);
+        contacts
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let mut f = NodeForces::default();
+                if c.floor {
+                    f.floor_normal_n = c.floor_n;
                 }
-                Some(Surface::Pad) => g[2 * k],
-                Some(Surface::Floor) => kinetic(sign(0.0 - shifts[p])),
-                None => kinetic(c.pad_dir),
-            };
+                if c.pad.is_some() {
+                    f.pad_normal_n = c.pad_n;
+                }
+                if !start.friction {
+                    return f;
+                }
+                let floor_kinetic = |d: f64| -floor.mu_kinetic * c.floor_n.max(0.0) * d;
+                let rx = g[2 * k];
+                match c.pad {
+                    Some(p) => {
+                        let pad = &self.pads[p];
+                        let shift = start.shifts[p];
+                        let pad_kinetic = |d: f64| -pad.mu_kinetic * c.pad_n.max(0.0) * d;
+                        (f.pad_tangential_n, f.floor_tangential_n) = match c.stuck {
+                            Some(_) if c.floor && shift == 0.0 => {
+                                let cap_pad = pad.mu_static * c.pad_n.max(0.0);
+                                let cap_floor = floor.mu_static * c.floor_n.max(0.0);
+                                let total = cap_pad + cap_floor;
+                                let on_pad = if total > 0.0 { rx * cap_pad / total } else { 0.0 };
+                                (on_pad, rx - on_pad)
+                            }
+                            Some(Surface::Pad) => {
+                                (rx, if c.floor { floor_kinetic(sign(shift)) } else { 0.0 })
+                            }
+                            Some(Surface::Floor) => (pad_kinetic(sign(0.0 - shift)), rx),
+                            None => (
+                                pad_kinetic(c.pad_dir),
+                                if c.floor { floor_kinetic(c.floor_dir) } else { 0.0 },
+                            ),
+                        };
+                    }
+                    None if c.floor => {
+                        f.floor_tangential_n =
+                            if c.stuck.is_some() { rx } else { floor_kinetic(c.floor_dir) };
+                    }
+                    None => {}
+                }
+                f
+            })
+            .collect()
+    }
+
+    /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal
+    /// force counts only where it pushes).
+    fn sum_pad_forces(&self, contacts: &[NodeContact]) -> Vec<PadForce> {
+        let mut out = vec![PadForce::default(); self.pads.len()];
+        for (c, f) in contacts.iter().zip(&self.node_forces) {
+            let Some(p) = c.pad else { continue };
+            let total = &mut out[p];
+            total.in_contact = true;
+            total.normal_n += f.pad_normal_n.max(0.0);
+            total.tangential_n += f.pad_tangential_n;
         }
         out
+    }
+}
+
+/// Takes the stick/slip states from a smoothed solution: a node whose motion relative to a
+/// surface stayed within the rounding corner sticks to it.
+fn stick_slip_from_smoothed(contacts: &mut [NodeContact], q: &[f64], start: &StepStart) {
+    let eps = FRICTION_SMOOTHING_M;
+    for (k, c) in contacts.iter_mut().enumerate() {
+        let dx = q[2 * k] - start.q0[2 * k];
+        let u_floor = if c.floor { dx } else { f64::INFINITY };
+        let u_pad = c.pad.map_or(f64::INFINITY, |p| dx - start.shifts[p]);
+        c.stuck = if u_floor.abs() <= eps && u_floor.abs() <= u_pad.abs() {
+            Some(Surface::Floor)
+        } else if u_pad.abs() <= eps {
+            Some(Surface::Pad)
+        } else {
+            None
+        };
+        if c.floor {
+            c.floor_dir = sign(u_floor);
+        }
+        if c.pad.is_some() {
+            c.pad_dir = sign(u_pad);
+        }
     }
 }
 
@@ -793,12 +1054,12 @@ fn stick_capacity(
     };
     let mut cap = 0.0;
     let (mut with_floor, mut with_pad) = (false, false);
-    if c.floor && xs.abs() <= 1e-15 {
+    if c.floor && xs.abs() <= SAME_MOTION_M {
         cap += floor.map_or(0.0, |f| f.mu_static) * c.floor_n.max(0.0);
         with_floor = true;
     }
     if let Some(p) = c.pad
-        && (shifts[p] - xs).abs() <= 1e-15
+        && (shifts[p] - xs).abs() <= SAME_MOTION_M
     {
         cap += pads[p].mu_static * c.pad_n.max(0.0);
         with_pad = true;

@@ -6,6 +6,7 @@ use crate::cli::ClassifyArgs;
 use anyhow::Result;
 use serde_json::json;
 use std::io::Write;
+use wipinch_mech::Phase;
 use wipinch_mech::taxonomy::{
     Changes, Classification, ClassifyParams, Recording, Segment, classify,
 };
@@ -13,7 +14,7 @@ use wipinch_mech::taxonomy::{
 pub(crate) fn run(args: &ClassifyArgs) -> Result<()> {
     let shown = args.file.display().to_string();
     let text = super::read_text("FILE", &args.file)?;
-    let rec = Recording::parse(&text, None).map_err(|e| bad_input(format!("{shown}: {e}")))?;
+    let rec = read_recording(&text).map_err(|e| bad_input(format!("{shown}: {e}")))?;
     let params =
         ClassifyParams { tolerance: args.tolerance, min_duration_s: args.min_duration.value() };
     let c = classify(&rec, &params).map_err(|e| bad_input(format!("{shown}: {e}")))?;
@@ -24,13 +25,31 @@ pub(crate) fn run(args: &ClassifyArgs) -> Result<()> {
     }
 }
 
+/// A simulator run file (`"format": "wipinch-run"`) through the simulator's own type; any other
+/// recording through the taxonomy's readers (CSV, `"format": "wipinch-tracks"`).
+fn read_recording(text: &str) -> Result<Recording, String> {
+    #[derive(serde::Deserialize)]
+    struct Probe {
+        format: Option<String>,
+    }
+    let is_run = text.trim_start().starts_with('{')
+        && serde_json::from_str::<Probe>(text)
+            .is_ok_and(|p| p.format.as_deref() == Some(wipinch_sim::run_file::FORMAT));
+    if is_run {
+        let run = wipinch_sim::RunFile::from_json(text).map_err(|e| e.to_string())?;
+        run.to_recording().map_err(|e| e.to_string())
+    } else {
+        Recording::parse(text, None).map_err(|e| e.to_string())
+    }
+}
+
 /// The distinct phases (in order) that a segment's samples belong to, if the recording has them.
-fn phases(rec: &Recording, s: &Segment) -> Option<Vec<String>> {
+fn phases(rec: &Recording, s: &Segment) -> Option<Vec<Phase>> {
     let p = rec.phases.as_ref()?;
-    let mut out: Vec<String> = Vec::new();
-    for name in &p[s.first_sample..s.end_sample] {
-        if out.last() != Some(name) {
-            out.push(name.clone());
+    let mut out: Vec<Phase> = Vec::new();
+    for &phase in &p[s.first_sample..s.end_sample] {
+        if out.last() != Some(&phase) {
+            out.push(phase);
         }
     }
     Some(out)
@@ -146,7 +165,10 @@ fn print_table(file: &str, rec: &Recording, c: &Classification) -> Result<()> {
             f(n.object_distance_change),
         )?;
         match phases(rec, s) {
-            Some(p) => writeln!(o, "  {}", p.join("+"))?,
+            Some(p) => {
+                let names: Vec<&str> = p.iter().map(|p| p.name()).collect();
+                writeln!(o, "  {}", names.join("+"))?
+            }
             None => writeln!(o)?,
         }
     }

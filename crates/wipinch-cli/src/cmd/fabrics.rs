@@ -2,32 +2,14 @@
 
 use crate::cli::FabricsArgs;
 use anyhow::Result;
-use serde_json::json;
 use std::io::Write;
 use wipinch_mech::Catalogue;
 
 pub(crate) fn run(args: &FabricsArgs) -> Result<()> {
     let cat = Catalogue::embedded();
     if args.json {
-        let rows: Vec<_> = cat
-            .specimens()
-            .iter()
-            .map(|s| {
-                let f = &s.fabric;
-                json!({
-                    "name": f.name,
-                    "areal_weight_g_per_cm2": f.areal_weight.0,
-                    "bending_rigidity_gf_cm2_per_cm": f.bending_rigidity.0,
-                    "width_cm": f.width.0,
-                    "thickness_mm": f.thickness.map(|t| t.mm()),
-                    "mu1_pad": s.mu1_pad.0,
-                    "mu2_floor": s.mu2_floor.0,
-                    "kes_friction": f.kes_friction.map(|m| m.0),
-                    "source": f.source,
-                })
-            })
-            .collect();
-        return super::print_json(&serde_json::Value::Array(rows));
+        // Each specimen in the catalogue's own schema (the keys of `data/fabrics.toml`).
+        return super::print_json(&serde_json::to_value(cat.specimens())?);
     }
     let mut out = std::io::stdout().lock();
     writeln!(

@@ -56,18 +56,20 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
     Ok(s)
 }
 
-/// Applies `--mu1 --mu2 --areal-weight --bending-rigidity --width`; returns whether any was given.
-pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) -> bool {
-    fn set<T: Copy>(target: &mut T, v: Option<T>) -> bool {
-        v.map(|v| *target = v).is_some()
+/// Applies `--mu1 --mu2 --areal-weight --bending-rigidity --width` (each parsed finite and
+/// positive by its flag's parser).
+pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) {
+    fn set<T: Copy>(target: &mut T, v: Option<T>) {
+        if let Some(v) = v {
+            *target = v;
+        }
     }
     let f = &mut s.fabric;
-    // `|` (not `||`): every override is applied.
-    set(&mut s.mu1_pad, args.mu1)
-        | set(&mut s.mu2_floor, args.mu2)
-        | set(&mut f.areal_weight, args.areal_weight)
-        | set(&mut f.bending_rigidity, args.bending_rigidity)
-        | set(&mut f.width, args.width)
+    set(&mut s.mu1_pad, args.mu1);
+    set(&mut s.mu2_floor, args.mu2);
+    set(&mut f.areal_weight, args.areal_weight);
+    set(&mut f.bending_rigidity, args.bending_rigidity);
+    set(&mut f.width, args.width);
 }
 
 /// Reads a text input file; a missing or unreadable file is bad input named by `what` (the flag).

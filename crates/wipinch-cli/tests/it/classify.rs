@@ -119,8 +119,13 @@ fn default_simulation_press_is_static_and_wipe_is_wiping_deformation() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let frames: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&run).unwrap()).unwrap();
-    let phases: Vec<&str> =
-        frames["frames"].as_array().unwrap().iter().map(|f| f["phase"].as_str().unwrap()).collect();
+    let phases: Vec<&str> = frames["records"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["kind"] == "frame")
+        .map(|f| f["phase"].as_str().unwrap())
+        .collect();
     let mut label = vec![""; phases.len()];
     for s in v["segments"].as_array().unwrap() {
         let (a, b) = (s["first_sample"].as_u64().unwrap(), s["end_sample"].as_u64().unwrap());

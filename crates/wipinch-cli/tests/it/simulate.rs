@@ -29,25 +29,42 @@ fn json_outcome_has_the_contract_keys() {
     assert!((v["sim_time_s"].as_f64().unwrap() - 5.2).abs() < 1e-9);
 }
 
+/// A record's pads: the pose (with its control mode) and the forces on the cloth.
+fn check_pads(pads: &Value) {
+    let pads = pads.as_array().unwrap();
+    assert_eq!(pads.len(), 2);
+    for p in pads {
+        assert_eq!(p["center_m"].as_array().unwrap().len(), 2);
+        assert!(["force", "position"].contains(&p["control"]["mode"].as_str().unwrap()), "{p}");
+        assert!(p["normal_force_n"].as_f64().unwrap() >= 0.0);
+        assert!(p["tangential_force_n"].is_number() && p["in_contact"].is_boolean());
+    }
+}
+
 #[test]
 fn run_file_follows_the_contract() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.json");
     let out = wipinch().arg("simulate").args(FAST).arg("--out").arg(&path).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!dir.path().join("run.json.part").exists(), "the partial file is renamed");
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(v["format"], "wipinch-run");
-    assert_eq!(v["version"], 1);
+    assert_eq!(v["version"], 2);
     assert_eq!(v["pad_names"], serde_json::json!(["i", "j"]));
     assert_eq!(v["scenario"]["strip"]["length_cm"], 10.0);
-    assert!(v["scenario"]["fabric"]["bending_rigidity_gf_cm2_per_cm"].is_number());
+    assert_eq!(v["scenario"]["fabric"]["bending_rigidity_gf_cm2_per_cm"], 0.043);
     assert!(v["outcome"]["stands"].is_boolean());
-    let dt = v["frame_interval_s"].as_f64().unwrap();
-    let frames = v["frames"].as_array().unwrap();
+    let dt = v["params"]["frame_interval_s"].as_f64().unwrap();
+    let records = v["records"].as_array().unwrap();
+    let of = |kind: &str| records.iter().filter(|r| r["kind"] == kind).collect::<Vec<_>>();
+    let (frames, steps) = (of("frame"), of("step"));
+    assert_eq!(frames.len() + steps.len(), records.len());
     assert!(frames.len() as f64 >= 5.2 / dt, "{} frames", frames.len());
+    assert_eq!(steps.len() as u64, v["outcome"]["steps"].as_u64().unwrap());
     let phases = ["press", "wipe", "release", "settle"];
     let mut last_t = -1.0;
-    for f in frames {
+    for f in &frames {
         let t = f["t_s"].as_f64().unwrap();
         assert!(t > last_t);
         last_t = t;
@@ -59,18 +76,71 @@ fn run_file_follows_the_contract() {
             let c = c.as_str().unwrap();
             assert!(["free", "floor-stick", "floor-slip", "pad-stick", "pad-slip"].contains(&c));
         }
-        let pads = f["pads"].as_array().unwrap();
-        assert_eq!(pads.len(), 2);
-        for p in pads {
-            assert_eq!(p["center_m"].as_array().unwrap().len(), 2);
-            assert!(p["normal_force_n"].as_f64().unwrap() >= 0.0);
-            assert!(p["tangential_force_n"].is_number() && p["in_contact"].is_boolean());
-        }
+        check_pads(&f["pads"]);
     }
-    // During the wipe the moving pad presses with the finger's weight (50 g).
-    let wipe = frames.iter().find(|f| f["phase"] == "wipe").unwrap();
+    // Steps: the solver's own states, with per-node contact forces, in time order.
+    let mut last_t = 0.0;
+    for s in &steps {
+        let t = s["t_s"].as_f64().unwrap();
+        assert!((t - last_t - s["step_s"].as_f64().unwrap()).abs() < 1e-12, "steps add up");
+        last_t = t;
+        for key in ["floor_forces_n", "pad_forces_n", "contacts", "nodes_m"] {
+            assert_eq!(s[key].as_array().unwrap().len(), 51, "{key}");
+        }
+        check_pads(&s["pads"]);
+    }
+    // During the wipe the moving pad presses with the finger's weight (50 g), and the nodes
+    // under it carry that force between them.
+    let wipe = steps.iter().find(|s| s["phase"] == "wipe").unwrap();
     let n = wipe["pads"][0]["normal_force_n"].as_f64().unwrap();
     assert!((n - 0.050 * 9.80665).abs() < 1e-9, "{n}");
+    let under: f64 =
+        wipe["pad_forces_n"].as_array().unwrap().iter().map(|f| f[0].as_f64().unwrap()).sum();
+    assert!((under - 2.0 * n).abs() < 1e-9, "both pads press with 50 g: {under} N");
+}
+
+/// Every field of a user's fabric file reaches the run file's scenario unchanged (a fabric's
+/// thickness used to be replaced by the scenario's 0.3 mm, and its KES data and source
+/// dropped), and the strip is simulated as thick as the fabric says.
+#[test]
+fn every_field_of_a_fabric_file_reaches_the_run_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let fabric = dir.path().join("denim.toml");
+    std::fs::write(
+        &fabric,
+        "[[fabric]]\nname = \"denim\"\nsource = \"our KES-FB2 sheet, 2026-11\"\n\
+         areal_weight_g_per_cm2 = 0.035\nbending_rigidity_gf_cm2_per_cm = 0.4\nwidth_cm = 2.5\n\
+         mu2_floor = 0.6\nmu1_pad = 1.8\nthickness_mm = 0.8\nkes_friction = 0.25\n",
+    )
+    .unwrap();
+    let path = dir.path().join("run.json");
+    let out = wipinch()
+        .arg("simulate")
+        .args(FAST)
+        .arg("--fabric-file")
+        .arg(&fabric)
+        .arg("--out")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let expected = serde_json::json!({
+        "name": "denim",
+        "source": "our KES-FB2 sheet, 2026-11",
+        "areal_weight_g_per_cm2": 0.035,
+        "bending_rigidity_gf_cm2_per_cm": 0.4,
+        "width_cm": 2.5,
+        "mu2_floor": 0.6,
+        "mu1_pad": 1.8,
+        "thickness_mm": 0.8,
+        "kes_friction": 0.25,
+    });
+    assert_eq!(v["scenario"]["fabric"], expected);
+    // The strip lies at half its thickness: 0.4 mm.
+    let first = v["records"].as_array().unwrap().iter().find(|r| r["kind"] == "frame").unwrap();
+    let z = first["nodes_m"][0][1].as_f64().unwrap();
+    assert!((z - 0.4e-3).abs() < 1e-12, "{z}");
 }
 
 #[test]

@@ -4,8 +4,8 @@
 use super::{
     Changes, Classification, ClassifyParams, Evidence, Motion, PointCm, Recording, Segment,
 };
-use crate::Error;
 use crate::units::Cm;
+use crate::{Error, OutOfRange};
 use std::collections::HashMap;
 
 /// Which of the taxonomy's quantities a channel measures.
@@ -378,18 +378,12 @@ pub fn classify(rec: &Recording, params: &ClassifyParams) -> Result<Classificati
     let tol = params.tolerance.0;
     let d = params.min_duration_s;
     if !(tol.is_finite() && tol > 0.0) {
-        return Err(Error::OutOfRange {
-            field: "tolerance".into(),
-            value: tol,
-            allowed: "a finite length greater than zero",
-        });
+        return Err(OutOfRange::new("tolerance", tol, "a finite length greater than zero").into());
     }
     if !(d.is_finite() && d > 0.0) {
-        return Err(Error::OutOfRange {
-            field: "min_duration_s".into(),
-            value: d,
-            allowed: "a finite duration greater than zero",
-        });
+        return Err(
+            OutOfRange::new("min_duration_s", d, "a finite duration greater than zero").into()
+        );
     }
     let times = &rec.times_s;
     let n = times.len();

@@ -2,6 +2,7 @@
 
 use super::{FingerTrack, PointCm, PointTrack, Recording};
 use crate::Error;
+use crate::units::{Cm, unit_factor};
 use std::collections::BTreeMap;
 
 /// What a point column belongs to.
@@ -55,12 +56,7 @@ fn column(name: &str) -> Option<Column> {
         return None;
     }
     let axis = ["x", "y", "z"].iter().position(|&a| a == axis)?;
-    let factor = match unit {
-        "mm" => 0.1,
-        "cm" => 1.0,
-        "m" => 100.0,
-        _ => return None,
-    };
+    let factor = unit_factor::<Cm>(unit)?;
     [Role::Tip, Role::Obj, Role::Floor, Role::Pt].into_iter().find_map(|role| {
         index_after(head, role.prefix()).map(|i| Column::Coord(role, i, axis, factor))
     })

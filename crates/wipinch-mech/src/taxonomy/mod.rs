@@ -87,20 +87,17 @@
 //!   "object_points": [ { "name": "corner", "track": [[80.0, 0.0], [80.0, 0.0]] } ] }
 //! ```
 //!
-//! **Simulator run files** (`wipinch simulate --out`, `"format": "wipinch-run"`): each pad centre
-//! is a fingertip, the strip node nearest the pad centre at the pad's first frame in contact is
-//! its object point, the pads' `in_contact` flags are the contact flags, and up to
-//! [`MAX_RUN_OBJECT_POINTS`] evenly spaced strip nodes are the extra object points.
+//! **Simulator run files** (`wipinch simulate --out`) belong to the simulator: its `RunFile`
+//! type turns one into a [`Recording`] (`wipinch_sim::RunFile::to_recording`).
 
 mod classify;
 mod csv;
 mod json;
 
 pub use classify::classify;
-pub use json::MAX_RUN_OBJECT_POINTS;
 
-use crate::Error;
 use crate::units::Cm;
+use crate::{Error, Phase};
 use serde::{Deserialize, Serialize};
 
 /// A point in centimetres; 2-D data has `z = 0`.
@@ -118,9 +115,9 @@ pub struct Recording {
     pub fingers: Vec<FingerTrack>,
     /// Extra tracked object points for Eq. 4.
     pub object_points: Vec<PointTrack>,
-    /// The phase of the experiment at each sample, where the source names it (simulator run
-    /// files: `press`, `wipe`, …); not used by the classifier.
-    pub phases: Option<Vec<String>>,
+    /// The phase of the trial at each sample, where the source knows it (simulator run files);
+    /// not used by the classifier.
+    pub phases: Option<Vec<Phase>>,
 }
 
 /// The three points of one finger (SPEC §1), one entry per sample.
@@ -314,8 +311,8 @@ impl Recording {
         self.fingers.len() + self.object_points.len()
     }
 
-    /// Parses a recording: JSON (`"format": "wipinch-tracks"` or `"wipinch-run"`) when the text
-    /// starts with `{`, CSV otherwise. `origin` (a path) is named in errors.
+    /// Parses a recording: JSON (`"format": "wipinch-tracks"`) when the text starts with `{`,
+    /// CSV otherwise (a simulator run file is read by `wipinch_sim::RunFile`). `origin` (a path) is named in errors.
     pub fn parse(text: &str, origin: Option<&str>) -> Result<Self, Error> {
         let rec = if text.trim_start().starts_with('{') {
             json::parse(text, origin)?

@@ -1,6 +1,6 @@
 //! The embedded catalogue and user fabric files.
 
-use wipinch_mech::units::{Cm, Mu};
+use wipinch_mech::units::{Cm, Mm, Mu};
 use wipinch_mech::{Catalogue, Error};
 
 #[test]
@@ -47,7 +47,7 @@ fn user_fabric_file_loads_with_defaults() {
     let cat = Catalogue::from_toml(ONE, Some("denim.toml")).unwrap();
     let d = cat.get("denim").unwrap();
     assert_eq!(d.mu1_pad, wipinch_mech::fabric::DEFAULT_MU1_PAD);
-    assert_eq!(d.fabric.thickness, Some(Cm(0.08)));
+    assert_eq!(d.fabric.thickness, Some(Mm(0.8)));
 }
 
 #[test]
@@ -63,7 +63,7 @@ fn non_positive_values_are_rejected_with_the_field_named() {
     {
         let err = Catalogue::from_toml(&ONE.replace(key, bad), None).unwrap_err();
         let field = bad.split(' ').next().unwrap();
-        assert!(matches!(&err, Error::OutOfRange { field: f, .. } if f.contains(field)), "{err}");
+        assert!(matches!(&err, Error::OutOfRange(o) if o.field.contains(field)), "{err}");
     }
     let nan = ONE.replace("width_cm = 2.5", "width_cm = nan");
     assert!(Catalogue::from_toml(&nan, None).is_err());

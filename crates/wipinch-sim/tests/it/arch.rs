@@ -30,9 +30,8 @@
 use crate::{EI, G, Q};
 use wipinch_mech::Catalogue;
 use wipinch_mech::equations::required_strip_length;
-use wipinch_sim::{
-    FabricSpec, Frame, InlineFabric, Outcome, Scenario, SimParams, run, run_outcome,
-};
+use wipinch_mech::units::{Cm, Mm, Mu};
+use wipinch_sim::{Frame, Outcome, Scenario, SimParams, run, run_outcome};
 
 /// The handkerchief's floor friction μ2 (SPEC §3; also in the catalogue, checked below).
 const MU2: f64 = 1.07;
@@ -247,12 +246,12 @@ struct Comparison {
 /// the reference arch with the same excess length and the weight-on-feet stand criterion.
 fn simulated_arch_against_reference(length_cm: f64, segment_mm: f64) -> Comparison {
     let mut sc = Scenario::default();
-    sc.strip.segment_length_mm = segment_mm;
-    sc.strip.length_cm = length_cm;
+    sc.strip.segment_length = Mm(segment_mm);
+    sc.strip.length = Cm(length_cm);
     let params = SimParams { frame_interval_s: Some(100.0), ..SimParams::default() };
     let r = run(&sc, &params).unwrap();
-    let (seg, half_t) = (segment_mm * 1e-3, 0.5 * sc.strip.thickness_mm * 1e-3);
-    let frame = r.frames.last().unwrap();
+    let (seg, half_t) = (segment_mm * 1e-3, 0.5 * sc.thickness().m());
+    let frame = r.frames().last().unwrap();
     let first = settled(frame, seg, half_t, None);
     let arch = arch_with_excess(first.excess);
     let sim = settled(frame, seg, half_t, Some(&arch));
@@ -271,8 +270,8 @@ fn simulated_arch_against_reference(length_cm: f64, segment_mm: f64) -> Comparis
         sim.detached * 1e3,
         sim.thrust / G * 1e3,
         sim.profile_error * 1e3,
-        r.outcome.slip_left_mm,
-        r.outcome.slip_right_mm,
+        r.outcome.slip_left.0,
+        r.outcome.slip_right.0,
         r.outcome.stands,
         arch.a * 1e3,
         2e3 * arch.a,
@@ -303,7 +302,7 @@ fn simulated_arch_against_reference(length_cm: f64, segment_mm: f64) -> Comparis
     // (and then the ends barely move: stick, not a slow creep).
     assert!(flat > 0.0, "the arch does not fit in the strip");
     assert_eq!(arch.thrust <= capacity, r.outcome.stands, "{:?}", r.outcome);
-    assert!(r.outcome.slip_left_mm.max(r.outcome.slip_right_mm) < 0.1, "{:?}", r.outcome);
+    assert!(r.outcome.slip_left.0.max(r.outcome.slip_right.0) < 0.1, "{:?}", r.outcome);
     Comparison { thrust_error, profile_error, flat_only_holds: arch.thrust <= flat_only }
 }
 
@@ -392,17 +391,15 @@ fn on_a_floor_too_slippery_for_every_arch_the_ten_cm_wrinkle_collapses() {
     eprintln!("least μ2 for any arch on a 10 cm strip: {least_mu2:.3}");
     assert!(mu2 < least_mu2, "{least_mu2}");
     let o = trial_on_floor(l_e, mu2);
-    assert!(o.formed && !o.stands && o.peak_height_after_mm < 1.0, "{o:?}");
+    assert!(o.formed && !o.stands && o.peak_height_after.0 < 1.0, "{o:?}");
 }
 
 /// The default trial (2 mm segments) with a strip of `l_e` \[m\] on a floor of friction `mu2`.
 fn trial_on_floor(l_e: f64, mu2: f64) -> Outcome {
     let mut sc = Scenario::default();
-    sc.strip.segment_length_mm = 2.0;
-    sc.strip.length_cm = l_e * 100.0;
-    let mut f = InlineFabric::from_specimen(&sc.specimen().unwrap());
-    f.mu2_floor = mu2;
-    sc.fabric = FabricSpec::Inline(f);
+    sc.strip.segment_length = Mm(2.0);
+    sc.strip.length = Cm::from_m(l_e);
+    sc.fabric.mu2_floor = Mu(mu2);
     run_outcome(&sc, &SimParams::default()).unwrap()
 }
 

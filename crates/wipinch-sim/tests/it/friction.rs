@@ -7,9 +7,9 @@ use wipinch_sim::Floor;
 fn pulled_strip(factor: f64, mu: f64) -> wipinch_sim::World {
     let (segments, len) = (50, 0.05);
     let mut w = straight(segments, len, Q, 1.5e-4);
-    w.floor = Some(Floor { mu_static: mu, mu_kinetic: mu });
+    w.set_floor(Some(Floor { mu_static: mu, mu_kinetic: mu }));
     let weight = Q * len;
-    w.loads_n[2 * segments] = factor * mu * weight;
+    w.set_load(2 * segments, factor * mu * weight);
     w
 }
 
@@ -22,11 +22,11 @@ fn static_hold_below_the_friction_limit_has_no_creep() {
     for step in 1..=1000 {
         w.step(0.01, &[], &s).expect("step converges");
         if step == 100 {
-            at_one_second = Some(w.q.clone());
+            at_one_second = Some(w.positions().to_vec());
         }
     }
     let q1 = at_one_second.unwrap();
-    let drift = w.q.iter().zip(&q1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let drift = w.positions().iter().zip(&q1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     eprintln!("static hold: drift 1 s → 10 s = {drift:e} m");
     assert!(drift <= 1e-6, "drift from 1 s to 10 s: {drift} m");
     assert!(w.min_gap_m() >= -1e-9);
@@ -37,12 +37,18 @@ fn sliding_above_the_limit_accelerates_at_the_coulomb_rate() {
     let mu = 1.07;
     let mut w = pulled_strip(1.05, mu);
     let s = settings(60);
-    let mass: f64 = w.rod.node_masses_kg().iter().sum();
+    let mass: f64 = w.rod().node_masses_kg().iter().sum();
     let weight = mass * G;
     let f = 1.05 * mu * weight;
     let expected = (f - mu * weight) / mass;
     let v_cm = |w: &wipinch_sim::World| {
-        w.rod.node_masses_kg().iter().enumerate().map(|(k, m)| m * w.v[2 * k]).sum::<f64>() / mass
+        w.rod()
+            .node_masses_kg()
+            .iter()
+            .enumerate()
+            .map(|(k, m)| m * w.velocities()[2 * k])
+            .sum::<f64>()
+            / mass
     };
     let h = 0.002;
     for _ in 0..250 {
@@ -66,12 +72,14 @@ fn a_step_that_leaves_the_strip_folded_is_refused() {
     let (segments, len) = (10, 0.01);
     let mut w = straight(segments, len, Q, 1.5e-4);
     let ds = len / segments as f64;
-    for k in 0..=segments {
-        // Out along x to node 5, then back just above the way out.
-        let (x, z) = if k <= 5 { (k as f64 * ds, 0.0) } else { ((10 - k) as f64 * ds, 1e-5) };
-        w.q[2 * k] = x;
-        w.q[2 * k + 1] = z + 0.01;
-    }
+    let q: Vec<f64> = (0..=segments)
+        .flat_map(|k| {
+            // Out along x to node 5, then back just above the way out.
+            let (x, z) = if k <= 5 { (k as f64 * ds, 0.0) } else { ((10 - k) as f64 * ds, 1e-5) };
+            [x, z + 0.01]
+        })
+        .collect();
+    w.set_positions(&q);
     match w.step(1e-7, &[], &settings(40)) {
         Err(wipinch_sim::world::StepError::Folded { node, angle_rad }) => {
             assert_eq!(node, 5);

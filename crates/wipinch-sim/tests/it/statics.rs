@@ -44,7 +44,7 @@ fn clamped_clamped(segments: usize, d_over_l: f64) -> (f64, f64, f64) {
     let l_eff = len - ds;
     let d = d_over_l * l_eff;
     let mut w = straight(segments, len, 0.0, 0.0);
-    w.gravity_m_s2 = 0.0;
+    w.set_gravity(0.0);
     // Inextensible initial guess: segment angles θ0·sin(2π s/L_eff), θ0 set by bisection so
     // that the clamps sit at distance d.
     let shape = |theta0: f64| {
@@ -61,22 +61,20 @@ fn clamped_clamped(segments: usize, d_over_l: f64) -> (f64, f64, f64) {
         let mid = 0.5 * (lo + hi);
         if shape(mid)[segments - 1][0] > d { lo = mid } else { hi = mid }
     }
-    for (k, p) in shape(0.5 * (lo + hi)).into_iter().enumerate() {
-        w.q[2 * k] = p[0];
-        w.q[2 * k + 1] = p[1];
-    }
+    let q: Vec<f64> = shape(0.5 * (lo + hi)).into_iter().flatten().collect();
+    w.set_positions(&q);
     let n = segments;
     let fixed = [(0, 0.0), (1, ds), (n - 1, d), (n, d + ds)];
     for (node, x) in fixed {
-        w.clamps.push((2 * node, x));
-        w.clamps.push((2 * node + 1, 0.0));
+        w.clamp(2 * node, x);
+        w.clamp(2 * node + 1, 0.0);
     }
     w.solve_static(&settings(200)).expect("static solve converges");
-    let mut grad = vec![0.0; w.q.len()];
-    w.rod.elastic_derivatives(&w.q, &mut grad, None);
+    let mut grad = vec![0.0; w.positions().len()];
+    w.rod().elastic_derivatives(w.positions(), &mut grad, None);
     // Force the strip puts on the right clamp along +x (it pushes outward: compression).
     let p = -(grad[2 * (n - 1)] + grad[2 * n]);
-    (p, w.q[2 * (n / 2) + 1], l_eff)
+    (p, w.positions()[2 * (n / 2) + 1], l_eff)
 }
 
 #[test]
@@ -159,18 +157,18 @@ fn heavy_cantilever_tip_deflection() {
         let mut w = straight(segments, len, Q, 0.0);
         let ds = len / segments as f64;
         for d in 0..4 {
-            w.clamps.push((d, w.q[d]));
+            w.clamp(d, w.positions()[d]);
         }
         w.solve_static(&settings(300)).expect("cantilever converges");
         let (z_ref, x_ref) = heavy_cantilever(overhang);
-        let drop = -w.q[2 * segments + 1];
+        let drop = -w.positions()[2 * segments + 1];
         eprintln!("cantilever {overhang}c: drop {:.6e} m vs shooting {:.6e} m", drop, z_ref * c);
         assert!(
             (drop / (z_ref * c) - 1.0).abs() < 5e-3,
             "ℓ = {overhang}c: drop {drop} vs {}",
             z_ref * c
         );
-        let reach = w.q[2 * segments] - 0.5 * ds;
+        let reach = w.positions()[2 * segments] - 0.5 * ds;
         assert!((reach / (x_ref * c) - 1.0).abs() < 5e-3, "ℓ = {overhang}c: reach {reach}");
     }
 }
@@ -180,23 +178,26 @@ fn lift_off_length_with_clamped_horizontal_end() {
     let (segments, len, lift) = (200, 0.05, 1e-3);
     let t = 3e-4;
     let mut w = straight(segments, len, Q, 0.5 * t);
-    w.floor = Some(Floor { mu_static: 0.0, mu_kinetic: 0.0 });
+    w.set_floor(Some(Floor { mu_static: 0.0, mu_kinetic: 0.0 }));
     let ds = len / segments as f64;
+    let mut q = w.positions().to_vec();
     for k in 0..=segments {
-        let u = ((w.q[2 * k] - (len - 0.02)) / 0.02).clamp(0.0, 1.0);
-        w.q[2 * k + 1] = 0.5 * t + lift * u * u * (3.0 - 2.0 * u);
+        let u = ((q[2 * k] - (len - 0.02)) / 0.02).clamp(0.0, 1.0);
+        q[2 * k + 1] = 0.5 * t + lift * u * u * (3.0 - 2.0 * u);
     }
+    w.set_positions(&q);
     for node in [segments - 1, segments] {
-        w.clamps.push((2 * node, w.q[2 * node]));
-        w.clamps.push((2 * node + 1, 0.5 * t + lift));
+        w.clamp(2 * node, q[2 * node]);
+        w.clamp(2 * node + 1, 0.5 * t + lift);
     }
     w.solve_static(&settings(300)).expect("lift-off converges");
     assert!(w.min_gap_m() >= -1e-9, "no penetration: {}", w.min_gap_m());
     let normal = w.floor_normal_forces_n();
     let last_contact =
         (0..segments).rev().find(|&k| normal[k] > 0.0).expect("part lies on the floor");
-    let lift_off_x = 0.5 * (w.q[2 * last_contact] + w.q[2 * last_contact + 2]);
-    let a = w.q[2 * segments] - 0.5 * ds - lift_off_x;
+    let q = w.positions();
+    let lift_off_x = 0.5 * (q[2 * last_contact] + q[2 * last_contact + 2]);
+    let a = q[2 * segments] - 0.5 * ds - lift_off_x;
     let a_ref = (72.0 * EI * lift / Q).powf(0.25);
     eprintln!("lift-off: a = {a:.5e} m vs (72 EI h/q)^(1/4) = {a_ref:.5e} m");
     assert!(lift / a_ref <= 0.05, "linear theory needs h/a ≤ 0.05");

@@ -1,0 +1,40 @@
+//! The phases of a pinch trial (SPEC §4, steps b–e), shared by the simulator, the planner, the
+//! motion taxonomy and the reports.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A phase of the pinch trial, as the simulator runs it and a run file records it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// Both pads descend onto the cloth and press (step b).
+    Press,
+    /// Finger i moves toward finger j, which holds (step c, the wiping deformation).
+    Wipe,
+    /// Both pads lift (steps d–e).
+    Release,
+    /// Nothing touches the cloth but the floor: does the wrinkle stand by itself?
+    Settle,
+}
+
+impl Phase {
+    /// Every phase, in the order a trial runs them.
+    pub const ALL: [Self; 4] = [Self::Press, Self::Wipe, Self::Release, Self::Settle];
+
+    /// The lower-case name written in tables and files (`"press"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Press => "press",
+            Self::Wipe => "wipe",
+            Self::Release => "release",
+            Self::Settle => "settle",
+        }
+    }
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
