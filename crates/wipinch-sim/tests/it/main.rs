@@ -3,6 +3,7 @@
 
 mod arch;
 mod friction;
+mod run_file;
 mod statics;
 mod trial;
 

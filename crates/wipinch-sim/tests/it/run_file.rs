@@ -1,0 +1,148 @@
+//! The run file: the streamed file is the serialised `RunFile`, it reads back through the same
+//! type, bad files are named, and the classifier's adapter turns a run into the motions the
+//! paper defines.
+
+use wipinch_mech::Phase;
+use wipinch_mech::taxonomy::{ClassifyParams, Motion, classify};
+use wipinch_mech::units::{Cm, Mm};
+use wipinch_sim::{
+    ContactState, Frame, FramePad, PadControl, Record, RunFile, RunFileWriter, RunHeader, Scenario,
+    SimParams, run, simulate,
+};
+
+fn short_scenario() -> Scenario {
+    let mut sc = Scenario::default();
+    sc.strip.length = Cm(10.0);
+    sc.strip.segment_length = Mm(2.0);
+    sc
+}
+
+/// Streaming the run to a writer gives exactly the text of the whole `RunFile` serialised at
+/// once, and that text reads back into an equal `RunFile`.
+#[test]
+fn the_streamed_file_is_the_serialised_run_and_reads_back() {
+    let (sc, params) = (short_scenario(), SimParams::default());
+    let whole = run(&sc, &params).unwrap();
+    let mut writer = RunFileWriter::new(Vec::new(), &RunHeader::new(&sc, &params)).unwrap();
+    let outcome = simulate(&sc, &params, &mut writer).unwrap();
+    let streamed = String::from_utf8(writer.finish(&outcome).unwrap()).unwrap();
+    assert_eq!(streamed, serde_json::to_string(&whole).unwrap());
+    let back = RunFile::from_json(&streamed).unwrap();
+    assert!(back == whole, "the run file reads back bit-exactly");
+    assert_eq!(back.steps().count(), whole.outcome.steps);
+    assert!(back.frames().count() > 100);
+}
+
+#[test]
+fn bad_run_files_are_named() {
+    let err = |text: &str| RunFile::from_json(text).unwrap_err().to_string();
+    let e = err(r#"{"format":"wipinch-tracks","version":1}"#);
+    assert!(e.contains("\"format\"") && e.contains("wipinch-run"), "{e}");
+    let e = err(r#"{"format":"wipinch-run","version":1}"#);
+    assert!(e.contains("\"version\"") && e.contains('2'), "{e}");
+    let e = err("[1, 2]");
+    assert!(e.contains("JSON object"), "{e}");
+    let (sc, params) = (short_scenario(), SimParams::default());
+    let mut text = serde_json::to_string(&run(&sc, &params).unwrap()).unwrap();
+    text = text.replacen("\"pad_names\"", "\"pad_nmes\"", 1);
+    let e = err(&text);
+    assert!(e.contains("pad_nmes"), "{e}");
+}
+
+/// A run in the simulator's contract, built by hand: a strip of 41 nodes 5 mm apart; the pads
+/// come down from 2 mm above it (press, not in contact for the first 0.2 s), pad 0 then drags
+/// its part of the strip 20 mm toward pad 1 while the middle rises into a wrinkle (wipe), then
+/// both pads lift off (release). Pad i's contact flag drops for one wipe frame (chatter).
+fn hand_made_run() -> RunFile {
+    let dt = 0.01;
+    let (press, wipe, release) = (50usize, 100usize, 30usize);
+    let mut records = Vec::new();
+    for k in 0..=(press + wipe + release) {
+        let t = k as f64 * dt;
+        let (phase, lift, shift) = if k <= press {
+            (Phase::Press, (0.002 - 0.01 * t).max(0.0), 0.0)
+        } else if k <= press + wipe {
+            (Phase::Wipe, 0.0, 0.02 * (k - press) as f64 / wipe as f64)
+        } else {
+            (Phase::Release, 0.01 * (k - press - wipe) as f64 * dt, 0.02)
+        };
+        // Nodes: x from 0 to 0.2 m; the part left of x = 0.07 m moves with pad 0, the wrinkle
+        // between the pads rises as a bump holding the arc length roughly.
+        let nodes_m = (0..41)
+            .map(|n| {
+                let x0 = n as f64 * 0.005;
+                if x0 <= 0.07 {
+                    [x0 + shift, 0.0]
+                } else if x0 < 0.13 {
+                    let s = (x0 - 0.07) / 0.06;
+                    [x0 + shift * (1.0 - s), 0.5 * shift * (std::f64::consts::PI * s).sin()]
+                } else {
+                    [x0, 0.0]
+                }
+            })
+            .collect();
+        let in_contact = lift == 0.0 && phase != Phase::Release;
+        let pad = |x: f64, chatter: bool| FramePad {
+            center_m: [x, 0.0015 + lift],
+            control: PadControl::Position,
+            normal_force_n: 0.1,
+            tangential_force_n: 0.0,
+            in_contact: in_contact && !chatter,
+        };
+        let pads = vec![pad(0.0701 + shift, k == press + 40), pad(0.13, false)];
+        let contacts = vec![ContactState::Free; 41];
+        records.push(Record::Frame(Frame { t_s: t, phase, nodes_m, pads, contacts }));
+    }
+    let (sc, params) = (Scenario::default(), SimParams::default());
+    let outcome = wipinch_sim::run_outcome(&short_scenario(), &params).unwrap();
+    RunFile::new(RunHeader::new(&sc, &params), records, outcome)
+}
+
+#[test]
+fn run_wipe_is_wiping_deformation_and_press_is_static() {
+    let rec = hand_made_run().to_recording().unwrap();
+    assert_eq!(rec.fingers.len(), 2);
+    assert_eq!(rec.fingers[0].name, "i");
+    // Object point of pad i: node 14 (x = 70 mm) is nearest its centre at first contact.
+    assert!((rec.fingers[0].object_cm[0][0] - 7.0).abs() < 1e-9);
+    assert!((rec.fingers[1].object_cm[0][0] - 13.0).abs() < 1e-9);
+    assert_eq!(rec.object_points.len(), wipinch_sim::run_file::MAX_RUN_OBJECT_POINTS);
+    let phases = rec.phases.clone().unwrap();
+    let c = classify(&rec, &ClassifyParams::default()).unwrap();
+    let labels = c.labels();
+    let of = |phase: Phase| -> Vec<Motion> {
+        labels.iter().zip(&phases).filter(|(_, p)| **p == phase).map(|(l, _)| *l).collect()
+    };
+    assert!(of(Phase::Press).iter().all(|&m| m == Motion::Static), "{:?}", c.segments);
+    let wipe = of(Phase::Wipe);
+    let right = wipe.iter().filter(|&&m| m == Motion::WipingDeformation).count();
+    assert!(right + 2 >= wipe.len(), "{:?}", c.segments);
+}
+
+/// The contact forces a run file stores are the solver's: recomputed from the file alone,
+/// every pad's normal force is the sum of its nodes' pad normal forces, the pressing pads carry
+/// the fingers' weight, and the floor carries the strip's weight plus both pads' push while
+/// the strip lies still under the pressing pads.
+#[test]
+fn stored_contact_forces_balance_the_loads() {
+    let (sc, params) = (short_scenario(), SimParams::default());
+    let r = run(&sc, &params).unwrap();
+    let finger_weight_n = 0.050 * 9.80665;
+    let strip_weight_n = 0.010 * 3.0 * 10.0 * 9.80665e-3;
+    let press_end = r.steps().filter(|s| s.phase == Phase::Press).last().unwrap();
+    for (p, pad) in press_end.pads.iter().enumerate() {
+        let of_nodes: f64 = press_end
+            .pad_forces_n
+            .iter()
+            .zip(&press_end.contacts)
+            .filter(|(f, _)| f[0] != 0.0)
+            .map(|(f, _)| f[0])
+            .sum::<f64>();
+        assert!(pad.in_contact, "pad {p}");
+        assert!((pad.normal_force_n - finger_weight_n).abs() < 1e-12, "pad {p}");
+        assert!((of_nodes - 2.0 * finger_weight_n).abs() < 1e-9, "{of_nodes}");
+    }
+    let floor: f64 = press_end.floor_forces_n.iter().map(|f| f[0]).sum();
+    let expected = strip_weight_n + 2.0 * finger_weight_n;
+    assert!((floor / expected - 1.0).abs() < 1e-6, "floor {floor} N vs {expected} N");
+}
