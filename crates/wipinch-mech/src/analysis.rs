@@ -7,7 +7,7 @@ use crate::fabric::Specimen;
 use crate::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mu};
 use serde::Serialize;
 
-/// The hand and contact data of one pinch (SPEC §2), in paper units.
+/// The hand and contact data of one pinch (the paper's §3), in paper units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Setup {
     /// Areal weight ρ.

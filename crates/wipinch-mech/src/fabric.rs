@@ -1,5 +1,5 @@
 //! Fabric properties, the contact data of the paper's setup, and the embedded catalogue
-//! (`data/fabrics.toml`, every specimen of SPEC §3).
+//! (`data/fabrics.toml`, every specimen of the paper's Tables 1, 3, 4).
 
 use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mm, Mu};
 use crate::{Error, OutOfRange};

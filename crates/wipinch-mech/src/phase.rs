@@ -1,4 +1,4 @@
-//! The phases of a pinch trial (SPEC §4, steps b–e), shared by the simulator, the planner, the
+//! The phases of a pinch trial (the paper's §4, steps b–e), shared by the simulator, the planner, the
 //! motion taxonomy and the reports.
 
 use serde::{Deserialize, Serialize};

@@ -5,17 +5,8 @@
 #[non_exhaustive]
 pub enum Error {
     /// A number is outside its allowed range (or not finite).
-    #[error("{field} = {value} is out of range (allowed {min} to {max})")]
-    OutOfRange {
-        /// The field or flag.
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// Smallest allowed value.
-        min: f64,
-        /// Largest allowed value.
-        max: f64,
-    },
+    #[error(transparent)]
+    OutOfRange(#[from] wipinch_mech::OutOfRange),
     /// An image has the wrong pixel format.
     #[error("{what}: {found}; expected {expected}")]
     PixelFormat {
@@ -92,6 +83,6 @@ pub(crate) fn check_range(
     if value.is_finite() && value >= min && value <= max {
         Ok(value)
     } else {
-        Err(Error::OutOfRange { field, value, min, max })
+        Err(wipinch_mech::OutOfRange::new(field, value, format!("between {min} and {max}")).into())
     }
 }

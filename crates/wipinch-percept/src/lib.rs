@@ -1,6 +1,6 @@
 //! # wipinch-percept
 //!
-//! Step (a) of the pinch sequence (SPEC §4): find where to pinch a fabric lying on a table, from
+//! Step (a) of the pinch sequence (the paper's §4): find where to pinch a fabric lying on a table, from
 //! a depth camera looking down at it.
 //!
 //! Pipeline: table plane (seeded RANSAC, then least squares in `1/z`) → fabric region (a given
@@ -279,12 +279,32 @@ pub struct PlaneOut {
     pub offset_m: f64,
 }
 
+/// The frame the detection's poses are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputFrame {
+    /// The camera pose's frame (the table/robot frame), when the camera has a pose.
+    World,
+    /// Without a pose: origin below the camera on the table, z up the table normal, x along the
+    /// camera's x axis.
+    Plane,
+}
+
+impl OutputFrame {
+    /// The name written in tables and JSON (`"world"`, `"plane"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::World => "world",
+            Self::Plane => "plane",
+        }
+    }
+}
+
 /// The result of [`detect`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Detection {
-    /// `"world"` (the camera pose's frame) when the camera has a pose; otherwise `"plane"`: origin
-    /// below the camera on the table, z up the table normal, x along the camera's x axis.
-    pub frame: &'static str,
+    /// The frame of the poses: the camera pose's when the camera has one.
+    pub frame: OutputFrame,
     /// The table plane in the output frame.
     pub plane: PlaneOut,
     /// The table plane in the camera frame, with fit statistics.
@@ -327,7 +347,7 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     let (rot, origin) = output_frame(cam, &pf);
     let n_out = mat_vec(&rot, fit.plane.normal);
     let mut det = Detection {
-        frame: if cam.pose.is_some() { "world" } else { "plane" },
+        frame: if cam.pose.is_some() { OutputFrame::World } else { OutputFrame::Plane },
         plane: PlaneOut { normal: n_out, offset_m: fit.plane.offset_m - dot3(n_out, origin) },
         plane_camera: fit,
         fabric_height_m: reg.layer_height_m,

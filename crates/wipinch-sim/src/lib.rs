@@ -2,7 +2,7 @@
 //!
 //! A planar (x–z) simulator of a fabric strip on a table, pressed and dragged by two rigid flat
 //! finger pads: does a wrinkle form under wiping deformation, and does it keep standing after
-//! release (SPEC §2, §4)?
+//! release (the paper's §3, §4)?
 //!
 //! - The strip is a discrete elastic rod ([`rod`]): nearly inextensible, bending from the
 //!   turning angle at each interior node, gravity, lumped masses.

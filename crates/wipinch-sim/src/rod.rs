@@ -338,7 +338,9 @@ fn turning_angle(a: &Segment, b: &Segment) -> f64 {
     let dot = a.e[0] * b.e[0] + a.e[1] * b.e[1];
     let den = a.len * b.len + dot;
     let t = cross / den;
-    if !(den > 0.0 && t.abs() <= 0.25) {
+    // Beyond |t| = 1/4 the series below would need more terms.
+    const SERIES_MAX_T: f64 = 0.25;
+    if !(den > 0.0 && t.abs() <= SERIES_MAX_T) {
         return cross.atan2(dot);
     }
     // atan t = t Σ_{k ≤ 12} c_k x^k, c_k = (−1)^k/(2k+1), x = t²: the first omitted term is

@@ -213,7 +213,7 @@ impl RunFile {
         })
     }
 
-    /// The run as a recording for the motion-taxonomy classifier (SPEC §1): each pad centre is
+    /// The run as a recording for the motion-taxonomy classifier (the paper's §2): each pad centre is
     /// a fingertip, the strip node nearest the pad centre when the pad first touches the cloth
     /// is its object point, the pads' contact flags are the contact flags, and up to
     /// [`MAX_RUN_OBJECT_POINTS`] evenly spaced strip nodes are the extra object points. The

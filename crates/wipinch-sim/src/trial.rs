@@ -1,4 +1,4 @@
-//! The pinch trial (SPEC §4, steps b–e): the strip set up from a scenario, driven by a
+//! The pinch trial (the paper's §4, steps b–e): the strip set up from a scenario, driven by a
 //! [`PadTrajectory`] (today's press → wipe → release → settle is [`PinchMotion`]) with adaptive
 //! time steps, the outcome (did a wrinkle form, does it stand), and the states it passes through
 //! handed to a [`RunObserver`] as they are computed.

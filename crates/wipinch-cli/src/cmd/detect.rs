@@ -111,7 +111,7 @@ fn print_table(name: &str, p: &DetectParams, det: &Detection, max: usize) -> Res
         o,
         "{} feasible candidates (frame: {}); left out: {} too short, {} fingertip off fabric, {} at image border, {} corner, {} rough",
         det.candidates.len(),
-        det.frame,
+        det.frame.name(),
         r.too_short,
         r.fingertip,
         r.image_border,

@@ -345,7 +345,7 @@ fn invert3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     Some(inv)
 }
 
-/// Classifies a recording into segments of one [`Motion`] each (SPEC §1, Eqs. 1–5).
+/// Classifies a recording into segments of one [`Motion`] each (the paper's §2, Eqs. 1–5).
 ///
 /// ```
 /// use wipinch_mech::taxonomy::{classify, ClassifyParams, FingerTrack, Motion, Recording};

@@ -1,4 +1,4 @@
-//! The paper's motion taxonomy (SPEC §1, Eqs. 1–5) as a classifier over recorded time series:
+//! The paper's motion taxonomy (the paper's §2, Eqs. 1–5) as a classifier over recorded time series:
 //! fingertip points, the object points under them, the floor, and optional extra object points.
 //!
 //! # What is classified
@@ -120,7 +120,7 @@ pub struct Recording {
     pub phases: Option<Vec<Phase>>,
 }
 
-/// The three points of one finger (SPEC §1), one entry per sample.
+/// The three points of one finger (the paper's §2), one entry per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FingerTrack {
     /// The finger's name (`"0"`, `"i"`, …).
@@ -145,7 +145,7 @@ pub struct PointTrack {
     pub track_cm: Vec<PointCm>,
 }
 
-/// The classes of SPEC §1, plus `static` and `mixed`.
+/// The classes of the paper's §2, plus `static` and `mixed`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Motion {

@@ -1,4 +1,4 @@
-//! Integration tests of wipinch-mech against the paper (SPEC §3) and its own consistency.
+//! Integration tests of wipinch-mech against the paper (the paper's Tables 1, 3, 4) and its own consistency.
 
 mod catalogue;
 mod paper;

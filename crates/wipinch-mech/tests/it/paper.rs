@@ -1,4 +1,4 @@
-//! The paper's printed numbers (SPEC §3): Eq. 15 to the printed digit, Eq. 11, Eqs. 16–17 within
+//! The paper's printed numbers (the paper's Tables 1, 3, 4): Eq. 15 to the printed digit, Eq. 11, Eqs. 16–17 within
 //! 1.5 % (the printed inputs were rounded).
 
 use approx::assert_relative_eq;

@@ -1,4 +1,4 @@
-//! The motion classifier (SPEC §1) against synthetic scenes with ground-truth labels: every
+//! The motion classifier (the paper's §2) against synthetic scenes with ground-truth labels: every
 //! class alone and in sequence, with marker noise σ = tolerance/5, plus invariances (rigid
 //! motion, length unit, resampling) and the input formats.
 

@@ -33,7 +33,7 @@ use wipinch_mech::equations::required_strip_length;
 use wipinch_mech::units::{Cm, Mm, Mu};
 use wipinch_sim::{Frame, Outcome, Scenario, SimParams, run, run_outcome};
 
-/// The handkerchief's floor friction μ2 (SPEC §3; also in the catalogue, checked below).
+/// The handkerchief's floor friction μ2 (the paper's Tables 1, 3, 4; also in the catalogue, checked below).
 const MU2: f64 = 1.07;
 /// RK4 steps over the half arch: halving them changes H and the height by < 1e-8 (tested).
 const STEPS: usize = 2000;

@@ -10,7 +10,7 @@ mod trial;
 use wipinch_sim::rod::Rod;
 use wipinch_sim::{StepSettings, World};
 
-/// The handkerchief strip (SPEC §3): EI = K′·w [N·m²] and weight per length q = ρ·w [N/m].
+/// The handkerchief strip (the paper's Tables 1, 3, 4): EI = K′·w [N·m²] and weight per length q = ρ·w [N/m].
 pub(crate) const EI: f64 = 0.043 * 3.0 * 9.80665e-3 * 1e-4;
 pub(crate) const Q: f64 = 0.010 * 3.0 * 9.80665e-3 * 1e2;
 pub(crate) const G: f64 = 9.80665;
