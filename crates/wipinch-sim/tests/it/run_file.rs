@@ -146,3 +146,38 @@ fn stored_contact_forces_balance_the_loads() {
     let expected = strip_weight_n + 2.0 * finger_weight_n;
     assert!((floor / expected - 1.0).abs() < 1e-6, "floor {floor} N vs {expected} N");
 }
+
+/// A sink that fails after a few records.
+struct FailingSink {
+    left: usize,
+    last_t_s: f64,
+}
+
+impl wipinch_sim::RunObserver for FailingSink {
+    fn wants_steps(&self) -> bool {
+        true
+    }
+    fn record(&mut self, record: Record) -> std::io::Result<()> {
+        self.last_t_s = match &record {
+            Record::Step(s) => s.t_s,
+            Record::Frame(f) => f.t_s,
+        };
+        if self.left == 0 {
+            return Err(std::io::Error::other("disk full"));
+        }
+        self.left -= 1;
+        Ok(())
+    }
+}
+
+/// States are handed over as they are computed, not collected first (a long run with `--out`
+/// must not hold its states in memory): a sink that fails after ten records stops the trial
+/// within its first second, with the sink's error.
+#[test]
+fn records_stream_out_as_the_trial_runs() {
+    let mut sink = FailingSink { left: 10, last_t_s: 0.0 };
+    let e = simulate(&short_scenario(), &SimParams::default(), &mut sink).unwrap_err();
+    assert!(matches!(e, wipinch_sim::Error::Output(_)), "{e}");
+    assert!(e.to_string().contains("disk full"), "{e}");
+    assert!(sink.last_t_s < 1.0, "stopped at {} s of a 5.2 s trial", sink.last_t_s);
+}
