@@ -53,5 +53,6 @@ pub use trial::{
 };
 pub use wipinch_mech::Phase;
 pub use world::{
-    ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepError, StepSettings, World,
+    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepError,
+    StepSettings, World,
 };

@@ -27,7 +27,7 @@
 use crate::Error;
 use crate::scenario::{Scenario, SimParams};
 use crate::trial::{Outcome, RunObserver};
-use crate::world::{ContactState, PadControl};
+use crate::world::{ContactResidual, ContactState, PadControl};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use wipinch_mech::Phase;
@@ -106,6 +106,8 @@ pub struct StepState {
     /// Per node, the pad's force on it `[normal (−z, pressing), tangential (+x)]` \[N\] (zero
     /// where no pad touches it).
     pub pad_forces_n: Vec<[f64; 2]>,
+    /// How far these forces are from Coulomb's law and the normal contact conditions.
+    pub residual: ContactResidual,
 }
 
 /// One stored state.

@@ -14,7 +14,9 @@ use crate::Error;
 use crate::rod::Rod;
 use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
-use crate::world::{Floor, Pad, PadControl, PadPose, StepSettings, StepStats, World};
+use crate::world::{
+    ContactResidual, Floor, Pad, PadControl, PadPose, StepSettings, StepStats, World,
+};
 use serde::{Deserialize, Serialize};
 use wipinch_mech::Phase;
 use wipinch_mech::units::{G_STANDARD, Mm};
@@ -118,6 +120,9 @@ pub struct Outcome {
     pub min_gap_m: f64,
     /// Largest axial strain of any segment over the run.
     pub max_strain: f64,
+    /// The largest contact residual of any accepted step: how far the run's contact forces
+    /// were from Coulomb's law and from pushing-only surfaces (zero for exact contact).
+    pub max_contact_residual: ContactResidual,
     /// Phase in which the stand criterion was first violated, if it formed but did not stand.
     pub collapse_phase: Option<Phase>,
     /// Time at which the stand criterion was first violated \[s\].
@@ -357,6 +362,7 @@ fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState 
         contacts: w.contact_states(),
         floor_forces_n: forces.iter().map(|f| [f.floor_normal_n, f.floor_tangential_n]).collect(),
         pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
+        residual: w.contact_residual(),
     }
 }
 
@@ -377,6 +383,7 @@ struct Trial<'a> {
     newton: usize,
     min_gap: f64,
     strain: f64,
+    residual: ContactResidual,
     /// Peak height at the start of the release \[m\].
     before: f64,
     /// Strip end positions at the start of the wipe and of the release \[m\].
@@ -488,6 +495,7 @@ impl Trial<'_> {
         let cr = &self.scenario.criteria;
         self.min_gap = self.min_gap.min(self.world.min_gap_m());
         self.strain = self.strain.max(max_strain(&self.world));
+        self.residual = self.residual.max(self.world.contact_residual());
         if matches!(phase, Phase::Release | Phase::Settle) && self.collapse.is_none() {
             let e = self.ends();
             let r = self.ends_release;
@@ -531,6 +539,7 @@ impl Trial<'_> {
             wipe_slip_right: Mm::from_m((self.ends_release[1] - self.ends_wipe[1]).abs()),
             min_gap_m: self.min_gap,
             max_strain: self.strain,
+            max_contact_residual: self.residual,
             collapse_phase: collapse.map(|c| c.0),
             collapse_time_s: collapse.map(|c| c.1),
             sim_time_s: self.world.time_s(),
@@ -560,6 +569,7 @@ pub fn simulate_with(
     let mut trial = Trial {
         min_gap: world.min_gap_m(),
         strain: max_strain(&world),
+        residual: ContactResidual::default(),
         world,
         trajectory,
         scenario,

@@ -164,8 +164,10 @@ pub struct PadForce {
 /// it put on the strip (normal along +z from the floor and −z from a pad, so both are ≥ 0 when
 /// they push; tangential along +x). Zero for an interface the node does not touch.
 ///
-/// A stuck interface carries the constraint force that holds the node; a sliding one the
-/// kinetic force `−μ_k λ_n sign(slip)`. Where a node sticks to the floor and to a pad that moves
+/// The normal forces are the accepted solution's reactions. A stuck interface carries the
+/// constraint force that holds the node; a sliding one the kinetic force the step applied,
+/// `−μ_k λ_n sign(slip)` with the normal force λ_n its friction used (frozen within the step,
+/// see the module docs), so the two can disagree by the change of λ_n over the step. Where a node sticks to the floor and to a pad that moves
 /// with it, the split of its holding force between them is statically indeterminate; it is
 /// taken in proportion to their friction capacities.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -178,6 +180,35 @@ pub struct NodeForces {
     pub pad_normal_n: f64,
     /// Tangential force of the pad \[N\].
     pub pad_tangential_n: f64,
+}
+
+/// How far one accepted step's contact forces are from Coulomb's law and the normal contact
+/// conditions, over every node and interface (floor, pad), from the forces the step reports
+/// ([`NodeForces`]: the solution's normal reactions N and the tangential forces T that acted).
+/// An interface sticks where the node sticks to it or to a surface moving with it; the others
+/// slide.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactResidual {
+    /// The largest Coulomb residual \[N\]: `max(0, |T| − μ_s N)` at every interface, and
+    /// `| |T| − μ_k N |` at a sliding one.
+    pub coulomb_n: f64,
+    /// The largest Coulomb residual relative to its interface's capacity μ_s N (interfaces with
+    /// N > 0).
+    pub coulomb_rel: f64,
+    /// The largest pulling normal force of the floor or a pad, `max(0, −N)` \[N\].
+    pub pull_n: f64,
+}
+
+impl ContactResidual {
+    /// The larger of two residuals, field by field.
+    pub fn max(self, o: Self) -> Self {
+        Self {
+            coulomb_n: self.coulomb_n.max(o.coulomb_n),
+            coulomb_rel: self.coulomb_rel.max(o.coulomb_rel),
+            pull_n: self.pull_n.max(o.pull_n),
+        }
+    }
 }
 
 /// What one accepted step cost.
@@ -273,6 +304,7 @@ pub struct World {
     contacts: Vec<NodeContact>,
     node_forces: Vec<NodeForces>,
     pad_forces: Vec<PadForce>,
+    residual: ContactResidual,
     /// Node accelerations over the last step [m/s²] (for the next step's initial guess).
     accel: Vec<f64>,
     problem: Problem,
@@ -332,6 +364,7 @@ impl World {
             contacts: vec![NodeContact::default(); n],
             node_forces: vec![NodeForces::default(); n],
             pad_forces: Vec::new(),
+            residual: ContactResidual::default(),
             accel: vec![0.0; 2 * n],
             problem: Problem::new(n),
         }
@@ -428,6 +461,12 @@ impl World {
     /// Force on the strip from each pad over the last step.
     pub fn pad_forces(&self) -> &[PadForce] {
         &self.pad_forces
+    }
+
+    /// How far the last step's contact forces are from Coulomb's law and the normal contact
+    /// conditions (see [`ContactResidual`]).
+    pub fn contact_residual(&self) -> ContactResidual {
+        self.residual
     }
 
     /// Nodes below the face of pad `p` and within its length, for pose `pose`.
@@ -548,17 +587,19 @@ impl World {
                 stick_slip_from_smoothed(&mut contacts, &q, &start);
                 continue;
             }
-            let (changes, unstuck) =
+            let check =
                 self.check_states(&mut contacts, &start, &q, &g, &active, &mut released, frozen);
-            self.release_beyond(&mut contacts, &start, &g, unstuck);
+            let changes = check.changes;
+            self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
             if changes > SMOOTH_AFTER_CHANGES && start.friction && !frozen {
                 smooth = true;
             }
             frozen = true;
             if changes == 0 {
-                self.node_forces = self.contact_forces(&contacts, &g, &start);
+                self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
                 self.pad_forces = self.sum_pad_forces(&contacts);
+                self.residual = self.residual_of(&contacts, &start);
                 break;
             }
         }
@@ -798,8 +839,8 @@ impl World {
 
     /// Checks every node's contact state against the solution of an exact pass (`q`, the
     /// gradient `g` whose fixed entries are the constraint forces, and the bounds the solve
-    /// ended on): landing, separation, breaking loose and sticking. Returns the number of
-    /// changes and the nodes that broke loose with their excess force and its sign.
+    /// ended on): landing, separation, breaking loose and sticking; and the normal forces the
+    /// solution has (which the friction of later passes does not use: they are frozen).
     #[allow(clippy::too_many_arguments)]
     fn check_states(
         &self,
@@ -810,10 +851,11 @@ impl World {
         active: &[ZBound],
         released: &mut [bool],
         frozen: bool,
-    ) -> (usize, Vec<(usize, f64, f64)>) {
+    ) -> StateCheck {
         let (pb, tol) = (&self.problem, start.tol);
         let mut changes = 0;
         let mut unstuck = Vec::new();
+        let mut measured = vec![[0.0; 2]; contacts.len()];
         for (k, c) in contacts.iter_mut().enumerate() {
             // Contacts found by the line search.
             let mut landed = None;
@@ -850,6 +892,10 @@ impl World {
                     changes += 1;
                 }
             }
+            measured[k] = [
+                if c.floor { c.floor_n } else { 0.0 },
+                if c.pad.is_some() { c.pad_n } else { 0.0 },
+            ];
             if !c.floor && c.stuck == Some(Surface::Floor)
                 || c.pad.is_none() && c.stuck == Some(Surface::Pad)
             {
@@ -898,7 +944,7 @@ impl World {
                 }
             }
         }
-        (changes, unstuck)
+        StateCheck { changes, unstuck, measured }
     }
 
     /// A nearly inextensible strip passes the excess force of a node that broke loose to the
@@ -947,6 +993,7 @@ impl World {
     fn contact_forces(
         &self,
         contacts: &[NodeContact],
+        measured: &[[f64; 2]],
         g: &[f64],
         start: &StepStart,
     ) -> Vec<NodeForces> {
@@ -955,13 +1002,11 @@ impl World {
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                let mut f = NodeForces::default();
-                if c.floor {
-                    f.floor_normal_n = c.floor_n;
-                }
-                if c.pad.is_some() {
-                    f.pad_normal_n = c.pad_n;
-                }
+                let mut f = NodeForces {
+                    floor_normal_n: measured[k][0],
+                    pad_normal_n: measured[k][1],
+                    ..NodeForces::default()
+                };
                 if !start.friction {
                     return f;
                 }
@@ -1001,6 +1046,59 @@ impl World {
             .collect()
     }
 
+    /// The residual of the node forces just computed (see [`ContactResidual`]).
+    fn residual_of(&self, contacts: &[NodeContact], start: &StepStart) -> ContactResidual {
+        let mut r = ContactResidual::default();
+        let floor = self.floor.map_or(Floor { mu_static: 0.0, mu_kinetic: 0.0 }, |f| f);
+        for (c, f) in contacts.iter().zip(&self.node_forces) {
+            let (sticks_floor, sticks_pad) = match c.stuck {
+                Some(_) => {
+                    let (_, with_floor, with_pad) =
+                        stick_capacity(self.floor, &self.pads, c, &start.shifts);
+                    (with_floor, with_pad)
+                }
+                None => (false, false),
+            };
+            let pad = c.pad.map(|p| self.pads[p]);
+            for (present, sticks, n, t, mu_s, mu_k) in [
+                (
+                    c.floor,
+                    sticks_floor,
+                    f.floor_normal_n,
+                    f.floor_tangential_n,
+                    floor.mu_static,
+                    floor.mu_kinetic,
+                ),
+                (
+                    pad.is_some(),
+                    sticks_pad,
+                    f.pad_normal_n,
+                    f.pad_tangential_n,
+                    pad.map_or(0.0, |p| p.mu_static),
+                    pad.map_or(0.0, |p| p.mu_kinetic),
+                ),
+            ] {
+                if !present {
+                    continue;
+                }
+                r.pull_n = r.pull_n.max(-n);
+                if !start.friction {
+                    continue;
+                }
+                let n = n.max(0.0);
+                let mut excess = (t.abs() - mu_s * n).max(0.0);
+                if !sticks {
+                    excess = excess.max((t.abs() - mu_k * n).abs());
+                }
+                r.coulomb_n = r.coulomb_n.max(excess);
+                if n > 0.0 {
+                    r.coulomb_rel = r.coulomb_rel.max(excess / (mu_s * n));
+                }
+            }
+        }
+        r
+    }
+
     /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal
     /// force counts only where it pushes).
     fn sum_pad_forces(&self, contacts: &[NodeContact]) -> Vec<PadForce> {
@@ -1014,6 +1112,16 @@ impl World {
         }
         out
     }
+}
+
+/// What checking the contact states against an exact pass's solution found.
+struct StateCheck {
+    /// Contact state changes.
+    changes: usize,
+    /// Nodes that broke loose: index, excess force over their capacity \[N\], its sign.
+    unstuck: Vec<(usize, f64, f64)>,
+    /// Per node, the solution's normal forces `[floor, pad]` \[N\] (zero where not in contact).
+    measured: Vec<[f64; 2]>,
 }
 
 /// Takes the stick/slip states from a smoothed solution: a node whose motion relative to a

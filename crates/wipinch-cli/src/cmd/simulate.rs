@@ -113,6 +113,12 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         "min contact gap {:.1e} m, max strain {:.1e}; {:.2} s simulated in {} steps ({} retried, {} Newton iterations), {wall_ms:.0} ms",
         o.min_gap_m, o.max_strain, o.sim_time_s, o.steps, o.rejected_steps, o.newton_iterations
     )?;
+    let r = o.max_contact_residual;
+    writeln!(
+        out,
+        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N",
+        r.coulomb_n, r.coulomb_rel, r.pull_n
+    )?;
     if let (Some(path), Some(frames)) = (&args.out, frames) {
         writeln!(
             out,

@@ -29,6 +29,10 @@ fn static_hold_below_the_friction_limit_has_no_creep() {
     let drift = w.positions().iter().zip(&q1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     eprintln!("static hold: drift 1 s → 10 s = {drift:e} m");
     assert!(drift <= 1e-6, "drift from 1 s to 10 s: {drift} m");
+    // Every node's normal force is its weight all along: the stuck nodes' forces lie inside the
+    // cone of that weight, and nothing pulls.
+    let r = w.contact_residual();
+    assert!(r.coulomb_rel <= 1e-9 && r.pull_n == 0.0, "{r:?}");
     assert!(w.min_gap_m() >= -1e-9);
 }
 
@@ -59,6 +63,9 @@ fn sliding_above_the_limit_accelerates_at_the_coulomb_rate() {
         w.step(h, &[], &s).expect("step converges");
     }
     let a = (v_cm(&w) - v0) / (250.0 * h);
+    // Sliding with its weight as the normal force everywhere: the kinetic forces are μ_k N.
+    let r = w.contact_residual();
+    assert!(r.coulomb_rel <= 1e-9 && r.pull_n == 0.0, "{r:?}");
     eprintln!("sliding: a = {a:.6} m/s² vs (F − μW)/m = {expected:.6} m/s²");
     assert!((a / expected - 1.0).abs() < 0.01, "a = {a} vs {expected}");
     assert!(w.min_gap_m() >= -1e-9);
