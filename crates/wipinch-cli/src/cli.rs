@@ -200,8 +200,12 @@ pub(crate) struct SimulateArgs {
     #[arg(long, value_parser = args::quantity::<Cm>)]
     pub(crate) pinch_length: Option<Cm>,
     /// Override the travel L − l of the moving finger (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, value_parser = args::quantity::<Cm>, conflicts_with = "finger_gap")]
     pub(crate) finger_travel: Option<Cm>,
+    /// The paper's l: the distance between the fingertips after the wipe (mm | cm | m); the
+    /// moving finger travels L − l.
+    #[arg(long, value_parser = args::quantity::<Cm>)]
+    pub(crate) finger_gap: Option<Cm>,
     /// Override the segment length of the discretisation (mm | cm | m).
     #[arg(long, value_parser = args::quantity::<Cm>)]
     pub(crate) segment_length: Option<Cm>,

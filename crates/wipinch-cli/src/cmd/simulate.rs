@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
+use wipinch_mech::units::Cm;
 use wipinch_sim::{Outcome, RunFileWriter, RunHeader, Scenario, SimParams};
 
 /// Builds the scenario from the file (or the default) and the flags.
@@ -27,6 +28,18 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
     }
     if let Some(v) = args.finger_travel {
         sc.fingers.travel = v;
+    }
+    if let Some(l) = args.finger_gap {
+        let big_l = sc.fingers.pinch_length;
+        // The pads (their faces' length apart at l = pad length) must stay 1 mm apart.
+        let min_gap = sc.fingers.pad_length.to_cm() + Cm(0.1);
+        if l >= big_l || l < min_gap {
+            return Err(bad_input(format!(
+                "--finger-gap {l}: must be at least {min_gap:.2} (pads 1 mm apart) and less than \
+                 the pinch length L = {big_l} (the moving finger travels L − l)"
+            )));
+        }
+        sc.fingers.travel = big_l - l;
     }
     if let Some(v) = args.segment_length {
         sc.strip.segment_length = v.to_mm();

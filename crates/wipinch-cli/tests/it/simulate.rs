@@ -174,3 +174,30 @@ fn low_floor_friction_collapses_during_release() {
     let t = v["collapse_time_s"].as_f64().unwrap();
     assert!(t > 3.2 && t < 4.2, "collapse at {t} s, release runs 3.2–4.2 s");
 }
+
+/// The paper's l (`--finger-gap`, the fingertip distance after the wipe) sets the travel L − l:
+/// l = 4 cm at L = 6 cm is the same trial as a 2 cm travel. Out-of-range gaps name the flag.
+#[test]
+fn finger_gap_is_the_papers_l() {
+    let outcome = |flags: &[&str]| {
+        let out = wipinch().arg("simulate").args(FAST).args(flags).arg("--json").output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("wall_time_ms");
+        v
+    };
+    let by_gap = outcome(&["--finger-gap", "4cm"]);
+    assert_eq!(by_gap, outcome(&["--finger-travel", "2cm"]));
+    assert!((by_gap["wipe_slip_left_mm"].as_f64().unwrap() - 20.0).abs() < 0.01, "{by_gap}");
+    for bad in ["6cm", "0.5cm"] {
+        let out = wipinch().args(["simulate", "--finger-gap", bad]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--finger-gap") && err.contains("1.10 cm"), "{err}");
+    }
+    let out = wipinch()
+        .args(["simulate", "--finger-gap", "4cm", "--finger-travel", "2cm"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
