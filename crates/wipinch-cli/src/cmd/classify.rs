@@ -13,7 +13,7 @@ use wipinch_mech::taxonomy::{
 
 pub(crate) fn run(args: &ClassifyArgs) -> Result<()> {
     let shown = args.file.display().to_string();
-    let text = super::read_text("FILE", &args.file)?;
+    let text = super::read_text("FILE", &args.file, super::MAX_DATA_BYTES)?;
     let rec = read_recording(&text).map_err(|e| bad_input(format!("{shown}: {e}")))?;
     let params =
         ClassifyParams { tolerance: args.tolerance, min_duration_s: args.min_duration.value() };

@@ -11,15 +11,13 @@ use wipinch_percept::{
 };
 
 fn read(flag: &str, path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path)
-        .map_err(|e| bad_input(format!("{flag} {}: cannot read: {e}", path.display())))
+    super::read_bounded(flag, path, super::MAX_DATA_BYTES)
 }
 
 /// Reads the files named by the flags into a frame.
 fn frame(args: &DetectArgs) -> Result<Frame> {
     let shown = |p: &Path| p.display().to_string();
-    let text = String::from_utf8(read("--camera", &args.camera)?)
-        .map_err(|_| bad_input(format!("--camera {}: not UTF-8 text", shown(&args.camera))))?;
+    let text = super::read_text("--camera", &args.camera, super::MAX_CONFIG_BYTES)?;
     let camera = Camera::from_toml(&text)
         .map_err(|e| bad_input(format!("--camera {}: {e}", shown(&args.camera))))?;
     let bytes = read("DEPTH", &args.depth)?;

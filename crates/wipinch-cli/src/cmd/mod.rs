@@ -31,7 +31,7 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
     let mut s = match (&args.fabric, &args.fabric_file) {
         (_, Some(path)) => {
             let shown = path.display().to_string();
-            let text = read_text("--fabric-file", path)?;
+            let text = read_text("--fabric-file", path, MAX_CONFIG_BYTES)?;
             let cat = Catalogue::from_toml(&text, Some(&shown))
                 .map_err(|e| bad_input(format!("--fabric-file {shown}: {e}")))?;
             match cat.specimens() {
@@ -72,10 +72,36 @@ pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) {
     set(&mut f.width, args.width);
 }
 
-/// Reads a text input file; a missing or unreadable file is bad input named by `what` (the flag).
-pub(crate) fn read_text(what: &str, path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path)
-        .map_err(|e| bad_input(format!("{what} {}: cannot read: {e}", path.display())))
+/// The largest configuration file read (fabric, scenario, camera and scene TOML) \[bytes\]: a
+/// catalogue of thousands of fabrics fits in a tenth of it.
+pub(crate) const MAX_CONFIG_BYTES: u64 = 1 << 20;
+/// The largest recording, run file, image or point cloud read \[bytes\]: parsed, such a file
+/// takes a few times its size in memory, which stays within a shared machine's means.
+pub(crate) const MAX_DATA_BYTES: u64 = 256 << 20;
+
+/// Reads at most `limit` bytes of an input file: a missing, unreadable or larger file (or an
+/// endless one such as `/dev/zero`) is bad input named by `what` (the flag).
+pub(crate) fn read_bounded(what: &str, path: &std::path::Path, limit: u64) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let cannot =
+        |e: std::io::Error| bad_input(format!("{what} {}: cannot read: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(cannot)?;
+    if bytes.len() as u64 > limit {
+        return Err(bad_input(format!(
+            "{what} {}: larger than {} MiB, the most this input may hold",
+            path.display(),
+            limit >> 20
+        )));
+    }
+    Ok(bytes)
+}
+
+/// Reads a UTF-8 text input file of at most `limit` bytes (see [`read_bounded`]).
+pub(crate) fn read_text(what: &str, path: &std::path::Path, limit: u64) -> Result<String> {
+    String::from_utf8(read_bounded(what, path, limit)?)
+        .map_err(|_| bad_input(format!("{what} {}: not UTF-8 text", path.display())))
 }
 
 /// Parses the TOML file at `path` with `parse`, or returns `T::default()` without one; read and
@@ -86,7 +112,8 @@ pub(crate) fn toml_or_default<T: Default, E: std::fmt::Display>(
     parse: impl FnOnce(&str) -> Result<T, E>,
 ) -> Result<T> {
     let Some(path) = path else { return Ok(T::default()) };
-    parse(&read_text(what, path)?).map_err(|e| bad_input(format!("{what} {}: {e}", path.display())))
+    parse(&read_text(what, path, MAX_CONFIG_BYTES)?)
+        .map_err(|e| bad_input(format!("{what} {}: {e}", path.display())))
 }
 
 /// Writes `value` as pretty JSON and a newline to stdout.

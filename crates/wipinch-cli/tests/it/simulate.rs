@@ -201,3 +201,13 @@ fn finger_gap_is_the_papers_l() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// An input file is read only up to its documented limit: an endless one (`/dev/zero`) is bad
+/// input at once, named with the limit, instead of growing without bound.
+#[test]
+fn an_endless_fabric_file_is_refused_at_its_size_limit() {
+    let out = wipinch().args(["simulate", "--fabric-file", "/dev/zero"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--fabric-file /dev/zero") && err.contains("1 MiB"), "{err}");
+}
