@@ -20,7 +20,9 @@
 //! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
 //! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is
 //! elastic (no KES hysteresis); within a step the friction cone is checked against the normal
-//! forces of the step's first pass ([`world`]).
+//! forces of the step's first pass, and a node leaves a surface at most once per step
+//! ([`world`]). Each step reports how far its forces are from Coulomb's law and pushing-only
+//! surfaces ([`ContactResidual`], also in the outcome and the run file).
 //!
 //! ```no_run
 //! use wipinch_mech::units::Mm;
