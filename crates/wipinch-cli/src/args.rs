@@ -12,13 +12,14 @@ pub(crate) fn quantity<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<Q
     })
 }
 
-/// clap value parser for a friction coefficient: a finite number greater than zero.
+/// clap value parser for a friction coefficient within its physical range ([`Mu::RANGE`]).
 pub(crate) fn mu(s: &str) -> Result<Mu, String> {
+    let (min, max) = Mu::RANGE;
     match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(Mu(v)),
-        Ok(_) => {
-            Err(format!("friction coefficient `{s}` must be a finite number greater than zero"))
-        }
+        Ok(v) if (min..=max).contains(&v) => Ok(Mu(v)),
+        Ok(_) => Err(format!(
+            "friction coefficient `{s}` must be a number greater than zero, between {min} and {max}"
+        )),
         Err(_) => Err(format!("`{s}` is not a number (a friction coefficient, greater than zero)")),
     }
 }

@@ -1,7 +1,7 @@
 //! Fabric properties, the contact data of the paper's setup, and the embedded catalogue
 //! (`data/fabrics.toml`, every specimen of the paper's Tables 1, 3, 4).
 
-use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mm, Mu};
+use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mm, Mu, Quantity};
 use crate::{Error, OutOfRange};
 use serde::{Deserialize, Serialize};
 
@@ -119,27 +119,29 @@ impl Specimen {
                 message: "`name` must not be empty".into(),
             });
         }
-        let positive = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        // Each field within its quantity's physical range (`units`): positive, finite, and
+        // neither a typo nor a unit mix-up.
+        let within = |field: &str, v: f64, (min, max): (f64, f64)| {
+            if (min..=max).contains(&v) {
                 Ok(())
             } else {
                 Err(OutOfRange::new(
                     format!("fabric `{n}`: {field}"),
                     v,
-                    "a finite number greater than zero",
+                    format!("between {min:e} and {max:e}"),
                 ))
             }
         };
-        positive("areal_weight_g_per_cm2", f.areal_weight.0)?;
-        positive("bending_rigidity_gf_cm2_per_cm", f.bending_rigidity.0)?;
-        positive("width_cm", f.width.0)?;
-        positive("mu2_floor", self.mu2_floor.0)?;
-        positive("mu1_pad", self.mu1_pad.0)?;
+        within("areal_weight_g_per_cm2", f.areal_weight.0, GfPerCm2::RANGE)?;
+        within("bending_rigidity_gf_cm2_per_cm", f.bending_rigidity.0, GfCm2PerCm::RANGE)?;
+        within("width_cm", f.width.0, Cm::RANGE)?;
+        within("mu2_floor", self.mu2_floor.0, Mu::RANGE)?;
+        within("mu1_pad", self.mu1_pad.0, Mu::RANGE)?;
         if let Some(t) = f.thickness {
-            positive("thickness_mm", t.0)?;
+            within("thickness_mm", t.0, Mm::RANGE)?;
         }
         if let Some(m) = f.kes_friction {
-            positive("kes_friction", m.0)?;
+            within("kes_friction", m.0, Mu::RANGE)?;
         }
         Ok(())
     }

@@ -21,6 +21,10 @@ pub trait Quantity: Copy + Sized {
     /// Accepted suffixes and the factor that converts one of them to the paper unit. The first
     /// entry is the paper unit itself.
     const UNITS: &'static [(&'static str, f64)];
+    /// The physical range `(min, max)` in the paper unit: what any fabric, hand or setup this
+    /// toolkit is for can have; a value outside it is a typo or a unit mix-up, refused at the
+    /// edge before it reaches a formula.
+    const RANGE: (f64, f64);
     /// Wraps a value in the paper unit.
     fn from_paper(value: f64) -> Self;
     /// The value in the paper unit.
@@ -69,9 +73,24 @@ pub enum ParseQuantityError {
         /// The text given.
         value: String,
     },
+    /// The number is positive but outside the quantity's physical range.
+    #[error("`{value}` is outside the physical range of a {kind}: {min:e} to {max:e} {unit}")]
+    OutOfRange {
+        /// The text given.
+        value: String,
+        /// Quantity kind.
+        kind: &'static str,
+        /// Smallest accepted value, in `unit`.
+        min: f64,
+        /// Largest accepted value, in `unit`.
+        max: f64,
+        /// The paper unit.
+        unit: &'static str,
+    },
 }
 
-/// Parses `"<number><unit>"` (spaces allowed between) into a strictly positive, finite quantity.
+/// Parses `"<number><unit>"` (spaces allowed between, not inside the unit) into a strictly
+/// positive quantity within its physical range ([`Quantity::RANGE`]).
 pub fn parse_positive<Q: Quantity>(text: &str) -> Result<Q, ParseQuantityError> {
     let s = text.trim();
     let split = s
@@ -104,7 +123,7 @@ pub fn parse_positive<Q: Quantity>(text: &str) -> Result<Q, ParseQuantityError> 
     }
     let v: f64 =
         num.parse().map_err(|_| ParseQuantityError::NotANumber { value: text.to_string() })?;
-    let norm = unit.replace(' ', "").replace('²', "2").replace('·', "*");
+    let norm = unit.replace('²', "2").replace('·', "*");
     let factor = Q::UNITS.iter().find(|(u, _)| *u == norm).map(|(_, f)| *f).ok_or_else(|| {
         ParseQuantityError::UnknownUnit {
             value: text.to_string(),
@@ -117,11 +136,21 @@ pub fn parse_positive<Q: Quantity>(text: &str) -> Result<Q, ParseQuantityError> 
     if !(paper.is_finite() && paper > 0.0) {
         return Err(ParseQuantityError::NotPositive { value: text.to_string() });
     }
+    let (min, max) = Q::RANGE;
+    if !(min..=max).contains(&paper) {
+        return Err(ParseQuantityError::OutOfRange {
+            value: text.to_string(),
+            kind: Q::KIND,
+            min,
+            max,
+            unit: Q::UNITS[0].0,
+        });
+    }
     Ok(Q::from_paper(paper))
 }
 
 macro_rules! quantity {
-    ($(#[$doc:meta])* $name:ident, $kind:literal, $unit:literal, [$(($u:literal, $f:expr)),* $(,)?]) => {
+    ($(#[$doc:meta])* $name:ident, $kind:literal, $unit:literal, [$(($u:literal, $f:expr)),* $(,)?], $range:expr) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default, Serialize, Deserialize)]
         #[serde(transparent)]
@@ -137,6 +166,7 @@ macro_rules! quantity {
         impl Quantity for $name {
             const KIND: &'static str = $kind;
             const UNITS: &'static [(&'static str, f64)] = &[($unit, 1.0), $(($u, $f)),*];
+            const RANGE: (f64, f64) = $range;
             fn from_paper(value: f64) -> Self {
                 Self(value)
             }
@@ -186,40 +216,49 @@ macro_rules! quantity {
 
 quantity!(
     /// A length in centimetres.
-    Cm, "length", "cm", [("mm", 0.1), ("m", 100.0)]
+    /// Range: 10 µm (a marker's noise) to 100 m (a roll of fabric).
+    Cm, "length", "cm", [("mm", 0.1), ("m", 100.0)], (1e-3, 1e4)
 );
 quantity!(
     /// A length in millimetres (thicknesses, segment lengths, heights: the unit they are
     /// measured and written in).
-    Mm, "length", "mm", [("cm", 10.0), ("m", 1000.0)]
+    /// Range: 10 µm to 100 m, as [`Cm`].
+    Mm, "length", "mm", [("cm", 10.0), ("m", 1000.0)], (1e-2, 1e5)
 );
 quantity!(
     /// A speed in centimetres per second.
-    CmPerS, "speed", "cm/s", [("mm/s", 0.1), ("m/s", 100.0)]
+    /// Range: 1 µm/s to 100 m/s.
+    CmPerS, "speed", "cm/s", [("mm/s", 0.1), ("m/s", 100.0)], (1e-4, 1e4)
 );
 quantity!(
     /// A force in gram-force (1 gf = 9.80665 mN).
-    Gf, "force", "gf", [("mN", 1.0 / (NEWTON_PER_GF * 1e3)), ("N", 1.0 / NEWTON_PER_GF)]
+    /// Range: 1e-6 gf (10 nN, below any fabric's weight per mm) to 1e6 gf (10 kN).
+    Gf, "force", "gf", [("mN", 1.0 / (NEWTON_PER_GF * 1e3)), ("N", 1.0 / NEWTON_PER_GF)], (1e-6, 1e6)
 );
 quantity!(
     /// A mass in grams.
-    Grams, "mass", "g", [("kg", 1e3)]
+    /// Range: 1 mg to 1 t.
+    Grams, "mass", "g", [("kg", 1e3)], (1e-3, 1e6)
 );
 quantity!(
     /// Areal weight ρ in g/cm², read as gf/cm² of weight (paper Tables 1, 3, 4).
-    GfPerCm2, "areal weight", "g/cm2", [("gf/cm2", 1.0), ("kg/m2", 0.1), ("g/m2", 1e-4)]
+    /// Range: 0.1 g/m² (tissue is ≈ 10) to 10 kg/m² (the heaviest canvas is ≈ 1).
+    GfPerCm2, "areal weight", "g/cm2", [("gf/cm2", 1.0), ("kg/m2", 0.1), ("g/m2", 1e-4)], (1e-5, 1.0)
 );
 quantity!(
     /// Bending rigidity per unit width K′ in gf·cm²/cm, as the KES-FB2 reports it.
-    GfCm2PerCm, "bending rigidity", "gf*cm2/cm", [("gf*cm", 1.0), ("N*m2/m", 1.0 / (NEWTON_PER_GF * 1e-2)), ("N*m", 1.0 / (NEWTON_PER_GF * 1e-2))]
+    /// Range: 1e-5 to 1e3 gf·cm²/cm (KES B of fabrics is 1e-3–1; paper 1.7, card far above).
+    GfCm2PerCm, "bending rigidity", "gf*cm2/cm", [("gf*cm", 1.0), ("N*m2/m", 1.0 / (NEWTON_PER_GF * 1e-2)), ("N*m", 1.0 / (NEWTON_PER_GF * 1e-2))], (1e-5, 1e3)
 );
 quantity!(
     /// Bending rigidity K = E·I of a strip in gf·cm² (K = K′·w).
-    GfCm2, "bending stiffness", "gf*cm2", [("N*m2", 1.0 / (NEWTON_PER_GF * 1e-4))]
+    /// Range: [`GfCm2PerCm`]'s times widths of 1 mm to 10 m.
+    GfCm2, "bending stiffness", "gf*cm2", [("N*m2", 1.0 / (NEWTON_PER_GF * 1e-4))], (1e-6, 1e6)
 );
 quantity!(
     /// A duration in seconds.
-    Seconds, "duration", "s", [("ms", 1e-3)]
+    /// Range: 1 µs to 1e6 s (eleven days).
+    Seconds, "duration", "s", [("ms", 1e-3)], (1e-6, 1e6)
 );
 
 /// The factor that converts a value written in `unit` (one of `Q::UNITS`, e.g. `"mm"`) to
@@ -234,6 +273,10 @@ pub fn unit_factor<Q: Quantity>(unit: &str) -> Option<f64> {
 pub struct Mu(pub f64);
 
 impl Mu {
+    /// The physical range of a friction coefficient: textiles on solids lie within 0.1–3 (a
+    /// silicone pad reaches ≈ 2); anything outside 0.001–10 is a typo.
+    pub const RANGE: (f64, f64) = (1e-3, 10.0);
+
     /// The coefficient.
     pub const fn value(self) -> f64 {
         self.0
@@ -377,6 +420,13 @@ mod tests {
         assert!(matches!("infcm".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
         assert!(matches!("1e999cm".parse::<Cm>(), Err(ParseQuantityError::NotPositive { .. })));
         assert!(matches!("abc".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
+        // Positive and finite but absurd: subnormal, or beyond any fabric or hand.
+        assert!(matches!("1e-310cm".parse::<Cm>(), Err(ParseQuantityError::OutOfRange { .. })));
+        assert!(matches!("1e300m".parse::<Cm>(), Err(ParseQuantityError::OutOfRange { .. })));
+        assert!(matches!("5e-4mm".parse::<Cm>(), Err(ParseQuantityError::OutOfRange { .. })));
+        assert!("0.01mm".parse::<Cm>().is_ok());
+        // A unit is one word: spaces inside it are not read away.
+        assert!(matches!("6 c m".parse::<Cm>(), Err(ParseQuantityError::UnknownUnit { .. })));
         assert!(matches!("".parse::<Cm>(), Err(ParseQuantityError::NotANumber { .. })));
     }
 

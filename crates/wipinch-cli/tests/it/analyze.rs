@@ -128,3 +128,22 @@ fn fabrics_lists_the_catalogue() {
     let out = wipinch().arg("fabrics").output().unwrap();
     assert!(String::from_utf8(out.stdout).unwrap().contains("polyester"));
 }
+
+/// Positive, finite, but absurd numbers are refused at the edge with the quantity's physical
+/// range, before they reach a formula (a subnormal pinch length used to print P = inf and NaN
+/// sensitivities; 1e300 m was "feasible: yes").
+#[test]
+fn absurd_quantities_are_refused_with_their_physical_range() {
+    for (flag, value, expected) in [
+        ("--pinch-length", "1e-310cm", "physical range"),
+        ("--pinch-length", "1e300m", "physical range"),
+        ("--mu2", "1e-300", "between 0.001 and 10"),
+        ("--mu1", "1e300", "between 0.001 and 10"),
+        ("--areal-weight", "50kg/m2", "physical range"),
+    ] {
+        let out = wipinch().args(["analyze", flag, value]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag) && err.contains(expected), "{flag} {value}: {err}");
+    }
+}
