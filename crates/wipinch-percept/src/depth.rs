@@ -44,6 +44,10 @@ struct Decoded {
     bytes: Vec<u8>,
 }
 
+/// The largest image decoded \[pixels\]: 64 Mpx, four times an 8K frame and far above any depth
+/// camera's; checked from the header before anything is allocated.
+pub const MAX_IMAGE_PIXELS: u64 = 64 << 20;
+
 fn decode(what: &'static str, bytes: &[u8], expand: bool) -> Result<Decoded, Error> {
     let err = |e: png::DecodingError| Error::Decode { what, message: e.to_string() };
     let mut dec = png::Decoder::new(Cursor::new(bytes));
@@ -51,6 +55,16 @@ fn decode(what: &'static str, bytes: &[u8], expand: bool) -> Result<Decoded, Err
         dec.set_transformations(png::Transformations::EXPAND);
     }
     let mut reader = dec.read_info().map_err(err)?;
+    let (w, h) = (reader.info().width, reader.info().height);
+    if u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
+        return Err(Error::Decode {
+            what,
+            message: format!(
+                "the header says {w}×{h} px, more than the {} Mpx this reader decodes",
+                MAX_IMAGE_PIXELS >> 20
+            ),
+        });
+    }
     let size = reader
         .output_buffer_size()
         .ok_or(Error::Decode { what, message: "image too large".into() })?;

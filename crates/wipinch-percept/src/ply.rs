@@ -32,6 +32,10 @@ fn read_binary(ty: &str, b: &[u8], little: bool) -> f64 {
     }
 }
 
+/// The most vertices a PLY file may declare: 16 Mi, twice a 4K depth frame's pixels (the points
+/// take 24 bytes each in memory).
+pub const MAX_PLY_VERTICES: usize = 16 << 20;
+
 /// Reads the `x, y, z` of every vertex of a PLY file [in the file's unit, usually metres].
 /// The vertex element must come first and have only scalar properties.
 pub fn read_ply(bytes: &[u8]) -> Result<Vec<[f64; 3]>, Error> {
@@ -56,6 +60,11 @@ pub fn read_ply(bytes: &[u8]) -> Result<Vec<[f64; 3]>, Error> {
             ["element", "vertex", n] if !seen_element => {
                 count =
                     n.parse().map_err(|_| err(format!("vertex count `{n}` is not a number")))?;
+                if count > MAX_PLY_VERTICES {
+                    return Err(err(format!(
+                        "the header declares {count} vertices; at most {MAX_PLY_VERTICES} are read"
+                    )));
+                }
                 in_vertex = true;
                 seen_element = true;
             }
