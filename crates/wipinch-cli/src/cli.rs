@@ -47,40 +47,42 @@ pub(crate) struct FabricArgs {
     #[arg(long, value_name = "PATH")]
     pub(crate) fabric_file: Option<PathBuf>,
     /// Override μ1, pad–fabric static friction (> 0).
-    #[arg(long, value_parser = args::mu)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::mu)]
     pub(crate) mu1: Option<Mu>,
     /// Override μ2, fabric–floor static friction (> 0).
-    #[arg(long, value_parser = args::mu)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::mu)]
     pub(crate) mu2: Option<Mu>,
     /// Override areal weight ρ (g/cm2 | kg/m2 | g/m2).
-    #[arg(long, value_parser = args::quantity::<GfPerCm2>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<GfPerCm2>)]
     pub(crate) areal_weight: Option<GfPerCm2>,
     /// Override bending rigidity per width K′ (gf*cm2/cm).
-    #[arg(long, value_parser = args::quantity::<GfCm2PerCm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<GfCm2PerCm>)]
     pub(crate) bending_rigidity: Option<GfCm2PerCm>,
     /// Override strip width (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) width: Option<Cm>,
 }
 
 #[derive(Debug, Args)]
+// A negative number is a value to check and name (`--mu2 -1`), not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub(crate) struct AnalyzeArgs {
     #[command(flatten)]
     pub(crate) fabric: FabricArgs,
     /// Pinch length L, the initial finger distance (mm | cm | m).
-    #[arg(long, default_value = "6cm", value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "6cm", value_parser = args::quantity::<Cm>)]
     pub(crate) pinch_length: Cm,
     /// Available strip length along the pinch direction; adds the Eq. 15 verdict and margin.
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) strip_length: Option<Cm>,
     /// Finger mass m1, each finger (g | kg). Not in the paper; 50 g is a light gripper finger.
-    #[arg(long, default_value = "50g", value_parser = args::quantity::<Grams>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "50g", value_parser = args::quantity::<Grams>)]
     pub(crate) finger_mass: Grams,
     /// Extra pressing force F_N of the moving finger, beyond its weight (gf | mN | N); default 0.
-    #[arg(long, value_parser = args::quantity::<Gf>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Gf>)]
     pub(crate) press_force: Option<Gf>,
     /// Extra pressing force F_Nj of the holding finger, beyond its weight (gf | mN | N); default 0.
-    #[arg(long, value_parser = args::quantity::<Gf>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Gf>)]
     pub(crate) hold_force: Option<Gf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -88,6 +90,8 @@ pub(crate) struct AnalyzeArgs {
 }
 
 #[derive(Debug, Args)]
+// A negative number is a value to check and name (`--mu2 -1`), not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub(crate) struct ClassifyArgs {
     /// The recording: CSV, JSON ("format": "wipinch-tracks") or a `wipinch simulate --out` run
     /// file ("format": "wipinch-run").
@@ -95,10 +99,10 @@ pub(crate) struct ClassifyArgs {
     pub(crate) file: PathBuf,
     /// Equality tolerance δ of Eqs. 1–5 (mm | cm | m); the default is about 5× the noise of
     /// tracked markers.
-    #[arg(long, default_value = "0.5mm", value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.5mm", value_parser = args::quantity::<Cm>)]
     pub(crate) tolerance: Cm,
     /// Shortest segment D, also the before/after window (s | ms); shorter blips are merged.
-    #[arg(long, default_value = "0.2s", value_parser = args::quantity::<Seconds>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.2s", value_parser = args::quantity::<Seconds>)]
     pub(crate) min_duration: Seconds,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -106,6 +110,8 @@ pub(crate) struct ClassifyArgs {
 }
 
 #[derive(Debug, Args)]
+// A negative number is a value to check and name (`--mu2 -1`), not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub(crate) struct DetectArgs {
     /// Depth image: 16-bit PNG (0 = missing), or a .ply point cloud in the camera frame.
     #[arg(value_name = "DEPTH")]
@@ -122,13 +128,13 @@ pub(crate) struct DetectArgs {
     #[command(flatten)]
     pub(crate) fabric: FabricArgs,
     /// Pinch length L, the initial fingertip distance (mm | cm | m).
-    #[arg(long, default_value = "6cm", value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "6cm", value_parser = args::quantity::<Cm>)]
     pub(crate) pinch_length: Cm,
     /// Finger (strip) width (mm | cm | m).
-    #[arg(long, default_value = "20mm", value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "20mm", value_parser = args::quantity::<Cm>)]
     pub(crate) finger_width: Cm,
     /// Distance from the edge to the first fingertip (mm | cm | m).
-    #[arg(long, default_value = "10mm", value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, default_value = "10mm", value_parser = args::quantity::<Cm>)]
     pub(crate) edge_margin: Cm,
     /// Safety margin δ on μ2: the required length is Eq. 15 at μ2·(1 − δ), 0 ≤ δ < 0.9.
     #[arg(long, default_value_t = 0.1)]
@@ -156,6 +162,8 @@ pub(crate) enum SceneFeature {
 }
 
 #[derive(Debug, Args)]
+// A negative number is a value to check and name (`--mu2 -1`), not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub(crate) struct SceneArgs {
     /// Output folder (created): depth.png, mask.png, camera.toml, truth.json [, cloud.ply].
     #[arg(long, value_name = "DIR")]
@@ -170,13 +178,13 @@ pub(crate) struct SceneArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) cloth_rotation_deg: Option<f64>,
     /// Camera height above the table (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) camera_height: Option<Cm>,
     /// Camera tilt from straight down \[deg\].
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) camera_tilt_deg: Option<f64>,
     /// Cloth thickness (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) thickness: Option<Cm>,
     /// Add features (comma-separated).
     #[arg(long, value_enum, value_delimiter = ',')]
@@ -187,6 +195,8 @@ pub(crate) struct SceneArgs {
 }
 
 #[derive(Debug, Args)]
+// A negative number is a value to check and name (`--mu2 -1`), not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub(crate) struct SimulateArgs {
     /// Scenario TOML (schema: crates/wipinch-sim/scenarios/default.toml); default: the paper's.
     #[arg(value_name = "SCENARIO.toml")]
@@ -194,20 +204,20 @@ pub(crate) struct SimulateArgs {
     #[command(flatten)]
     pub(crate) fabric: FabricArgs,
     /// Override the strip length L_e (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) strip_length: Option<Cm>,
     /// Override the pinch length L, the initial pad distance (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) pinch_length: Option<Cm>,
     /// Override the travel L − l of the moving finger (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>, conflicts_with = "finger_gap")]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>, conflicts_with = "finger_gap")]
     pub(crate) finger_travel: Option<Cm>,
     /// The paper's l: the distance between the fingertips after the wipe (mm | cm | m); the
     /// moving finger travels L − l.
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) finger_gap: Option<Cm>,
     /// Override the segment length of the discretisation (mm | cm | m).
-    #[arg(long, value_parser = args::quantity::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) segment_length: Option<Cm>,
     /// Print one JSON object (the outcome) instead of a summary.
     #[arg(long)]

@@ -30,6 +30,21 @@ pub(crate) fn bad_input(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(BadInput(msg.into()))
 }
 
+/// An error message longer than this many characters is cut (a parser may quote a whole
+/// megabyte-long line of the input back); what it names comes first.
+const MAX_ERROR_CHARS: usize = 1000;
+
+/// `message` on one line, at most [`MAX_ERROR_CHARS`] characters of it.
+fn shortened(message: &str) -> String {
+    let one_line = message.replace(['\n', '\r'], " ");
+    let total = one_line.chars().count();
+    if total <= MAX_ERROR_CHARS {
+        return one_line;
+    }
+    let head: String = one_line.chars().take(MAX_ERROR_CHARS).collect();
+    format!("{head}… ({} more characters)", total - MAX_ERROR_CHARS)
+}
+
 fn main() -> ExitCode {
     let cli = match cli::Cli::try_parse() {
         Ok(c) => c,
@@ -57,7 +72,7 @@ fn main() -> ExitCode {
             }
             let code =
                 if err.chain().any(|c| c.downcast_ref::<BadInput>().is_some()) { 2 } else { 1 };
-            let _ = writeln!(std::io::stderr(), "error: {err:#}");
+            let _ = writeln!(std::io::stderr(), "error: {}", shortened(&format!("{err:#}")));
             ExitCode::from(code)
         }
     }

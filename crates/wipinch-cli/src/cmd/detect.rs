@@ -44,7 +44,16 @@ fn frame(args: &DetectArgs) -> Result<Frame> {
         ),
         None => None,
     };
-    Frame::new(camera, depth, mask, image).map_err(|e| bad_input(e.to_string()))
+    // Name the files whose sizes or contents disagree.
+    let mut files = vec![format!("{} (depth)", shown(&args.depth))];
+    files.push(format!("--camera {}", shown(&args.camera)));
+    for (flag, path) in [("--mask", &args.mask), ("--image", &args.image)] {
+        if let Some(p) = path {
+            files.push(format!("{flag} {}", shown(p)));
+        }
+    }
+    Frame::new(camera, depth, mask, image)
+        .map_err(|e| bad_input(format!("{}: {e}", files.join(", "))))
 }
 
 pub(crate) fn run(args: &DetectArgs) -> Result<()> {

@@ -140,6 +140,9 @@ fn absurd_quantities_are_refused_with_their_physical_range() {
         ("--mu2", "1e-300", "between 0.001 and 10"),
         ("--mu1", "1e300", "between 0.001 and 10"),
         ("--areal-weight", "50kg/m2", "physical range"),
+        // A negative value is checked and named, not taken for an unknown flag.
+        ("--mu2", "-1", "greater than zero"),
+        ("--pinch-length", "-6cm", "greater than zero"),
     ] {
         let out = wipinch().args(["analyze", flag, value]).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{flag} {value}");

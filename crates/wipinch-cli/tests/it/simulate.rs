@@ -211,3 +211,16 @@ fn an_endless_fabric_file_is_refused_at_its_size_limit() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--fabric-file /dev/zero") && err.contains("1 MiB"), "{err}");
 }
+
+/// An error that quotes a huge input line back stays one short line.
+#[test]
+fn an_error_quoting_a_huge_line_stays_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, format!("[strip]\nlength_cm = \"{}\"\n", "9".repeat(100_000))).unwrap();
+    let out = wipinch().arg("simulate").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.chars().count() < 1100 && err.contains("more characters"), "{} chars", err.len());
+}
