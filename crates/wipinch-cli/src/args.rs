@@ -12,6 +12,15 @@ pub(crate) fn quantity<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<Q
     })
 }
 
+/// clap value parser for a quantity that may also be zero (`0gf`: an extra force that is off by
+/// default), otherwise as [`quantity`].
+pub(crate) fn quantity_or_zero<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<Q, String> {
+    let is_zero = Q::UNITS
+        .iter()
+        .any(|(u, _)| s.trim().strip_suffix(u).is_some_and(|n| n.trim().parse::<f64>() == Ok(0.0)));
+    if is_zero { Ok(Q::from_paper(0.0)) } else { quantity(s) }
+}
+
 /// clap value parser for a friction coefficient within its physical range ([`Mu::RANGE`]).
 pub(crate) fn mu(s: &str) -> Result<Mu, String> {
     let (min, max) = Mu::RANGE;

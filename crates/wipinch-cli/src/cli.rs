@@ -79,10 +79,10 @@ pub(crate) struct AnalyzeArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "50g", value_parser = args::quantity::<Grams>)]
     pub(crate) finger_mass: Grams,
     /// Extra pressing force F_N of the moving finger, beyond its weight (gf | mN | N); default 0.
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Gf>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Gf>)]
     pub(crate) press_force: Option<Gf>,
     /// Extra pressing force F_Nj of the holding finger, beyond its weight (gf | mN | N); default 0.
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Gf>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Gf>)]
     pub(crate) hold_force: Option<Gf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -136,7 +136,7 @@ pub(crate) struct DetectArgs {
     /// Distance from the edge to the first fingertip (mm | cm | m).
     #[arg(long, allow_hyphen_values = true, default_value = "10mm", value_parser = args::quantity::<Cm>)]
     pub(crate) edge_margin: Cm,
-    /// Safety margin δ on μ2: the required length is Eq. 15 at μ2·(1 − δ), 0 ≤ δ < 0.9.
+    /// Safety margin δ on μ2: the required length is Eq. 15 at μ2·(1 − δ), 0 ≤ δ ≤ 0.9.
     #[arg(long, default_value_t = 0.1)]
     pub(crate) mu2_safety: f64,
     /// How many of the best candidates to print.

@@ -57,7 +57,8 @@ fn main() -> ExitCode {
             // One line: clap's first line names the flag, the value and what is allowed.
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: invalid arguments");
-            eprintln!("{first}");
+            // A closed stderr is no reason to panic.
+            let _ = writeln!(std::io::stderr(), "{first}");
             return ExitCode::from(2);
         }
     };

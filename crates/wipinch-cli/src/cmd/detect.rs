@@ -2,7 +2,7 @@
 
 use crate::bad_input;
 use crate::cli::DetectArgs;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
@@ -57,6 +57,15 @@ fn frame(args: &DetectArgs) -> Result<Frame> {
 }
 
 pub(crate) fn run(args: &DetectArgs) -> Result<()> {
+    if let Some(path) = &args.overlay {
+        let inputs = [
+            Some(args.depth.as_path()),
+            Some(args.camera.as_path()),
+            args.mask.as_deref(),
+            args.image.as_deref(),
+        ];
+        super::refuse_output_over_input("--overlay", path, &inputs)?;
+    }
     let frame = frame(args)?;
     let specimen = super::specimen(&args.fabric)?;
     let params = DetectParams {
@@ -72,7 +81,7 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
     if let Some(path) = &args.overlay {
         let rgb = overlay::render(&frame, &det, args.max_candidates);
         let png = wipinch_percept::depth::rgb_to_png(frame.depth.width, frame.depth.height, &rgb)?;
-        std::fs::write(path, png).with_context(|| format!("writing {}", path.display()))?;
+        super::write_atomically("--overlay", path, &png)?;
     }
     if args.json {
         super::print_json(&to_json(&specimen.fabric.name, &params, &det, args.max_candidates))

@@ -116,6 +116,52 @@ pub(crate) fn toml_or_default<T: Default, E: std::fmt::Display>(
         .map_err(|e| bad_input(format!("{what} {}: {e}", path.display())))
 }
 
+/// The temporary name an output is written under before it is renamed into place.
+pub(crate) fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
+    let mut part = path.as_os_str().to_owned();
+    part.push(".part");
+    part.into()
+}
+
+/// Writes an output file whole or not at all: to `<path>.part` in the same directory, synced,
+/// then renamed over `path` (a full disk or a kill leaves no truncated file under the name).
+pub(crate) fn write_atomically(what: &str, path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    use anyhow::Context;
+    use std::io::Write;
+    let part = partial_path(path);
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&part)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&part, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&part);
+    }
+    result.with_context(|| format!("{what} {}: cannot write", path.display()))
+}
+
+/// Refuses an output path that is one of the inputs (it would be overwritten before or while
+/// it is read).
+pub(crate) fn refuse_output_over_input(
+    what: &str,
+    output: &std::path::Path,
+    inputs: &[Option<&std::path::Path>],
+) -> Result<()> {
+    let same = |input: &std::path::Path| match (output.canonicalize(), input.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if let Some(input) = inputs.iter().flatten().find(|i| same(i)) {
+        return Err(bad_input(format!(
+            "{what} {}: is also an input ({}); choose another output path",
+            output.display(),
+            input.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Writes `value` as pretty JSON and a newline to stdout.
 pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {
     use std::io::Write;

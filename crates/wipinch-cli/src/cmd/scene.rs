@@ -4,6 +4,7 @@ use crate::bad_input;
 use crate::cli::{SceneArgs, SceneFeature};
 use anyhow::{Context, Result};
 use serde_json::json;
+use std::io::Write;
 use wipinch_percept::synth::{BoxObject, Fold, Hole, Scene};
 
 /// Validates the flags into a scene.
@@ -47,7 +48,7 @@ pub(crate) fn run(args: &SceneArgs) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let write = |name: &str, bytes: &[u8]| -> Result<String> {
         let path = dir.join(name);
-        std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
+        super::write_atomically("--out", &path, bytes)?;
         Ok(path.display().to_string())
     };
     let mut files = vec![
@@ -63,8 +64,10 @@ pub(crate) fn run(args: &SceneArgs) -> Result<()> {
         let pts = wipinch_percept::ply::points_from_depth(&frame.depth, &frame.camera);
         files.push(write("cloud.ply", &wipinch_percept::ply::write_ply(&pts))?);
     }
+    // Through io::Error, so that a closed pipe ends the command quietly (main).
+    let mut out = std::io::stdout().lock();
     for f in files {
-        println!("{f}");
+        writeln!(out, "{f}")?;
     }
     Ok(())
 }

@@ -53,9 +53,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
 /// Returns the outcome and the number of frames written.
 fn run_to_file(sc: &Scenario, params: &SimParams, path: &Path) -> Result<(Outcome, usize)> {
     let shown = path.display();
-    let mut part = path.as_os_str().to_owned();
-    part.push(".part");
-    let part = std::path::PathBuf::from(part);
+    let part = super::partial_path(path);
     let file = std::fs::File::create(&part)
         .with_context(|| format!("--out {shown}: cannot create {}", part.display()))?;
     let result = (|| -> Result<(Outcome, usize)> {
@@ -80,6 +78,10 @@ fn run_to_file(sc: &Scenario, params: &SimParams, path: &Path) -> Result<(Outcom
 
 pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let sc = scenario(args)?;
+    if let Some(out) = &args.out {
+        let inputs = [args.scenario.as_deref(), args.fabric.fabric_file.as_deref()];
+        super::refuse_output_over_input("--out", out, &inputs)?;
+    }
     let params = SimParams::default();
     let start = std::time::Instant::now();
     let (o, frames) = match &args.out {

@@ -150,3 +150,11 @@ fn absurd_quantities_are_refused_with_their_physical_range() {
         assert!(err.contains(flag) && err.contains(expected), "{flag} {value}: {err}");
     }
 }
+
+/// The documented default of the extra pressing forces, 0 gf, can also be given.
+#[test]
+fn zero_extra_force_is_accepted_as_documented() {
+    let v = json(&["analyze", "--press-force", "0gf", "--hold-force", "0N", "--json"]);
+    assert_eq!(v["press_force_gf"], 0.0);
+    assert_eq!(v["hold_force_gf"], 0.0);
+}

@@ -224,3 +224,17 @@ fn an_error_quoting_a_huge_line_stays_short() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.chars().count() < 1100 && err.contains("more characters"), "{} chars", err.len());
 }
+
+/// An output that is one of the inputs is refused before anything runs (`simulate X.toml --out
+/// X.toml` used to overwrite its own scenario).
+#[test]
+fn an_output_over_an_input_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, "[strip]\nlength_cm = 10.0\n").unwrap();
+    let out = wipinch().arg("simulate").arg(&path).arg("--out").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--out") && err.contains("also an input"), "{err}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "[strip]\nlength_cm = 10.0\n");
+}
