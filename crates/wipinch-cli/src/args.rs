@@ -32,3 +32,22 @@ pub(crate) fn mu(s: &str) -> Result<Mu, String> {
         Err(_) => Err(format!("`{s}` is not a number (a friction coefficient, greater than zero)")),
     }
 }
+
+/// clap value parser for a fraction: `10%` or `0.1`, from 0 up to (not including) 1/3 (a
+/// coefficient of variation that keeps every drawn factor `1 + cv·z`, |z| ≤ 3, positive).
+pub(crate) fn fraction(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (number, scale) = match t.strip_suffix('%') {
+        Some(n) => (n.trim(), 0.01),
+        None => (t, 1.0),
+    };
+    let v = number
+        .parse::<f64>()
+        .map_err(|_| format!("`{s}` is not a fraction (write `10%` or `0.1`)"))?
+        * scale;
+    if (0.0..1.0 / 3.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("`{s}` must be at least 0 and below 33.3 %"))
+    }
+}

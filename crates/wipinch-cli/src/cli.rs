@@ -28,6 +28,9 @@ pub(crate) enum Command {
     Scene(SceneArgs),
     /// Simulate the pinch trial (press, wipe, release, settle): does a wrinkle form and stand?
     Simulate(SimulateArgs),
+    /// Predict success rates: Monte Carlo trials with scattered parameters over a grid of
+    /// conditions (fabric × L × l × strip length), the paper's Table 2 as a prediction.
+    Sweep(SweepArgs),
 }
 
 #[derive(Debug, Args)]
@@ -225,4 +228,104 @@ pub(crate) struct SimulateArgs {
     /// Write the full run (scenario, outcome, frames at every multiple of 0.02 s) as JSON to this file.
     #[arg(long, value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true, args_conflicts_with_subcommands = true)]
+pub(crate) struct SweepArgs {
+    #[command(subcommand)]
+    pub(crate) report: Option<SweepCommand>,
+    /// Base scenario TOML (schema: crates/wipinch-sim/scenarios/default.toml); default: the paper's.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub(crate) scenario: Option<PathBuf>,
+    /// Catalogue fabrics, comma-separated (rows); default: the scenario's fabric.
+    #[arg(
+        long,
+        value_name = "NAME[,NAME…]",
+        value_delimiter = ',',
+        conflicts_with = "fabric_file"
+    )]
+    pub(crate) fabric: Vec<String>,
+    /// A TOML file with one [\[fabric\]] table in the catalogue's schema.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) fabric_file: Option<PathBuf>,
+    /// Strip lengths L_e (columns): a list `10cm,15cm,20cm` or a range `10cm..30cm/2cm`.
+    #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
+    pub(crate) strip_length: Option<String>,
+    /// Finger gaps l after the wipe (rows): a list or a range; default: the scenario's.
+    #[arg(
+        long,
+        value_name = "LIST|RANGE",
+        conflicts_with = "finger_travel",
+        allow_hyphen_values = true
+    )]
+    pub(crate) finger_gap: Option<String>,
+    /// Travels L − l of the moving finger (rows) instead of gaps: a list or a range.
+    #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
+    pub(crate) finger_travel: Option<String>,
+    /// Pinch lengths L (rows): a list or a range; default: the scenario's.
+    #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
+    pub(crate) pinch_length: Option<String>,
+    /// Segment length of the discretisation (mm | cm | m); default: the scenario's.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
+    pub(crate) segment_length: Option<Cm>,
+    /// Trials per cell (1 to 100000).
+    #[arg(long, default_value_t = 10)]
+    pub(crate) trials: usize,
+    /// Seed of the parameter scatter.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Worker threads; default: the machine's cores. Results do not depend on it.
+    #[arg(long)]
+    pub(crate) jobs: Option<usize>,
+    /// Append each finished trial to this JSONL file (first line: the sweep's specification).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) out: Option<PathBuf>,
+    /// Continue the sweep in `--out`: skip the trials it holds (a torn last line is re-run).
+    #[arg(long, requires = "out")]
+    pub(crate) resume: bool,
+    /// Run the K-th of N deterministic shares of the trials (`3/8`), for array jobs.
+    #[arg(long, value_name = "K/N")]
+    pub(crate) shard: Option<String>,
+    /// No scatter: every trial is the nominal one (all the coefficients below are 0).
+    #[arg(long, conflicts_with_all = ["cv_mu2", "cv_mu1", "cv_bending_rigidity", "cv_areal_weight", "placement_sd", "cut_sd"])]
+    pub(crate) deterministic: bool,
+    /// Coefficient of variation of μ2 (`10%` or `0.1`; default 10 %).
+    #[arg(long, value_parser = args::fraction)]
+    pub(crate) cv_mu2: Option<f64>,
+    /// Coefficient of variation of μ1 (default 5 %).
+    #[arg(long, value_parser = args::fraction)]
+    pub(crate) cv_mu1: Option<f64>,
+    /// Coefficient of variation of K′ (default 10 %).
+    #[arg(long, value_parser = args::fraction)]
+    pub(crate) cv_bending_rigidity: Option<f64>,
+    /// Coefficient of variation of ρ (default 3 %).
+    #[arg(long, value_parser = args::fraction)]
+    pub(crate) cv_areal_weight: Option<f64>,
+    /// Standard deviation of each finger's placement along the strip (default 1mm).
+    #[arg(long, value_parser = args::quantity_or_zero::<Cm>)]
+    pub(crate) placement_sd: Option<Cm>,
+    /// Standard deviation of the strip's cut length (default 1mm).
+    #[arg(long, value_parser = args::quantity_or_zero::<Cm>)]
+    pub(crate) cut_sd: Option<Cm>,
+    /// Print one JSON object (the table) instead of a text table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum SweepCommand {
+    /// Merge the JSONL files of one sweep (its shards) into its table, checking that they
+    /// belong to one sweep and that no trial is missing or recorded twice.
+    Report(SweepReportArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SweepReportArgs {
+    /// The sweep's JSONL files (`sweep --out`).
+    #[arg(value_name = "FILE", required = true)]
+    pub(crate) files: Vec<PathBuf>,
+    /// Print one JSON object (the table) instead of a text table.
+    #[arg(long)]
+    pub(crate) json: bool,
 }

@@ -16,6 +16,8 @@
 //! - [`run_file`] is the simulator's contract with its readers: the typed, versioned
 //!   [`RunFile`], written as the run goes ([`RunFileWriter`]) and read back through the same
 //!   type.
+//! - [`sweep`] runs Monte Carlo sweeps of trials with scattered parameters (seeded per trial,
+//!   parallel, in a deterministic order) and tables their success rates.
 //!
 //! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
 //! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is
@@ -43,6 +45,7 @@ pub mod rod;
 pub mod run_file;
 pub mod scenario;
 pub(crate) mod solver;
+pub mod sweep;
 pub mod trial;
 pub mod world;
 

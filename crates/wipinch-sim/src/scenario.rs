@@ -308,8 +308,9 @@ pub struct SimParams {
     /// Active-set pass limit per step. Default 40.
     pub max_passes: usize,
     /// Store the interpolated state at every multiple of this \[s\] (and the final one);
-    /// `None` stores none (sweeps). Default 0.02 s (50 frames per second of playback).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// `None` stores none (sweeps). Default 0.02 s (50 frames per second of playback); in a
+    /// file, a missing key is `None`, so that what is written reads back the same.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame_interval_s: Option<f64>,
 }
 

@@ -7,6 +7,7 @@ mod detect;
 mod fabrics;
 mod scene;
 mod simulate;
+mod sweep;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs};
@@ -22,6 +23,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Detect(a) => detect::run(&a),
         Command::Scene(a) => scene::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
     }
 }
 

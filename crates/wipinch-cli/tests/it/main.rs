@@ -4,6 +4,7 @@ mod analyze;
 mod classify;
 mod percept;
 mod simulate;
+mod sweep;
 
 use assert_cmd::Command;
 
