@@ -76,17 +76,18 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
         bad_input("--strip-length: required (a list `10cm,15cm,20cm` or a range `10cm..30cm/2cm`)")
     })?;
     let base = super::toml_or_default("scenario", args.scenario.as_deref(), Scenario::from_toml)?;
-    let fabrics = if let Some(path) = &args.fabric_file {
-        let fa = crate::cli::FabricArgs {
-            fabric: None,
-            fabric_file: Some(path.clone()),
-            mu1: None,
-            mu2: None,
-            areal_weight: None,
-            bending_rigidity: None,
-            width: None,
-        };
-        vec![super::specimen(&fa)?]
+    // The property overrides apply to every fabric of the sweep.
+    let overrides = crate::cli::FabricArgs {
+        fabric: None,
+        fabric_file: args.fabric_file.clone(),
+        mu1: args.mu1,
+        mu2: args.mu2,
+        areal_weight: args.areal_weight,
+        bending_rigidity: args.bending_rigidity,
+        width: args.width,
+    };
+    let mut fabrics = if args.fabric_file.is_some() {
+        vec![super::specimen(&overrides)?]
     } else if args.fabric.is_empty() {
         vec![base.fabric.clone()]
     } else {
@@ -96,6 +97,9 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
             .map(|n| cat.get(n.trim()).cloned().map_err(|e| bad_input(format!("--fabric: {e}"))))
             .collect::<Result<_>>()?
     };
+    for f in &mut fabrics {
+        super::apply_overrides(&overrides, f);
+    }
     let pinch_lengths = match &args.pinch_length {
         Some(t) => lengths("--pinch-length", t)?,
         None => vec![base.fingers.pinch_length],
