@@ -197,9 +197,25 @@ impl SweepSpec {
         out
     }
 
+    /// Cell `index` of [`SweepSpec::cells`], without building the list.
+    pub fn cell(&self, index: usize) -> Cell {
+        let (nl, ng, ns) =
+            (self.pinch_lengths.len(), self.finger_gaps.len(), self.strip_lengths.len());
+        Cell {
+            fabric: index / (nl * ng * ns),
+            pinch_length: self.pinch_lengths[index / (ng * ns) % nl],
+            finger_gap: self.finger_gaps[index / ns % ng],
+            strip_length: self.strip_lengths[index % ns],
+        }
+    }
+
     /// Number of trials in the sweep.
     pub fn total_trials(&self) -> usize {
-        self.cells().len() * self.trials
+        self.fabrics.len()
+            * self.pinch_lengths.len()
+            * self.finger_gaps.len()
+            * self.strip_lengths.len()
+            * self.trials
     }
 
     /// The nominal scenario of a cell (no scatter).
@@ -215,8 +231,7 @@ impl SweepSpec {
     /// The scenario of trial `trial` of cell `cell`: the nominal one with its parameters drawn
     /// from the trial's own stream (module docs).
     pub fn trial_scenario(&self, cell_index: usize, trial: usize) -> Scenario {
-        let cell = self.cells()[cell_index];
-        let mut sc = self.nominal(&cell);
+        let mut sc = self.nominal(&self.cell(cell_index));
         let u = &self.uncertainty;
         let mut g = SplitMix64::for_trial(self.seed, cell_index, trial);
         let mut factor = |cv: f64| 1.0 + cv * g.normal();
@@ -469,6 +484,26 @@ mod tests {
         let var = z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / z.len() as f64;
         assert!(mean.abs() < 0.01 && (var - 0.9733).abs() < 0.01, "{mean} {var}");
         assert!(z.iter().all(|v| v.abs() <= 3.0));
+    }
+
+    #[test]
+    fn cells_by_index_are_the_listed_cells() {
+        let spec = SweepSpec {
+            base: Scenario::default(),
+            params: SimParams::default(),
+            fabrics: vec![Scenario::default().fabric; 2],
+            pinch_lengths: vec![Cm(5.0), Cm(6.0)],
+            finger_gaps: vec![Cm(2.0), Cm(3.0), Cm(4.0)],
+            strip_lengths: vec![Cm(10.0), Cm(15.0)],
+            trials: 3,
+            seed: 1,
+            uncertainty: Uncertainty::default(),
+        };
+        let cells = spec.cells();
+        assert_eq!(spec.total_trials(), cells.len() * 3);
+        for (k, c) in cells.iter().enumerate() {
+            assert_eq!(spec.cell(k), *c);
+        }
     }
 
     #[test]
