@@ -49,6 +49,13 @@ pub(crate) struct FabricArgs {
     /// A TOML file with one [\[fabric\]] table in the catalogue's schema.
     #[arg(long, value_name = "PATH")]
     pub(crate) fabric_file: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) overrides: FabricOverrides,
+}
+
+/// Per-property overrides of a fabric.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct FabricOverrides {
     /// Override μ1, pad–fabric static friction (> 0).
     #[arg(long, allow_hyphen_values = true, value_parser = args::mu)]
     pub(crate) mu1: Option<Mu>,
@@ -249,21 +256,9 @@ pub(crate) struct SweepArgs {
     /// A TOML file with one [\[fabric\]] table in the catalogue's schema.
     #[arg(long, value_name = "PATH")]
     pub(crate) fabric_file: Option<PathBuf>,
-    /// Override μ1 of every fabric (> 0).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::mu)]
-    pub(crate) mu1: Option<Mu>,
-    /// Override μ2 of every fabric (> 0).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::mu)]
-    pub(crate) mu2: Option<Mu>,
-    /// Override the areal weight ρ of every fabric (g/cm2 | kg/m2 | g/m2).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<GfPerCm2>)]
-    pub(crate) areal_weight: Option<GfPerCm2>,
-    /// Override the bending rigidity K′ of every fabric (gf*cm2/cm).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<GfCm2PerCm>)]
-    pub(crate) bending_rigidity: Option<GfCm2PerCm>,
-    /// Override the strip width of every fabric (mm | cm | m).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
-    pub(crate) width: Option<Cm>,
+    /// Overrides applied to every fabric of the sweep.
+    #[command(flatten)]
+    pub(crate) overrides: FabricOverrides,
     /// Strip lengths L_e (columns): a list `10cm,15cm,20cm` or a range `10cm..30cm/2cm`.
     #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
     pub(crate) strip_length: Option<String>,

@@ -10,7 +10,7 @@ mod simulate;
 mod sweep;
 
 use crate::bad_input;
-use crate::cli::{Cli, Command, FabricArgs};
+use crate::cli::{Cli, Command, FabricArgs, FabricOverrides};
 use anyhow::Result;
 use wipinch_mech::{Catalogue, Specimen};
 
@@ -54,13 +54,13 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
                 .clone()
         }
     };
-    apply_overrides(args, &mut s);
+    apply_overrides(&args.overrides, &mut s);
     Ok(s)
 }
 
 /// Applies `--mu1 --mu2 --areal-weight --bending-rigidity --width` (each parsed finite and
 /// positive by its flag's parser).
-pub(crate) fn apply_overrides(args: &FabricArgs, s: &mut Specimen) {
+pub(crate) fn apply_overrides(args: &FabricOverrides, s: &mut Specimen) {
     fn set<T: Copy>(target: &mut T, v: Option<T>) {
         if let Some(v) = v {
             *target = v;

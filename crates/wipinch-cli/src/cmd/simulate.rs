@@ -18,7 +18,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
     if f.fabric.is_some() || f.fabric_file.is_some() {
         sc.fabric = super::specimen(f)?;
     } else {
-        super::apply_overrides(f, &mut sc.fabric);
+        super::apply_overrides(&f.overrides, &mut sc.fabric);
     }
     if let Some(v) = args.strip_length {
         sc.strip.length = v;

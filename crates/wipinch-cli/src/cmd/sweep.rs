@@ -77,17 +77,13 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
     })?;
     let base = super::toml_or_default("scenario", args.scenario.as_deref(), Scenario::from_toml)?;
     // The property overrides apply to every fabric of the sweep.
-    let overrides = crate::cli::FabricArgs {
-        fabric: None,
-        fabric_file: args.fabric_file.clone(),
-        mu1: args.mu1,
-        mu2: args.mu2,
-        areal_weight: args.areal_weight,
-        bending_rigidity: args.bending_rigidity,
-        width: args.width,
-    };
     let mut fabrics = if args.fabric_file.is_some() {
-        vec![super::specimen(&overrides)?]
+        let file = crate::cli::FabricArgs {
+            fabric: None,
+            fabric_file: args.fabric_file.clone(),
+            overrides: args.overrides.clone(),
+        };
+        vec![super::specimen(&file)?]
     } else if args.fabric.is_empty() {
         vec![base.fabric.clone()]
     } else {
@@ -98,7 +94,7 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
             .collect::<Result<_>>()?
     };
     for f in &mut fabrics {
-        super::apply_overrides(&overrides, f);
+        super::apply_overrides(&args.overrides, f);
     }
     let pinch_lengths = match &args.pinch_length {
         Some(t) => lengths("--pinch-length", t)?,
