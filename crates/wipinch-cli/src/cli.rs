@@ -232,7 +232,8 @@ pub(crate) struct SimulateArgs {
     /// Print one JSON object (the outcome) instead of a summary.
     #[arg(long)]
     pub(crate) json: bool,
-    /// Write the full run (scenario, outcome, frames at every multiple of 0.02 s) as JSON to this file.
+    /// Stream the whole run (scenario, every solver step with its contact forces, frames every
+    /// 0.02 s, outcome) as a `wipinch-run` JSON file to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,
 }
