@@ -3,7 +3,7 @@
 use crate::args;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
-use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mu, Seconds};
+use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, Mu, Seconds};
 
 /// Plan, simulate and check single-arm fabric pinching by wiping deformation.
 #[derive(Debug, Parser)]
@@ -227,8 +227,8 @@ pub(crate) struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) finger_gap: Option<Cm>,
     /// Override the segment length of the discretisation (mm | cm | m).
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
-    pub(crate) segment_length: Option<Cm>,
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
+    pub(crate) segment_length: Option<Mm>,
     /// Print one JSON object (the outcome) instead of a summary.
     #[arg(long)]
     pub(crate) json: bool,
@@ -278,8 +278,8 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
     pub(crate) pinch_length: Option<String>,
     /// Segment length of the discretisation (mm | cm | m); default: the scenario's.
-    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
-    pub(crate) segment_length: Option<Cm>,
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
+    pub(crate) segment_length: Option<Mm>,
     /// Trials per cell (1 to 100000).
     #[arg(long, default_value_t = 10)]
     pub(crate) trials: usize,

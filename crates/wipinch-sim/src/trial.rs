@@ -550,6 +550,43 @@ impl Trial<'_> {
     }
 }
 
+/// The most work a trial may take, in node-steps: nodes × the fewest steps the step control can
+/// take (the trial's duration over the largest step, plus the release's lift over its lift per
+/// step). Measured on one core of a 2-core VM: the default trial is 2e4 (≈ 30 ms), a 590 s
+/// settle 1.2e6 (3 s), a 100 cm strip at 0.05 mm 2.04e6 (46 s, as its steps shrink); anything
+/// beyond 2e6 is refused up front instead of running for minutes or hours.
+pub const MAX_WORK_NODE_STEPS: f64 = 2e6;
+
+/// Refuses a trial whose work bound exceeds [`MAX_WORK_NODE_STEPS`].
+fn check_work(
+    sc: &Scenario,
+    trajectory: &dyn PadTrajectory,
+    params: &SimParams,
+) -> Result<(), Error> {
+    let nodes = (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round() + 1.0;
+    let duration = trajectory.stages().last().map_or(0.0, |s| s.end_s);
+    let release = trajectory
+        .stages()
+        .windows(2)
+        .find(|w| w[1].phase == Phase::Release)
+        .map_or(0.0, |w| w[1].end_s - w[0].end_s);
+    let lift_steps = release * trajectory.lift_speed_m_s() / params.release_lift_per_step.m();
+    let work = nodes * (duration / params.max_step_s + lift_steps);
+    if work > MAX_WORK_NODE_STEPS {
+        return Err(wipinch_mech::OutOfRange::new(
+            "strip.segment_length_mm, strip.length_cm and the motion's duration (work)",
+            work,
+            format!(
+                "at most {MAX_WORK_NODE_STEPS:e} node-steps ({nodes} nodes × at least {:.0} \
+                 steps): use longer segments or a shorter run",
+                work / nodes
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// Runs the scenario's strip under `trajectory`, handing every state to `observer` as it is
 /// computed (frames every `params.frame_interval_s`, solver steps if the observer wants them).
 pub fn simulate_with(
@@ -560,6 +597,7 @@ pub fn simulate_with(
 ) -> Result<Outcome, Error> {
     scenario.validate()?;
     params.validate()?;
+    check_work(scenario, trajectory, params)?;
     let poses = trajectory.poses(0.0);
     let world = world(scenario, params, &poses);
     // The release decides whether the wrinkle stands: while a pad still touches the cloth its

@@ -42,10 +42,19 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
         sc.fingers.travel = big_l - l;
     }
     if let Some(v) = args.segment_length {
-        sc.strip.segment_length = v.to_mm();
+        sc.strip.segment_length = v;
     }
     sc.validate().map_err(|e| bad_input(e.to_string()))?;
     Ok(sc)
+}
+
+/// A run that is refused before it starts (its work bound) is bad input; one that fails is a
+/// failed run.
+fn run_error(e: wipinch_sim::Error) -> anyhow::Error {
+    match e {
+        wipinch_sim::Error::OutOfRange(_) => bad_input(e.to_string()),
+        e => e.into(),
+    }
 }
 
 /// Streams the run to `path` as it is computed: written to `<path>.part` and renamed when
@@ -59,7 +68,7 @@ fn run_to_file(sc: &Scenario, params: &SimParams, path: &Path) -> Result<(Outcom
     let result = (|| -> Result<(Outcome, usize)> {
         let mut writer =
             RunFileWriter::new(std::io::BufWriter::new(file), &RunHeader::new(sc, params))?;
-        let outcome = wipinch_sim::simulate(sc, params, &mut writer)?;
+        let outcome = wipinch_sim::simulate(sc, params, &mut writer).map_err(run_error)?;
         let frames = writer.frames_written();
         writer.finish(&outcome)?.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         Ok((outcome, frames))
@@ -89,7 +98,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             let (o, frames) = run_to_file(&sc, &params, path)?;
             (o, Some(frames))
         }
-        None => (wipinch_sim::run_outcome(&sc, &params)?, None),
+        None => (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None),
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if args.json {

@@ -121,7 +121,7 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
     }
     let mut base = base;
     if let Some(v) = args.segment_length {
-        base.strip.segment_length = v.to_mm();
+        base.strip.segment_length = v;
     }
     let defaults = Uncertainty::default();
     let uncertainty = if args.deterministic {

@@ -238,3 +238,16 @@ fn an_output_over_an_input_is_refused() {
     assert!(err.contains("--out") && err.contains("also an input"), "{err}");
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "[strip]\nlength_cm = 10.0\n");
 }
+
+/// A run whose work bound (nodes × the fewest steps it can take) is beyond the documented limit
+/// is refused before it starts, naming the fields that set it, instead of running for minutes.
+#[test]
+fn a_run_beyond_the_work_bound_is_refused_up_front() {
+    let out = wipinch()
+        .args(["simulate", "--strip-length", "100cm", "--segment-length", "0.05mm"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("segment_length_mm") && err.contains("node-steps"), "{err}");
+}
