@@ -53,8 +53,8 @@ pub use error::Error;
 pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, StepState};
 pub use scenario::{Control, Scenario, SimParams};
 pub use trial::{
-    Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, Stage, run, run_outcome, simulate,
-    simulate_with,
+    Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, Stage, check_work_bound, run,
+    run_outcome, simulate, simulate_with,
 };
 pub use wipinch_mech::Phase;
 pub use world::{

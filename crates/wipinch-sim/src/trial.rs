@@ -557,6 +557,12 @@ impl Trial<'_> {
 /// beyond 2e6 is refused up front instead of running for minutes or hours.
 pub const MAX_WORK_NODE_STEPS: f64 = 2e6;
 
+/// Checks the scenario's own motion against the work bound ([`MAX_WORK_NODE_STEPS`]) without
+/// running it.
+pub fn check_work_bound(scenario: &Scenario, params: &SimParams) -> Result<(), Error> {
+    check_work(scenario, &PinchMotion::new(scenario), params)
+}
+
 /// Refuses a trial whose work bound exceeds [`MAX_WORK_NODE_STEPS`].
 fn check_work(
     sc: &Scenario,

@@ -149,12 +149,15 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
     };
     // Every nominal cell must be a valid scenario (the flags that set it are named).
     for cell in spec.cells() {
-        spec.nominal(&cell).validate().map_err(|e| {
-            bad_input(format!(
-                "the cell L = {}, l = {}, L_e = {}: {e}",
-                cell.pinch_length, cell.finger_gap, cell.strip_length
-            ))
-        })?;
+        let sc = spec.nominal(&cell);
+        sc.validate().and_then(|()| wipinch_sim::check_work_bound(&sc, &spec.params)).map_err(
+            |e| {
+                bad_input(format!(
+                    "the cell L = {}, l = {}, L_e = {}: {e}",
+                    cell.pinch_length, cell.finger_gap, cell.strip_length
+                ))
+            },
+        )?;
     }
     Ok(spec)
 }
