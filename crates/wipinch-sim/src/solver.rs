@@ -12,7 +12,7 @@
 //! whose minimiser is the implicit-Euler step `M (q − q̃)/h² = f(q)` with `q̃ = q_n + h v_n`;
 //! without inertia it is the static equilibrium.
 
-use crate::linalg::Banded;
+use crate::linalg::{BandLu, Banded};
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
 use std::ops::Range;
 
@@ -90,6 +90,11 @@ pub(crate) struct Problem {
     smoothed: Vec<Vec<(f64, f64)>>,
     /// Whether any node has smoothed friction terms (set by [`Problem::minimize`]).
     smoothing: bool,
+    /// Per node: the coefficient `c` of a friction force that follows the node's normal
+    /// force, `−c ∂Φ/∂z` along x (see [`Problem::set_normal_following`]); 0 for none.
+    following: Vec<f64>,
+    /// The Jacobian of the residual when friction follows the normal force, then its LU.
+    jac: BandLu,
     hess: Banded,
     /// The Hessian restricted to the free degrees of freedom, then its factorisation.
     sys: Banded,
@@ -125,6 +130,8 @@ impl Problem {
             active: vec![ZBound::Free; nodes],
             smoothed: vec![Vec::new(); nodes],
             smoothing: false,
+            following: vec![0.0; nodes],
+            jac: BandLu::default(),
             hess: Banded::zeros(n, BANDWIDTH),
             sys: Banded::zeros(n, BANDWIDTH),
             grad: vec![0.0; n],
@@ -152,6 +159,7 @@ impl Problem {
     /// Starts a pass: no degree of freedom fixed, the external forces `loads_n` \[N\].
     pub(crate) fn reset(&mut self, loads_n: &[f64]) {
         self.fixed.fill(false);
+        self.following.fill(0.0);
         self.ext_n.copy_from_slice(loads_n);
     }
 
@@ -168,6 +176,22 @@ impl Problem {
     /// Adds a constant force `f_n` \[N\] on degree of freedom `dof`.
     pub(crate) fn add_force(&mut self, dof: usize, f_n: f64) {
         self.ext_n[dof] += f_n;
+    }
+
+    /// Makes the x force on node `k` include `−c λ`, with `λ = ∂Φ/∂z_k` the force that holds
+    /// the node's `z` at its bound: a sliding friction force `−μ_k λ_n sign(slip)` that follows
+    /// the normal force λ_n of the solution itself (`c = μ_k sign(slip)` on the floor, where
+    /// `λ_n = λ`; `c = −μ_k sign(slip)` under a pad face, where `λ_n = −λ`). The node's `z`
+    /// must be held (fixed or at an active bound) for the whole solve. The x equation of the
+    /// node becomes `∂Φ/∂x_k + c ∂Φ/∂z_k = 0`, which no potential has: the solve then runs
+    /// Newton's method on the residual with its exact, non-symmetric Jacobian.
+    pub(crate) fn set_normal_following(&mut self, k: usize, c: f64) {
+        self.following[k] = c;
+    }
+
+    /// The coefficient set by [`Problem::set_normal_following`] for node `k`.
+    pub(crate) fn normal_following(&self, k: usize) -> f64 {
+        self.following[k]
     }
 
     /// The bounds `lower_m ≤ z ≤ upper_m` of node `k` \[m\] (±∞ for none).
@@ -337,6 +361,9 @@ impl Problem {
     ) -> Result<usize, NewtonFailure> {
         let (n, nn) = (q.len(), rod.nodes());
         self.smoothing = self.smoothed.iter().any(|terms| !terms.is_empty());
+        if (0..nn).any(|k| self.following[k] != 0.0 && !self.fixed[2 * k]) {
+            return self.solve_following(rod, q, settings);
+        }
         let mut residual = f64::INFINITY;
         // Derivatives (gradient and Hessian) and Φ over a node range, evaluated at the point
         // the last line search accepted at its first try: they are those at `q`.
@@ -605,6 +632,214 @@ impl Problem {
         }
     }
 
+    /// The residual of the free degrees of freedom into `rhs` (negated, as a Newton right-hand
+    /// side): the gradient, plus `c ∂Φ/∂z` on the x of nodes whose friction follows their
+    /// normal force. Returns `½ |residual|²` and the largest magnitude.
+    fn following_residual(&mut self) -> (f64, f64) {
+        self.rhs.clear();
+        let (mut merit, mut largest) = (0.0, 0.0_f64);
+        for &i in &self.free {
+            let mut r = self.grad[i];
+            if i % 2 == 0 {
+                r += self.following[i / 2] * self.grad[i + 1];
+            }
+            merit += 0.5 * r * r;
+            largest = if r.abs() > largest || r.is_nan() { r.abs() } else { largest };
+            self.rhs.push(-r);
+        }
+        (merit, largest)
+    }
+
+    /// The Jacobian of [`Problem::following_residual`] on the free degrees of freedom, with
+    /// `shift` on its diagonal, into `jac`. Row `x_k` adds `c` times row `z_k` of the Hessian,
+    /// whose band reaches one column further right: 5 columns below and 6 above the diagonal.
+    fn assemble_following_jacobian(&mut self, shift: f64) {
+        let (p, m) = (BANDWIDTH, self.free.len());
+        self.jac.reset(m, p, p + 1);
+        for (a, &i) in self.free.iter().enumerate() {
+            let c = if i % 2 == 0 { self.following[i / 2] } else { 0.0 };
+            for b in a.saturating_sub(p)..(a + p + 2).min(m) {
+                let j = self.free[b];
+                let mut v = if i.abs_diff(j) <= p { self.hess.get(i, j) } else { 0.0 };
+                if c != 0.0 && (i + 1).abs_diff(j) <= p {
+                    v += c * self.hess.get(i + 1, j);
+                }
+                if a == b {
+                    v += shift;
+                }
+                if v != 0.0 {
+                    self.jac.add(a, b, v);
+                }
+            }
+        }
+    }
+
+    /// [`Problem::minimize`] when some friction force follows the normal force of the solution
+    /// ([`Problem::set_normal_following`]): Newton's method on the residual with its exact
+    /// Jacobian (LU with partial pivoting), with the same bounds, length correction and
+    /// diagonal shift (where the Hessian is not positive definite, so that the step still leans
+    /// towards lower energy) as the minimisation. The line search compares the potential plus
+    /// the work of the following friction forces with their normal forces held at the
+    /// iteration's start (a merit whose gradient there is the residual), and in the quadratic
+    /// regime takes a full step that meets no bound without evaluating it.
+    fn solve_following(
+        &mut self,
+        rod: &Rod,
+        q: &mut [f64],
+        settings: NewtonSettings,
+    ) -> Result<usize, NewtonFailure> {
+        let (n, nn) = (q.len(), rod.nodes());
+        self.collect_free(n);
+        // Φ at `q` when `grad` and `hess` hold the derivatives there.
+        let mut fresh: Option<f64> = None;
+        let mut expect_converged = false;
+        let mut residual = f64::INFINITY;
+        for it in 0..settings.max_iterations {
+            if expect_converged {
+                self.derivatives(rod, q, 0..nn, false);
+                if self.following_residual().1 <= settings.force_tol_n {
+                    return Ok(it);
+                }
+            }
+            let phi_q = match fresh.take() {
+                Some(phi) => phi,
+                None => self.derivatives(rod, q, 0..nn, true),
+            };
+            // The following friction forces with their normal forces held at `q`.
+            let held: Vec<f64> =
+                (0..nn).map(|k| self.following[k] * self.grad[2 * k + 1]).collect();
+            let work = |x: &[f64]| -> f64 {
+                held.iter().zip(x.chunks_exact(2)).map(|(f, p)| f * p[0]).sum()
+            };
+            let merit_q = phi_q + work(q);
+            loop {
+                residual = self.following_residual().1;
+                if !residual.is_finite() {
+                    return Err(NewtonFailure::NonFinite);
+                }
+                if residual <= settings.force_tol_n {
+                    return Ok(it);
+                }
+                self.slope_grad.clear();
+                self.slope_grad.extend(self.rhs.iter().map(|r| -r));
+                let shift = self.factor_with_shift()?;
+                self.assemble_following_jacobian(shift);
+                self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
+                self.jac.solve_factored(&mut self.rhs);
+                self.dir.fill(0.0);
+                for (&i, &d) in self.free.iter().zip(&self.rhs) {
+                    self.dir[i] = d;
+                }
+                if self.rhs.iter().all(|d| d.abs() < ROUND_OFF_STEP_M)
+                    && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
+                {
+                    return Ok(it);
+                }
+                // Bounds the direction pushes into are activated and the direction solved again.
+                let mut at_bound = false;
+                for k in 0..nn {
+                    if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
+                        continue;
+                    }
+                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
+                    if dz < 0.0 && z <= self.lower_m[k] {
+                        self.active[k] = ZBound::Lower;
+                        at_bound = true;
+                    } else if dz > 0.0 && z >= self.upper_m[k] {
+                        self.active[k] = ZBound::Upper;
+                        at_bound = true;
+                    }
+                }
+                if !at_bound {
+                    break;
+                }
+                self.collect_free(n);
+            }
+            // Where the friction makes the direction climb that merit, the line search falls
+            // back on `½ |residual|²`, which every Newton direction descends.
+            let slope: f64 =
+                (self.free.iter().zip(&self.slope_grad)).map(|(&i, g)| g * self.dir[i]).sum();
+            let by_energy = slope < 0.0;
+            let residual_merit_q = 0.5 * self.slope_grad.iter().map(|g| g * g).sum::<f64>();
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            expect_converged = false;
+            for attempt in 0..MAX_BACKTRACKS {
+                for ((t, &qi), &d) in self.trial.iter_mut().zip(q.iter()).zip(&self.dir) {
+                    *t = qi + alpha * d;
+                }
+                if attempt == 0 && !self.smoothing {
+                    self.restore_lengths(rod, q, 0..nn);
+                }
+                let clipped = self.clip_trial(0..nn);
+                if attempt == 0 && !clipped && residual <= QUADRATIC_REGIME * settings.force_tol_n {
+                    accepted = true;
+                    expect_converged = true;
+                    break;
+                }
+                let trial = std::mem::take(&mut self.trial);
+                let ok = if by_energy {
+                    let decrease: f64 = (self.free.iter().zip(&self.slope_grad))
+                        .map(|(&i, g)| g * (trial[i] - q[i]))
+                        .sum::<f64>()
+                        .min(0.0);
+                    let phi = if attempt == 0 {
+                        self.derivatives(rod, &trial, 0..nn, true)
+                    } else {
+                        self.potential(rod, &trial, 0..nn)
+                    };
+                    let merit = phi + work(&trial);
+                    if attempt == 0 {
+                        fresh = Some(phi);
+                    }
+                    if !merit.is_finite() {
+                        return Err(NewtonFailure::NonFinite);
+                    }
+                    merit <= merit_q + ARMIJO * decrease + POTENTIAL_ROUND_OFF * merit_q.abs()
+                } else {
+                    let phi = self.derivatives(rod, &trial, 0..nn, attempt == 0);
+                    fresh = (attempt == 0).then_some(phi);
+                    let merit = self.following_residual().0;
+                    if !merit.is_finite() {
+                        return Err(NewtonFailure::NonFinite);
+                    }
+                    merit <= (1.0 - 2.0 * ARMIJO * alpha) * residual_merit_q
+                };
+                self.trial = trial;
+                if ok {
+                    accepted = true;
+                    break;
+                }
+                fresh = None;
+                alpha *= 0.5;
+            }
+            if !accepted {
+                if residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n {
+                    return self.converged(rod, q, it);
+                }
+                return Err(NewtonFailure::NotConverged { residual_n: residual });
+            }
+            q.copy_from_slice(&self.trial);
+            let mut clipped = false;
+            for k in 0..nn {
+                if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
+                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
+                    if dz < 0.0 && z == self.lower_m[k] {
+                        self.active[k] = ZBound::Lower;
+                        clipped = true;
+                    } else if dz > 0.0 && z == self.upper_m[k] {
+                        self.active[k] = ZBound::Upper;
+                        clipped = true;
+                    }
+                }
+            }
+            if clipped {
+                self.collect_free(n);
+            }
+        }
+        Err(NewtonFailure::NotConverged { residual_n: residual })
+    }
+
     /// The free degrees of freedom into `free`.
     fn collect_free(&mut self, n: usize) {
         self.free.clear();
@@ -623,10 +858,11 @@ impl Problem {
 
     /// Factorises the Hessian of the free degrees of freedom into `sys`; if it is not positive
     /// definite, adds a growing diagonal shift (Levenberg–Marquardt) until it is.
-    fn factor_with_shift(&mut self) -> Result<(), NewtonFailure> {
+    /// Returns the shift added (0 when none was needed).
+    fn factor_with_shift(&mut self) -> Result<f64, NewtonFailure> {
         self.sys.set_principal_submatrix(&self.hess, &self.free);
         if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
-            return Ok(());
+            return Ok(0.0);
         }
         let m = self.sys.n();
         let scale = self.free.iter().fold(0.0_f64, |s, &i| s.max(self.hess.get(i, i).abs()));
@@ -637,7 +873,7 @@ impl Problem {
                 self.sys.add_lower(a, a, shift);
             }
             if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
-                return Ok(());
+                return Ok(shift);
             }
             shift *= 10.0;
         }

@@ -16,15 +16,18 @@
 //! set of the whole strip at once. Both only propose states; the exact pass that follows checks
 //! them.
 //!
-//! Normal forces are measured in the first exact pass of a step and frozen for the passes that
-//! follow (a node that lands within the step takes its normal force from the pass that found
-//! it). With fixed normal forces the step's friction problem is a fixed convex one, so the
-//! stick/slip set cannot keep flipping because the normal forces moved with it — the chatter
-//! that made the release phase, where the wrinkle's feet carry the arch's thrust by micro-slip,
-//! take many passes per step. Stick stays exact (a stuck node does not move); the friction
-//! cone of a later pass is checked against the normal forces of the first one. The first
-//! pass's slip forces use the previous step's normal forces, so a step that changes no contact
-//! state slides with slip forces lagged by one step.
+//! Every pass uses the normal forces of its own solution: a sliding interface's kinetic force
+//! `−μ_k λ_n sign(slip)` follows the reaction λ_n that holds the node at the floor or a pad face
+//! (`Problem::set_normal_following`; the x equation is then not a gradient, and the solve is
+//! Newton's method on the residual with its exact non-symmetric Jacobian), and a stuck node's
+//! holding force is checked against `μ_s λ_n` of the same solution. A step is accepted only
+//! when no state changes against that solution, so every accepted step satisfies Coulomb's law
+//! and pushing-only contact to the solver's force tolerance (the step's [`ContactResidual`]
+//! reports how well). Contacts that pull separate, as often as a step needs; a step whose
+//! states keep changing fails and is retried smaller. A node touching both a raised pad face
+//! and the floor (a pad held in position at the strip's thickness) is the one exception: its
+//! normal force splits between the two surfaces by the sign of its reaction, so each
+//! interface's kinetic force uses the split of the pass before.
 //!
 //! A step whose solution turns the strip by more than 2 rad at one node (folding it back
 //! onto itself, which needs self-contact the model does not have) fails like one that does not
@@ -32,7 +35,9 @@
 //!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
-//! flat pad on a rigid floor). A node under a pad that is also on the floor therefore has two
+//! flat pad on a rigid floor) except where the strip's bending lifts a node harder than its
+//! share presses it: that node gets the share that holds it down and the others share the rest
+//! (`World::share_press`), so the floor never pulls. A node under a pad that is also on the floor therefore has two
 //! friction interfaces; when it sticks to one of them it slides on the other unless both move
 //! together, in which case their capacities add.
 
@@ -63,7 +68,7 @@ const UNDER_PAD_SLACK_M: f64 = 1e-9;
 const SEPARATION_TOL: f64 = 10.0;
 
 /// A stuck node breaks loose when its holding force exceeds its capacity by this relative
-/// slack plus [`SEPARATION_TOL`] force tolerances (round-off of μλ and of the residual).
+/// slack plus one force tolerance (round-off of μλ and the solver's residual).
 const CONE_SLACK: f64 = 1e-9;
 
 /// The smoothed pass converges to this multiple of the force tolerance: it only predicts the
@@ -166,8 +171,7 @@ pub struct PadForce {
 ///
 /// The normal forces are the accepted solution's reactions. A stuck interface carries the
 /// constraint force that holds the node; a sliding one the kinetic force the step applied,
-/// `−μ_k λ_n sign(slip)` with the normal force λ_n its friction used (frozen within the step,
-/// see the module docs), so the two can disagree by the change of λ_n over the step. Where a node sticks to the floor and to a pad that moves
+/// `−μ_k λ_n sign(slip)` with the solution's own normal force λ_n. Where a node sticks to the floor and to a pad that moves
 /// with it, the split of its holding force between them is statically indeterminate; it is
 /// taken in proportion to their friction capacities.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -538,7 +542,7 @@ impl World {
         let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
         let (under, press) = self.pad_membership(&q0, next);
-        let start = StepStart {
+        let mut start = StepStart {
             q0,
             shifts,
             under,
@@ -560,10 +564,9 @@ impl World {
         };
         let smooth_newton = NewtonSettings { force_tol_n: SMOOTH_TOL * start.tol, ..newton };
         let mut stats = StepStats::default();
-        let mut released = vec![false; nn];
         let mut smooth = false;
-        // Normal forces are frozen after the first exact pass (module docs).
-        let mut frozen = false;
+        // Only the first exact pass may be followed by a smoothed one.
+        let mut first_exact = true;
         loop {
             if stats.passes == settings.max_passes {
                 return Err(StepError::ActiveSetCycling { passes: stats.passes });
@@ -580,22 +583,27 @@ impl World {
                     NewtonFailure::NonFinite => StepError::NonFinite,
                 })?;
             let active = self.problem.active().to_vec();
-            let g = self.problem.solution_gradient().to_vec();
+            // The solution's reactions: ∂Φ/∂q, with the friction that follows the normal force
+            // added to the x entries (the holding force of a stuck node includes the kinetic
+            // friction of an interface it slides on).
+            let mut g = self.problem.solution_gradient().to_vec();
+            for k in 0..nn {
+                g[2 * k] += self.problem.normal_following(k) * g[2 * k + 1];
+            }
             if smooth {
                 // Take the stick/slip states from the smoothed solution, then solve exactly.
                 smooth = false;
                 stick_slip_from_smoothed(&mut contacts, &q, &start);
                 continue;
             }
-            let check =
-                self.check_states(&mut contacts, &start, &q, &g, &active, &mut released, frozen);
-            let changes = check.changes;
+            let check = self.check_states(&mut contacts, &start, &q, &g, &active);
+            let changes = check.changes + self.share_press(&mut start, &contacts, &g, next);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
-            if changes > SMOOTH_AFTER_CHANGES && start.friction && !frozen {
+            if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
                 smooth = true;
             }
-            frozen = true;
+            first_exact = false;
             if changes == 0 {
                 self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
                 self.pad_forces = self.sum_pad_forces(&contacts);
@@ -642,6 +650,67 @@ impl World {
             }
         }
         (under, press)
+    }
+
+    /// Shares each pressing pad's force among its nodes again where the uniform pressure of
+    /// [`World::pad_membership`] leaves the floor pulling on a node (the strip's bending lifts
+    /// it harder than its share presses it): such a node gets exactly the share that holds it
+    /// down, `−∂Φ/∂z` without the pressing force, and the rest of the force stays uniform over
+    /// the pad's other nodes. A rigid flat pad on a rigid floor with an incompressible strip
+    /// between leaves the split statically indeterminate; this is the one closest to uniform
+    /// pressure in which neither surface pulls. Returns the number of nodes whose share changed
+    /// (0 when no floor pulled).
+    fn share_press(
+        &self,
+        start: &mut StepStart,
+        contacts: &[NodeContact],
+        g: &[f64],
+        next: &[PadPose],
+    ) -> usize {
+        let mut changed = 0;
+        for (p, pose) in next.iter().enumerate() {
+            let Some(force) = pose.press_force_n() else { continue };
+            let members: Vec<usize> = (0..contacts.len())
+                .filter(|&k| start.press[k] > 0.0 && contacts[k].pad == Some(p))
+                .collect();
+            if !members.iter().any(|&k| g[2 * k + 1] < -start.tol) {
+                continue;
+            }
+            // Lifting force of each node without its share; nodes that need more than the
+            // uniform share get what they need, the others share what is left by length.
+            let lift: Vec<f64> = members.iter().map(|&k| start.press[k] - g[2 * k + 1]).collect();
+            let mut held = vec![false; members.len()];
+            loop {
+                let need: f64 = lift.iter().zip(&held).filter(|(_, h)| **h).map(|(l, _)| l).sum();
+                let length: f64 = members
+                    .iter()
+                    .zip(&held)
+                    .filter(|(_, h)| !**h)
+                    .map(|(&k, _)| self.rod.voronoi_length_m(k))
+                    .sum();
+                let per_m = ((force - need) / length).max(0.0);
+                let mut more = false;
+                for (i, &k) in members.iter().enumerate() {
+                    if !held[i] && lift[i] > per_m * self.rod.voronoi_length_m(k) {
+                        held[i] = true;
+                        more = true;
+                    }
+                }
+                if more && held.iter().any(|h| !h) {
+                    continue;
+                }
+                for (i, &k) in members.iter().enumerate() {
+                    let share =
+                        if held[i] { lift[i] } else { per_m * self.rod.voronoi_length_m(k) };
+                    if share != start.press[k] {
+                        start.press[k] = share;
+                        changed += 1;
+                    }
+                }
+                break;
+            }
+        }
+        changed
     }
 
     /// The floor and pad bounds on each node's height for the step.
@@ -802,20 +871,29 @@ impl World {
                 }
             } else if start.friction {
                 let xs = c.stuck.map(|s| start.shift_of(c, s));
-                for (s, present, n, dir, mu) in [
+                let press = start.press[k] > 0.0;
+                // Which normal force each interface's kinetic friction uses: the solution's own
+                // reaction where it is the force that holds z at its bound (the floor alone or
+                // under a pressing pad: λ = ∂Φ/∂z; a raised pad alone: λ = −∂Φ/∂z), the
+                // pressing share under a pad in force control, and the last pass's split where
+                // a node touches both a pad face and the floor.
+                let mut following = 0.0;
+                for (s, present, n, dir, mu, sign_of_reaction) in [
                     (
                         Surface::Floor,
                         c.floor,
                         c.floor_n,
                         c.floor_dir,
-                        self.floor.map(|f| f.mu_kinetic),
+                        self.floor.map_or(0.0, |f| f.mu_kinetic),
+                        (c.pad.is_none() || press).then_some(1.0),
                     ),
                     (
                         Surface::Pad,
                         c.pad.is_some(),
                         c.pad_n,
                         c.pad_dir,
-                        c.pad.map(|p| self.pads[p].mu_kinetic),
+                        c.pad.map_or(0.0, |p| self.pads[p].mu_kinetic),
+                        (!c.floor).then_some(-1.0),
                     ),
                 ] {
                     if !present {
@@ -825,8 +903,12 @@ impl World {
                         Some(xs) => sign(xs - start.shift_of(c, s)),
                         None => dir,
                     };
-                    pb.add_force(2 * k, -(mu.unwrap_or(0.0) * n.max(0.0) * d));
+                    match sign_of_reaction {
+                        Some(r) => following += r * mu * d,
+                        None => pb.add_force(2 * k, -(mu * n.max(0.0) * d)),
+                    }
                 }
+                pb.set_normal_following(k, following);
             }
             let z = &mut q[2 * k + 1];
             *z = match bound {
@@ -849,8 +931,6 @@ impl World {
         q: &[f64],
         g: &[f64],
         active: &[ZBound],
-        released: &mut [bool],
-        frozen: bool,
     ) -> StateCheck {
         let (pb, tol) = (&self.problem, start.tol);
         let mut changes = 0;
@@ -870,7 +950,6 @@ impl World {
                 landed = Some(Surface::Pad);
             }
             let rz = g[2 * k + 1];
-            let (floor_n0, pad_n0) = (c.floor_n, c.pad_n);
             let press = start.press[k];
             if press > 0.0 {
                 c.floor_n = rz;
@@ -879,16 +958,14 @@ impl World {
                 (c.floor_n, c.pad_n) = if rz >= 0.0 { (rz, 0.0) } else { (0.0, -rz) };
             } else if c.floor {
                 c.floor_n = rz;
-                if rz < -SEPARATION_TOL * tol && !released[k] && landed.is_none() {
+                if rz < -SEPARATION_TOL * tol && landed.is_none() {
                     c.floor = false;
-                    released[k] = true;
                     changes += 1;
                 }
             } else if c.pad.is_some() {
                 c.pad_n = -rz;
-                if -rz < -SEPARATION_TOL * tol && !released[k] && landed.is_none() {
+                if -rz < -SEPARATION_TOL * tol && landed.is_none() {
                     c.pad = None;
-                    released[k] = true;
                     changes += 1;
                 }
             }
@@ -903,10 +980,6 @@ impl World {
             }
             if !start.friction {
                 continue;
-            }
-            if frozen && landed.is_none() {
-                // Frozen normal forces: friction is then a fixed convex problem.
-                (c.floor_n, c.pad_n) = (floor_n0, pad_n0);
             }
             let dx = q[2 * k] - start.q0[2 * k];
             if let Some(s) = landed {
@@ -925,7 +998,7 @@ impl World {
                     let (cap, with_floor, with_pad) =
                         stick_capacity(self.floor, &self.pads, c, &start.shifts);
                     let rx = g[2 * k];
-                    if rx.abs() > cap * (1.0 + CONE_SLACK) + SEPARATION_TOL * tol {
+                    if rx.abs() > cap * (1.0 + CONE_SLACK) + tol {
                         release_stick(c, with_floor, with_pad, rx, &start.shifts);
                         changes += 1;
                         unstuck.push((k, rx.abs() - cap, sign(rx)));

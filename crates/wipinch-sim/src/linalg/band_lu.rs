@@ -1,0 +1,237 @@
+//! A general (non-symmetric) banded matrix with an in-place LU factorisation with partial
+//! pivoting, for Newton systems whose Jacobian is not a Hessian (friction forces that follow
+//! the normal force, see `solver`).
+//!
+//! The layout follows LAPACK's `dgbtrf`/`dgbtrs`: row interchanges are applied to the part of
+//! the matrix not yet eliminated and recorded, the multipliers stay where they were computed,
+//! and the solve applies the interchanges interleaved with the multipliers. With `kl`
+//! sub-diagonals and `ku` super-diagonals, U has `kl + ku` super-diagonals after pivoting.
+
+/// The factorisation met a pivot that is zero (or NaN) relative to the matrix: it is
+/// numerically singular.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("matrix is numerically singular: pivot {pivot:e} at row {row}")]
+pub struct Singular {
+    /// Row of the failed pivot.
+    pub row: usize,
+    /// The pivot value.
+    pub pivot: f64,
+}
+
+/// A square `n × n` matrix with entries only where `i − kl ≤ j ≤ i + ku`, stored row by row:
+/// row `i` holds columns `i − kl ..= i + kl + ku` (the extra `kl` for the fill of pivoting).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    data: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl BandLu {
+    /// A zero matrix of size `n` with `kl` sub- and `ku` super-diagonals.
+    pub fn zeros(n: usize, kl: usize, ku: usize) -> Self {
+        let mut a = Self::default();
+        a.reset(n, kl, ku);
+        a
+    }
+
+    /// Makes `self` the zero matrix of size `n` with `kl` sub- and `ku` super-diagonals,
+    /// reusing its storage.
+    pub fn reset(&mut self, n: usize, kl: usize, ku: usize) {
+        (self.n, self.kl, self.ku) = (n, kl, ku);
+        self.data.clear();
+        self.data.resize(n * self.width(), 0.0);
+        self.piv.clear();
+    }
+
+    /// Size of the matrix.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    fn width(&self) -> usize {
+        2 * self.kl + self.ku + 1
+    }
+
+    fn idx(&self, i: usize, j: usize) -> usize {
+        debug_assert!(j + self.kl >= i && j <= i + self.kl + self.ku && i < self.n && j < self.n);
+        i * self.width() + (j + self.kl - i)
+    }
+
+    /// Adds `v` to entry `(i, j)`.
+    ///
+    /// # Panics
+    /// If `(i, j)` lies outside the band.
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        assert!(
+            j + self.kl >= i && j <= i + self.ku && i < self.n && j < self.n,
+            "entry ({i}, {j}) outside the band ({} below, {} above) of a {} matrix",
+            self.kl,
+            self.ku,
+            self.n
+        );
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+
+    /// Factorises in place into `P L U`. Fails at the first pivot whose magnitude is at most
+    /// `rel_tol ×` the largest entry of the matrix.
+    pub fn factor(&mut self, rel_tol: f64) -> Result<(), Singular> {
+        let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.width());
+        let scale = self.data.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let data = &mut self.data;
+        self.piv.clear();
+        for i in 0..n {
+            // Column j sits at offset j + kl − r of row r: the diagonal of row i at kl.
+            let last_row = (i + kl).min(n - 1);
+            let cols = (i + kl + ku).min(n - 1) - i + 1;
+            let mut r = i;
+            let mut best = data[i * w + kl].abs();
+            for rr in i + 1..=last_row {
+                let v = data[rr * w + i + kl - rr].abs();
+                if v > best {
+                    (r, best) = (rr, v);
+                }
+            }
+            self.piv.push(r);
+            if best.is_nan() || best <= rel_tol * scale {
+                return Err(Singular { row: i, pivot: data[r * w + i + kl - r] });
+            }
+            if r != i {
+                for t in 0..cols {
+                    data.swap(i * w + kl + t, r * w + i + kl - r + t);
+                }
+            }
+            let (top, below) = data.split_at_mut((i + 1) * w);
+            let pivot_row = &top[i * w + kl..i * w + kl + cols];
+            let inv = 1.0 / pivot_row[0];
+            for (rr, row) in (i + 1..=last_row).zip(below.chunks_exact_mut(w)) {
+                let off = i + kl - rr;
+                let l = row[off] * inv;
+                row[off] = l;
+                if l != 0.0 {
+                    for (x, p) in row[off + 1..off + cols].iter_mut().zip(&pivot_row[1..]) {
+                        *x -= l * p;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `A x = b` in place with a matrix already factorised by [`BandLu::factor`].
+    pub fn solve_factored(&self, b: &mut [f64]) {
+        let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.width());
+        debug_assert_eq!(self.piv.len(), n, "factor before solving");
+        for i in 0..n {
+            b.swap(i, self.piv[i]);
+            let bi = b[i];
+            for r in i + 1..=(i + kl).min(n.saturating_sub(1)) {
+                b[r] -= self.data[r * w + i + kl - r] * bi;
+            }
+        }
+        for i in (0..n).rev() {
+            let cols = (i + kl + ku).min(n - 1) - i + 1;
+            let row = &self.data[i * w + kl..i * w + kl + cols];
+            let s: f64 = row[1..].iter().zip(&b[i + 1..i + cols]).map(|(a, x)| a * x).sum();
+            b[i] = (b[i] - s) / row[0];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Dense Gaussian elimination with partial pivoting, written separately: the reference.
+    fn dense_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for c in 0..n {
+            let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
+            a.swap(c, piv);
+            b.swap(c, piv);
+            for r in c + 1..n {
+                let f = a[r][c] / a[c][c];
+                for k in c..n {
+                    a[r][k] -= f * a[c][k];
+                }
+                b[r] -= f * b[c];
+            }
+        }
+        let mut x = vec![0.0; n];
+        for r in (0..n).rev() {
+            let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
+            x[r] = (b[r] - s) / a[r][r];
+        }
+        x
+    }
+
+    proptest! {
+        /// Random band matrices with a weak diagonal (so rows are interchanged) solve like the
+        /// dense reference, and the solution satisfies A x = b.
+        #[test]
+        fn band_lu_matches_dense_solve(
+            n in 1usize..30,
+            kl in 0usize..6,
+            ku in 0usize..7,
+            vals in prop::collection::vec(-1.0f64..1.0, 30 * 14),
+            rhs in prop::collection::vec(-1.0f64..1.0, 30),
+        ) {
+            let mut a = BandLu::zeros(n, kl, ku);
+            let mut dense = vec![vec![0.0; n]; n];
+            for i in 0..n {
+                for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                    let mut v = vals[i * 14 + (j + kl - i)];
+                    if i == j {
+                        v *= 0.1;
+                    }
+                    a.add(i, j, v);
+                    dense[i][j] = v;
+                }
+            }
+            let b = rhs[..n].to_vec();
+            let reference = dense_solve(dense.clone(), b.clone());
+            // Only well-conditioned draws say something about the banded code.
+            let residual = (0..n)
+                .map(|i| ((0..n).map(|j| dense[i][j] * reference[j]).sum::<f64>() - b[i]).abs())
+                .fold(0.0, f64::max);
+            let size = reference.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            prop_assume!(residual < 1e-10 && size < 1e6);
+            let mut x = b;
+            a.factor(1e-14).unwrap();
+            a.solve_factored(&mut x);
+            for i in 0..n {
+                prop_assert!(
+                    (x[i] - reference[i]).abs() <= 1e-9 * (1.0 + size),
+                    "{} vs {}", x[i], reference[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_zero_pivot_column_is_singular() {
+        let mut a = BandLu::zeros(3, 1, 1);
+        a.add(0, 0, 1.0);
+        a.add(0, 1, 1.0);
+        a.add(1, 0, 1.0);
+        a.add(1, 1, 1.0);
+        a.add(2, 2, 1.0);
+        assert_eq!(a.factor(1e-14).unwrap_err().row, 1);
+    }
+
+    #[test]
+    fn a_permutation_needs_its_interchanges() {
+        // [[0, 1], [1, 0]] x = [2, 3] ⇒ x = [3, 2]: no pivot without an interchange.
+        let mut a = BandLu::zeros(2, 1, 1);
+        a.add(0, 1, 1.0);
+        a.add(1, 0, 1.0);
+        a.factor(1e-14).unwrap();
+        let mut b = [2.0, 3.0];
+        a.solve_factored(&mut b);
+        assert_eq!(b, [3.0, 2.0]);
+    }
+}
