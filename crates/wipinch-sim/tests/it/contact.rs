@@ -6,10 +6,23 @@ use wipinch_mech::Catalogue;
 use wipinch_mech::units::{Cm, Mm, Mu};
 use wipinch_sim::{ContactResidual, ContactState, RunFile, Scenario, SimParams, run};
 
+/// Coulomb's law holds where the excess is at most this fraction of the interface's capacity
+/// μ_s N plus [`ABS_N`]; a surface pushes only where its normal force is at least −[`ABS_N`]
+/// (the contact issue's tolerances: the solver's force tolerance is 1e-9 N).
+const REL: f64 = 1e-6;
+const ABS_N: f64 = 1e-9;
+
+/// One step recomputed: its residual, and the largest amount by which an interface breaks
+/// the tolerances \[N\] (≤ 0 when all hold).
+struct Recomputed {
+    residual: ContactResidual,
+    beyond_tolerance_n: f64,
+}
+
 /// Recomputes every step's residual from the records: an interface sticks where the node's
 /// state names it, or the other surface when both move together (the pad did not move
 /// sideways over the step); every other interface in contact slides.
-fn recompute(run: &RunFile) -> Vec<ContactResidual> {
+fn recompute(run: &RunFile) -> Vec<Recomputed> {
     let sc = &run.scenario;
     let (mu2_s, mu2_k) = (sc.fabric.mu2_floor.0, sc.mu2_kinetic().0);
     let (mu1_s, mu1_k) = (sc.fabric.mu1_pad.0, sc.mu1_kinetic().0);
@@ -19,6 +32,7 @@ fn recompute(run: &RunFile) -> Vec<ContactResidual> {
     for (i, s) in steps.iter().enumerate() {
         let moved = |p: usize| i > 0 && steps[i - 1].pads[p].center_m[0] != s.pads[p].center_m[0];
         let mut r = ContactResidual::default();
+        let mut beyond = f64::NEG_INFINITY;
         for (k, state) in s.contacts.iter().enumerate() {
             let x = s.nodes_m[k][0];
             let pad =
@@ -42,18 +56,20 @@ fn recompute(run: &RunFile) -> Vec<ContactResidual> {
                     continue;
                 }
                 r.pull_n = r.pull_n.max(-n);
+                beyond = beyond.max(-n - ABS_N);
                 let n = n.max(0.0);
                 let mut excess = (t.abs() - mu_s * n).max(0.0);
                 if !sticks {
                     excess = excess.max((t.abs() - mu_k * n).abs());
                 }
                 r.coulomb_n = r.coulomb_n.max(excess);
+                beyond = beyond.max(excess - REL * mu_s * n - ABS_N);
                 if n > 0.0 {
                     r.coulomb_rel = r.coulomb_rel.max(excess / (mu_s * n));
                 }
             }
         }
-        out.push(r);
+        out.push(Recomputed { residual: r, beyond_tolerance_n: beyond });
     }
     out
 }
@@ -86,7 +102,7 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
         let r = run(&sc, &params).unwrap();
         let recomputed = recompute(&r);
         let mut largest = ContactResidual::default();
-        for (s, want) in r.steps().zip(&recomputed) {
+        for (s, Recomputed { residual: want, .. }) in r.steps().zip(&recomputed) {
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-18;
             let got = s.residual;
             assert!(
@@ -100,5 +116,55 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
             largest = largest.max(got);
         }
         assert_eq!(r.outcome.max_contact_residual, largest);
+    }
+}
+
+/// The contact issue's grid: the handkerchief at 10/15/20 cm × travel 3/2/1 cm × μ2
+/// 0.5/1.07/1.6, and the other catalogue fabrics at 15 cm, travel 2 cm; plus the extreme cases
+/// that broke it (a short travel on a long strip, a stiff and a limp fabric).
+fn grid() -> Vec<Scenario> {
+    let mut cases = Vec::new();
+    for strip in [10.0, 15.0, 20.0] {
+        for travel in [3.0, 2.0, 1.0] {
+            for mu2 in [0.5, 1.07, 1.6] {
+                cases.push(scenario("handkerchief", strip, travel, Some(mu2)));
+            }
+        }
+    }
+    for fabric in ["cotton-a", "cotton-b", "polyester", "kes-cotton"] {
+        cases.push(scenario(fabric, 15.0, 2.0, None));
+    }
+    cases.push(scenario("handkerchief", 20.0, 2.0, None));
+    for factor in [100.0, 0.01] {
+        let mut sc = scenario("handkerchief", 15.0, 2.0, None);
+        sc.fabric.fabric.bending_rigidity.0 *= factor;
+        cases.push(sc);
+    }
+    cases
+}
+
+/// In every accepted step of every trial of the grid, recomputed from the run file alone:
+/// stuck interfaces hold within μ_s N, sliding ones carry μ_k N, and neither the floor nor a
+/// pad pulls (tolerances [`REL`], [`ABS_N`]).
+#[test]
+fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
+    let params = SimParams { frame_interval_s: None, ..SimParams::default() };
+    for sc in grid() {
+        let r = run(&sc, &params).unwrap();
+        for (s, got) in r.steps().zip(recompute(&r)) {
+            assert!(
+                got.beyond_tolerance_n <= 0.0,
+                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s an interface is {:e} N \
+                 beyond the tolerance ({:?})",
+                sc.fabric.fabric.name,
+                sc.strip.length.0,
+                sc.fingers.travel.0,
+                sc.fabric.mu2_floor.0,
+                sc.fabric.fabric.bending_rigidity.0,
+                s.t_s,
+                got.beyond_tolerance_n,
+                got.residual
+            );
+        }
     }
 }
