@@ -58,7 +58,7 @@ fn main() {
     for fabric in ["cotton-a", "cotton-b", "polyester", "kes-cotton"] {
         cases.push(scenario(fabric, 15.0, 2.0, None, seg_mm));
     }
-    let (mut bad_cases, mut bad_steps, mut steps) = (0, 0, 0);
+    let (mut bad_cases, mut bad_steps, mut steps, mut deep) = (0, 0, 0, 0);
     for sc in &cases {
         let r = run(sc, &params).expect("trial runs");
         // A step breaks the conditions when its Coulomb residual exceeds REL of the capacity
@@ -72,12 +72,14 @@ fn main() {
             .count();
         steps += r.outcome.steps;
         bad_steps += bad;
-        if bad > 0 || r.outcome.min_gap_m < -ABS_N {
+        // Penetration into the pads (no side faces yet) is counted apart.
+        deep += r.steps().filter(|s| s.residual.penetration_m > ABS_N).count();
+        if bad > 0 {
             bad_cases += 1;
             let m = r.outcome.max_contact_residual;
             println!(
                 "{} {} cm, travel {} cm, μ2 {}: {bad} of {} steps break a condition; worst \
-                 Coulomb {:.2e} N ({:.2e} of μ·N), pull {:.2e} N, min gap {:.2e} m",
+                 Coulomb {:.2e} N ({:.2e} of μ·N), pull {:.2e} N, penetration {:.2e} m",
                 sc.fabric.fabric.name,
                 sc.strip.length.0,
                 sc.fingers.travel.0,
@@ -86,13 +88,14 @@ fn main() {
                 m.coulomb_n,
                 m.coulomb_rel,
                 m.pull_n,
-                r.outcome.min_gap_m
+                m.penetration_m
             );
         }
     }
     println!(
         "{bad_cases} of {} trials, {bad_steps} of {steps} accepted steps break Coulomb's law or let a \
-         surface pull (tolerance {REL:e} relative + {ABS_N:e} N; {seg_mm} mm segments)",
+         surface pull (tolerance {REL:e} relative + {ABS_N:e} N; {seg_mm} mm segments); \
+         {deep} steps end with a node deeper than {ABS_N:e} m in the floor or a pad",
         cases.len()
     );
 }

@@ -202,6 +202,12 @@ pub struct ContactResidual {
     pub coulomb_rel: f64,
     /// The largest pulling normal force of the floor or a pad, `max(0, −N)` \[N\].
     pub pull_n: f64,
+    /// The deepest a node's centreline reaches into the floor or a pad \[m\], ≥ 0, with the
+    /// strip's half-thickness as its contact radius: below `z = t/2`, or inside a pad, taken
+    /// as the region above its bottom face and within its length (the finger above the pad
+    /// is solid too) grown by `t/2` — the depth is the distance to the nearest of its faces.
+    #[serde(default)]
+    pub penetration_m: f64,
 }
 
 impl ContactResidual {
@@ -211,6 +217,7 @@ impl ContactResidual {
             coulomb_n: self.coulomb_n.max(o.coulomb_n),
             coulomb_rel: self.coulomb_rel.max(o.coulomb_rel),
             pull_n: self.pull_n.max(o.pull_n),
+            penetration_m: self.penetration_m.max(o.penetration_m),
         }
     }
 }
@@ -608,6 +615,7 @@ impl World {
                 self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
                 self.pad_forces = self.sum_pad_forces(&contacts);
                 self.residual = self.residual_of(&contacts, &start);
+                self.residual.penetration_m = self.penetration_m(&q, next);
                 break;
             }
         }
@@ -1170,6 +1178,26 @@ impl World {
             }
         }
         r
+    }
+
+    /// The deepest penetration of a node at `q` into the floor or a pad at `poses` \[m\] (see
+    /// [`ContactResidual::penetration_m`]).
+    fn penetration_m(&self, q: &[f64], poses: &[PadPose]) -> f64 {
+        let half = 0.5 * self.thickness_m;
+        let mut depth = 0.0_f64;
+        for node in q.chunks_exact(2) {
+            if self.floor.is_some() {
+                depth = depth.max(half - node[1]);
+            }
+            for (pad, pose) in self.pads.iter().zip(poses) {
+                let face =
+                    if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
+                let inside_by = (node[1] - (face - half))
+                    .min(0.5 * pad.length_m + half - (node[0] - pose.center_x_m).abs());
+                depth = depth.max(inside_by);
+            }
+        }
+        depth
     }
 
     /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal

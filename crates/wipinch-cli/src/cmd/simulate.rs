@@ -140,8 +140,8 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let r = o.max_contact_residual;
     writeln!(
         out,
-        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N",
-        r.coulomb_n, r.coulomb_rel, r.pull_n
+        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m",
+        r.coulomb_n, r.coulomb_rel, r.pull_n, r.penetration_m
     )?;
     if let (Some(path), Some(frames)) = (&args.out, frames) {
         writeln!(

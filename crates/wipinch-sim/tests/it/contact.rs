@@ -4,7 +4,7 @@
 
 use wipinch_mech::Catalogue;
 use wipinch_mech::units::{Cm, Mm, Mu};
-use wipinch_sim::{ContactResidual, ContactState, RunFile, Scenario, SimParams, run};
+use wipinch_sim::{ContactResidual, ContactState, PadControl, RunFile, Scenario, SimParams, run};
 
 /// Coulomb's law holds where the excess is at most this fraction of the interface's capacity
 /// μ_s N plus [`ABS_N`]; a surface pushes only where its normal force is at least −[`ABS_N`]
@@ -27,6 +27,7 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
     let (mu2_s, mu2_k) = (sc.fabric.mu2_floor.0, sc.mu2_kinetic().0);
     let (mu1_s, mu1_k) = (sc.fabric.mu1_pad.0, sc.mu1_kinetic().0);
     let half_pad = 0.5 * sc.fingers.pad_length.m();
+    let half_t = 0.5 * sc.thickness().m();
     let steps: Vec<_> = run.steps().collect();
     let mut out = Vec::new();
     for (i, s) in steps.iter().enumerate() {
@@ -69,6 +70,20 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
                 }
             }
         }
+        // Penetration: below the floor's t/2, or into a pad (above its face, within its length,
+        // both grown by t/2), as deep as the nearest face.
+        for node in &s.nodes_m {
+            r.penetration_m = r.penetration_m.max(half_t - node[1]);
+            for pad in &s.pads {
+                let face = match pad.control {
+                    PadControl::Force { .. } => 2.0 * half_t,
+                    PadControl::Position => pad.center_m[1],
+                };
+                let depth = (node[1] - (face - half_t))
+                    .min(half_pad + half_t - (node[0] - pad.center_m[0]).abs());
+                r.penetration_m = r.penetration_m.max(depth);
+            }
+        }
         out.push(Recomputed { residual: r, beyond_tolerance_n: beyond });
     }
     out
@@ -108,7 +123,8 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
             assert!(
                 close(got.coulomb_n, want.coulomb_n)
                     && close(got.coulomb_rel, want.coulomb_rel)
-                    && close(got.pull_n, want.pull_n),
+                    && close(got.pull_n, want.pull_n)
+                    && close(got.penetration_m, want.penetration_m),
                 "{} at t = {} s: reported {got:?}, recomputed {want:?}",
                 sc.fabric.fabric.name,
                 s.t_s
