@@ -408,7 +408,7 @@ impl Problem {
                 if residual <= settings.force_tol_n {
                     return self.converged(rod, q, it);
                 }
-                self.factor_with_shift()?;
+                self.factor_with_shift(false)?;
                 self.rhs.clear();
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
                 self.sys.solve_factored(&mut self.rhs);
@@ -650,25 +650,39 @@ impl Problem {
         (merit, largest)
     }
 
-    /// The Jacobian of [`Problem::following_residual`] on the free degrees of freedom, with
-    /// `shift` on its diagonal, into `jac`. Row `x_k` adds `c` times row `z_k` of the Hessian,
-    /// whose band reaches one column further right: 5 columns below and 6 above the diagonal.
-    fn assemble_following_jacobian(&mut self, shift: f64) {
+    /// The Jacobian of [`Problem::following_residual`] on the free degrees of freedom into
+    /// `jac`, from the reduced Hessian in `sys` (before it is factorised): row `x_k` adds `c`
+    /// times row `z_k` of the Hessian, whose band reaches one column further right, so `jac` has
+    /// 5 columns below and 6 above the diagonal.
+    fn assemble_following_jacobian(&mut self) {
         let (p, m) = (BANDWIDTH, self.free.len());
         self.jac.reset(m, p, p + 1);
+        // Row a of jac holds column b at offset b + p − a.
+        for a in 0..m {
+            let lower = self.sys.band_row(a);
+            for (o, &v) in lower.iter().enumerate() {
+                if v == 0.0 || a + o < p {
+                    continue;
+                }
+                let b = a + o - p;
+                self.jac.row_mut(a)[o] += v;
+                if b != a {
+                    // Entry (b, a) of the upper triangle: offset a + p − b of row b.
+                    self.jac.row_mut(b)[a + p - b] += v;
+                }
+            }
+        }
         for (a, &i) in self.free.iter().enumerate() {
             let c = if i % 2 == 0 { self.following[i / 2] } else { 0.0 };
+            if c == 0.0 {
+                continue;
+            }
+            let z = i + 1;
             for b in a.saturating_sub(p)..(a + p + 2).min(m) {
                 let j = self.free[b];
-                let mut v = if i.abs_diff(j) <= p { self.hess.get(i, j) } else { 0.0 };
-                if c != 0.0 && (i + 1).abs_diff(j) <= p {
-                    v += c * self.hess.get(i + 1, j);
-                }
-                if a == b {
-                    v += shift;
-                }
-                if v != 0.0 {
-                    self.jac.add(a, b, v);
+                if z.abs_diff(j) <= p {
+                    let v = c * self.hess.get(z, j);
+                    self.jac.row_mut(a)[b + p - a] += v;
                 }
             }
         }
@@ -722,8 +736,14 @@ impl Problem {
                 }
                 self.slope_grad.clear();
                 self.slope_grad.extend(self.rhs.iter().map(|r| -r));
-                let shift = self.factor_with_shift()?;
-                self.assemble_following_jacobian(shift);
+                self.sys.set_principal_submatrix(&self.hess, &self.free);
+                self.assemble_following_jacobian();
+                let shift = self.factor_with_shift(true)?;
+                if shift > 0.0 {
+                    for a in 0..self.free.len() {
+                        self.jac.row_mut(a)[BANDWIDTH] += shift;
+                    }
+                }
                 self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve_factored(&mut self.rhs);
                 self.dir.fill(0.0);
@@ -858,9 +878,12 @@ impl Problem {
 
     /// Factorises the Hessian of the free degrees of freedom into `sys`; if it is not positive
     /// definite, adds a growing diagonal shift (Levenberg–Marquardt) until it is.
-    /// Returns the shift added (0 when none was needed).
-    fn factor_with_shift(&mut self) -> Result<f64, NewtonFailure> {
-        self.sys.set_principal_submatrix(&self.hess, &self.free);
+    /// Returns the shift added (0 when none was needed). With `assembled`, `sys` already holds
+    /// the reduced Hessian.
+    fn factor_with_shift(&mut self, assembled: bool) -> Result<f64, NewtonFailure> {
+        if !assembled {
+            self.sys.set_principal_submatrix(&self.hess, &self.free);
+        }
         if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
             return Ok(0.0);
         }

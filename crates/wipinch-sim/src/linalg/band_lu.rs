@@ -76,6 +76,14 @@ impl BandLu {
         self.data[k] += v;
     }
 
+    /// The stored row `i`: offset `a` holds column `i − kl + a`, for `a` up to
+    /// `2 kl + ku` (the first `kl + ku + 1` are the band before factorisation; the others
+    /// must stay zero). Entries before column 0 or past column `n − 1` must stay zero.
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        let w = self.width();
+        &mut self.data[i * w..(i + 1) * w]
+    }
+
     /// Factorises in place into `P L U`. Fails at the first pivot whose magnitude is at most
     /// `rel_tol ×` the largest entry of the matrix.
     pub fn factor(&mut self, rel_tol: f64) -> Result<(), Singular> {
@@ -106,6 +114,10 @@ impl BandLu {
             }
             let (top, below) = data.split_at_mut((i + 1) * w);
             let pivot_row = &top[i * w + kl..i * w + kl + cols];
+            if (kl, ku) == (ROD_KL, ROD_KU) && cols == ROD_KL + ROD_KU + 1 && last_row == i + kl {
+                eliminate_fixed::<ROD_KL, { ROD_KL + ROD_KU + 1 }>(pivot_row, below, w);
+                continue;
+            }
             let inv = 1.0 / pivot_row[0];
             for (rr, row) in (i + 1..=last_row).zip(below.chunks_exact_mut(w)) {
                 let off = i + kl - rr;
@@ -137,6 +149,34 @@ impl BandLu {
             let row = &self.data[i * w + kl..i * w + kl + cols];
             let s: f64 = row[1..].iter().zip(&b[i + 1..i + cols]).map(|(a, x)| a * x).sum();
             b[i] = (b[i] - s) / row[0];
+        }
+    }
+}
+
+/// The band of the friction Jacobian of the step solver: the rod's half-bandwidth below, one
+/// more above.
+const ROD_KL: usize = crate::rod::BANDWIDTH;
+const ROD_KU: usize = crate::rod::BANDWIDTH + 1;
+
+/// One elimination step of [`BandLu::factor`] for a band known at compile time, away from the
+/// matrix's last rows: the `KL` rows below the pivot row (`below`, rows of width `w`) lose their
+/// entry in the pivot column against the pivot row's `C = KL + KU + 1` entries from the
+/// diagonal on.
+fn eliminate_fixed<const KL: usize, const C: usize>(
+    pivot_row: &[f64],
+    below: &mut [f64],
+    w: usize,
+) {
+    let pivot: &[f64; C] = pivot_row.try_into().expect("C entries");
+    let inv = 1.0 / pivot[0];
+    for (r, row) in below.chunks_exact_mut(w).take(KL).enumerate() {
+        // Row i + 1 + r holds the pivot column at offset KL − 1 − r.
+        let off = KL - 1 - r;
+        let seg: &mut [f64; C] = (&mut row[off..off + C]).try_into().expect("C entries");
+        let l = seg[0] * inv;
+        seg[0] = l;
+        for t in 1..C {
+            seg[t] -= l * pivot[t];
         }
     }
 }

@@ -46,6 +46,13 @@ impl Banded {
         &mut self.data[rows.start * w..rows.end * w]
     }
 
+    /// The stored lower band of row `i`: `p + 1` entries, offset `a` holding column
+    /// `i − p + a` (entries before column 0 are zero).
+    pub fn band_row(&self, i: usize) -> &[f64] {
+        let w = self.p + 1;
+        &self.data[i * w..(i + 1) * w]
+    }
+
     fn idx(&self, i: usize, j: usize) -> usize {
         debug_assert!(j <= i && i - j <= self.p && i < self.n);
         i * (self.p + 1) + (j + self.p - i)
