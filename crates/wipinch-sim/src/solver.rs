@@ -11,6 +11,13 @@
 //! `Φ(q) = Σ m_k |q_k − q̃_k|² / (2h²) + E_elastic(q) + Σ m_k g z_k − f_ext · q`,
 //! whose minimiser is the implicit-Euler step `M (q − q̃)/h² = f(q)` with `q̃ = q_n + h v_n`;
 //! without inertia it is the static equilibrium.
+//!
+//! A sliding friction force that follows the normal force of the solution
+//! ([`Problem::set_normal_following`]) has no potential: with one, the solve is Newton's method
+//! on the residual with its exact non-symmetric Jacobian (banded LU with partial pivoting),
+//! the same bounds and length correction, and a line search on Φ plus the friction's work at
+//! the iteration's normal forces (falling back on `½ |residual|²` where that merit does not
+//! descend).
 
 use crate::linalg::{BandLu, Banded};
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
