@@ -429,21 +429,7 @@ impl Problem {
                 {
                     return self.converged(rod, q, it);
                 }
-                let mut at_bound = false;
-                for k in nodes.clone() {
-                    if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
-                        continue;
-                    }
-                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
-                    if dz < 0.0 && z <= self.lower_m[k] {
-                        self.active[k] = ZBound::Lower;
-                        at_bound = true;
-                    } else if dz > 0.0 && z >= self.upper_m[k] {
-                        self.active[k] = ZBound::Upper;
-                        at_bound = true;
-                    }
-                }
-                if !at_bound {
+                if !self.activate_blocking_bounds(q, nodes.clone()) {
                     break;
                 }
                 self.collect_free(n);
@@ -506,20 +492,31 @@ impl Problem {
             }
             q[span.clone()].copy_from_slice(&self.trial[span]);
             // Activate the bounds the step was clipped at (outside the range nothing moved).
-            for k in nodes {
-                if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
-                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
-                    if dz < 0.0 && z == self.lower_m[k] {
-                        self.active[k] = ZBound::Lower;
-                        free_stale = true;
-                    } else if dz > 0.0 && z == self.upper_m[k] {
-                        self.active[k] = ZBound::Upper;
-                        free_stale = true;
-                    }
-                }
-            }
+            free_stale |= self.activate_blocking_bounds(q, nodes);
         }
         Err(NewtonFailure::NotConverged { residual_n: residual })
+    }
+
+    /// Activates the bound of every free `z` in `nodes` that sits on it (`q` is feasible, so
+    /// "at or beyond" is "on") while the direction pushes into it: before a line search, the
+    /// bounds that block the direction; after one, those the accepted step was clipped at.
+    /// Whether any was activated.
+    fn activate_blocking_bounds(&mut self, q: &[f64], nodes: Range<usize>) -> bool {
+        let mut any = false;
+        for k in nodes {
+            if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
+                continue;
+            }
+            let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
+            if dz < 0.0 && z <= self.lower_m[k] {
+                self.active[k] = ZBound::Lower;
+                any = true;
+            } else if dz > 0.0 && z >= self.upper_m[k] {
+                self.active[k] = ZBound::Upper;
+                any = true;
+            }
+        }
+        any
     }
 
     /// Clips the free `z` of the trial point to the bounds; whether any was clipped.
@@ -763,21 +760,7 @@ impl Problem {
                     return Ok(it);
                 }
                 // Bounds the direction pushes into are activated and the direction solved again.
-                let mut at_bound = false;
-                for k in 0..nn {
-                    if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
-                        continue;
-                    }
-                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
-                    if dz < 0.0 && z <= self.lower_m[k] {
-                        self.active[k] = ZBound::Lower;
-                        at_bound = true;
-                    } else if dz > 0.0 && z >= self.upper_m[k] {
-                        self.active[k] = ZBound::Upper;
-                        at_bound = true;
-                    }
-                }
-                if !at_bound {
+                if !self.activate_blocking_bounds(q, 0..nn) {
                     break;
                 }
                 self.collect_free(n);
@@ -847,20 +830,7 @@ impl Problem {
                 return Err(NewtonFailure::NotConverged { residual_n: residual });
             }
             q.copy_from_slice(&self.trial);
-            let mut clipped = false;
-            for k in 0..nn {
-                if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
-                    let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
-                    if dz < 0.0 && z == self.lower_m[k] {
-                        self.active[k] = ZBound::Lower;
-                        clipped = true;
-                    } else if dz > 0.0 && z == self.upper_m[k] {
-                        self.active[k] = ZBound::Upper;
-                        clipped = true;
-                    }
-                }
-            }
-            if clipped {
+            if self.activate_blocking_bounds(q, 0..nn) {
                 self.collect_free(n);
             }
         }

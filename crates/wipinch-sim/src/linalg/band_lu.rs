@@ -184,30 +184,8 @@ fn eliminate_fixed<const KL: usize, const C: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::linalg::dense_solve;
     use proptest::prelude::*;
-
-    /// Dense Gaussian elimination with partial pivoting, written separately: the reference.
-    fn dense_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
-        let n = b.len();
-        for c in 0..n {
-            let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
-            a.swap(c, piv);
-            b.swap(c, piv);
-            for r in c + 1..n {
-                let f = a[r][c] / a[c][c];
-                for k in c..n {
-                    a[r][k] -= f * a[c][k];
-                }
-                b[r] -= f * b[c];
-            }
-        }
-        let mut x = vec![0.0; n];
-        for r in (0..n).rev() {
-            let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
-            x[r] = (b[r] - s) / a[r][r];
-        }
-        x
-    }
 
     proptest! {
         /// Random band matrices with a weak diagonal (so rows are interchanged) solve like the
