@@ -106,6 +106,11 @@ pub struct StepState {
     /// Per node, the pad's force on it `[normal (−z, pressing), tangential (+x)]` \[N\] (zero
     /// where no pad touches it).
     pub pad_forces_n: Vec<[f64; 2]>,
+    /// Per node, the force of a pad's side or top face on it `[along +x, along +z]` \[N\]
+    /// (zero where no such face touches it; absent in files written before those faces
+    /// existed).
+    #[serde(default)]
+    pub face_forces_n: Vec<[f64; 2]>,
     /// How far these forces are from Coulomb's law and the normal contact conditions.
     pub residual: ContactResidual,
 }

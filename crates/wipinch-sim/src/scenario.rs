@@ -27,6 +27,7 @@
 //! pinch_length_cm = 6.0            # L, initial distance of the pad centres
 //! travel_cm = 3.0                  # L − l, how far finger i moves toward finger j
 //! pad_length_mm = 10.0             # flat pad face length
+//! pad_height_mm = 10.0             # rigid fingertip above the face; 0: the face only
 //! mass_g = 50.0                    # m1, each finger
 //! control = "force"                # "force" (press with m1·g + F) or "position" (touch only)
 //! press_force_gf = 0.0             # F_N, extra pressing force of the moving finger i, ≥ 0
@@ -42,7 +43,7 @@
 //! press_hold_s = 0.2               # pressing before the wipe starts, ≥ 0
 //! wipe_speed_cm_s = 1.0            # speed of finger i
 //! release_speed_cm_s = 1.0         # lift speed of both pads
-//! lift_height_cm = 1.0             # how high the pads lift
+//! lift_height_cm = 1.0             # how high the pads lift before the hand moves away
 //! settle_s = 1.0                   # time after the lift, ≥ 0
 //!
 //! [criteria]
@@ -120,6 +121,13 @@ pub struct FingerSpec {
     /// Length of each flat pad face. Default 10 mm, a small silicone pad.
     #[serde(rename = "pad_length_mm")]
     pub pad_length: Mm,
+    /// Height of the rigid fingertip that carries the pad, from its face up: the strip touches
+    /// its bottom face (the pad, with friction), its side faces and its top (frictionless).
+    /// Default 10 mm, a fingertip as tall as its pad is long; the rest of the finger and the
+    /// hand are out of the strip's reach (the paper gives no finger geometry). 0: the pad face
+    /// only — a fingertip narrower than the strip, which the strip passes beside.
+    #[serde(rename = "pad_height_mm")]
+    pub pad_height: Mm,
     /// m1, mass of each finger. Default 50 g, a light gripper finger (the paper gives none).
     #[serde(rename = "mass_g")]
     pub mass: Grams,
@@ -139,6 +147,7 @@ impl Default for FingerSpec {
             pinch_length: Cm(6.0),
             travel: Cm(3.0),
             pad_length: Mm(10.0),
+            pad_height: Mm(10.0),
             mass: Grams(50.0),
             control: Control::Force,
             press_force: Gf(0.0),
@@ -180,7 +189,9 @@ pub struct MotionSpec {
     /// Lift speed of both pads. Default 1 cm/s (paper).
     #[serde(rename = "release_speed_cm_s")]
     pub release_speed: CmPerS,
-    /// Lift height. Default 1 cm: well clear of the cloth.
+    /// How high the pads lift (the paper's step (e), moving the hand up); then the hand moves
+    /// away and the settle stage has no pads (a pad still touching the strip at the end of
+    /// the lift lets go of it at once). Default 1 cm: well clear of the cloth.
     #[serde(rename = "lift_height_cm")]
     pub lift_height: Cm,
     /// Time after the lift before judging. Default 1 s.
@@ -381,6 +392,9 @@ impl Scenario {
         check("strip.thickness_mm", thickness.0, thickness.0 <= 10.0, "≤ 10 mm")?;
         positive("fingers.pinch_length_cm", fi.pinch_length.0)?;
         positive("fingers.pad_length_mm", fi.pad_length.0)?;
+        let h = fi.pad_height.0;
+        let allowed = h == 0.0 || (0.1..=1000.0).contains(&h);
+        check("fingers.pad_height_mm", h, allowed, "0 (pad face only) or 0.1 mm to 1000 mm")?;
         positive("fingers.mass_g", fi.mass.0)?;
         non_negative("fingers.press_force_gf", fi.press_force.0)?;
         non_negative("fingers.hold_force_gf", fi.hold_force.0)?;

@@ -48,15 +48,15 @@ const FIRST_SHIFT: f64 = 1e-10;
 /// The shift grows tenfold up to this many times (to 1e20 of the first: always positive).
 const MAX_SHIFTS: usize = 30;
 
-/// Which vertical bound of a node is active (its `z` is fixed at that bound).
+/// Which bound of a degree of freedom is active (it is fixed at that bound).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(crate) enum ZBound {
+pub(crate) enum Bound {
     /// No bound active.
     #[default]
     Free,
-    /// At the floor (lower bound).
+    /// At the lower bound (for `z`: the floor; for `x`: a pad's side face to the left).
     Lower,
-    /// At a pad face (upper bound).
+    /// At the upper bound (for `z`: a pad's bottom face; for `x`: a side face to the right).
     Upper,
 }
 
@@ -86,11 +86,11 @@ pub(crate) struct Problem {
     ext_n: Vec<f64>,
     /// Degrees of freedom held at their current value.
     fixed: Vec<bool>,
-    /// Per node: lower and upper bound on `z` \[m\] (±∞ when absent).
+    /// Per degree of freedom: lower and upper bound \[m\] (±∞ when absent).
     lower_m: Vec<f64>,
     upper_m: Vec<f64>,
-    /// Per node: which bound is active.
-    active: Vec<ZBound>,
+    /// Per degree of freedom: which bound is active.
+    active: Vec<Bound>,
     /// Per node: smoothed friction terms `(anchor x \[m\], weight μλ \[N\])`, each adding
     /// `μλ · huber(x − anchor)` with corner width [`FRICTION_SMOOTHING_M`]; empty for an exact
     /// pass.
@@ -132,9 +132,9 @@ impl Problem {
             gravity_m_s2: 0.0,
             ext_n: vec![0.0; n],
             fixed: vec![false; n],
-            lower_m: vec![f64::NEG_INFINITY; nodes],
-            upper_m: vec![f64::INFINITY; nodes],
-            active: vec![ZBound::Free; nodes],
+            lower_m: vec![f64::NEG_INFINITY; n],
+            upper_m: vec![f64::INFINITY; n],
+            active: vec![Bound::Free; n],
             smoothed: vec![Vec::new(); nodes],
             smoothing: false,
             following: vec![0.0; nodes],
@@ -201,29 +201,30 @@ impl Problem {
         self.following[k]
     }
 
-    /// The bounds `lower_m ≤ z ≤ upper_m` of node `k` \[m\] (±∞ for none).
-    pub(crate) fn set_bounds(&mut self, k: usize, lower_m: f64, upper_m: f64) {
-        self.lower_m[k] = lower_m;
-        self.upper_m[k] = upper_m;
+    /// The bounds `lower_m ≤ q[dof] ≤ upper_m` \[m\] (±∞ for none).
+    pub(crate) fn set_bounds(&mut self, dof: usize, lower_m: f64, upper_m: f64) {
+        self.lower_m[dof] = lower_m;
+        self.upper_m[dof] = upper_m;
     }
 
-    /// The lower bound on `z` of node `k` \[m\].
-    pub(crate) fn lower_m(&self, k: usize) -> f64 {
-        self.lower_m[k]
+    /// The lower bound of degree of freedom `dof` \[m\].
+    pub(crate) fn lower_m(&self, dof: usize) -> f64 {
+        self.lower_m[dof]
     }
 
-    /// The upper bound on `z` of node `k` \[m\].
-    pub(crate) fn upper_m(&self, k: usize) -> f64 {
-        self.upper_m[k]
+    /// The upper bound of degree of freedom `dof` \[m\].
+    pub(crate) fn upper_m(&self, dof: usize) -> f64 {
+        self.upper_m[dof]
     }
 
-    /// Which bound of node `k` is active at the start of the solve.
-    pub(crate) fn set_active(&mut self, k: usize, bound: ZBound) {
-        self.active[k] = bound;
+    /// Which bound of degree of freedom `dof` is active at the start of the solve.
+    pub(crate) fn set_active(&mut self, dof: usize, bound: Bound) {
+        self.active[dof] = bound;
     }
 
-    /// Which bound of each node is active (after a solve: the bounds it ended on).
-    pub(crate) fn active(&self) -> &[ZBound] {
+    /// Which bound of each degree of freedom is active (after a solve: the bounds it ended
+    /// on).
+    pub(crate) fn active(&self) -> &[Bound] {
         &self.active
     }
 
@@ -368,7 +369,9 @@ impl Problem {
     ) -> Result<usize, NewtonFailure> {
         let (n, nn) = (q.len(), rod.nodes());
         self.smoothing = self.smoothed.iter().any(|terms| !terms.is_empty());
-        if (0..nn).any(|k| self.following[k] != 0.0 && !self.fixed[2 * k]) {
+        if (0..nn).any(|k| {
+            self.following[k] != 0.0 && !self.fixed[2 * k] && self.active[2 * k] == Bound::Free
+        }) {
             return self.solve_following(rod, q, settings);
         }
         let mut residual = f64::INFINITY;
@@ -497,36 +500,37 @@ impl Problem {
         Err(NewtonFailure::NotConverged { residual_n: residual })
     }
 
-    /// Activates the bound of every free `z` in `nodes` that sits on it (`q` is feasible, so
-    /// "at or beyond" is "on") while the direction pushes into it: before a line search, the
-    /// bounds that block the direction; after one, those the accepted step was clipped at.
-    /// Whether any was activated.
+    /// Activates the bound of every free degree of freedom of `nodes` that sits on it (`q` is
+    /// feasible, so "at or beyond" is "on") while the direction pushes into it: before a line
+    /// search, the bounds that block the direction; after one, those the accepted step was
+    /// clipped at. Whether any was activated.
     fn activate_blocking_bounds(&mut self, q: &[f64], nodes: Range<usize>) -> bool {
         let mut any = false;
-        for k in nodes {
-            if self.active[k] != ZBound::Free || self.fixed[2 * k + 1] {
+        for i in 2 * nodes.start..2 * nodes.end {
+            if self.active[i] != Bound::Free || self.fixed[i] {
                 continue;
             }
-            let (z, dz) = (q[2 * k + 1], self.dir[2 * k + 1]);
-            if dz < 0.0 && z <= self.lower_m[k] {
-                self.active[k] = ZBound::Lower;
+            let (v, d) = (q[i], self.dir[i]);
+            if d < 0.0 && v <= self.lower_m[i] {
+                self.active[i] = Bound::Lower;
                 any = true;
-            } else if dz > 0.0 && z >= self.upper_m[k] {
-                self.active[k] = ZBound::Upper;
+            } else if d > 0.0 && v >= self.upper_m[i] {
+                self.active[i] = Bound::Upper;
                 any = true;
             }
         }
         any
     }
 
-    /// Clips the free `z` of the trial point to the bounds; whether any was clipped.
+    /// Clips the free degrees of freedom of the trial point to their bounds; whether any was
+    /// clipped.
     fn clip_trial(&mut self, nodes: Range<usize>) -> bool {
         let mut clipped = false;
-        for k in nodes {
-            if self.active[k] == ZBound::Free && !self.fixed[2 * k + 1] {
-                let z = &mut self.trial[2 * k + 1];
-                if *z < self.lower_m[k] || *z > self.upper_m[k] {
-                    *z = z.max(self.lower_m[k]).min(self.upper_m[k]);
+        for i in 2 * nodes.start..2 * nodes.end {
+            if self.active[i] == Bound::Free && !self.fixed[i] {
+                let v = &mut self.trial[i];
+                if *v < self.lower_m[i] || *v > self.upper_m[i] {
+                    *v = v.max(self.lower_m[i]).min(self.upper_m[i]);
                     clipped = true;
                 }
             }
@@ -802,20 +806,19 @@ impl Problem {
                     if attempt == 0 {
                         fresh = Some(phi);
                     }
-                    if !merit.is_finite() {
-                        return Err(NewtonFailure::NonFinite);
-                    }
-                    merit <= merit_q + ARMIJO * decrease + POTENTIAL_ROUND_OFF * merit_q.abs()
+                    merit.is_finite().then_some(
+                        merit <= merit_q + ARMIJO * decrease + POTENTIAL_ROUND_OFF * merit_q.abs(),
+                    )
                 } else {
                     let phi = self.derivatives(rod, &trial, 0..nn, attempt == 0);
                     fresh = (attempt == 0).then_some(phi);
                     let merit = self.following_residual().0;
-                    if !merit.is_finite() {
-                        return Err(NewtonFailure::NonFinite);
-                    }
-                    merit <= (1.0 - 2.0 * ARMIJO * alpha) * residual_merit_q
+                    merit
+                        .is_finite()
+                        .then_some(merit <= (1.0 - 2.0 * ARMIJO * alpha) * residual_merit_q)
                 };
                 self.trial = trial;
+                let Some(ok) = ok else { return Err(NewtonFailure::NonFinite) };
                 if ok {
                     accepted = true;
                     break;
@@ -840,9 +843,11 @@ impl Problem {
     /// The free degrees of freedom into `free`.
     fn collect_free(&mut self, n: usize) {
         self.free.clear();
-        let nodes = self.fixed[..n].chunks_exact(2).zip(&self.active).zip(&mut self.weights);
-        for (k, ((fixed, &active), w)) in nodes.enumerate() {
-            let (x, z) = (!fixed[0], !fixed[1] && active == ZBound::Free);
+        let nodes =
+            self.fixed[..n].chunks_exact(2).zip(self.active.chunks_exact(2)).zip(&mut self.weights);
+        for (k, ((fixed, active), w)) in nodes.enumerate() {
+            let (x, z) =
+                (!fixed[0] && active[0] == Bound::Free, !fixed[1] && active[1] == Bound::Free);
             if x {
                 self.free.push(2 * k);
             }

@@ -213,6 +213,7 @@ impl PadTrajectory for PinchMotion {
     fn poses(&self, t: f64) -> Vec<PadPose> {
         let top = self.cloth_top_m;
         let (t_wipe, t_release) = (self.stages[0].end_s, self.stages[1].end_s);
+        let t_settle = self.stages[2].end_s;
         let moved = (self.wipe_speed_m_s * (t - t_wipe).max(0.0)).min(self.travel_m);
         [self.x_i0_m + moved, self.x_j_m]
             .into_iter()
@@ -225,8 +226,10 @@ impl PadTrajectory for PinchMotion {
                         press.map_or(PadControl::Position, |press_n| PadControl::Force { press_n });
                     (top, control)
                 } else {
+                    // After the lift the hand moves away: the wrinkle stands by itself.
                     let lift = (self.lift_speed_m_s * (t - t_release)).min(self.lift_m);
-                    (top + lift, PadControl::Position)
+                    let away = t > t_settle + SAME_TIME_S;
+                    (top + lift, if away { PadControl::Away } else { PadControl::Position })
                 };
                 PadPose { center_x_m, bottom_z_m, control }
             })
@@ -279,6 +282,7 @@ fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
     for &pose in poses {
         world.add_pad(Pad {
             length_m: pad,
+            height_m: sc.fingers.pad_height.m(),
             mu_static: sc.fabric.mu1_pad.0,
             mu_kinetic: sc.mu1_kinetic().0,
             pose,
@@ -362,6 +366,7 @@ fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState 
         contacts: w.contact_states(),
         floor_forces_n: forces.iter().map(|f| [f.floor_normal_n, f.floor_tangential_n]).collect(),
         pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
+        face_forces_n: forces.iter().map(|f| f.face_n).collect(),
         residual: w.contact_residual(),
     }
 }

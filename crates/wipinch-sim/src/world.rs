@@ -1,9 +1,18 @@
-//! The simulated world — a strip, a rigid flat floor, rigid flat pads, clamps and loads — and
-//! its time step: a backward-Euler minimisation (`solver`) inside an active-set loop
-//! over the contact state of every node.
+//! The simulated world — a strip, a rigid flat floor, rigid rectangular pads, clamps and
+//! loads — and its time step: a backward-Euler minimisation (`solver`) inside an active-set
+//! loop over the contact state of every node.
 //!
-//! Contact is hard: the floor bounds `z ≥ t/2`, a pad bounds `z ≤ z_pad − t/2` for the nodes
-//! under it. Friction is exact Coulomb friction: a node in stick has its `x` fixed at its
+//! Contact is hard, with the strip's half-thickness `t/2` as each node's contact radius. The
+//! floor bounds `z ≥ t/2`. A pad is a rectangle (its bottom face, the pad proper, with Coulomb
+//! friction; its side faces and top frictionless) and each node meets it through the face it
+//! lies beyond at the start of the step (`World::relative_to_pad`): under the pad, the face
+//! bounds `z ≤ z_face − t/2`; beside it, between its bottom and top levels, the side face bounds
+//! x; over it, the top bounds `z ≥ z_top + t/2`. The bounds are those of the pads' poses at the
+//! end of the step, and a face that pulls separates like the floor. One face per node and step
+//! keeps every constraint a bound on one coordinate; a node that would pass a pad's corner
+//! into it within one step is not prevented, but shows in the step's reported penetration
+//! (none in the contact tests' grid). The rest of this text is about the floor and the bottom
+//! faces, which carry friction. Friction is exact Coulomb friction: a node in stick has its `x` fixed at its
 //! start-of-step value plus the motion of the surface it sticks to (so it cannot creep), and
 //! stays in stick while the force that holds it is inside the friction cone `|r_t| ≤ μ_s λ_n`;
 //! a slipping node feels the constant force `−μ_k λ_n sign(slip)`. After each solve the states
@@ -42,7 +51,7 @@
 //! together, in which case their capacities add.
 
 use crate::rod::Rod;
-use crate::solver::{FRICTION_SMOOTHING_M, NewtonFailure, NewtonSettings, Problem, ZBound};
+use crate::solver::{Bound, FRICTION_SMOOTHING_M, NewtonFailure, NewtonSettings, Problem};
 use serde::{Deserialize, Serialize};
 
 /// A first pass that changes more contact states than this is followed by a smoothed pass that
@@ -100,6 +109,9 @@ pub enum PadControl {
         /// Total normal force \[N\].
         press_n: f64,
     },
+    /// Out of the strip's reach: the hand has moved away (the trial's settle stage, where
+    /// the wrinkle must stand by itself).
+    Away,
 }
 
 /// Where a pad is and how it is driven vertically.
@@ -118,16 +130,20 @@ impl PadPose {
     pub fn press_force_n(&self) -> Option<f64> {
         match self.control {
             PadControl::Force { press_n } => Some(press_n),
-            PadControl::Position => None,
+            PadControl::Position | PadControl::Away => None,
         }
     }
 }
 
-/// A rigid pad with a flat bottom face, driven kinematically.
+/// A rigid pad, driven kinematically: a rectangle whose bottom face is the pad proper (with
+/// friction) and whose side faces and top are frictionless.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pad {
     /// Length of the flat face along x \[m\].
     pub length_m: f64,
+    /// Height of the rectangle above its bottom face \[m\]; 0 for the bottom face alone (a
+    /// fingertip the strip passes beside: only nodes under the face touch it).
+    pub height_m: f64,
     /// Static friction coefficient pad–strip.
     pub mu_static: f64,
     /// Kinetic friction coefficient pad–strip.
@@ -150,6 +166,8 @@ pub enum ContactState {
     PadStick,
     /// Under a pad and sliding relative to it.
     PadSlip,
+    /// Against a side face or the top of a pad (frictionless faces), off the floor.
+    PadFace,
 }
 
 /// Force the strip receives from one pad over the last step.
@@ -184,6 +202,9 @@ pub struct NodeForces {
     pub pad_normal_n: f64,
     /// Tangential force of the pad \[N\].
     pub pad_tangential_n: f64,
+    /// Force of a pad's side or top face `[along +x, along +z]` \[N\] (those faces are
+    /// frictionless and push away from their pad).
+    pub face_n: [f64; 2],
 }
 
 /// How far one accepted step's contact forces are from Coulomb's law and the normal contact
@@ -200,12 +221,12 @@ pub struct ContactResidual {
     /// The largest Coulomb residual relative to its interface's capacity μ_s N (interfaces with
     /// N > 0).
     pub coulomb_rel: f64,
-    /// The largest pulling normal force of the floor or a pad, `max(0, −N)` \[N\].
+    /// The largest pulling normal force of the floor or any face of a pad, `max(0, −N)` \[N\].
     pub pull_n: f64,
     /// The deepest a node's centreline reaches into the floor or a pad \[m\], ≥ 0, with the
-    /// strip's half-thickness as its contact radius: below `z = t/2`, or inside a pad, taken
-    /// as the region above its bottom face and within its length (the finger above the pad
-    /// is solid too) grown by `t/2` — the depth is the distance to the nearest of its faces.
+    /// strip's half-thickness as its contact radius: below `z = t/2`, or inside a pad's
+    /// rectangle grown by `t/2` (the depth is the distance to the nearest of its faces; a pad
+    /// of zero height, the face alone, and a pad moved away have no inside).
     #[serde(default)]
     pub penetration_m: f64,
 }
@@ -288,8 +309,17 @@ enum Surface {
 struct NodeContact {
     floor: bool,
     pad: Option<usize>,
+    /// Against the side face of the pad to the left (`Lower`: the face bounds x from below)
+    /// or to the right (`Upper`), see [`StepStart::beside`].
+    side: Bound,
+    /// On the top of this pad (see [`StepStart::over`]).
+    top: Option<usize>,
     floor_n: f64,
     pad_n: f64,
+    /// The side face's push on the node \[N\] (≥ 0 when it pushes).
+    side_n: f64,
+    /// The top face's push on the node \[N\] (≥ 0 when it pushes).
+    top_n: f64,
     stuck: Option<Surface>,
     floor_dir: f64,
     pad_dir: f64,
@@ -331,6 +361,29 @@ fn sign(x: f64) -> f64 {
     }
 }
 
+/// Where a node is relative to one pad (see `World::relative_to_pad`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PadSide {
+    /// Below its bottom face, within its length.
+    Under,
+    /// Above its top, within its length.
+    Over,
+    /// Beside it, between its bottom and top levels: `Lower` when the pad is to the node's
+    /// left (its side face bounds the node's x from below).
+    Beside(Bound),
+    /// Outside its length and above its top or below its bottom face: it cannot touch the
+    /// pad in one step without passing one of those levels first.
+    Away,
+}
+
+/// Pad membership of every node at the start of a step (see [`StepStart`]).
+struct Membership {
+    under: Vec<Option<usize>>,
+    beside: Vec<[Option<usize>; 2]>,
+    over: Vec<Option<usize>>,
+    press: Vec<f64>,
+}
+
 /// What a step knows before its first pass: the start-of-step positions, the pads' motion
 /// over the step, pad membership and pressing shares.
 struct StepStart {
@@ -339,6 +392,11 @@ struct StepStart {
     shifts: Vec<f64>,
     /// The pad each node is under.
     under: Vec<Option<usize>>,
+    /// The pads beside each node, above their bottom faces: to its left (their right side
+    /// face bounds its x from below) and to its right.
+    beside: Vec<[Option<usize>; 2]>,
+    /// The pad each node is over (above its top, within its length).
+    over: Vec<Option<usize>>,
     /// Each node's share of its pad's pressing force \[N\].
     press: Vec<f64>,
     /// False for a static solve (no friction).
@@ -449,6 +507,9 @@ impl World {
         self.contacts
             .iter()
             .map(|c| match (c.pad.is_some(), c.floor, c.stuck) {
+                (false, false, _) if c.side != Bound::Free || c.top.is_some() => {
+                    ContactState::PadFace
+                }
                 (true, _, Some(Surface::Pad)) => ContactState::PadStick,
                 (true, true, Some(Surface::Floor)) => ContactState::FloorStick,
                 (true, _, _) => ContactState::PadSlip,
@@ -480,16 +541,51 @@ impl World {
         self.residual
     }
 
-    /// Nodes below the face of pad `p` and within its length, for pose `pose`.
-    fn under_pad(&self, p: usize, pose: &PadPose, q: &[f64]) -> Vec<usize> {
-        let pad = &self.pads[p];
+    /// Where node position `node` is relative to pad `p` at `pose`. With the strip's
+    /// half-thickness as its contact radius the pad is its rectangle grown by `t/2`; a node
+    /// inside it at the start of a step is pushed out through the nearest face.
+    fn relative_to_pad(&self, p: usize, pose: &PadPose, node: &[f64]) -> PadSide {
+        let (pad, half) = (&self.pads[p], 0.5 * self.thickness_m);
         let face = if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
-        (0..self.rod.nodes())
-            .filter(|&k| {
-                (q[2 * k] - pose.center_x_m).abs() <= 0.5 * pad.length_m + ON_BOUND_M
-                    && q[2 * k + 1] <= face - 0.5 * self.thickness_m + UNDER_PAD_SLACK_M
-            })
-            .collect()
+        // Distances outside the faces' levels (negative inside).
+        let below = face - half - node[1] + UNDER_PAD_SLACK_M;
+        let above = node[1] - (face + pad.height_m + half) + UNDER_PAD_SLACK_M;
+        let outside = (node[0] - pose.center_x_m).abs() - 0.5 * pad.length_m - half;
+        let side = if node[0] < pose.center_x_m { Bound::Upper } else { Bound::Lower };
+        if pad.height_m == 0.0 {
+            return if outside <= ON_BOUND_M && below >= 0.0 {
+                PadSide::Under
+            } else {
+                PadSide::Away
+            };
+        }
+        if outside > ON_BOUND_M {
+            return if below >= 0.0 || above >= 0.0 {
+                PadSide::Away
+            } else {
+                PadSide::Beside(side)
+            };
+        }
+        if below >= 0.0 {
+            return PadSide::Under;
+        }
+        if above >= 0.0 {
+            return PadSide::Over;
+        }
+        let depth = (-below).min(-above).min(-outside);
+        if depth == -below {
+            PadSide::Under
+        } else if depth == -above {
+            PadSide::Over
+        } else {
+            PadSide::Beside(side)
+        }
+    }
+
+    /// Height of the top of pad `p` at `pose` \[m\].
+    fn top_of(&self, p: usize, pose: &PadPose) -> f64 {
+        let face = if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
+        face + self.pads[p].height_m
     }
 
     /// The smallest clearance between a node and the floor or a pad face \[m\] (negative means
@@ -548,16 +644,18 @@ impl World {
         let q0 = self.q.clone();
         let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
-        let (under, press) = self.pad_membership(&q0, next);
+        let Membership { under, beside, over, press } = self.pad_membership(&q0, next);
         let mut start = StepStart {
             q0,
             shifts,
             under,
+            beside,
+            over,
             press,
             friction: h_s.is_some(),
             tol: settings.force_tol_n,
         };
-        self.set_bounds(&start.under, next);
+        self.set_bounds(&start, next);
         let pred: Vec<f64> = match h_s {
             Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
             None => vec![0.0; 2 * nn],
@@ -613,7 +711,7 @@ impl World {
             first_exact = false;
             if changes == 0 {
                 self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
-                self.pad_forces = self.sum_pad_forces(&contacts);
+                self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
                 self.residual.penetration_m = self.penetration_m(&q, next);
                 break;
@@ -639,14 +737,28 @@ impl World {
         Ok(stats)
     }
 
-    /// Which nodes are under which pad (start-of-step positions), and each one's share of its
-    /// pad's pressing force.
-    fn pad_membership(&self, q0: &[f64], next: &[PadPose]) -> (Vec<Option<usize>>, Vec<f64>) {
+    /// Which nodes are under which pad and beside which (start-of-step positions, see
+    /// [`World::relative_to_pad`]), and each one's share of its pad's pressing force.
+    fn pad_membership(&self, q0: &[f64], next: &[PadPose]) -> Membership {
         let nn = self.rod.nodes();
         let mut under: Vec<Option<usize>> = vec![None; nn];
+        let mut over: Vec<Option<usize>> = vec![None; nn];
+        let mut beside = vec![[None; 2]; nn];
         let mut press = vec![0.0; nn];
-        for p in 0..self.pads.len() {
-            let members = self.under_pad(p, &self.pads[p].pose, q0);
+        for (p, pad) in self.pads.iter().enumerate() {
+            if pad.pose.control == PadControl::Away || next[p].control == PadControl::Away {
+                continue;
+            }
+            let mut members = Vec::new();
+            for (k, node) in q0.chunks_exact(2).enumerate() {
+                match self.relative_to_pad(p, &pad.pose, node) {
+                    PadSide::Under => members.push(k),
+                    PadSide::Over => over[k] = Some(p),
+                    PadSide::Beside(Bound::Lower) => beside[k][0] = Some(p),
+                    PadSide::Beside(_) => beside[k][1] = Some(p),
+                    PadSide::Away => {}
+                }
+            }
             if let Some(force) = next[p].press_force_n() {
                 let total: f64 = members.iter().map(|&k| self.rod.voronoi_length_m(k)).sum();
                 for &k in &members {
@@ -657,7 +769,7 @@ impl World {
                 under[k] = Some(p);
             }
         }
-        (under, press)
+        Membership { under, beside, over, press }
     }
 
     /// Shares each pressing pad's force among its nodes again where the uniform pressure of
@@ -721,17 +833,26 @@ impl World {
         changed
     }
 
-    /// The floor and pad bounds on each node's height for the step.
-    fn set_bounds(&mut self, under: &[Option<usize>], next: &[PadPose]) {
+    /// The floor and pad bounds on each node's height, and the side faces' bounds on its x,
+    /// for the step (at the pads' poses at its end).
+    fn set_bounds(&mut self, start: &StepStart, next: &[PadPose]) {
         let half = 0.5 * self.thickness_m;
-        for (k, u) in under.iter().enumerate() {
-            let lower = if self.floor.is_some() { half } else { f64::NEG_INFINITY };
+        for (k, (u, b)) in start.under.iter().zip(&start.beside).enumerate() {
+            let floor = if self.floor.is_some() { half } else { f64::NEG_INFINITY };
+            let lower = match start.over[k] {
+                Some(p) => floor.max(self.top_of(p, &next[p]) + half),
+                None => floor,
+            };
             let upper = match *u {
                 Some(p) if next[p].press_force_n().is_some() => half,
                 Some(p) => next[p].bottom_z_m - half,
                 None => f64::INFINITY,
             };
-            self.problem.set_bounds(k, lower, upper);
+            self.problem.set_bounds(2 * k + 1, lower, upper);
+            let edge = |p: usize| 0.5 * self.pads[p].length_m + half;
+            let x_lower = b[0].map_or(f64::NEG_INFINITY, |p| next[p].center_x_m + edge(p));
+            let x_upper = b[1].map_or(f64::INFINITY, |p| next[p].center_x_m - edge(p));
+            self.problem.set_bounds(2 * k, x_lower, x_upper);
         }
     }
 
@@ -757,7 +878,7 @@ impl World {
                     c.floor = true;
                     c.pad_n = start.press[k];
                 } else if c.pad != Some(p) {
-                    if q0[2 * k + 1] >= pb.upper_m(k) - ON_BOUND_M {
+                    if q0[2 * k + 1] >= pb.upper_m(2 * k + 1) - ON_BOUND_M {
                         c.pad = Some(p);
                     }
                 } else if next[p].bottom_z_m > self.pads[p].pose.bottom_z_m
@@ -775,9 +896,31 @@ impl World {
             } else if q0[2 * k + 1] <= half + ON_BOUND_M {
                 c.floor = true;
             }
-            if c.pad.is_some() && c.floor && pb.upper_m(k) > pb.lower_m(k) + ON_BOUND_M {
+            if c.pad.is_some()
+                && c.floor
+                && pb.upper_m(2 * k + 1) > pb.lower_m(2 * k + 1) + ON_BOUND_M
+            {
                 // Cannot touch both a raised pad face and the floor.
                 c.pad = None;
+            }
+            // A node stays against a side face it touched while that face does not move away
+            // from it, or while it pushed on it (no adhesion).
+            let beside = match c.side {
+                Bound::Lower => start.beside[k][0].map(|p| -start.shifts[p]),
+                Bound::Upper => start.beside[k][1].map(|p| start.shifts[p]),
+                Bound::Free => None,
+            };
+            match beside {
+                Some(away) if away <= 0.0 || c.side_n > SEPARATION_TOL * start.tol => {}
+                _ => (c.side, c.side_n) = (Bound::Free, 0.0),
+            }
+            // The same for the top of a pad (it moves away when it sinks).
+            let sinks = |p: usize| {
+                self.top_of(p, &next[p]) < self.top_of(p, &self.pads[p].pose)
+                    && c.top_n <= SEPARATION_TOL * start.tol
+            };
+            if c.top.is_some_and(|p| start.over[k] != Some(p) || sinks(p)) {
+                (c.top, c.top_n) = (None, 0.0);
             }
             if old.pad.is_some() && c.pad.is_none() {
                 // The pad's push no longer reaches the floor through this node.
@@ -852,14 +995,21 @@ impl World {
             q[d] = val;
         }
         for (k, c) in contacts.iter().enumerate() {
-            let bound = if c.floor {
-                ZBound::Lower
+            let bound = if c.floor || c.top.is_some() {
+                Bound::Lower
             } else if c.pad.is_some() {
-                ZBound::Upper
+                Bound::Upper
             } else {
-                ZBound::Free
+                Bound::Free
             };
-            pb.set_active(k, bound);
+            pb.set_active(2 * k + 1, bound);
+            pb.set_active(2 * k, c.side);
+            let (x, lo, hi) = (&mut q[2 * k], pb.lower_m(2 * k), pb.upper_m(2 * k));
+            *x = match c.side {
+                Bound::Lower => lo,
+                Bound::Upper => hi,
+                Bound::Free => x.max(lo).min(hi),
+            };
             pb.add_force(2 * k + 1, -start.press[k]);
             if let Some(s) = c.stuck {
                 pb.fix(2 * k);
@@ -918,11 +1068,11 @@ impl World {
                 }
                 pb.set_normal_following(k, following);
             }
-            let z = &mut q[2 * k + 1];
+            let (z, lo, hi) = (&mut q[2 * k + 1], pb.lower_m(2 * k + 1), pb.upper_m(2 * k + 1));
             *z = match bound {
-                ZBound::Lower => pb.lower_m(k),
-                ZBound::Upper => pb.upper_m(k),
-                ZBound::Free => z.max(pb.lower_m(k)).min(pb.upper_m(k)),
+                Bound::Lower => lo,
+                Bound::Upper => hi,
+                Bound::Free => z.max(lo).min(hi),
             };
         }
     }
@@ -938,7 +1088,7 @@ impl World {
         start: &StepStart,
         q: &[f64],
         g: &[f64],
-        active: &[ZBound],
+        active: &[Bound],
     ) -> StateCheck {
         let (pb, tol) = (&self.problem, start.tol);
         let mut changes = 0;
@@ -946,14 +1096,21 @@ impl World {
         let mut measured = vec![[0.0; 2]; contacts.len()];
         for (k, c) in contacts.iter_mut().enumerate() {
             // Contacts found by the line search.
-            let mut landed = None;
-            if active[k] == ZBound::Lower && !c.floor {
-                if pb.upper_m(k) <= pb.lower_m(k) + ON_BOUND_M {
+            let (mut landed, mut top_landed) = (None, false);
+            let (ix, iz) = (2 * k, 2 * k + 1);
+            if active[iz] == Bound::Lower && !c.floor && c.top.is_none() && start.over[k].is_some()
+            {
+                // The lower bound of a node over a pad is the pad's top.
+                c.top = start.over[k];
+                changes += 1;
+                top_landed = true;
+            } else if active[iz] == Bound::Lower && !c.floor && c.top.is_none() {
+                if pb.upper_m(iz) <= pb.lower_m(iz) + ON_BOUND_M {
                     c.pad = start.under[k];
                 }
                 c.floor = true;
                 landed = Some(Surface::Floor);
-            } else if active[k] == ZBound::Upper && c.pad.is_none() {
+            } else if active[iz] == Bound::Upper && c.pad.is_none() {
                 c.pad = start.under[k];
                 landed = Some(Surface::Pad);
             }
@@ -962,6 +1119,12 @@ impl World {
             if press > 0.0 {
                 c.floor_n = rz;
                 c.pad_n = press;
+            } else if c.top.is_some() {
+                c.top_n = rz;
+                if rz < -SEPARATION_TOL * tol && !top_landed {
+                    (c.top, c.top_n) = (None, 0.0);
+                    changes += 1;
+                }
             } else if c.floor && c.pad.is_some() {
                 (c.floor_n, c.pad_n) = if rz >= 0.0 { (rz, 0.0) } else { (0.0, -rz) };
             } else if c.floor {
@@ -986,6 +1149,17 @@ impl World {
             {
                 c.stuck = None;
             }
+            // Side faces: found by the line search, separated where they pull.
+            if active[ix] != Bound::Free && c.side == Bound::Free {
+                c.side = active[ix];
+                changes += 1;
+            } else if c.side != Bound::Free {
+                c.side_n = if c.side == Bound::Lower { g[ix] } else { -g[ix] };
+                if c.side_n < -SEPARATION_TOL * tol {
+                    (c.side, c.side_n) = (Bound::Free, 0.0);
+                    changes += 1;
+                }
+            }
             if !start.friction {
                 continue;
             }
@@ -999,6 +1173,10 @@ impl World {
                         Surface::Pad => c.pad_dir = d,
                     }
                 }
+                continue;
+            }
+            if c.side != Bound::Free || c.top.is_some() {
+                // Held by a frictionless face: it does not stick to the floor or a pad.
                 continue;
             }
             match c.stuck {
@@ -1086,6 +1264,10 @@ impl World {
                 let mut f = NodeForces {
                     floor_normal_n: measured[k][0],
                     pad_normal_n: measured[k][1],
+                    face_n: [
+                        if c.side == Bound::Free { 0.0 } else { g[2 * k] },
+                        if c.top.is_some() { g[2 * k + 1] } else { 0.0 },
+                    ],
                     ..NodeForces::default()
                 };
                 if !start.friction {
@@ -1132,6 +1314,13 @@ impl World {
         let mut r = ContactResidual::default();
         let floor = self.floor.map_or(Floor { mu_static: 0.0, mu_kinetic: 0.0 }, |f| f);
         for (c, f) in contacts.iter().zip(&self.node_forces) {
+            if c.side != Bound::Free {
+                let push = if c.side == Bound::Lower { f.face_n[0] } else { -f.face_n[0] };
+                r.pull_n = r.pull_n.max(-push);
+            }
+            if c.top.is_some() {
+                r.pull_n = r.pull_n.max(-f.face_n[1]);
+            }
             let (sticks_floor, sticks_pad) = match c.stuck {
                 Some(_) => {
                     let (_, with_floor, with_pad) =
@@ -1189,10 +1378,14 @@ impl World {
             if self.floor.is_some() {
                 depth = depth.max(half - node[1]);
             }
-            for (pad, pose) in self.pads.iter().zip(poses) {
-                let face =
-                    if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
+            for (p, (pad, pose)) in self.pads.iter().zip(poses).enumerate() {
+                if pose.control == PadControl::Away || pad.height_m == 0.0 {
+                    continue;
+                }
+                let top = self.top_of(p, pose);
+                let face = top - pad.height_m;
                 let inside_by = (node[1] - (face - half))
+                    .min(top + half - node[1])
                     .min(0.5 * pad.length_m + half - (node[0] - pose.center_x_m).abs());
                 depth = depth.max(inside_by);
             }
@@ -1201,10 +1394,19 @@ impl World {
     }
 
     /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal
-    /// force counts only where it pushes).
-    fn sum_pad_forces(&self, contacts: &[NodeContact]) -> Vec<PadForce> {
+    /// force counts only where it pushes; a side face's force is tangential).
+    fn sum_pad_forces(&self, contacts: &[NodeContact], start: &StepStart) -> Vec<PadForce> {
         let mut out = vec![PadForce::default(); self.pads.len()];
-        for (c, f) in contacts.iter().zip(&self.node_forces) {
+        for (k, (c, f)) in contacts.iter().zip(&self.node_forces).enumerate() {
+            let side = match c.side {
+                Bound::Lower => start.beside[k][0],
+                Bound::Upper => start.beside[k][1],
+                Bound::Free => None,
+            };
+            if let Some(p) = side {
+                out[p].in_contact = true;
+                out[p].tangential_n += f.face_n[0];
+            }
             let Some(p) = c.pad else { continue };
             let total = &mut out[p];
             total.in_contact = true;

@@ -35,7 +35,10 @@ fn check_pads(pads: &Value) {
     assert_eq!(pads.len(), 2);
     for p in pads {
         assert_eq!(p["center_m"].as_array().unwrap().len(), 2);
-        assert!(["force", "position"].contains(&p["control"]["mode"].as_str().unwrap()), "{p}");
+        assert!(
+            ["force", "position", "away"].contains(&p["control"]["mode"].as_str().unwrap()),
+            "{p}"
+        );
         assert!(p["normal_force_n"].as_f64().unwrap() >= 0.0);
         assert!(p["tangential_force_n"].is_number() && p["in_contact"].is_boolean());
     }
@@ -74,7 +77,10 @@ fn run_file_follows_the_contract() {
         assert_eq!(f["contacts"].as_array().unwrap().len(), nodes.len());
         for c in f["contacts"].as_array().unwrap() {
             let c = c.as_str().unwrap();
-            assert!(["free", "floor-stick", "floor-slip", "pad-stick", "pad-slip"].contains(&c));
+            assert!(
+                ["free", "floor-stick", "floor-slip", "pad-stick", "pad-slip", "pad-face"]
+                    .contains(&c)
+            );
         }
         check_pads(&f["pads"]);
     }
@@ -84,7 +90,7 @@ fn run_file_follows_the_contract() {
         let t = s["t_s"].as_f64().unwrap();
         assert!((t - last_t - s["step_s"].as_f64().unwrap()).abs() < 1e-12, "steps add up");
         last_t = t;
-        for key in ["floor_forces_n", "pad_forces_n", "contacts", "nodes_m"] {
+        for key in ["floor_forces_n", "pad_forces_n", "face_forces_n", "contacts", "nodes_m"] {
             assert_eq!(s[key].as_array().unwrap().len(), 51, "{key}");
         }
         check_pads(&s["pads"]);

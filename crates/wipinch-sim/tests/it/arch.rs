@@ -394,9 +394,14 @@ fn on_a_floor_too_slippery_for_every_arch_the_ten_cm_wrinkle_collapses() {
     assert!(o.formed && !o.stands && o.peak_height_after.0 < 1.0, "{o:?}");
 }
 
-/// The default trial (2 mm segments) with a strip of `l_e` \[m\] on a floor of friction `mu2`.
+/// The default trial (2 mm segments) with a strip of `l_e` \[m\] on a floor of friction `mu2`,
+/// with pads that do not obstruct the spreading arch (the pad faces only: the strip passes
+/// beside the fingertips). Rigid fingertips sit inside the arch as it spreads after the lift
+/// starts, and their tops lift it: a different release from the free one these tests compare
+/// with the static arch.
 fn trial_on_floor(l_e: f64, mu2: f64) -> Outcome {
     let mut sc = Scenario::default();
+    sc.fingers.pad_height = Mm(0.0);
     sc.strip.segment_length = Mm(2.0);
     sc.strip.length = Cm::from_m(l_e);
     sc.fabric.mu2_floor = Mu(mu2);

@@ -11,6 +11,9 @@ use wipinch_sim::{ContactResidual, ContactState, PadControl, RunFile, Scenario, 
 /// (the contact issue's tolerances: the solver's force tolerance is 1e-9 N).
 const REL: f64 = 1e-6;
 const ABS_N: f64 = 1e-9;
+/// No node may be deeper than this inside the floor or a pad \[m\] (1 nm: round-off of the
+/// bounds the solver holds nodes at).
+const PENETRATION_M: f64 = 1e-9;
 
 /// One step recomputed: its residual, and the largest amount by which an interface breaks
 /// the tolerances \[N\] (≤ 0 when all hold).
@@ -21,12 +24,15 @@ struct Recomputed {
 
 /// Recomputes every step's residual from the records: an interface sticks where the node's
 /// state names it, or the other surface when both move together (the pad did not move
-/// sideways over the step); every other interface in contact slides.
+/// sideways over the step); every other interface in contact slides. A pad's side and top
+/// faces are frictionless and push away from the pad. A node penetrates where it is below the
+/// floor's `t/2` or inside a pad's rectangle grown by `t/2` (as deep as the nearest face).
 fn recompute(run: &RunFile) -> Vec<Recomputed> {
     let sc = &run.scenario;
     let (mu2_s, mu2_k) = (sc.fabric.mu2_floor.0, sc.mu2_kinetic().0);
     let (mu1_s, mu1_k) = (sc.fabric.mu1_pad.0, sc.mu1_kinetic().0);
     let half_pad = 0.5 * sc.fingers.pad_length.m();
+    let pad_height = sc.fingers.pad_height.m();
     let half_t = 0.5 * sc.thickness().m();
     let steps: Vec<_> = run.steps().collect();
     let mut out = Vec::new();
@@ -36,8 +42,17 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
         let mut beyond = f64::NEG_INFINITY;
         for (k, state) in s.contacts.iter().enumerate() {
             let x = s.nodes_m[k][0];
-            let pad =
-                (0..s.pads.len()).find(|&p| (x - s.pads[p].center_m[0]).abs() <= half_pad + 1e-12);
+            let near = |p: usize| (x - s.pads[p].center_m[0]).abs();
+            let pad = (0..s.pads.len()).find(|&p| near(p) <= half_pad + half_t + 1e-12);
+            let [fx, fz] = s.face_forces_n[k];
+            if fx != 0.0 {
+                let p = (0..s.pads.len()).min_by(|&a, &b| near(a).total_cmp(&near(b))).unwrap();
+                let push = fx * (x - s.pads[p].center_m[0]).signum();
+                r.pull_n = r.pull_n.max(-push);
+                beyond = beyond.max(-push - ABS_N);
+            }
+            r.pull_n = r.pull_n.max(-fz);
+            beyond = beyond.max(-fz - ABS_N);
             let together = pad.is_some_and(|p| !moved(p));
             let under_pad = matches!(state, ContactState::PadStick | ContactState::PadSlip)
                 || s.pad_forces_n[k] != [0.0, 0.0];
@@ -70,16 +85,17 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
                 }
             }
         }
-        // Penetration: below the floor's t/2, or into a pad (above its face, within its length,
-        // both grown by t/2), as deep as the nearest face.
         for node in &s.nodes_m {
             r.penetration_m = r.penetration_m.max(half_t - node[1]);
             for pad in &s.pads {
                 let face = match pad.control {
+                    _ if pad_height == 0.0 => continue,
                     PadControl::Force { .. } => 2.0 * half_t,
                     PadControl::Position => pad.center_m[1],
+                    PadControl::Away => continue,
                 };
                 let depth = (node[1] - (face - half_t))
+                    .min(face + pad_height + half_t - node[1])
                     .min(half_pad + half_t - (node[0] - pad.center_m[0]).abs());
                 r.penetration_m = r.penetration_m.max(depth);
             }
@@ -124,7 +140,7 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
                 close(got.coulomb_n, want.coulomb_n)
                     && close(got.coulomb_rel, want.coulomb_rel)
                     && close(got.pull_n, want.pull_n)
-                    && close(got.penetration_m, want.penetration_m),
+                    && (got.penetration_m - want.penetration_m).abs() <= 1e-15,
                 "{} at t = {} s: reported {got:?}, recomputed {want:?}",
                 sc.fabric.fabric.name,
                 s.t_s
@@ -160,14 +176,26 @@ fn grid() -> Vec<Scenario> {
 }
 
 /// In every accepted step of every trial of the grid, recomputed from the run file alone:
-/// stuck interfaces hold within μ_s N, sliding ones carry μ_k N, and neither the floor nor a
-/// pad pulls (tolerances [`REL`], [`ABS_N`]).
+/// stuck interfaces hold within μ_s N, sliding ones carry μ_k N, neither the floor nor any face
+/// of a pad pulls (tolerances [`REL`], [`ABS_N`]), and no node is inside the floor or a pad
+/// (the rigid fingertips, 10 mm tall) by more than [`PENETRATION_M`].
 #[test]
 fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
     for sc in grid() {
         let r = run(&sc, &params).unwrap();
         for (s, got) in r.steps().zip(recompute(&r)) {
+            assert!(
+                got.residual.penetration_m <= PENETRATION_M,
+                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s a node is {:e} m inside",
+                sc.fabric.fabric.name,
+                sc.strip.length.0,
+                sc.fingers.travel.0,
+                sc.fabric.mu2_floor.0,
+                sc.fabric.fabric.bending_rigidity.0,
+                s.t_s,
+                got.residual.penetration_m
+            );
             assert!(
                 got.beyond_tolerance_n <= 0.0,
                 "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s an interface is {:e} N \
