@@ -11,7 +11,7 @@ fn main() {
     let mut params = SimParams::default();
     let mut mms = Vec::new();
     let mut repeat = 1usize;
-    let (mut strip_cm, mut mu2, mut seed_mm) = (None, None, None);
+    let (mut strip_cm, mut mu2, mut seed_mm, mut pad_height_mm) = (None, None, None, None);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |unit: &str| -> f64 {
@@ -26,6 +26,7 @@ fn main() {
             "--strip-cm" => strip_cm = Some(value("cm")),
             "--mu2" => mu2 = Some(value("(no unit)")),
             "--seed-mm" => seed_mm = Some(value("mm")),
+            "--pad-height-mm" => pad_height_mm = Some(value("mm")),
             "--repeat" => repeat = value("runs") as usize,
             _ => mms.push(a.parse().unwrap_or_else(|_| panic!("not a segment length in mm: {a}"))),
         }
@@ -41,6 +42,9 @@ fn main() {
         }
         if let Some(mu2) = mu2 {
             scenario.fabric.mu2_floor = Mu(mu2);
+        }
+        if let Some(mm) = pad_height_mm {
+            scenario.fingers.pad_height = Mm(mm);
         }
         let mut times = Vec::new();
         let mut o = None;

@@ -91,6 +91,8 @@ pub(crate) struct Problem {
     upper_m: Vec<f64>,
     /// Per degree of freedom: which bound is active.
     active: Vec<Bound>,
+    /// The degrees of freedom with a finite bound, in order (collected when a solve starts).
+    bounded: Vec<usize>,
     /// Per node: smoothed friction terms `(anchor x \[m\], weight μλ \[N\])`, each adding
     /// `μλ · huber(x − anchor)` with corner width [`FRICTION_SMOOTHING_M`]; empty for an exact
     /// pass.
@@ -135,6 +137,7 @@ impl Problem {
             lower_m: vec![f64::NEG_INFINITY; n],
             upper_m: vec![f64::INFINITY; n],
             active: vec![Bound::Free; n],
+            bounded: Vec::with_capacity(n),
             smoothed: vec![Vec::new(); nodes],
             smoothing: false,
             following: vec![0.0; nodes],
@@ -369,6 +372,7 @@ impl Problem {
     ) -> Result<usize, NewtonFailure> {
         let (n, nn) = (q.len(), rod.nodes());
         self.smoothing = self.smoothed.iter().any(|terms| !terms.is_empty());
+        self.collect_bounded();
         if (0..nn).any(|k| {
             self.following[k] != 0.0 && !self.fixed[2 * k] && self.active[2 * k] == Bound::Free
         }) {
@@ -506,7 +510,8 @@ impl Problem {
     /// clipped at. Whether any was activated.
     fn activate_blocking_bounds(&mut self, q: &[f64], nodes: Range<usize>) -> bool {
         let mut any = false;
-        for i in 2 * nodes.start..2 * nodes.end {
+        for j in self.bounded_in(nodes) {
+            let i = self.bounded[j];
             if self.active[i] != Bound::Free || self.fixed[i] {
                 continue;
             }
@@ -522,11 +527,25 @@ impl Problem {
         any
     }
 
+    /// Where the degrees of freedom of `nodes` that have a finite bound are in `bounded`.
+    fn bounded_in(&self, nodes: Range<usize>) -> Range<usize> {
+        let lo = self.bounded.partition_point(|&i| i < 2 * nodes.start);
+        lo..self.bounded.partition_point(|&i| i < 2 * nodes.end)
+    }
+
+    /// Collects the degrees of freedom with a finite bound.
+    fn collect_bounded(&mut self) {
+        self.bounded.clear();
+        let finite = |i: &usize| self.lower_m[*i].is_finite() || self.upper_m[*i].is_finite();
+        self.bounded.extend((0..self.lower_m.len()).filter(finite));
+    }
+
     /// Clips the free degrees of freedom of the trial point to their bounds; whether any was
     /// clipped.
     fn clip_trial(&mut self, nodes: Range<usize>) -> bool {
         let mut clipped = false;
-        for i in 2 * nodes.start..2 * nodes.end {
+        for j in self.bounded_in(nodes) {
+            let i = self.bounded[j];
             if self.active[i] == Bound::Free && !self.fixed[i] {
                 let v = &mut self.trial[i];
                 if *v < self.lower_m[i] || *v > self.upper_m[i] {

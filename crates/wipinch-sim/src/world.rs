@@ -1096,14 +1096,13 @@ impl World {
         let mut measured = vec![[0.0; 2]; contacts.len()];
         for (k, c) in contacts.iter_mut().enumerate() {
             // Contacts found by the line search.
-            let (mut landed, mut top_landed) = (None, false);
+            let mut landed = None;
             let (ix, iz) = (2 * k, 2 * k + 1);
             if active[iz] == Bound::Lower && !c.floor && c.top.is_none() && start.over[k].is_some()
             {
-                // The lower bound of a node over a pad is the pad's top.
+                // The lower bound of a node over a pad is the pad's top. A frictionless face the
+                // solution rests on needs no other pass unless it pulls.
                 c.top = start.over[k];
-                changes += 1;
-                top_landed = true;
             } else if active[iz] == Bound::Lower && !c.floor && c.top.is_none() {
                 if pb.upper_m(iz) <= pb.lower_m(iz) + ON_BOUND_M {
                     c.pad = start.under[k];
@@ -1121,7 +1120,7 @@ impl World {
                 c.pad_n = press;
             } else if c.top.is_some() {
                 c.top_n = rz;
-                if rz < -SEPARATION_TOL * tol && !top_landed {
+                if rz < -SEPARATION_TOL * tol {
                     (c.top, c.top_n) = (None, 0.0);
                     changes += 1;
                 }
@@ -1149,11 +1148,12 @@ impl World {
             {
                 c.stuck = None;
             }
-            // Side faces: found by the line search, separated where they pull.
+            // Side faces: found by the line search (no other pass needed), separated where they
+            // pull.
             if active[ix] != Bound::Free && c.side == Bound::Free {
                 c.side = active[ix];
-                changes += 1;
-            } else if c.side != Bound::Free {
+            }
+            if c.side != Bound::Free {
                 c.side_n = if c.side == Bound::Lower { g[ix] } else { -g[ix] };
                 if c.side_n < -SEPARATION_TOL * tol {
                     (c.side, c.side_n) = (Bound::Free, 0.0);
