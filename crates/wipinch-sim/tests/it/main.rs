@@ -2,6 +2,7 @@
 //! computed in the test (closed forms, elliptic integrals, a shooting solution).
 
 mod arch;
+mod buckling;
 mod contact;
 mod friction;
 mod run_file;
