@@ -105,6 +105,50 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
     out
 }
 
+/// The distance between segments `a0–a1` and `b0–b1` \[m\]: 0 when they cross, else the least
+/// distance from an end of one to the other (in the plane the closest points of two segments
+/// that do not cross include an end).
+fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
+    let cross = |o: [f64; 2], p: [f64; 2], q: [f64; 2]| {
+        (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
+    };
+    let (d1, d2) = (cross(b0, b1, a0), cross(b0, b1, a1));
+    let (d3, d4) = (cross(a0, a1, b0), cross(a0, a1, b1));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    let to_segment = |p: [f64; 2], s0: [f64; 2], s1: [f64; 2]| {
+        let (ex, ez) = (s1[0] - s0[0], s1[1] - s0[1]);
+        let t = (((p[0] - s0[0]) * ex + (p[1] - s0[1]) * ez) / (ex * ex + ez * ez)).clamp(0.0, 1.0);
+        (p[0] - s0[0] - t * ex).hypot(p[1] - s0[1] - t * ez)
+    };
+    to_segment(a0, b0, b1)
+        .min(to_segment(a1, b0, b1))
+        .min(to_segment(b0, a0, a1))
+        .min(to_segment(b1, a0, a1))
+}
+
+/// The least distance between the centrelines of two segments of the strip at `nodes` that are
+/// at least `arc_m` apart along it \[m\] (the strip's faces overlap where it is below `t`).
+fn least_self_distance_m(nodes: &[[f64; 2]], arc_m: f64, ds: f64) -> f64 {
+    let gap = (arc_m / ds).ceil() as usize + 1;
+    let mut least = f64::INFINITY;
+    for i in 0..nodes.len() - 1 {
+        let (a0, a1) = (nodes[i], nodes[i + 1]);
+        for j in i + gap.max(2)..nodes.len() - 1 {
+            let (b0, b1) = (nodes[j], nodes[j + 1]);
+            // Bounding boxes further apart than the least distance so far cannot lower it.
+            let apart = |c: usize| {
+                (b0[c].min(b1[c]) - a0[c].max(a1[c])).max(a0[c].min(a1[c]) - b0[c].max(b1[c]))
+            };
+            if apart(0) < least && apart(1) < least {
+                least = least.min(segment_distance(a0, a1, b0, b1));
+            }
+        }
+    }
+    least
+}
+
 fn scenario(fabric: &str, strip_cm: f64, travel_cm: f64, mu2: Option<f64>) -> Scenario {
     let mut sc = Scenario {
         fabric: Catalogue::embedded().get(fabric).unwrap().clone(),
@@ -178,13 +222,29 @@ fn grid() -> Vec<Scenario> {
 /// In every accepted step of every trial of the grid, recomputed from the run file alone:
 /// stuck interfaces hold within μ_s N, sliding ones carry μ_k N, neither the floor nor any face
 /// of a pad pulls (tolerances [`REL`], [`ABS_N`]), and no node is inside the floor or a pad
-/// (the rigid fingertips, 10 mm tall) by more than [`PENETRATION_M`].
+/// (the rigid fingertips, 10 mm tall) by more than [`PENETRATION_M`]. The strip never passes
+/// through itself either (no self-contact is modelled, so this says the grid does not need
+/// it): no two of its segments further apart along it than π t (the arc of the tightest fold
+/// whose faces touch, t/2 in radius) come closer than the thickness t.
 #[test]
 fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
     for sc in grid() {
         let r = run(&sc, &params).unwrap();
+        let (t, ds) = (sc.thickness().m(), sc.strip.segment_length.m());
         for (s, got) in r.steps().zip(recompute(&r)) {
+            let self_distance = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds);
+            assert!(
+                self_distance >= t,
+                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s two segments are {:e} m apart",
+                sc.fabric.fabric.name,
+                sc.strip.length.0,
+                sc.fingers.travel.0,
+                sc.fabric.mu2_floor.0,
+                sc.fabric.fabric.bending_rigidity.0,
+                s.t_s,
+                self_distance
+            );
             assert!(
                 got.residual.penetration_m <= PENETRATION_M,
                 "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s a node is {:e} m inside",
@@ -211,4 +271,19 @@ fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
             );
         }
     }
+}
+
+/// The self-distance check sees a crossing, a near miss and a clear pair.
+#[test]
+fn segment_distance_sees_crossings_and_gaps() {
+    assert_eq!(segment_distance([0.0, 0.0], [1.0, 1.0], [0.0, 1.0], [1.0, 0.0]), 0.0);
+    assert!(
+        (segment_distance([0.0, 0.0], [1.0, 0.0], [0.5, 0.25], [0.5, 2.0]) - 0.25).abs() < 1e-15
+    );
+    assert!((segment_distance([0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 1.0]) - 1.0).abs() < 1e-15);
+    // A strip folded back on itself 0.1 apart: the legs are that close, the fold's own segments
+    // are skipped.
+    let fold: Vec<[f64; 2]> =
+        (0..6).map(|k| [k as f64, 0.0]).chain((0..6).rev().map(|k| [k as f64, 0.1])).collect();
+    assert!((least_self_distance_m(&fold, 0.5, 1.0) - 0.1).abs() < 1e-12);
 }
