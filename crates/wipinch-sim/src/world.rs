@@ -229,6 +229,12 @@ pub struct ContactResidual {
     /// of zero height, the face alone, and a pad moved away have no inside).
     #[serde(default)]
     pub penetration_m: f64,
+    /// How far the strip overlaps itself \[m\], ≥ 0: `t` minus the least distance between the
+    /// centrelines of two of its segments more than π t apart along it (the arc of the
+    /// tightest fold whose faces touch), where that is below `t`; `t` or more where segments
+    /// cross. Self-contact is not modelled: this only reports it.
+    #[serde(default)]
+    pub self_overlap_m: f64,
 }
 
 impl ContactResidual {
@@ -239,6 +245,7 @@ impl ContactResidual {
             coulomb_rel: self.coulomb_rel.max(o.coulomb_rel),
             pull_n: self.pull_n.max(o.pull_n),
             penetration_m: self.penetration_m.max(o.penetration_m),
+            self_overlap_m: self.self_overlap_m.max(o.self_overlap_m),
         }
     }
 }
@@ -714,6 +721,7 @@ impl World {
                 self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
                 self.residual.penetration_m = self.penetration_m(&q, next);
+                self.residual.self_overlap_m = self.self_overlap_m(&q);
                 break;
             }
         }
@@ -1393,6 +1401,35 @@ impl World {
         depth
     }
 
+    /// How far the strip at `q` overlaps itself \[m\] (see [`ContactResidual::self_overlap_m`]).
+    fn self_overlap_m(&self, q: &[f64]) -> f64 {
+        let t = self.thickness_m;
+        let rest = self.rod.rest_lengths_m();
+        let node = |k: usize| [q[2 * k], q[2 * k + 1]];
+        let mut least = t;
+        for i in 0..rest.len() {
+            let (a0, a1) = (node(i), node(i + 1));
+            let mut arc = 0.0;
+            for j in i + 1..rest.len() {
+                // Arc length between the segments: what lies between their nearest ends.
+                if j > i + 1 {
+                    arc += rest[j - 1];
+                }
+                if arc <= std::f64::consts::PI * t {
+                    continue;
+                }
+                let (b0, b1) = (node(j), node(j + 1));
+                let apart = |c: usize| {
+                    (b0[c].min(b1[c]) - a0[c].max(a1[c])).max(a0[c].min(a1[c]) - b0[c].max(b1[c]))
+                };
+                if apart(0) < least && apart(1) < least {
+                    least = least.min(segment_distance(a0, a1, b0, b1));
+                }
+            }
+        }
+        t - least
+    }
+
     /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal
     /// force counts only where it pushes; a side face's force is tangential).
     fn sum_pad_forces(&self, contacts: &[NodeContact], start: &StepStart) -> Vec<PadForce> {
@@ -1415,6 +1452,28 @@ impl World {
         }
         out
     }
+}
+
+/// The distance between segments `a0–a1` and `b0–b1` \[m\]: 0 where they cross, else the least
+/// distance from an end of one to the other (two segments in the plane that do not cross have
+/// their closest points at an end of one of them).
+fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
+    let side = |o: [f64; 2], p: [f64; 2], r: [f64; 2]| {
+        (p[0] - o[0]) * (r[1] - o[1]) - (p[1] - o[1]) * (r[0] - o[0])
+    };
+    if side(b0, b1, a0) * side(b0, b1, a1) < 0.0 && side(a0, a1, b0) * side(a0, a1, b1) < 0.0 {
+        return 0.0;
+    }
+    let to_segment = |p: [f64; 2], s0: [f64; 2], s1: [f64; 2]| {
+        let (ex, ez) = (s1[0] - s0[0], s1[1] - s0[1]);
+        let along = ((p[0] - s0[0]) * ex + (p[1] - s0[1]) * ez) / (ex * ex + ez * ez);
+        let u = along.clamp(0.0, 1.0);
+        (p[0] - s0[0] - u * ex).hypot(p[1] - s0[1] - u * ez)
+    };
+    to_segment(a0, b0, b1)
+        .min(to_segment(a1, b0, b1))
+        .min(to_segment(b0, a0, a1))
+        .min(to_segment(b1, a0, a1))
 }
 
 /// What checking the contact states against an exact pass's solution found.

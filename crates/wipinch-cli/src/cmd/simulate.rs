@@ -140,8 +140,17 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let r = o.max_contact_residual;
     writeln!(
         out,
-        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m",
-        r.coulomb_n, r.coulomb_rel, r.pull_n, r.penetration_m
+        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m, self-overlap {:.1e} m{}",
+        r.coulomb_n,
+        r.coulomb_rel,
+        r.pull_n,
+        r.penetration_m,
+        r.self_overlap_m,
+        if r.self_overlap_m > 0.0 {
+            " (the strip passes through itself: no self-contact in the model)"
+        } else {
+            ""
+        }
     )?;
     if let (Some(path), Some(frames)) = (&args.out, frames) {
         writeln!(

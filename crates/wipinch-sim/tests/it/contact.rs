@@ -100,6 +100,9 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
                 r.penetration_m = r.penetration_m.max(depth);
             }
         }
+        let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
+        let least = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * 2.0 * half_t, ds);
+        r.self_overlap_m = (2.0 * half_t - least).max(0.0);
         out.push(Recomputed { residual: r, beyond_tolerance_n: beyond });
     }
     out
@@ -128,14 +131,16 @@ fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f
         .min(to_segment(b1, a0, a1))
 }
 
-/// The least distance between the centrelines of two segments of the strip at `nodes` that are
-/// at least `arc_m` apart along it \[m\] (the strip's faces overlap where it is below `t`).
+/// The least distance between the centrelines of two segments (of length `ds`) of the strip at
+/// `nodes` that are more than `arc_m` apart along it \[m\] (the strip's faces overlap where it
+/// is below `t`).
 fn least_self_distance_m(nodes: &[[f64; 2]], arc_m: f64, ds: f64) -> f64 {
-    let gap = (arc_m / ds).ceil() as usize + 1;
+    // Segments i and j have j − i − 1 segments between them.
+    let gap = (arc_m / ds).floor() as usize + 2;
     let mut least = f64::INFINITY;
     for i in 0..nodes.len() - 1 {
         let (a0, a1) = (nodes[i], nodes[i + 1]);
-        for j in i + gap.max(2)..nodes.len() - 1 {
+        for j in i + gap..nodes.len() - 1 {
             let (b0, b1) = (nodes[j], nodes[j + 1]);
             // Bounding boxes further apart than the least distance so far cannot lower it.
             let apart = |c: usize| {
@@ -169,13 +174,17 @@ fn scenario(fabric: &str, strip_cm: f64, travel_cm: f64, mu2: Option<f64>) -> Sc
 #[test]
 fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
+    let mut overlapped = false;
     for sc in [
         scenario("handkerchief", 10.0, 3.0, None),
         scenario("handkerchief", 15.0, 2.0, Some(0.5)),
         scenario("polyester", 20.0, 1.0, None),
+        // A long wipe whose wrinkle's legs pass through each other (no self-contact).
+        scenario("handkerchief", 20.0, 4.9, None),
     ] {
         let r = run(&sc, &params).unwrap();
         let recomputed = recompute(&r);
+        overlapped |= r.outcome.max_contact_residual.self_overlap_m > 0.0;
         let mut largest = ContactResidual::default();
         for (s, Recomputed { residual: want, .. }) in r.steps().zip(&recomputed) {
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-18;
@@ -184,7 +193,8 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
                 close(got.coulomb_n, want.coulomb_n)
                     && close(got.coulomb_rel, want.coulomb_rel)
                     && close(got.pull_n, want.pull_n)
-                    && (got.penetration_m - want.penetration_m).abs() <= 1e-15,
+                    && (got.penetration_m - want.penetration_m).abs() <= 1e-15
+                    && (got.self_overlap_m - want.self_overlap_m).abs() <= 1e-15,
                 "{} at t = {} s: reported {got:?}, recomputed {want:?}",
                 sc.fabric.fabric.name,
                 s.t_s
@@ -193,6 +203,7 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
         }
         assert_eq!(r.outcome.max_contact_residual, largest);
     }
+    assert!(overlapped, "the long wipe's legs cross: its self-overlap is reported");
 }
 
 /// The contact issue's grid: the handkerchief at 10/15/20 cm × travel 3/2/1 cm × μ2
@@ -231,8 +242,9 @@ fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
     for sc in grid() {
         let r = run(&sc, &params).unwrap();
-        let (t, ds) = (sc.thickness().m(), sc.strip.segment_length.m());
+        let t = sc.thickness().m();
         for (s, got) in r.steps().zip(recompute(&r)) {
+            let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
             let self_distance = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds);
             assert!(
                 self_distance >= t,
