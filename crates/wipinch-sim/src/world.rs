@@ -1401,28 +1401,39 @@ impl World {
         depth
     }
 
-    /// How far the strip at `q` overlaps itself \[m\] (see [`ContactResidual::self_overlap_m`]).
+    /// How far the strip at `q` overlaps itself \[m\] (see [`ContactResidual::self_overlap_m`]):
+    /// a sweep over the segments in order of their left ends, so that only pairs whose extents
+    /// in x come within `t` are measured.
     fn self_overlap_m(&self, q: &[f64]) -> f64 {
         let t = self.thickness_m;
         let rest = self.rod.rest_lengths_m();
+        // Arc length from the strip's start to the start of each segment.
+        let arc_at: Vec<f64> = std::iter::once(0.0)
+            .chain(rest.iter().scan(0.0, |s, l| {
+                *s += l;
+                Some(*s)
+            }))
+            .collect();
         let node = |k: usize| [q[2 * k], q[2 * k + 1]];
+        let x_range = |i: usize| (q[2 * i].min(q[2 * i + 2]), q[2 * i].max(q[2 * i + 2]));
+        let mut order: Vec<usize> = (0..rest.len()).collect();
+        order.sort_by(|&a, &b| x_range(a).0.total_cmp(&x_range(b).0));
         let mut least = t;
-        for i in 0..rest.len() {
+        for (n, &i) in order.iter().enumerate() {
             let (a0, a1) = (node(i), node(i + 1));
-            let mut arc = 0.0;
-            for j in i + 1..rest.len() {
-                // Arc length between the segments: what lies between their nearest ends.
-                if j > i + 1 {
-                    arc += rest[j - 1];
+            for &j in &order[n + 1..] {
+                if x_range(j).0 - x_range(i).1 >= least {
+                    break;
                 }
-                if arc <= std::f64::consts::PI * t {
+                // What lies between the two segments along the strip.
+                let (lo, hi) = (i.min(j), i.max(j));
+                if arc_at[hi] - arc_at[lo + 1] <= std::f64::consts::PI * t {
                     continue;
                 }
                 let (b0, b1) = (node(j), node(j + 1));
-                let apart = |c: usize| {
-                    (b0[c].min(b1[c]) - a0[c].max(a1[c])).max(a0[c].min(a1[c]) - b0[c].max(b1[c]))
-                };
-                if apart(0) < least && apart(1) < least {
+                let z_apart =
+                    (b0[1].min(b1[1]) - a0[1].max(a1[1])).max(a0[1].min(a1[1]) - b0[1].max(b1[1]));
+                if z_apart < least {
                     least = least.min(segment_distance(a0, a1, b0, b1));
                 }
             }
