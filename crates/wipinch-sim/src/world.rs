@@ -552,8 +552,7 @@ impl World {
     /// half-thickness as its contact radius the pad is its rectangle grown by `t/2`; a node
     /// inside it at the start of a step is pushed out through the nearest face.
     fn relative_to_pad(&self, p: usize, pose: &PadPose, node: &[f64]) -> PadSide {
-        let (pad, half) = (&self.pads[p], 0.5 * self.thickness_m);
-        let face = if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
+        let (pad, half, face) = (&self.pads[p], 0.5 * self.thickness_m, self.face_of(pose));
         // Distances outside the faces' levels (negative inside).
         let below = face - half - node[1] + UNDER_PAD_SLACK_M;
         let above = node[1] - (face + pad.height_m + half) + UNDER_PAD_SLACK_M;
@@ -589,10 +588,14 @@ impl World {
         }
     }
 
+    /// Height of a pad's bottom face at `pose` \[m\]: a pressing pad rests on the cloth.
+    fn face_of(&self, pose: &PadPose) -> f64 {
+        if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m }
+    }
+
     /// Height of the top of pad `p` at `pose` \[m\].
     fn top_of(&self, p: usize, pose: &PadPose) -> f64 {
-        let face = if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m };
-        face + self.pads[p].height_m
+        self.face_of(pose) + self.pads[p].height_m
     }
 
     /// The smallest clearance between a node and the floor or a pad face \[m\] (negative means
@@ -606,11 +609,7 @@ impl World {
             }
         }
         for (p, pad) in self.pads.iter().enumerate() {
-            let face = if pad.pose.press_force_n().is_some() {
-                self.thickness_m
-            } else {
-                pad.pose.bottom_z_m
-            };
+            let face = self.face_of(&pad.pose);
             // Nodes within the face's span that are below the face's top surface count as under it.
             for k in 0..self.rod.nodes() {
                 if (self.q[2 * k] - pad.pose.center_x_m).abs() <= 0.5 * pad.length_m

@@ -243,41 +243,27 @@ fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
     for sc in grid() {
         let r = run(&sc, &params).unwrap();
         let t = sc.thickness().m();
+        let case = format!(
+            "{} {} cm, travel {} cm, μ2 {}, K′ {}",
+            sc.fabric.fabric.name,
+            sc.strip.length.0,
+            sc.fingers.travel.0,
+            sc.fabric.mu2_floor.0,
+            sc.fabric.fabric.bending_rigidity.0
+        );
         for (s, got) in r.steps().zip(recompute(&r)) {
             let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
             let self_distance = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds);
+            let at = s.t_s;
             assert!(
                 self_distance >= t,
-                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s two segments are {:e} m apart",
-                sc.fabric.fabric.name,
-                sc.strip.length.0,
-                sc.fingers.travel.0,
-                sc.fabric.mu2_floor.0,
-                sc.fabric.fabric.bending_rigidity.0,
-                s.t_s,
-                self_distance
+                "{case}: at t = {at} s two segments are {self_distance:e} m apart"
             );
-            assert!(
-                got.residual.penetration_m <= PENETRATION_M,
-                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s a node is {:e} m inside",
-                sc.fabric.fabric.name,
-                sc.strip.length.0,
-                sc.fingers.travel.0,
-                sc.fabric.mu2_floor.0,
-                sc.fabric.fabric.bending_rigidity.0,
-                s.t_s,
-                got.residual.penetration_m
-            );
+            let depth = got.residual.penetration_m;
+            assert!(depth <= PENETRATION_M, "{case}: at t = {at} s a node is {depth:e} m inside");
             assert!(
                 got.beyond_tolerance_n <= 0.0,
-                "{} {} cm, travel {} cm, μ2 {}, K′ {}: at t = {} s an interface is {:e} N \
-                 beyond the tolerance ({:?})",
-                sc.fabric.fabric.name,
-                sc.strip.length.0,
-                sc.fingers.travel.0,
-                sc.fabric.mu2_floor.0,
-                sc.fabric.fabric.bending_rigidity.0,
-                s.t_s,
+                "{case}: at t = {at} s an interface is {:e} N beyond the tolerance ({:?})",
                 got.beyond_tolerance_n,
                 got.residual
             );
