@@ -288,6 +288,7 @@ fn failure_kind(e: &crate::Error) -> String {
             S::ActiveSetCycling { .. } => "active-set-cycling",
             S::NonFinite => "non-finite",
             S::Folded { .. } => "folded",
+            S::Penetrated { .. } => "penetrated",
         }
         .into(),
         E::OutOfRange(_) | E::Fabric(_) => "invalid-trial-parameters".into(),

@@ -9,9 +9,9 @@
 //! bounds `z ≤ z_face − t/2`; beside it, between its bottom and top levels, the side face bounds
 //! x; over it, the top bounds `z ≥ z_top + t/2`. The bounds are those of the pads' poses at the
 //! end of the step, and a face that pulls separates like the floor. One face per node and step
-//! keeps every constraint a bound on one coordinate; a node that would pass a pad's corner
-//! into it within one step is not prevented, but shows in the step's reported penetration
-//! (none in the contact tests' grid). The rest of this text is about the floor and the bottom
+//! keeps every constraint a bound on one coordinate; a step that ends with a node inside a
+//! pad (it passed the pad's corner within the step) fails and is retried smaller, so every
+//! accepted step has its nodes outside the floor and the pads to 1 nm. The rest of this text is about the floor and the bottom
 //! faces, which carry friction. Friction is exact Coulomb friction: a node in stick has its `x` fixed at its
 //! start-of-step value plus the motion of the surface it sticks to (so it cannot creep), and
 //! stays in stick while the force that holds it is inside the friction cone `|r_t| ≤ μ_s λ_n`;
@@ -71,6 +71,11 @@ const ON_BOUND_M: f64 = 1e-12;
 /// A node within this \[m\] above a pad face's lower surface still counts as under the pad when
 /// pad membership is decided at the start of a step (the solver's bound tolerance).
 const UNDER_PAD_SLACK_M: f64 = 1e-9;
+
+/// A step that ends with a node deeper than this \[m\] inside the floor or a pad fails (and is
+/// retried smaller): 1 nm, far above the round-off of the bounds (1e-18 m) and far below the
+/// strip's thickness.
+const PENETRATION_TOL_M: f64 = 1e-9;
 
 /// A reaction pulling by more than this multiple of the force tolerance separates the contact;
 /// smaller ones are the solver's residual.
@@ -280,6 +285,14 @@ pub enum StepError {
     /// A non-finite number appeared.
     #[error("a non-finite value appeared")]
     NonFinite,
+    /// A node ended the step inside the floor or a pad (it passed a pad's corner, where each
+    /// node meets only the face it lay beyond at the start of the step): a smaller step sees
+    /// the face it meets first.
+    #[error("a node ends the step {depth_m:.3e} m inside the floor or a pad")]
+    Penetrated {
+        /// How deep \[m\].
+        depth_m: f64,
+    },
     /// The solution folds the strip back onto itself at a node (self-contact is not
     /// modelled, so such a state is not a valid answer).
     #[error(
@@ -716,10 +729,14 @@ impl World {
             }
             first_exact = false;
             if changes == 0 {
+                let depth_m = self.penetration_m(&q, next);
+                if depth_m > PENETRATION_TOL_M {
+                    return Err(StepError::Penetrated { depth_m });
+                }
                 self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
                 self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
-                self.residual.penetration_m = self.penetration_m(&q, next);
+                self.residual.penetration_m = depth_m;
                 self.residual.self_overlap_m = self.self_overlap_m(&q);
                 break;
             }
@@ -1103,13 +1120,14 @@ impl World {
         let mut measured = vec![[0.0; 2]; contacts.len()];
         for (k, c) in contacts.iter_mut().enumerate() {
             // Contacts found by the line search.
-            let mut landed = None;
+            let (mut landed, mut top_landed) = (None, false);
             let (ix, iz) = (2 * k, 2 * k + 1);
             if active[iz] == Bound::Lower && !c.floor && c.top.is_none() && start.over[k].is_some()
             {
                 // The lower bound of a node over a pad is the pad's top. A frictionless face the
-                // solution rests on needs no other pass unless it pulls.
+                // solution rests on needs no other pass unless it pulls (as for side faces).
                 c.top = start.over[k];
+                top_landed = true;
             } else if active[iz] == Bound::Lower && !c.floor && c.top.is_none() {
                 if pb.upper_m(iz) <= pb.lower_m(iz) + ON_BOUND_M {
                     c.pad = start.under[k];
@@ -1128,7 +1146,9 @@ impl World {
             } else if c.top.is_some() {
                 c.top_n = rz;
                 if rz < -SEPARATION_TOL * tol {
-                    (c.top, c.top_n) = (None, 0.0);
+                    if !top_landed {
+                        (c.top, c.top_n) = (None, 0.0);
+                    }
                     changes += 1;
                 }
             } else if c.floor && c.pad.is_some() {
@@ -1155,15 +1175,19 @@ impl World {
             {
                 c.stuck = None;
             }
-            // Side faces: found by the line search (no other pass needed), separated where they
-            // pull.
-            if active[ix] != Bound::Free && c.side == Bound::Free {
+            // Side faces: one found by the line search needs no other pass unless it pulls (then
+            // the next pass holds it from the start, like a landing on the floor); one held from
+            // the start separates where it pulls.
+            let side_landed = active[ix] != Bound::Free && c.side == Bound::Free;
+            if side_landed {
                 c.side = active[ix];
             }
             if c.side != Bound::Free {
                 c.side_n = if c.side == Bound::Lower { g[ix] } else { -g[ix] };
                 if c.side_n < -SEPARATION_TOL * tol {
-                    (c.side, c.side_n) = (Bound::Free, 0.0);
+                    if !side_landed {
+                        (c.side, c.side_n) = (Bound::Free, 0.0);
+                    }
                     changes += 1;
                 }
             }
