@@ -58,7 +58,7 @@ fn main() {
     for fabric in ["cotton-a", "cotton-b", "polyester", "kes-cotton"] {
         cases.push(scenario(fabric, 15.0, 2.0, None, seg_mm));
     }
-    let (mut bad_cases, mut bad_steps, mut steps, mut deep) = (0, 0, 0, 0);
+    let (mut bad_cases, mut bad_steps, mut steps, mut deep, mut overlapping) = (0, 0, 0, 0, 0);
     for sc in &cases {
         let r = run(sc, &params).expect("trial runs");
         // A step breaks the conditions when its Coulomb residual exceeds REL of the capacity
@@ -72,8 +72,10 @@ fn main() {
             .count();
         steps += r.outcome.steps;
         bad_steps += bad;
-        // Penetration into the pads (no side faces yet) is counted apart.
+        // Penetration (a step ending with a node inside is retried, so none is expected) and
+        // self-overlap (no self-contact in the model) are counted apart.
         deep += r.steps().filter(|s| s.residual.penetration_m > ABS_N).count();
+        overlapping += r.steps().filter(|s| s.residual.self_overlap_m > 0.0).count();
         if bad > 0 {
             bad_cases += 1;
             let m = r.outcome.max_contact_residual;
@@ -95,7 +97,8 @@ fn main() {
     println!(
         "{bad_cases} of {} trials, {bad_steps} of {steps} accepted steps break Coulomb's law or let a \
          surface pull (tolerance {REL:e} relative + {ABS_N:e} N; {seg_mm} mm segments); \
-         {deep} steps end with a node deeper than {ABS_N:e} m in the floor or a pad",
+         {deep} steps end with a node deeper than {ABS_N:e} m in the floor or a pad, \
+         {overlapping} with the strip overlapping itself",
         cases.len()
     );
 }
