@@ -1103,9 +1103,8 @@ impl World {
 
     /// Checks every node's contact state against the solution of an exact pass (`q`, the
     /// gradient `g` whose fixed entries are the constraint forces, and the bounds the solve
-    /// ended on): landing, separation, breaking loose and sticking; and the normal forces the
-    /// solution has (which the friction of later passes does not use: they are frozen).
-    #[allow(clippy::too_many_arguments)]
+    /// ended on): landing on the floor or a pad's faces, separation, breaking loose and
+    /// sticking, each against the normal forces of that same solution, which it also records.
     fn check_states(
         &self,
         contacts: &mut [NodeContact],
