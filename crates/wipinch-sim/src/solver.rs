@@ -426,13 +426,8 @@ impl Problem {
                 self.rhs.clear();
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
                 self.sys.solve_factored(&mut self.rhs);
-                self.dir.fill(0.0);
-                for (&i, &d) in self.free.iter().zip(&self.rhs) {
-                    self.dir[i] = d;
-                }
                 // A round-off correction: the residual cannot improve.
-                if self.rhs.iter().all(|d| d.abs() < ROUND_OFF_STEP_M)
-                    && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
+                if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
                     return self.converged(rod, q, it);
                 }
@@ -773,12 +768,7 @@ impl Problem {
                 }
                 self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve_factored(&mut self.rhs);
-                self.dir.fill(0.0);
-                for (&i, &d) in self.free.iter().zip(&self.rhs) {
-                    self.dir[i] = d;
-                }
-                if self.rhs.iter().all(|d| d.abs() < ROUND_OFF_STEP_M)
-                    && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
+                if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
                     return Ok(it);
                 }
@@ -857,6 +847,16 @@ impl Problem {
             }
         }
         Err(NewtonFailure::NotConverged { residual_n: residual })
+    }
+
+    /// The Newton correction of the free degrees of freedom (in `rhs`) into `dir`, zero
+    /// elsewhere; whether every entry of it is round-off.
+    fn scatter_direction(&mut self) -> bool {
+        self.dir.fill(0.0);
+        for (&i, &d) in self.free.iter().zip(&self.rhs) {
+            self.dir[i] = d;
+        }
+        self.rhs.iter().all(|d| d.abs() < ROUND_OFF_STEP_M)
     }
 
     /// The free degrees of freedom into `free`.

@@ -425,6 +425,15 @@ struct StepStart {
 }
 
 impl StepStart {
+    /// The pad whose side face bounds node `k`'s x from below (`Lower`) or above (`Upper`).
+    fn side_pad(&self, k: usize, side: Bound) -> Option<usize> {
+        match side {
+            Bound::Lower => self.beside[k][0],
+            Bound::Upper => self.beside[k][1],
+            Bound::Free => None,
+        }
+    }
+
     /// Motion over the step of surface `s` under node contact `c` \[m\].
     fn shift_of(&self, c: &NodeContact, s: Surface) -> f64 {
         match s {
@@ -929,11 +938,10 @@ impl World {
             }
             // A node stays against a side face it touched while that face does not move away
             // from it, or while it pushed on it (no adhesion).
-            let beside = match c.side {
-                Bound::Lower => start.beside[k][0].map(|p| -start.shifts[p]),
-                Bound::Upper => start.beside[k][1].map(|p| start.shifts[p]),
-                Bound::Free => None,
-            };
+            let beside = start.side_pad(k, c.side).map(|p| match c.side {
+                Bound::Lower => -start.shifts[p],
+                _ => start.shifts[p],
+            });
             match beside {
                 Some(away) if away <= 0.0 || c.side_n > SEPARATION_TOL * start.tol => {}
                 _ => (c.side, c.side_n) = (Bound::Free, 0.0),
@@ -1468,12 +1476,7 @@ impl World {
     fn sum_pad_forces(&self, contacts: &[NodeContact], start: &StepStart) -> Vec<PadForce> {
         let mut out = vec![PadForce::default(); self.pads.len()];
         for (k, (c, f)) in contacts.iter().zip(&self.node_forces).enumerate() {
-            let side = match c.side {
-                Bound::Lower => start.beside[k][0],
-                Bound::Upper => start.beside[k][1],
-                Bound::Free => None,
-            };
-            if let Some(p) = side {
+            if let Some(p) = start.side_pad(k, c.side) {
                 out[p].in_contact = true;
                 out[p].tangential_n += f.face_n[0];
             }
