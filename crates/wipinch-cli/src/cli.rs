@@ -30,7 +30,28 @@ pub(crate) enum Command {
     Simulate(SimulateArgs),
     /// Predict success rates: Monte Carlo trials with scattered parameters over a grid of
     /// conditions (fabric × L × l × strip length), the paper's Table 2 as a prediction.
-    Sweep(SweepArgs),
+    Sweep(Box<SweepArgs>),
+    /// Write a self-contained HTML report (animation, plots, tables) of run and sweep files,
+    /// and optionally their static figures as SVG or PNG.
+    View(ViewArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ViewArgs {
+    /// Files to show: `simulate --out` run files and `sweep --out` JSONL files (the files of one
+    /// sweep, its shards, are merged into one view). A detection is shown with
+    /// `wipinch detect … --view report.html`.
+    #[arg(value_name = "FILE", required = true)]
+    pub(crate) files: Vec<PathBuf>,
+    /// The report page to write (one HTML file, everything inline).
+    #[arg(short = 'o', long = "out", value_name = "PATH", default_value = "report.html")]
+    pub(crate) out: PathBuf,
+    /// Also write each view's static figure as `<file stem>.svg` into this folder (created).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) svg: Option<PathBuf>,
+    /// Also write each view's static figure as `<file stem>.png` into this folder (created).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -158,6 +179,10 @@ pub(crate) struct DetectArgs {
     /// Write an RGB PNG with the outline and the candidates drawn on the frame.
     #[arg(long, value_name = "PATH")]
     pub(crate) overlay: Option<PathBuf>,
+    /// Write an HTML report of the detection (the depth frame, the outline, the candidates
+    /// with their numbers on hover) to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) view: Option<PathBuf>,
 }
 
 /// Scene features that `--with` can add.
@@ -236,6 +261,9 @@ pub(crate) struct SimulateArgs {
     /// 0.02 s, outcome) as a `wipinch-run` JSON file to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,
+    /// Write the run's HTML report (as `wipinch view`) to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) view: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -322,6 +350,12 @@ pub(crate) struct SweepArgs {
     /// Print one JSON object (the table) instead of a text table.
     #[arg(long)]
     pub(crate) json: bool,
+    /// Write the table's HTML report (success-rate curves, the paper's values) to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) view: Option<PathBuf>,
+    /// Write the success-rate figure to this path: SVG or PNG, by its extension.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -339,4 +373,10 @@ pub(crate) struct SweepReportArgs {
     /// Print one JSON object (the table) instead of a text table.
     #[arg(long)]
     pub(crate) json: bool,
+    /// Write the merged table's HTML report to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) view: Option<PathBuf>,
+    /// Write the merged table's success-rate figure to this path: SVG or PNG, by its extension.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) plot: Option<PathBuf>,
 }

@@ -19,6 +19,7 @@ pub mod analysis;
 pub mod equations;
 mod error;
 pub mod fabric;
+pub mod paper;
 mod phase;
 pub mod taxonomy;
 pub mod units;

@@ -322,6 +322,19 @@ pub struct Detection {
     pub outline_px: Vec<Vec<[f64; 2]>>,
 }
 
+impl Detection {
+    /// The pixel `[u, v]` of a point given in the detection's output frame (candidates'
+    /// points and fingertips), seen by `cam`; `None` behind the camera.
+    pub fn pixel_of(&self, cam: &Camera, p: [f64; 3]) -> Option<[f64; 2]> {
+        let x_cam = match cam.pose {
+            Some(pose) => geom::mat_t_vec(&pose.rotation, geom::sub3(p, pose.position_m)),
+            // The plane frame: x_cam = origin + p₀·e1 + p₁·e2 + p₂·n.
+            None => PlaneFrame::new(self.plane_camera.plane, 0.0).point([p[0], p[1]], p[2]),
+        };
+        cam.project(x_cam)
+    }
+}
+
 /// Runs the whole pipeline on one frame.
 ///
 /// Errors: all depth missing, no table plane, invalid parameters. No fabric, or no feasible

@@ -42,7 +42,7 @@ pub fn render(frame: &Frame, det: &Detection, max_candidates: usize) -> Vec<u8> 
     for (k, c) in det.candidates.iter().take(max_candidates).enumerate().rev() {
         let colour = if k == 0 { [255, 230, 0] } else { [230, 30, 30] };
         // The strip's centre line, drawn from the edge pixel to the far fingertip's pixel.
-        let Some(end) = tip_pixel(cam, det, c.fingertips_m[1]) else { continue };
+        let Some(end) = det.pixel_of(cam, c.fingertips_m[1]) else { continue };
         let (a, b) = (c.pixel, end);
         let n = ((b[0] - a[0]).abs().max((b[1] - a[1]).abs()).ceil() as usize).max(1);
         for i in 0..=n {
@@ -56,16 +56,4 @@ pub fn render(frame: &Frame, det: &Detection, max_candidates: usize) -> Vec<u8> 
         }
     }
     rgb
-}
-
-/// The pixel of an output-frame point.
-fn tip_pixel(cam: &crate::Camera, det: &Detection, p: [f64; 3]) -> Option<[f64; 2]> {
-    let x_cam = match cam.pose {
-        Some(pose) => crate::geom::mat_t_vec(&pose.rotation, crate::geom::sub3(p, pose.position_m)),
-        None => {
-            // The plane frame: x_cam = origin + p₀·e1 + p₁·e2 + p₂·n.
-            crate::candidate::PlaneFrame::new(det.plane_camera.plane, 0.0).point([p[0], p[1]], p[2])
-        }
-    };
-    cam.project(x_cam)
 }

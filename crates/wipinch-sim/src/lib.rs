@@ -54,7 +54,7 @@ pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, S
 pub use scenario::{Control, Scenario, SimParams};
 pub use trial::{
     Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, Stage, check_work_bound, run,
-    run_outcome, simulate, simulate_with,
+    run_outcome, simulate, simulate_with, strip_rod,
 };
 pub use wipinch_mech::Phase;
 pub use world::{

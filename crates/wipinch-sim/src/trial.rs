@@ -237,16 +237,22 @@ impl PadTrajectory for PinchMotion {
     }
 }
 
-/// The strip of a scenario on its floor, with the two pads at `poses` (SI units).
-fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
+/// The discretised strip of a scenario: the rod a run of it simulates (node masses, rest
+/// lengths, EI, EA), for recomputing energies from a run file's node positions.
+pub fn strip_rod(sc: &Scenario, params: &SimParams) -> Rod {
     let f = &sc.fabric.fabric;
-    let w = f.width.m();
     let ei = f.bending_rigidity.times_width(f.width).newton_m2();
-    let mass_per_len = f.areal_weight.kg_per_m2() * w;
-    let len = sc.strip.length.m();
+    let mass_per_len = f.areal_weight.kg_per_m2() * f.width.m();
     let segments =
         (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round().max(2.0) as usize;
-    let rod = Rod::uniform(segments, len, mass_per_len, ei, params.axial_stiffness_n);
+    Rod::uniform(segments, sc.strip.length.m(), mass_per_len, ei, params.axial_stiffness_n)
+}
+
+/// The strip of a scenario on its floor, with the two pads at `poses` (SI units).
+fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
+    let rod = strip_rod(sc, params);
+    let len = sc.strip.length.m();
+    let segments = rod.nodes() - 1;
     let t = sc.thickness().m();
     let half_t = 0.5 * t;
     let big_l = sc.fingers.pinch_length.m();

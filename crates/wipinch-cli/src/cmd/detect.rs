@@ -57,14 +57,16 @@ fn frame(args: &DetectArgs) -> Result<Frame> {
 }
 
 pub(crate) fn run(args: &DetectArgs) -> Result<()> {
-    if let Some(path) = &args.overlay {
-        let inputs = [
-            Some(args.depth.as_path()),
-            Some(args.camera.as_path()),
-            args.mask.as_deref(),
-            args.image.as_deref(),
-        ];
-        super::refuse_output_over_input("--overlay", path, &inputs)?;
+    let inputs = [
+        Some(args.depth.as_path()),
+        Some(args.camera.as_path()),
+        args.mask.as_deref(),
+        args.image.as_deref(),
+    ];
+    for (flag, path) in [("--overlay", &args.overlay), ("--view", &args.view)] {
+        if let Some(path) = path {
+            super::check_output(flag, path, &inputs)?;
+        }
     }
     let frame = frame(args)?;
     let specimen = super::specimen(&args.fabric)?;
@@ -82,6 +84,16 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
         let rgb = overlay::render(&frame, &det, args.max_candidates);
         let png = wipinch_percept::depth::rgb_to_png(frame.depth.width, frame.depth.height, &rgb)?;
         super::write_atomically("--overlay", path, &png)?;
+    }
+    if let Some(path) = &args.view {
+        let v = wipinch_viz::DetectionView::new(
+            &frame,
+            &det,
+            args.max_candidates,
+            args.finger_width.m(),
+        )
+        .map_err(|e| bad_input(format!("--view: {e}")))?;
+        super::view::write_report("--view", path, &[wipinch_viz::View::Detection(Box::new(v))])?;
     }
     if args.json {
         super::print_json(&to_json(&specimen.fabric.name, &params, &det, args.max_candidates))

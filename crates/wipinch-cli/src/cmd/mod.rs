@@ -8,6 +8,7 @@ mod fabrics;
 mod scene;
 mod simulate;
 mod sweep;
+mod view;
 
 use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs, FabricOverrides};
@@ -24,6 +25,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Scene(a) => scene::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Sweep(a) => sweep::run(&a),
+        Command::View(a) => view::run(&a),
     }
 }
 
@@ -143,13 +145,24 @@ pub(crate) fn write_atomically(what: &str, path: &std::path::Path, bytes: &[u8])
     result.with_context(|| format!("{what} {}: cannot write", path.display()))
 }
 
-/// Refuses an output path that is one of the inputs (it would be overwritten before or while
-/// it is read).
-pub(crate) fn refuse_output_over_input(
+/// Checks an output path before any work is done: its folder must exist (a long run must not
+/// end in "cannot write"), and it must not be one of the inputs (it would be overwritten
+/// before or while it is read).
+pub(crate) fn check_output(
     what: &str,
     output: &std::path::Path,
     inputs: &[Option<&std::path::Path>],
 ) -> Result<()> {
+    let parent = output.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(dir) = parent
+        && !dir.is_dir()
+    {
+        return Err(bad_input(format!(
+            "{what} {}: the folder {} does not exist",
+            output.display(),
+            dir.display()
+        )));
+    }
     let same = |input: &std::path::Path| match (output.canonicalize(), input.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,

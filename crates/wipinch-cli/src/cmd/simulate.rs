@@ -9,7 +9,7 @@ use serde_json::json;
 use std::io::Write;
 use std::path::Path;
 use wipinch_mech::units::Cm;
-use wipinch_sim::{Outcome, RunFileWriter, RunHeader, Scenario, SimParams};
+use wipinch_sim::{Outcome, RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
 
 /// Builds the scenario from the file (or the default) and the flags.
 fn scenario(args: &SimulateArgs) -> Result<Scenario> {
@@ -85,22 +85,49 @@ fn run_to_file(sc: &Scenario, params: &SimParams, path: &Path) -> Result<(Outcom
     }
 }
 
+/// Runs the trial with its run file in memory, for `--view` without `--out`.
+fn run_to_memory(sc: &Scenario, params: &SimParams) -> Result<(Outcome, RunFile)> {
+    let mut writer = RunFileWriter::new(Vec::new(), &RunHeader::new(sc, params))?;
+    let outcome = wipinch_sim::simulate(sc, params, &mut writer).map_err(run_error)?;
+    let bytes = writer.finish(&outcome)?;
+    let run = RunFile::from_json(std::str::from_utf8(&bytes)?)?;
+    Ok((outcome, run))
+}
+
 pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let sc = scenario(args)?;
-    if let Some(out) = &args.out {
-        let inputs = [args.scenario.as_deref(), args.fabric.fabric_file.as_deref()];
-        super::refuse_output_over_input("--out", out, &inputs)?;
+    let inputs = [args.scenario.as_deref(), args.fabric.fabric_file.as_deref()];
+    for (flag, path) in [("--out", &args.out), ("--view", &args.view)] {
+        if let Some(path) = path {
+            super::check_output(flag, path, &inputs)?;
+        }
     }
     let params = SimParams::default();
     let start = std::time::Instant::now();
-    let (o, frames) = match &args.out {
-        Some(path) => {
+    let (o, frames, run) = match (&args.out, &args.view) {
+        (Some(path), _) => {
             let (o, frames) = run_to_file(&sc, &params, path)?;
-            (o, Some(frames))
+            (o, Some(frames), None)
         }
-        None => (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None),
+        (None, Some(_)) => {
+            let (o, run) = run_to_memory(&sc, &params)?;
+            (o, None, Some(run))
+        }
+        (None, None) => (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None, None),
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if let Some(view) = &args.view {
+        let run = match (run, &args.out) {
+            (Some(run), _) => run,
+            (None, Some(out)) => {
+                let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
+                RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?
+            }
+            (None, None) => unreachable!("a run for --view is kept in memory or written"),
+        };
+        let v = super::view::run_view("the run", &run)?;
+        super::view::write_report("--view", view, &[v])?;
+    }
     if args.json {
         let mut outcome = serde_json::to_value(&o)?;
         outcome["wall_time_ms"] = json!(wall_ms);
@@ -159,6 +186,9 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             path.display(),
             o.steps
         )?;
+    }
+    if let Some(path) = &args.view {
+        writeln!(out, "report written to {}", path.display())?;
     }
     Ok(())
 }

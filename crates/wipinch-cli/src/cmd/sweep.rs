@@ -14,7 +14,7 @@ use wipinch_sim::sweep::{SweepSpec, TableRow, TrialRecord, Uncertainty, run_tria
 use wipinch_sim::{Scenario, SimParams};
 
 /// The `"format"` of a sweep file's header line.
-const FORMAT: &str = "wipinch-sweep";
+pub(crate) const FORMAT: &str = "wipinch-sweep";
 /// The version of the sweep file this writes and reads.
 const VERSION: u32 = 1;
 /// The most values a list or range of lengths may hold.
@@ -164,7 +164,10 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
 
 /// The records of a sweep file after checking its header against `spec` (when given); a torn
 /// last line (a crash mid-write) is dropped and reported as the byte length to keep.
-fn read_file(path: &Path, spec: Option<&SweepSpec>) -> Result<(SweepSpec, Vec<TrialRecord>, u64)> {
+pub(crate) fn read_file(
+    path: &Path,
+    spec: Option<&SweepSpec>,
+) -> Result<(SweepSpec, Vec<TrialRecord>, u64)> {
     let shown = path.display();
     let text = super::read_text("sweep file", path, super::MAX_DATA_BYTES)?;
     let mut lines = text.split_inclusive('\n');
@@ -209,12 +212,13 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
         return report(r);
     }
     let spec = spec(args)?;
+    let inputs = [args.scenario.as_deref(), args.fabric_file.as_deref()];
+    check_shown(args.view.as_deref(), args.plot.as_deref(), &inputs)?;
     let (k, n) = args.shard.as_deref().map(shard).transpose()?.unwrap_or((1, 1));
     let mut records = Vec::new();
     let mut file = match &args.out {
         Some(path) => {
-            let inputs = [args.scenario.as_deref(), args.fabric_file.as_deref()];
-            super::refuse_output_over_input("--out", path, &inputs)?;
+            super::check_output("--out", path, &inputs)?;
             Some(open_out(path, &spec, args.resume, &mut records)?)
         }
         None => None,
@@ -245,6 +249,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     let ours: Vec<TrialRecord> = records.into_iter().filter(|r| r.index % n == k - 1).collect();
+    show(args.view.as_deref(), args.plot.as_deref(), &spec, &ours)?;
     let note = format!(
         "{} trials run in {secs:.1} s ({:.1} trials/s){}",
         pending.len(),
@@ -256,6 +261,40 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
         }
     );
     print_table(&spec, &table(&spec, &ours), args.json, &note)
+}
+
+/// Checks `--view` and `--plot` before any trial runs.
+fn check_shown(view: Option<&Path>, plot: Option<&Path>, inputs: &[Option<&Path>]) -> Result<()> {
+    for (flag, path) in [("--view", view), ("--plot", plot)] {
+        if let Some(path) = path {
+            super::check_output(flag, path, inputs)?;
+        }
+    }
+    if let Some(path) = plot {
+        super::view::Figure::of("--plot", path)?;
+    }
+    Ok(())
+}
+
+/// Writes `--view` and `--plot` of the records.
+fn show(
+    view: Option<&Path>,
+    plot: Option<&Path>,
+    spec: &SweepSpec,
+    records: &[TrialRecord],
+) -> Result<()> {
+    if view.is_none() && plot.is_none() {
+        return Ok(());
+    }
+    let v = super::view::sweep_view(spec, records)?;
+    if let Some(path) = view {
+        super::view::write_report("--view", path, std::slice::from_ref(&v))?;
+    }
+    if let Some(path) = plot {
+        let format = super::view::Figure::of("--plot", path)?;
+        super::view::write_figure("--plot", path, format, &v)?;
+    }
+    Ok(())
 }
 
 /// Opens `--out` for appending: a new file gets the header; an existing one is resumed (or
@@ -310,6 +349,8 @@ fn progress(len: usize) -> indicatif::ProgressBar {
 /// `wipinch sweep report`: the files' union, checked to be one sweep, complete, without
 /// duplicates.
 fn report(args: &SweepReportArgs) -> Result<()> {
+    let inputs: Vec<Option<&Path>> = args.files.iter().map(|p| Some(p.as_path())).collect();
+    check_shown(args.view.as_deref(), args.plot.as_deref(), &inputs)?;
     let mut spec: Option<SweepSpec> = None;
     let mut records = Vec::new();
     let mut owner: std::collections::HashMap<usize, String> = Default::default();
@@ -337,6 +378,7 @@ fn report(args: &SweepReportArgs) -> Result<()> {
             records.len()
         )));
     }
+    show(args.view.as_deref(), args.plot.as_deref(), &spec, &records)?;
     print_table(&spec, &table(&spec, &records), args.json, "")
 }
 

@@ -5,6 +5,7 @@ mod classify;
 mod percept;
 mod simulate;
 mod sweep;
+mod view;
 
 use assert_cmd::Command;
 

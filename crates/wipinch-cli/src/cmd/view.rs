@@ -1,0 +1,165 @@
+//! `wipinch view`: one self-contained HTML report of run and sweep files, and their static
+//! figures; also the writer behind `simulate`, `detect` and `sweep --view`.
+
+use crate::bad_input;
+use crate::cli::ViewArgs;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use wipinch_sim::RunFile;
+use wipinch_sim::sweep::{SweepSpec, TrialRecord, table};
+use wipinch_viz::{RunView, SweepView, View};
+
+/// Writes the report page of `views` to `path` (whole or not at all).
+pub(crate) fn write_report(flag: &str, path: &Path, views: &[View]) -> Result<()> {
+    super::write_atomically(flag, path, wipinch_viz::report_html(views).as_bytes())
+}
+
+/// A figure format, from a path's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Figure {
+    Svg,
+    Png,
+}
+
+impl Figure {
+    /// The format `path` names by its extension.
+    pub(crate) fn of(flag: &str, path: &Path) -> Result<Self> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("svg") => Ok(Self::Svg),
+            Some("png") => Ok(Self::Png),
+            _ => Err(bad_input(format!(
+                "{flag} {}: the figure's format comes from its extension: .svg or .png",
+                path.display()
+            ))),
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Self::Svg => "svg",
+            Self::Png => "png",
+        }
+    }
+}
+
+/// Writes the static figure of `view` to `path` in `format`; a detection has none (its
+/// figure is `detect --overlay`), so it returns false.
+pub(crate) fn write_figure(flag: &str, path: &Path, format: Figure, view: &View) -> Result<bool> {
+    let bytes = match (view, format) {
+        (View::Run(r), Figure::Svg) => wipinch_viz::plot::run_svg(r)?.into_bytes(),
+        (View::Run(r), Figure::Png) => wipinch_viz::plot::run_png(r)?,
+        (View::Sweep(s), Figure::Svg) => wipinch_viz::plot::sweep_svg(s)?.into_bytes(),
+        (View::Sweep(s), Figure::Png) => wipinch_viz::plot::sweep_png(s)?,
+        (View::Detection(_), _) => return Ok(false),
+    };
+    super::write_atomically(flag, path, &bytes)?;
+    Ok(true)
+}
+
+/// The view of a run file already read.
+pub(crate) fn run_view(what: &str, run: &RunFile) -> Result<View> {
+    let v = RunView::new(run).map_err(|e| bad_input(format!("{what}: {e}")))?;
+    Ok(View::Run(Box::new(v)))
+}
+
+/// The view of a sweep's records.
+pub(crate) fn sweep_view(spec: &SweepSpec, records: &[TrialRecord]) -> Result<View> {
+    let v = SweepView::new(spec, &table(spec, records)).map_err(|e| bad_input(e.to_string()))?;
+    Ok(View::Sweep(Box::new(v)))
+}
+
+/// One input file, read and recognised.
+enum Input {
+    Run(Box<RunFile>),
+    Sweep(Box<SweepSpec>, Vec<TrialRecord>),
+}
+
+fn read_input(path: &Path) -> Result<Input> {
+    let shown = path.display();
+    let text = super::read_text("FILE", path, super::MAX_DATA_BYTES)?;
+    let first_line = text.lines().next().unwrap_or_default();
+    let format = |s: &str| -> Option<String> {
+        let v: serde_json::Value = serde_json::from_str(s).ok()?;
+        v.get("format")?.as_str().map(str::to_owned)
+    };
+    if format(first_line).as_deref() == Some(super::sweep::FORMAT) {
+        let (spec, records, _) = super::sweep::read_file(path, None)?;
+        return Ok(Input::Sweep(Box::new(spec), records));
+    }
+    match RunFile::from_json(&text) {
+        Ok(run) => Ok(Input::Run(Box::new(run))),
+        Err(e) => {
+            let is_detection = serde_json::from_str::<serde_json::Value>(&text)
+                .is_ok_and(|v| v.get("candidates").is_some() && v.get("plane_camera").is_some());
+            if is_detection {
+                return Err(bad_input(format!(
+                    "{shown}: a `detect --json` result holds no depth frame to draw; write its \
+                     report with `wipinch detect DEPTH --camera … --view report.html`"
+                )));
+            }
+            Err(bad_input(format!(
+                "{shown}: neither a run file (`simulate --out`) nor a sweep file (`sweep --out`): {e}"
+            )))
+        }
+    }
+}
+
+pub(crate) fn run(args: &ViewArgs) -> Result<()> {
+    let inputs: Vec<Option<&Path>> = args.files.iter().map(|p| Some(p.as_path())).collect();
+    super::check_output("--out", &args.out, &inputs)?;
+    let formats: Vec<(Figure, &PathBuf)> = [(Figure::Svg, &args.svg), (Figure::Png, &args.png)]
+        .into_iter()
+        .filter_map(|(f, d)| d.as_ref().map(|d| (f, d)))
+        .collect();
+    // Views in the files' order; the files of one sweep (its shards) merge into one view.
+    enum Slot {
+        Done(View),
+        Sweep(usize),
+    }
+    let mut slots: Vec<(String, Slot)> = Vec::new();
+    let mut sweeps: Vec<(SweepSpec, Vec<TrialRecord>)> = Vec::new();
+    for path in &args.files {
+        let stem = path.file_stem().map_or("view".into(), |s| s.to_string_lossy().into_owned());
+        match read_input(path)? {
+            Input::Run(run) => {
+                slots.push((stem, Slot::Done(run_view(&path.display().to_string(), &run)?)));
+            }
+            Input::Sweep(spec, records) => {
+                let key = serde_json::to_value(&spec)?;
+                let found = sweeps
+                    .iter()
+                    .position(|(s, _)| serde_json::to_value(s).ok().as_ref() == Some(&key));
+                match found {
+                    Some(k) => sweeps[k].1.extend(records),
+                    None => {
+                        slots.push((stem, Slot::Sweep(sweeps.len())));
+                        sweeps.push((*spec, records));
+                    }
+                }
+            }
+        }
+    }
+    let mut views: Vec<(String, View)> = Vec::new();
+    for (stem, slot) in slots {
+        let view = match slot {
+            Slot::Done(v) => v,
+            Slot::Sweep(k) => sweep_view(&sweeps[k].0, &sweeps[k].1)?,
+        };
+        views.push((stem, view));
+    }
+    let only: Vec<View> = views.iter().map(|(_, v)| v.clone()).collect();
+    write_report("--out", &args.out, &only)?;
+    println!("report written to {} ({} views)", args.out.display(), only.len());
+    for (format, dir) in formats {
+        std::fs::create_dir_all(dir).with_context(|| {
+            format!("--{} {}: cannot create the folder", format.extension(), dir.display())
+        })?;
+        for (stem, view) in &views {
+            let path = dir.join(format!("{stem}.{}", format.extension()));
+            if write_figure(&format!("--{}", format.extension()), &path, format, view)? {
+                println!("figure written to {}", path.display());
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,82 @@
+//! The paper's measurements as data: Table 2 (success rates of the pinch, handkerchief,
+//! L = 6 cm, 10 trials per cell), shipped in `data/paper-table2.json`.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+const TABLE2_JSON: &str = include_str!("../data/paper-table2.json");
+
+/// Table 2 of the paper: for each gap l, the measured success rate per strip length.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct Table2 {
+    /// Citation.
+    pub source: String,
+    /// Catalogue name of the fabric measured.
+    pub fabric: String,
+    /// How the experiment was set up.
+    pub setup: String,
+    /// Pinch length L \[cm\].
+    pub pinch_length_cm: f64,
+    /// Trials per cell.
+    pub trials_per_cell: usize,
+    /// The paper's success criterion.
+    pub success: String,
+    /// What l means.
+    pub l_note: String,
+    /// One row per gap l.
+    pub rows: Vec<Table2Row>,
+    /// What the keys of `success_rate_pct` are.
+    pub keys_of_success_rate_pct: String,
+}
+
+/// One row of Table 2.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct Table2Row {
+    /// Gap l between the fingertips after the wipe \[cm\].
+    pub l_cm: f64,
+    /// Success rate \[%\] by strip length L_e in cm (the keys are whole centimetres).
+    pub success_rate_pct: BTreeMap<String, f64>,
+}
+
+impl Table2 {
+    /// The embedded table.
+    pub fn embedded() -> Self {
+        serde_json::from_str(TABLE2_JSON).expect("the embedded Table 2 is valid (tested)")
+    }
+
+    /// The measured success rate \[%\] for this fabric, L, l and strip length (all in cm), if
+    /// the paper measured that cell.
+    pub fn success_rate_pct(
+        &self,
+        fabric: &str,
+        pinch_cm: f64,
+        l_cm: f64,
+        strip_cm: f64,
+    ) -> Option<f64> {
+        const SAME_CM: f64 = 1e-6;
+        if fabric != self.fabric || (pinch_cm - self.pinch_length_cm).abs() > SAME_CM {
+            return None;
+        }
+        let row = self.rows.iter().find(|r| (r.l_cm - l_cm).abs() < SAME_CM)?;
+        row.success_rate_pct
+            .iter()
+            .find(|(k, _)| k.parse::<f64>().is_ok_and(|v| (v - strip_cm).abs() < SAME_CM))
+            .map(|(_, &v)| v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Table2;
+
+    #[test]
+    fn embedded_table2_holds_the_papers_nine_cells() {
+        let t = Table2::embedded();
+        assert_eq!(t.trials_per_cell, 10);
+        assert_eq!(t.rows.len(), 3);
+        assert_eq!(t.success_rate_pct("handkerchief", 6.0, 3.0, 15.0), Some(80.0));
+        assert_eq!(t.success_rate_pct("handkerchief", 6.0, 4.0, 20.0), Some(100.0));
+        assert_eq!(t.success_rate_pct("handkerchief", 6.0, 3.0, 12.0), None);
+        assert_eq!(t.success_rate_pct("polyester", 6.0, 3.0, 15.0), None);
+    }
+}

@@ -1,0 +1,70 @@
+//! # wipinch-viz
+//!
+//! See what wipinch computed: a **self-contained HTML viewer** (one file, all script, style and
+//! data inline, no network, opens from `file://`) of simulator runs, pinch-candidate detections
+//! and success-rate sweeps, and **static figures** (SVG and PNG, drawn with plotters and the
+//! DejaVu Sans font shipped in `assets/`) of the same plots for papers.
+//!
+//! Each input becomes a view built from its own crate's types — a run from
+//! [`wipinch_sim::RunFile`], a detection from [`wipinch_percept::Detection`] with its frame, a
+//! sweep from [`wipinch_sim::sweep::TableRow`]s — and [`report_html`] writes any number of views
+//! into one page.
+//!
+//! ```
+//! use wipinch_sim::{RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
+//! let mut sc = Scenario::default();
+//! sc.strip.segment_length = wipinch_mech::units::Mm(4.0);
+//! let params = SimParams::default();
+//! let mut writer = RunFileWriter::new(Vec::new(), &RunHeader::new(&sc, &params))?;
+//! let outcome = wipinch_sim::simulate(&sc, &params, &mut writer)?;
+//! let run = RunFile::from_json(std::str::from_utf8(&writer.finish(&outcome)?)?)?;
+//! let view = wipinch_viz::RunView::new(&run)?;
+//! let html = wipinch_viz::report_html(&[wipinch_viz::View::Run(Box::new(view))]);
+//! assert!(html.starts_with("<!DOCTYPE html>"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+mod detection;
+mod encode;
+mod html;
+pub mod plot;
+mod run;
+mod sweep;
+
+pub use detection::{CandidateView, DetectionView};
+pub use html::report_html;
+pub use run::{RunView, Series, StageSpan, StateView, StepView, ViewLimits};
+pub use sweep::{PaperCell, SweepRowView, SweepView};
+
+/// One thing a report shows.
+#[derive(Debug, Clone, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum View {
+    /// A simulator run.
+    Run(Box<RunView>),
+    /// A pinch-candidate detection on its depth frame.
+    Detection(Box<DetectionView>),
+    /// A success-rate sweep.
+    Sweep(Box<SweepView>),
+}
+
+/// What can go wrong building a view or a figure.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The input holds nothing to show.
+    #[error("{what}: {message}")]
+    Empty {
+        /// Which input.
+        what: &'static str,
+        /// What is missing.
+        message: String,
+    },
+    /// Drawing a figure failed.
+    #[error("drawing the figure failed: {0}")]
+    Plot(String),
+    /// Encoding an image failed.
+    #[error("encoding a PNG failed: {0}")]
+    Png(String),
+}

@@ -1,0 +1,288 @@
+//! Integration tests of wipinch-viz: every number a view shows is checked against the run
+//! file or the detection it came from, recomputed here without the viewer's code.
+
+use wipinch_mech::units::{G_STANDARD, Mm};
+use wipinch_sim::{Record, RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
+use wipinch_viz::{DetectionView, RunView, View, ViewLimits, report_html};
+
+/// A run of `sc` with its run file in memory.
+fn run_file(sc: &Scenario) -> RunFile {
+    let params = SimParams::default();
+    let mut w = RunFileWriter::new(Vec::new(), &RunHeader::new(sc, &params)).unwrap();
+    let outcome = wipinch_sim::simulate(sc, &params, &mut w).unwrap();
+    RunFile::from_json(std::str::from_utf8(&w.finish(&outcome).unwrap()).unwrap()).unwrap()
+}
+
+/// The default trial at 4 mm segments (fast, and it stands).
+fn coarse() -> Scenario {
+    let mut sc = Scenario::default();
+    sc.strip.segment_length = Mm(4.0);
+    sc
+}
+
+#[test]
+fn run_view_holds_every_frame_and_step_as_the_run_file_does() {
+    let run = run_file(&coarse());
+    let v = RunView::new(&run).unwrap();
+    let frames: Vec<_> = run.frames().collect();
+    let steps: Vec<_> = run.steps().collect();
+    assert_eq!((v.frames.len(), v.frames_total), (frames.len(), frames.len()));
+    assert_eq!((v.steps.len(), v.steps_total), (steps.len(), steps.len()));
+    for (f, fv) in frames.iter().zip(&v.frames) {
+        assert_eq!(f.t_s, fv.t_s);
+        for (k, p) in f.nodes_m.iter().enumerate() {
+            assert!((p[0] * 1e6 - fv.x_um[k] as f64).abs() <= 0.5);
+            assert!((p[1] * 1e6 - fv.z_um[k] as f64).abs() <= 0.5);
+        }
+        let letters: String = f
+            .contacts
+            .iter()
+            .map(|c| match serde_json::to_value(c).unwrap().as_str().unwrap() {
+                "free" => 'f',
+                "floor-stick" => 's',
+                "floor-slip" => 'l',
+                "pad-stick" => 'S',
+                "pad-slip" => 'L',
+                "pad-face" => 'F',
+                other => panic!("unknown contact state {other}"),
+            })
+            .collect();
+        assert_eq!(letters, fv.contacts);
+    }
+    for (s, sv) in steps.iter().zip(&v.steps) {
+        for (k, f) in s.floor_forces_n.iter().enumerate() {
+            for (c, &value) in f.iter().enumerate() {
+                let shown = sv.floor_n[2 * k + c];
+                assert!((shown - value).abs() <= 1e-3 * value.abs(), "step {} node {k}", s.t_s);
+            }
+        }
+    }
+    // The stages cover the run in the trial's order.
+    let phases: Vec<_> = v.stages.iter().map(|s| s.phase).collect();
+    assert_eq!(phases, wipinch_sim::Phase::ALL);
+    assert_eq!(v.stages[0].start_s, 0.0);
+    assert_eq!(v.stages[3].end_s, run.outcome.sim_time_s);
+    assert!(v.stages.windows(2).all(|w| (w[0].end_s - w[1].start_s).abs() < 1e-12));
+}
+
+#[test]
+fn run_series_match_an_independent_recomputation_from_the_run_file() {
+    let sc = coarse();
+    let run = run_file(&sc);
+    let v = RunView::new(&run).unwrap();
+    // Node masses and stiffnesses from the scenario's fabric, written out here: a uniform strip
+    // of N equal segments, half a segment's mass at each end node.
+    let f = &sc.fabric.fabric;
+    let w_m = f.width.0 * 1e-2;
+    let mass_per_len = f.areal_weight.0 * 10.0 * w_m; // g/cm² → kg/m², times width
+    let ei = f.bending_rigidity.0 * f.width.0 * 1e-3 * G_STANDARD * 1e-4; // gf·cm² → N·m²
+    let ea = run.params.axial_stiffness_n;
+    let len = sc.strip.length.0 * 1e-2;
+    let steps: Vec<_> = run.steps().collect();
+    let n = steps[0].nodes_m.len();
+    let ds = len / (n - 1) as f64;
+    let mass = |k: usize| mass_per_len * ds * if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
+    let half_t = 0.5 * sc.thickness().0 * 1e-3;
+    let start = &run.frames().next().unwrap().nodes_m;
+    let close = |a: f64, b: f64, what: &str| {
+        assert!((a - b).abs() <= 1e-3 * b.abs() + 1e-12, "{what}: shown {a}, recomputed {b}");
+    };
+    for (i, s) in steps.iter().enumerate() {
+        let q = &s.nodes_m;
+        let grav: f64 = (0..n).map(|k| mass(k) * G_STANDARD * q[k][1]).sum();
+        let seg = |k: usize| [q[k + 1][0] - q[k][0], q[k + 1][1] - q[k][1]];
+        let stretch: f64 =
+            (0..n - 1).map(|k| 0.5 * ea / ds * (seg(k)[0].hypot(seg(k)[1]) - ds).powi(2)).sum();
+        let bend: f64 = (1..n - 1)
+            .map(|k| {
+                let (a, b) = (seg(k - 1), seg(k));
+                let phi = (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
+                0.5 * ei / ds * phi * phi
+            })
+            .sum();
+        let peak = q.iter().map(|p| p[1]).fold(f64::MIN, f64::max) - half_t;
+        close(v.series.gravity_mj[i], grav * 1e3, "gravity");
+        close(v.series.elastic_mj[i], (stretch + bend) * 1e3, "elastic");
+        close(v.series.peak_height_mm[i], peak * 1e3, "peak");
+        close(v.series.end_left_mm[i], (q[0][0] - start[0][0]) * 1e3, "left end");
+        close(v.series.pad_normal_n[0][i], s.pads[0].normal_force_n, "pad i normal");
+    }
+    // After the wipe the strip's left end has moved by the finger's travel (it is dragged).
+    let wiped = v.series.end_left_mm[steps.iter().rposition(|s| s.phase.name() == "wipe").unwrap()];
+    assert!((wiped - sc.fingers.travel.0 * 10.0).abs() < 0.1, "left end moved {wiped} mm");
+    // Once the hand has gone nothing does work on the strip: backward Euler and friction only
+    // dissipate, so the energy it ends the settle with is at most what it started it with.
+    let settle: Vec<usize> =
+        (0..steps.len()).filter(|&i| steps[i].phase.name() == "settle").collect();
+    let total = |i: usize| v.series.gravity_mj[i] + v.series.elastic_mj[i] + v.series.kinetic_mj[i];
+    let (first, last) = (settle[0], *settle.last().unwrap());
+    assert!(total(last) <= total(first) * (1.0 + 1e-3), "{} → {} mJ", total(first), total(last));
+}
+
+#[test]
+fn verdict_reasons_name_the_criterion_that_decided() {
+    let stands = RunView::new(&run_file(&coarse())).unwrap();
+    assert!(stands.outcome.stands);
+    assert!(
+        stands.reason.contains("kept") && stands.reason.contains("at least 50 %"),
+        "{}",
+        stands.reason
+    );
+    // A 10 cm strip on a slippery floor: it forms, then collapses.
+    let mut sc = coarse();
+    sc.strip.length = wipinch_mech::units::Cm(10.0);
+    sc.fabric.mu2_floor = wipinch_mech::units::Mu(0.4);
+    let collapsed = RunView::new(&run_file(&sc)).unwrap();
+    assert!(collapsed.outcome.formed && !collapsed.outcome.stands);
+    assert!(
+        collapsed.reason.contains("lost its height") || collapsed.reason.contains("an end slid"),
+        "{}",
+        collapsed.reason
+    );
+    assert!(collapsed.reason.contains("first in the"), "{}", collapsed.reason);
+}
+
+#[test]
+fn long_runs_are_thinned_to_the_limits_keeping_both_ends() {
+    let run = run_file(&coarse());
+    let v = RunView::with_limits(&run, ViewLimits { max_frames: 10, max_steps: 7 }).unwrap();
+    assert_eq!((v.frames.len(), v.steps.len()), (10, 7));
+    let frames: Vec<_> = run.frames().collect();
+    assert_eq!(v.frames[0].t_s, frames[0].t_s);
+    assert_eq!(v.frames[9].t_s, frames.last().unwrap().t_s);
+    assert!(v.frames.windows(2).all(|w| w[0].t_s < w[1].t_s));
+    // The plots keep every step.
+    assert_eq!(v.series.t_s.len(), run.steps().count());
+}
+
+#[test]
+fn a_run_file_without_states_is_refused_by_name() {
+    let mut run = run_file(&coarse());
+    run.records.retain(|r| matches!(r, Record::Frame(_)));
+    let e = RunView::new(&run).unwrap_err().to_string();
+    assert!(e.contains("run file") && e.contains("0 solver steps"), "{e}");
+}
+
+/// The JSON inside the page's data block.
+fn page_data(html: &str) -> serde_json::Value {
+    let open = "<script type=\"application/json\" id=\"wipinch-data\">";
+    let start = html.find(open).unwrap() + open.len();
+    let end = start + html[start..].find("</script>").unwrap();
+    serde_json::from_str(&html[start..end]).unwrap()
+}
+
+#[test]
+fn the_page_is_self_contained_and_its_data_survives_hostile_names() {
+    let mut sc = coarse();
+    sc.fabric.fabric.name = "</script><script>alert(1)</script> & <b>".into();
+    let v = View::Run(Box::new(RunView::new(&run_file(&sc)).unwrap()));
+    let html = report_html(std::slice::from_ref(&v));
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    // Nothing is fetched: no external script, style, image or font.
+    for needle in ["<link", " src=\"http", "url(http", "@import", "src=\"//"] {
+        assert!(!html.contains(needle), "the page references an external resource: {needle}");
+    }
+    assert!(!html.contains("<script>alert(1)"), "a name must not become markup");
+    assert!(html.contains("<title>wipinch — handkerchief") || html.contains("&lt;/script&gt;"));
+    assert_eq!(html.matches("id=\"wipinch-data\"").count(), 1);
+    assert_eq!(page_data(&html), serde_json::to_value([&v]).unwrap());
+}
+
+#[test]
+fn figures_render_as_svg_and_png_with_the_shipped_font() {
+    let v = RunView::new(&run_file(&coarse())).unwrap();
+    let svg = wipinch_viz::plot::run_svg(&v).unwrap();
+    assert!(svg.starts_with("<svg") || svg.contains("<svg"), "not an SVG");
+    for title in ["pad forces on the cloth [N]", "peak height", "energy [mJ]", "N i", "T j"] {
+        assert!(svg.contains(title), "the SVG lacks the text {title:?}");
+    }
+    let png = wipinch_viz::plot::run_png(&v).unwrap();
+    let decoder = png::Decoder::new(std::io::Cursor::new(png));
+    let reader = decoder.read_info().unwrap();
+    let info = reader.info();
+    assert_eq!((info.width, info.height), (900, 30 + 4 * 260));
+}
+
+#[test]
+fn sweep_view_carries_the_papers_table2_cells_beside_the_simulated_ones() {
+    use wipinch_mech::units::Cm;
+    use wipinch_sim::sweep::{SweepSpec, Uncertainty, table};
+    let mut base = Scenario::default();
+    base.strip.segment_length = Mm(4.0);
+    let spec = SweepSpec {
+        fabrics: vec![base.fabric.clone()],
+        base,
+        params: SimParams::default(),
+        pinch_lengths: vec![Cm(6.0)],
+        finger_gaps: vec![Cm(3.0), Cm(3.5)],
+        strip_lengths: vec![Cm(15.0), Cm(20.0)],
+        trials: 1,
+        seed: 1,
+        uncertainty: Uncertainty::none(),
+    };
+    let records: Vec<_> = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    let v = wipinch_viz::SweepView::new(&spec, &table(&spec, &records)).unwrap();
+    assert_eq!(v.rows.len(), 2);
+    // l = 3 cm is a row of Table 2 (0 / 80 / 100 % at 10 / 15 / 20 cm); l = 3.5 cm is not.
+    let paper: Vec<(f64, f64)> =
+        v.rows[0].paper.iter().map(|p| (p.strip_length_cm, p.success_rate)).collect();
+    assert_eq!(paper, vec![(10.0, 0.0), (15.0, 0.8), (20.0, 1.0)]);
+    assert!(v.rows[1].paper.is_empty());
+    let svg = wipinch_viz::plot::sweep_svg(&v).unwrap();
+    assert!(svg.contains("Eq. 15") && svg.contains("paper, Table 2"));
+}
+
+#[test]
+fn detection_view_projects_candidates_onto_their_own_pixels() {
+    use wipinch_percept::{DetectParams, detect, synth::Scene};
+    let scene = Scene { provide_mask: true, ..Scene::default() };
+    let (frame, _) = scene.render().unwrap();
+    let params = DetectParams::default();
+    let det = detect(&frame, &params).unwrap();
+    assert!(!det.candidates.is_empty());
+    let v = DetectionView::new(&frame, &det, 5, params.finger_width_m).unwrap();
+    assert_eq!(v.candidates.len(), 5.min(det.candidates.len()));
+    assert_eq!(v.candidates_total, det.candidates.len());
+    let (w, h) = (f64::from(frame.depth.width), f64::from(frame.depth.height));
+    for (c, d) in v.candidates.iter().zip(&det.candidates) {
+        // The edge point's 3-D position, projected, lands on the pixel it was found at.
+        let p = det.pixel_of(&frame.camera, d.point_m).unwrap();
+        assert!(
+            (p[0] - c.pixel[0]).abs() < 1.0 && (p[1] - c.pixel[1]).abs() < 1.0,
+            "{p:?} vs {:?}",
+            c.pixel
+        );
+        assert_eq!(c.strip_px.len(), 4);
+        assert_eq!(c.fingertips_px.len(), 2);
+        for q in c.strip_px.iter().chain(&c.fingertips_px) {
+            assert!((-1.0..=w + 1.0).contains(&q[0]) && (-1.0..=h + 1.0).contains(&q[1]), "{q:?}");
+        }
+    }
+    // The inline image is a PNG of the frame's size.
+    let b64 = v.image.strip_prefix("data:image/png;base64,").unwrap();
+    let bytes = decode_base64(b64);
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+    assert_eq!(
+        (reader.info().width, reader.info().height),
+        (frame.depth.width, frame.depth.height)
+    );
+}
+
+/// A plain base64 decoder, written here to check the viewer's encoder from outside.
+fn decode_base64(s: &str) -> Vec<u8> {
+    let val = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {c}"),
+    };
+    let mut out = Vec::new();
+    for chunk in s.as_bytes().chunks(4) {
+        let data: Vec<u8> = chunk.iter().copied().filter(|&c| c != b'=').map(val).collect();
+        let n = data.iter().fold(0u32, |n, &d| (n << 6) | u32::from(d)) << (6 * (4 - data.len()));
+        out.extend(n.to_be_bytes()[1..data.len()].iter());
+    }
+    out
+}
