@@ -35,6 +35,15 @@ pub(crate) fn mu(s: &str) -> Result<Mu, String> {
 
 /// clap value parser for a fraction: `10%` or `0.1`, from 0 up to (not including) 1/3 (a
 /// coefficient of variation that keeps every drawn factor `1 + cv·z`, |z| ≤ 3, positive).
+/// The detector's safety margin δ on μ2, `0 ≤ δ ≤ MAX_MU2_SAFETY`.
+pub(crate) fn mu2_safety(s: &str) -> Result<f64, String> {
+    let max = wipinch_percept::MAX_MU2_SAFETY;
+    match s.trim().parse::<f64>() {
+        Ok(v) if (0.0..=max).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}` must be a number from 0 to {max}")),
+    }
+}
+
 pub(crate) fn fraction(s: &str) -> Result<f64, String> {
     let t = s.trim();
     let (number, scale) = match t.strip_suffix('%') {

@@ -168,7 +168,7 @@ pub(crate) struct DetectArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "10mm", value_parser = args::quantity::<Cm>)]
     pub(crate) edge_margin: Cm,
     /// Safety margin δ on μ2: the required length is Eq. 15 at μ2·(1 − δ), 0 ≤ δ ≤ 0.9.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = args::mu2_safety)]
     pub(crate) mu2_safety: f64,
     /// How many of the best candidates to print.
     #[arg(long, default_value_t = 10)]
@@ -330,22 +330,22 @@ pub(crate) struct SweepArgs {
     #[arg(long, conflicts_with_all = ["cv_mu2", "cv_mu1", "cv_bending_rigidity", "cv_areal_weight", "placement_sd", "cut_sd"])]
     pub(crate) deterministic: bool,
     /// Coefficient of variation of μ2 (`10%` or `0.1`; default 10 %).
-    #[arg(long, value_parser = args::fraction)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::fraction)]
     pub(crate) cv_mu2: Option<f64>,
     /// Coefficient of variation of μ1 (default 5 %).
-    #[arg(long, value_parser = args::fraction)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::fraction)]
     pub(crate) cv_mu1: Option<f64>,
     /// Coefficient of variation of K′ (default 10 %).
-    #[arg(long, value_parser = args::fraction)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::fraction)]
     pub(crate) cv_bending_rigidity: Option<f64>,
     /// Coefficient of variation of ρ (default 3 %).
-    #[arg(long, value_parser = args::fraction)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::fraction)]
     pub(crate) cv_areal_weight: Option<f64>,
     /// Standard deviation of each finger's placement along the strip (default 1mm).
-    #[arg(long, value_parser = args::quantity_or_zero::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Cm>)]
     pub(crate) placement_sd: Option<Cm>,
     /// Standard deviation of the strip's cut length (default 1mm).
-    #[arg(long, value_parser = args::quantity_or_zero::<Cm>)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Cm>)]
     pub(crate) cut_sd: Option<Cm>,
     /// Print one JSON object (the table) instead of a text table.
     #[arg(long)]

@@ -202,7 +202,7 @@ impl DetectParams {
 
     fn validate(&self) -> Result<(), Error> {
         use crate::error::check_range as c;
-        c("mu2_safety", self.mu2_safety, 0.0, 0.9)?;
+        c("mu2_safety", self.mu2_safety, 0.0, MAX_MU2_SAFETY)?;
         c("length_margin_m", self.length_margin_m, 0.0, 1.0)?;
         c("pinch_length", self.pinch_length.0, 0.1, 100.0)?;
         c("finger_width_m", self.finger_width_m, 1e-3, 0.2)?;
@@ -334,6 +334,10 @@ impl Detection {
         cam.project(x_cam)
     }
 }
+
+/// The largest safety margin δ on μ2 ([`DetectParams::mu2_safety`]): beyond it Eq. 15 is
+/// evaluated at a tenth of the measured friction or less, and every edge looks too short.
+pub const MAX_MU2_SAFETY: f64 = 0.9;
 
 /// Runs the whole pipeline on one frame.
 ///

@@ -47,6 +47,20 @@ pub struct BoxObject {
     pub yaw_deg: f64,
 }
 
+/// The most holes a scene may have: rendering tests every pixel against each (100 keep a
+/// 640 × 480 frame under a second).
+pub const MAX_HOLES: usize = 100;
+/// The most boxes on the table (each tested against every pixel, like holes).
+pub const MAX_CLUTTER: usize = 100;
+/// The most vertices of a custom cloth polygon (every pixel is tested against every edge).
+pub const MAX_POLYGON_VERTICES: usize = 1000;
+/// The most blobs of missing depth: 10 000 blobs of up to 8 px radius already blank a
+/// 640 × 480 frame many times over.
+pub const MAX_MISSING_BLOBS: usize = 10_000;
+/// The most pixel tests a render may take, pixels × (outline vertices + holes + boxes): 1e9 is
+/// a few seconds on one core (a 640 × 480 frame with 100 holes takes 1.2e8, 0.6 s).
+pub const MAX_RENDER_WORK: f64 = 1e9;
+
 /// A synthetic scene. Every field has a default (the paper's handkerchief under a camera at
 /// 0.8 m looking straight down); TOML files may give any subset and unknown keys are rejected.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,7 +87,8 @@ pub struct Scene {
     /// Cloth rectangle size \[m\] (ignored when `cloth_polygon_m` is given). Default: the paper's
     /// 450 × 430 mm handkerchief.
     pub cloth_size_m: [f64; 2],
-    /// A custom cloth polygon in the cloth frame \[m\], counter-clockwise.
+    /// A custom cloth polygon in the cloth frame \[m\], counter-clockwise, at most
+    /// [`MAX_POLYGON_VERTICES`] vertices.
     pub cloth_polygon_m: Option<Vec<[f64; 2]>>,
     /// Cloth centre in the world frame \[m\].
     pub cloth_centre_m: [f64; 2],
@@ -81,13 +96,13 @@ pub struct Scene {
     pub cloth_rotation_deg: f64,
     /// Cloth thickness (its height above the table) \[mm\].
     pub thickness_mm: f64,
-    /// Holes in the cloth.
+    /// Holes in the cloth, at most [`MAX_HOLES`].
     pub holes: Vec<Hole>,
     /// An optional folded corner.
     pub fold: Option<Fold>,
     /// Height of the folded flap's top above the table \[mm\]: real folded cloth does not lie flat.
     pub fold_height_mm: f64,
-    /// Boxes on the table.
+    /// Boxes on the table, at most [`MAX_CLUTTER`].
     pub clutter: Vec<BoxObject>,
     /// Depth noise σ at 1 m \[mm\]; σ grows with distance² (stereo).
     pub noise_mm_at_1m: f64,
@@ -97,7 +112,7 @@ pub struct Scene {
     pub edge_speckle: f64,
     /// Depth difference to a 4-neighbour that counts as a step \[mm\].
     pub speckle_step_mm: f64,
-    /// Number of round blobs of missing depth (radius 3–8 px).
+    /// Number of round blobs of missing depth (radius 3–8 px), at most [`MAX_MISSING_BLOBS`].
     pub missing_blobs: usize,
     /// Whether the frame carries the fabric mask (otherwise depth only).
     pub provide_mask: bool,
@@ -296,8 +311,16 @@ impl Scene {
         for (field, p) in [("look_at_m", self.look_at_m), ("cloth_centre_m", self.cloth_centre_m)] {
             check_position(field, p)?;
         }
+        check_range("missing_blobs", self.missing_blobs as f64, 0.0, MAX_MISSING_BLOBS as f64)?;
+        check_range("holes (count)", self.holes.len() as f64, 0.0, MAX_HOLES as f64)?;
+        check_range("clutter (count)", self.clutter.len() as f64, 0.0, MAX_CLUTTER as f64)?;
         if let Some(p) = &self.cloth_polygon_m {
-            check_range("cloth_polygon_m (vertices)", p.len() as f64, 3.0, 1e5)?;
+            check_range(
+                "cloth_polygon_m (vertices)",
+                p.len() as f64,
+                3.0,
+                MAX_POLYGON_VERTICES as f64,
+            )?;
             for &v in p {
                 check_position("cloth_polygon_m", v)?;
             }
@@ -305,6 +328,17 @@ impl Scene {
         if let Some(f) = &self.fold {
             check_range("fold.leg_m", f.leg_m, 1e-3, 10.0)?;
         }
+        // Rendering tests every pixel against every outline edge, hole and box.
+        let vertices = self.cloth_polygon_m.as_ref().map_or(4, Vec::len);
+        let work = f64::from(self.width_px)
+            * f64::from(self.height_px)
+            * (vertices + self.holes.len() + self.clutter.len()) as f64;
+        check_range(
+            "scene work (width_px × height_px × (outline vertices + holes + clutter))",
+            work,
+            0.0,
+            MAX_RENDER_WORK,
+        )?;
         for h in &self.holes {
             check_range("holes.radius_m", h.radius_m, 1e-3, 1.0)?;
             check_position("holes.centre_m", h.centre_m)?;

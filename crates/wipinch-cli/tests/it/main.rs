@@ -2,6 +2,7 @@
 
 mod analyze;
 mod classify;
+mod hostile;
 mod percept;
 mod simulate;
 mod sweep;

@@ -1,0 +1,202 @@
+//! Hostile input across every subcommand, as a table: each row an invocation, the exit code it
+//! must give and a fragment its one-line message must hold (the flag, field or file at fault).
+//! Every row runs under an address-space limit and a time limit (`prlimit`, `timeout`), so an
+//! allocation sized from an untrusted header, an unbounded read or a hang fails its row.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Address space each invocation may map: a blow-up past it fails the row (the default trial
+/// needs well under 100 MB).
+const ADDRESS_SPACE_BYTES: u64 = 2 << 30;
+/// Wall time each invocation may take \[s\] (the slowest row, a refused work bound, takes
+/// milliseconds; an unoptimised build runs the few real runs in about a second).
+const TIME_LIMIT_S: u32 = 60;
+
+/// The files the rows read, written into `d`.
+fn fixtures(d: &Path) {
+    let w = |name: &str, bytes: &[u8]| std::fs::write(d.join(name), bytes).unwrap();
+    let scene = d.join("scene");
+    crate::wipinch().args(["scene", "--out"]).arg(&scene).assert().success();
+    let cam = std::fs::read_to_string(scene.join("camera.toml")).unwrap();
+    w("dup.toml", b"[[fabric]]\nname = \"a\"\nname = \"b\"\n");
+    w("fabric_unknown_key.toml", b"[[fabric]]\nname = \"x\"\ncolour = 3\n");
+    w("scenario_unknown.toml", b"[strip]\nlength_cm = 20\nwidth_cm = 3\n");
+    w("scenario_mu1.toml", b"[fabric]\nname = \"h\"\nsource = \"t\"\nareal_weight_g_per_cm2 = 0.01\nbending_rigidity_gf_cm2_per_cm = 0.043\nwidth_cm = 3\nmu2_floor = 1.07\nmu1_pad = 1e300\n");
+    w("scenario_text.toml", b"this is not toml = = =\n");
+    w("empty.csv", b"");
+    w("header_only.csv", b"t_s,tip1_x_cm,tip1_z_cm\n");
+    w("huge.csv", b"t_s,tip1_x_cm,tip1_z_cm,obj1_x_cm,obj1_z_cm\n0,1e300,0,1,0\n1,-1e300,0,2,0\n");
+    w("garbage.json", b"{\"format\": \"nothing-we-know\", \"x\": [1, 2");
+    w("det.json", b"{\"candidates\": [], \"plane_camera\": {}}");
+    // A 16-bit grey PNG whose header claims 100000 × 100000 pixels, with no data.
+    let mut bomb = Vec::new();
+    {
+        let mut e = png::Encoder::new(&mut bomb, 100_000, 100_000);
+        e.set_color(png::ColorType::Grayscale);
+        e.set_depth(png::BitDepth::Sixteen);
+        let _ = e.write_header().map(|mut h| h.write_image_data(&[]));
+    }
+    w("bomb.png", &bomb);
+    w("huge.ply", b"ply\nformat ascii 1.0\nelement vertex 4611686018427387904\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
+    w("cam_wide.toml", cam.replace("width_px = 640", "width_px = 641").as_bytes());
+    w("cam_zero_f.toml", cam.replace("fx_px = ", "fx_px = 0.0 #").as_bytes());
+    w("scene_blobs.toml", b"missing_blobs = 1000000000000\n");
+    w("scene_holes.toml", many_holes(10_000).as_bytes());
+    w(
+        "scene_work.toml",
+        format!("width_px = 8192\nheight_px = 8192\n{}", many_holes(100)).as_bytes(),
+    );
+    w("sweep_garbage.jsonl", b"{\"format\":\"wipinch-sweep\",\"version\":1}\n");
+    w("run_wrong_version.json", b"{\"format\":\"wipinch-run\",\"version\":99}");
+}
+
+/// A scene TOML with `n` small holes.
+fn many_holes(n: usize) -> String {
+    let hole =
+        |k: usize| format!("{{ centre_m = [{:.4}, 0.0], radius_m = 0.001 }}", k as f64 * 1e-4);
+    format!("holes = [{}]\n", (0..n).map(hole).collect::<Vec<_>>().join(", "))
+}
+
+/// The rows: arguments (`{d}` is the fixtures' folder, `{s}` the scene's), exit code, fragment.
+const ROWS: &[(&str, i32, &str)] = &[
+    // analyze: quantities, units, ranges, fabrics
+    ("analyze --pinch-length 6", 2, "--pinch-length"),
+    ("analyze --pinch-length 1e-310cm", 2, "--pinch-length"),
+    ("analyze --pinch-length 1e300m", 2, "--pinch-length"),
+    ("analyze --pinch-length 6parsecs", 2, "--pinch-length"),
+    ("analyze --pinch-length nancm", 2, "--pinch-length"),
+    ("analyze --strip-length 6_c_m", 2, "--strip-length"),
+    ("analyze --mu2 -1", 2, "--mu2"),
+    ("analyze --mu2 1e-300", 2, "--mu2"),
+    ("analyze --mu2 inf", 2, "--mu2"),
+    ("analyze --mu1 0", 2, "--mu1"),
+    ("analyze --areal-weight 5g/cm2", 2, "--areal-weight"),
+    ("analyze --bending-rigidity 0gf*cm2/cm", 2, "--bending-rigidity"),
+    ("analyze --width -2cm", 2, "--width"),
+    ("analyze --finger-mass 2t", 2, "--finger-mass"),
+    ("analyze --press-force -1gf", 2, "--press-force"),
+    ("analyze --press-force 0gf", 0, ""),
+    ("analyze --fabric cotton", 2, "cotton-a"),
+    ("analyze --fabric handkerchief --fabric-file {d}/dup.toml", 2, "--fabric"),
+    ("analyze --fabric-file {d}/missing.toml", 2, "missing.toml"),
+    ("analyze --fabric-file /dev/zero", 2, "/dev/zero"),
+    ("analyze --fabric-file {d}/dup.toml", 2, "name"),
+    ("analyze --fabric-file {d}/fabric_unknown_key.toml", 2, "colour"),
+    ("analyze --bogus", 2, "--bogus"),
+    // simulate: scenario fields, files, work bound, outputs
+    ("simulate --finger-travel 5.5cm", 2, "travel_cm"),
+    ("simulate --finger-gap 7cm", 2, "--finger-gap"),
+    ("simulate --finger-gap 0.5mm", 2, "--finger-gap"),
+    ("simulate --strip-length 100cm --segment-length 0.05mm", 2, "work"),
+    ("simulate --segment-length 0mm", 2, "--segment-length"),
+    ("simulate --strip-length 2cm", 2, "length"),
+    ("simulate --mu2 0", 2, "--mu2"),
+    ("simulate {d}/scenario_unknown.toml", 2, "width_cm"),
+    ("simulate {d}/scenario_mu1.toml", 2, "mu1"),
+    ("simulate {d}/scenario_text.toml", 2, "scenario_text.toml"),
+    ("simulate {d}/missing.toml", 2, "missing.toml"),
+    ("simulate --out {d}/no/such/run.json", 2, "does not exist"),
+    ("simulate {d}/scenario_unknown.toml --out {d}/scenario_unknown.toml", 2, "width_cm"),
+    ("simulate --view {d}/no/such/r.html", 2, "--view"),
+    // classify: recordings
+    ("classify {d}/missing.csv", 2, "missing.csv"),
+    ("classify {d}/empty.csv", 2, "empty.csv"),
+    ("classify {d}/header_only.csv", 2, "header_only.csv"),
+    ("classify {d}/huge.csv", 2, "huge.csv"),
+    ("classify {d}/garbage.json", 2, "garbage.json"),
+    ("classify /dev/zero", 2, "/dev/zero"),
+    ("classify --tolerance -1mm {d}/huge.csv", 2, "--tolerance"),
+    // detect: images, point clouds, cameras, outputs
+    ("detect {d}/missing.png --camera {s}/camera.toml", 2, "missing.png"),
+    ("detect {d}/bomb.png --camera {s}/camera.toml", 2, "bomb.png"),
+    ("detect {d}/huge.ply --camera {s}/camera.toml", 2, "huge.ply"),
+    ("detect {s}/depth.png --camera {d}/cam_wide.toml", 2, "cam_wide.toml"),
+    ("detect {s}/depth.png --camera {d}/cam_zero_f.toml", 2, "cam_zero_f.toml"),
+    ("detect {s}/depth.png --camera {s}/camera.toml --mask {d}/bomb.png", 2, "--mask"),
+    ("detect {s}/depth.png --camera {s}/camera.toml --mu2-safety 0.95", 2, "--mu2-safety"),
+    ("detect {s}/depth.png --camera {s}/camera.toml --pinch-length 0cm", 2, "--pinch-length"),
+    (
+        "detect {s}/depth.png --camera {s}/camera.toml --overlay {s}/depth.png",
+        2,
+        "is also an input",
+    ),
+    ("detect {s}/depth.png --camera {s}/camera.toml --view {d}/no/such.html", 2, "--view"),
+    ("detect {s}/depth.png --camera /dev/zero", 2, "--camera"),
+    // scene: counts and numbers
+    ("scene --out {d}/x1 --config {d}/scene_blobs.toml", 2, "missing_blobs"),
+    ("scene --out {d}/x2 --config {d}/scene_holes.toml", 2, "holes"),
+    ("scene --out {d}/x3 --cloth-rotation-deg nan", 2, "cloth_rotation_deg"),
+    ("scene --out {d}/x5 --config {d}/scene_work.toml", 2, "scene work"),
+    ("scene --out {d}/x4 --config {d}/missing.toml", 2, "missing.toml"),
+    // sweep
+    ("sweep --strip-length 30cm..10cm/2cm", 2, "--strip-length"),
+    ("sweep --strip-length 10cm..30cm/0cm", 2, "--strip-length"),
+    ("sweep --strip-length 10cm..1000cm/0.001cm", 2, "--strip-length"),
+    ("sweep --strip-length 10cm --trials 0", 2, "--trials"),
+    ("sweep --strip-length 10cm --trials 1000000000", 2, "--trials"),
+    ("sweep --strip-length 10cm --shard 4/3", 2, "--shard"),
+    ("sweep --strip-length 10cm --shard x", 2, "--shard"),
+    ("sweep --strip-length 10cm --jobs 0", 2, "--jobs"),
+    ("sweep --strip-length 10cm --fabric silk", 2, "--fabric"),
+    ("sweep --strip-length 10cm --cv-mu2 -5%", 2, "--cv-mu2"),
+    ("sweep --strip-length 10cm --plot {d}/fig.pdf", 2, "--plot"),
+    ("sweep report {d}/missing.jsonl", 2, "missing.jsonl"),
+    ("sweep report {d}/sweep_garbage.jsonl", 2, "sweep_garbage.jsonl"),
+    ("sweep report {d}/garbage.json", 2, "garbage.json"),
+    // view
+    ("view {d}/missing.json -o {d}/r.html", 2, "missing.json"),
+    ("view {d}/garbage.json -o {d}/r.html", 2, "garbage.json"),
+    ("view {d}/det.json -o {d}/r.html", 2, "--view"),
+    ("view {d}/run_wrong_version.json -o {d}/r.html", 2, "version"),
+    ("view {d}/garbage.json -o {d}/garbage.json", 2, "is also an input"),
+    ("view /dev/zero -o {d}/r.html", 2, "/dev/zero"),
+    // the command line itself
+    ("fabrics --bogus", 2, "--bogus"),
+    ("pinch", 2, "pinch"),
+];
+
+#[test]
+fn hostile_invocations_fail_cleanly_under_memory_and_time_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    fixtures(d);
+    let bin = assert_cmd::cargo::cargo_bin("wipinch");
+    let (ds, ss) = (d.to_str().unwrap(), d.join("scene").to_str().unwrap().to_owned());
+    let mut failures = Vec::new();
+    for &(row, code, fragment) in ROWS {
+        let args: Vec<String> =
+            row.split(' ').map(|a| a.replace("{d}", ds).replace("{s}", &ss)).collect();
+        let start = std::time::Instant::now();
+        let out = Command::new("timeout")
+            .arg(format!("{TIME_LIMIT_S}s"))
+            .arg("prlimit")
+            .arg(format!("--as={ADDRESS_SPACE_BYTES}"))
+            .arg("--")
+            .arg(&bin)
+            .args(&args)
+            .current_dir(d)
+            .output()
+            .expect("timeout and prlimit run");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let got = out.status.code();
+        let line = stderr.lines().next().unwrap_or_default();
+        let ok = got == Some(code)
+            && (code == 0 || (stderr.lines().count() == 1 && line.contains(fragment)))
+            && !stderr.contains("panicked");
+        if start.elapsed().as_secs() > 5 {
+            eprintln!("slow row ({:.0} s): wipinch {row}", start.elapsed().as_secs_f64());
+        }
+        if !ok {
+            failures.push(format!("`wipinch {row}`: exit {got:?} (want {code}), stderr: {stderr}"));
+        }
+    }
+    assert!(ROWS.len() >= 60, "the table holds {} rows", ROWS.len());
+    assert!(
+        failures.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failures.len(),
+        ROWS.len(),
+        failures.join("\n")
+    );
+}
