@@ -7,7 +7,7 @@ use crate::geom::{
 };
 use crate::outline::Loop;
 use crate::plane::Plane;
-use crate::region::{CELL_UNKNOWN, CELL_VALID, Regions};
+use crate::region::{CELL_UNKNOWN, CELL_VALID, Regions, ViewLimit};
 use crate::{DetectParams, Rejections};
 
 /// The plane frame: 2D coordinates `(u, v)` \[m\] on the table, `origin` below the camera.
@@ -65,16 +65,22 @@ pub(crate) struct Raw {
     pub(crate) fingertips: [V2; 2],
 }
 
-/// A traced loop in plane coordinates.
+/// A traced loop in plane coordinates, with what bounds the view at each vertex.
 pub(crate) struct PlaneLoop {
     pub(crate) points: Vec<V2>,
-    pub(crate) at_border: Vec<bool>,
+    pub(crate) limits: Vec<ViewLimit>,
 }
 
-pub(crate) fn to_plane(frame: &PlaneFrame, cam: &Camera, l: &Loop) -> Option<PlaneLoop> {
+pub(crate) fn to_plane(
+    frame: &PlaneFrame,
+    cam: &Camera,
+    reg: &Regions,
+    l: &Loop,
+) -> Option<PlaneLoop> {
     let points =
         l.points.iter().map(|&p| frame.pixel_to_plane(cam, p)).collect::<Option<Vec<_>>>()?;
-    Some(PlaneLoop { points, at_border: l.at_border.clone() })
+    let limits = l.points.iter().zip(&l.at_border).map(|(&p, &b)| reg.view_limit(p, b)).collect();
+    Some(PlaneLoop { points, limits })
 }
 
 /// Everything the candidate search reads.
@@ -272,8 +278,13 @@ pub(crate) fn along_loop(
     for k in 0..samples {
         let s0 = k as f64 * p.sampling_step_m;
         let idx = window(&cum, total, s0, half);
-        if idx.iter().any(|&i| l.at_border[i]) {
+        // The view's end is not the fabric's: such stretches are never ranked.
+        if idx.iter().any(|&i| l.limits[i] == ViewLimit::ImageBorder) {
             rej.image_border += 1;
+            continue;
+        }
+        if idx.iter().any(|&i| l.limits[i] == ViewLimit::Occluded) {
+            rej.occluded += 1;
             continue;
         }
         let m = idx.len() as f64;

@@ -60,6 +60,18 @@ pub enum Error {
         /// Smallest fraction accepted.
         min_fraction: f64,
     },
+    /// The camera's pose disagrees with the view: the table it sees is not below it.
+    #[error(
+        "camera pose: the table the camera sees is tilted {tilt_deg:.0}° from the world's \
+         horizontal (at most {max_deg:.0}°): the pose puts the table behind or beside the \
+         camera (is the camera looking down, rpy_deg = [180, 0, 0] for straight down?)"
+    )]
+    PoseAgainstTable {
+        /// Angle between the table's normal (toward the camera) and the world's +z \[deg\].
+        tilt_deg: f64,
+        /// The largest tilt allowed \[deg\].
+        max_deg: f64,
+    },
     /// PLY input is malformed or unsupported.
     #[error("PLY: {0}")]
     Ply(String),

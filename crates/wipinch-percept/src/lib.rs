@@ -258,8 +258,12 @@ pub struct Candidate {
 /// Why outline samples did not become candidates.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 pub struct Rejections {
-    /// The edge window touches the image border (the fabric continues out of view).
+    /// The edge window comes within a few pixels of the image border (the fabric may continue
+    /// out of view).
     pub image_border: usize,
+    /// The edge window runs along a missing-depth region or an occluder (an object off the
+    /// fabric standing above the table): the fabric may continue behind it.
+    pub occluded: usize,
     /// The outline turns more than `max_turn_deg` within the window.
     pub corner: usize,
     /// The outline is not straight within `max_edge_rms_m`.
@@ -339,6 +343,11 @@ impl Detection {
 /// evaluated at a tenth of the measured friction or less, and every edge looks too short.
 pub const MAX_MU2_SAFETY: f64 = 0.9;
 
+/// The most the table seen may be tilted from the world's horizontal under the camera's pose
+/// \[deg\]: beyond it the pose and the view disagree (a camera posed below the table, or
+/// looking up), and every pose the detector reports would be wrong.
+pub const MAX_TABLE_TILT_DEG: f64 = 60.0;
+
 /// Runs the whole pipeline on one frame.
 ///
 /// Errors: all depth missing, no table plane, invalid parameters. No fabric, or no feasible
@@ -363,6 +372,13 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     let pf = PlaneFrame::new(fit.plane, reg.layer_height_m);
     let (rot, origin) = output_frame(cam, &pf);
     let n_out = mat_vec(&rot, fit.plane.normal);
+    if cam.pose.is_some() {
+        // The table's normal toward the camera, in the world: up, for a camera above a table.
+        let tilt_deg = n_out[2].clamp(-1.0, 1.0).acos().to_degrees();
+        if tilt_deg > MAX_TABLE_TILT_DEG {
+            return Err(Error::PoseAgainstTable { tilt_deg, max_deg: MAX_TABLE_TILT_DEG });
+        }
+    }
     let mut det = Detection {
         frame: if cam.pose.is_some() { OutputFrame::World } else { OutputFrame::Plane },
         plane: PlaneOut { normal: n_out, offset_m: fit.plane.offset_m - dot3(n_out, origin) },
@@ -388,7 +404,7 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     let mut raws: Vec<Raw> = Vec::new();
     let sampler = candidate::Sampler::new(&pf, cam, &reg, sign, p);
     for l in &loops {
-        if let Some(pl) = candidate::to_plane(&pf, cam, l) {
+        if let Some(pl) = candidate::to_plane(&pf, cam, &reg, l) {
             candidate::along_loop(&sampler, &pl, &mut raws, &mut det.rejected);
         }
     }
@@ -426,11 +442,12 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
     if det.candidates.is_empty() {
         let r = det.rejected;
         det.reason = Some(format!(
-            "no feasible candidate (required length {:.1} mm): {} too short, {} fingertip off fabric, {} at image border, {} corner, {} rough edge",
+            "no feasible candidate (required length {:.1} mm): {} too short, {} fingertip off fabric, {} at image border, {} occluded, {} corner, {} rough edge",
             required * 1e3,
             r.too_short,
             r.fingertip,
             r.image_border,
+            r.occluded,
             r.corner,
             r.rough
         ));

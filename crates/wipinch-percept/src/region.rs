@@ -34,9 +34,42 @@ pub(crate) struct Regions {
     /// Euclidean distance \[px\] from each pixel centre to the nearest `CELL_OTHER` pixel centre
     /// or past the image border (lets a strip skip ahead through open fabric).
     pub(crate) clearance_px: Vec<f32>,
+    /// Pixels within [`Regions::view_margin_px`] of a missing-depth region or of an occluder
+    /// (something standing above the table off the fabric): an outline there is where the view
+    /// of the fabric ends, not where the fabric does.
+    pub(crate) occluded: Vec<bool>,
+    /// The margin \[px\] around the image border, missing-depth regions and occluders.
+    pub(crate) view_margin_px: usize,
+}
+
+/// Where an outline vertex lies, for the candidate search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ViewLimit {
+    /// A fabric edge against the visible table.
+    Edge,
+    /// Within the margin of the image border: the fabric may continue out of view.
+    ImageBorder,
+    /// Next to a missing-depth region or an occluder: the fabric may continue behind it.
+    Occluded,
 }
 
 impl Regions {
+    /// What bounds the view at the outline vertex `p` (pixel coordinates); `at_border` is the
+    /// tracer's own flag for a crossing into the image's pad.
+    pub(crate) fn view_limit(&self, p: [f64; 2], at_border: bool) -> ViewLimit {
+        let m = self.view_margin_px as f64;
+        let (x, y) = (p[0].round(), p[1].round());
+        let (w, h) = (self.width as f64, self.height as f64);
+        if at_border || x < m || y < m || x >= w - m || y >= h - m {
+            return ViewLimit::ImageBorder;
+        }
+        if self.occluded[y as usize * self.width + x as usize] {
+            ViewLimit::Occluded
+        } else {
+            ViewLimit::Edge
+        }
+    }
+
     /// True where the pixel is single-layer fabric.
     pub(crate) fn single_layer(&self, i: usize) -> bool {
         self.fabric[i] && !self.raised[i]
@@ -457,6 +490,13 @@ pub(crate) fn classify(
         })
         .collect();
     let clearance_px = clearance(&cell, w, h);
+    // Missing depth off the fabric, opened so isolated dropouts do not count (blobs and
+    // shadows do), and raised things off the fabric (objects), grown by the margin.
+    let margin = p.morph_radius_px + p.smoothing_radius_px + 1;
+    let missing: Vec<bool> = (0..w * h).map(|i| !valid[i] && !fabric[i]).collect();
+    let missing = morph(&morph(&missing, w, h, 1, false), w, h, 1, true);
+    let blocking: Vec<bool> = (0..w * h).map(|i| missing[i] || (raised[i] && !fabric[i])).collect();
+    let occluded = morph(&blocking, w, h, margin, true);
     Regions {
         width: w,
         height: h,
@@ -467,6 +507,8 @@ pub(crate) fn classify(
         edge_field,
         cell,
         clearance_px,
+        occluded,
+        view_margin_px: margin,
     }
 }
 

@@ -79,7 +79,12 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
         ..DetectParams::default()
     };
     // Every library error here comes from the inputs (images, camera, parameters).
-    let det = detect(&frame, &params).map_err(|e| bad_input(e.to_string()))?;
+    let det = detect(&frame, &params).map_err(|e| match e {
+        wipinch_percept::Error::PoseAgainstTable { .. } => {
+            bad_input(format!("--camera {}: {e}", args.camera.display()))
+        }
+        e => bad_input(e.to_string()),
+    })?;
     if let Some(path) = &args.overlay {
         let rgb = overlay::render(&frame, &det, args.max_candidates);
         let png = wipinch_percept::depth::rgb_to_png(frame.depth.width, frame.depth.height, &rgb)?;
@@ -137,12 +142,13 @@ fn print_table(name: &str, p: &DetectParams, det: &Detection, max: usize) -> Res
     let r = det.rejected;
     writeln!(
         o,
-        "{} feasible candidates (frame: {}); left out: {} too short, {} fingertip off fabric, {} at image border, {} corner, {} rough",
+        "{} feasible candidates (frame: {}); left out: {} too short, {} fingertip off fabric, {} at image border, {} occluded, {} corner, {} rough",
         det.candidates.len(),
         det.frame.name(),
         r.too_short,
         r.fingertip,
         r.image_border,
+        r.occluded,
         r.corner,
         r.rough
     )?;

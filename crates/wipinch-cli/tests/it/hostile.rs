@@ -41,6 +41,11 @@ fn fixtures(d: &Path) {
     w("huge.ply", b"ply\nformat ascii 1.0\nelement vertex 4611686018427387904\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
     w("cam_wide.toml", cam.replace("width_px = 640", "width_px = 641").as_bytes());
     w("cam_zero_f.toml", cam.replace("fx_px = ", "fx_px = 0.0 #").as_bytes());
+    assert!(cam.contains("rpy_deg = [180.0, 0.0, 0.0]"), "{cam}");
+    w(
+        "cam_up.toml",
+        cam.replace("rpy_deg = [180.0, 0.0, 0.0]", "rpy_deg = [0.0, 0.0, 0.0]").as_bytes(),
+    );
     w("scene_blobs.toml", b"missing_blobs = 1000000000000\n");
     w("scene_holes.toml", many_holes(10_000).as_bytes());
     w(
@@ -113,6 +118,7 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("detect {d}/huge.ply --camera {s}/camera.toml", 2, "huge.ply"),
     ("detect {s}/depth.png --camera {d}/cam_wide.toml", 2, "cam_wide.toml"),
     ("detect {s}/depth.png --camera {d}/cam_zero_f.toml", 2, "cam_zero_f.toml"),
+    ("detect {s}/depth.png --camera {d}/cam_up.toml", 2, "cam_up.toml"),
     ("detect {s}/depth.png --camera {s}/camera.toml --mask {d}/bomb.png", 2, "--mask"),
     ("detect {s}/depth.png --camera {s}/camera.toml --mu2-safety 0.95", 2, "--mu2-safety"),
     ("detect {s}/depth.png --camera {s}/camera.toml --pinch-length 0cm", 2, "--pinch-length"),

@@ -2,3 +2,4 @@
 
 mod accuracy;
 mod robustness;
+mod view_limits;
