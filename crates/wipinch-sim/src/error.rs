@@ -33,6 +33,23 @@ pub enum Error {
         /// Why the last try failed.
         reason: StepError,
     },
+    /// A run spent more work than any trial may ([`crate::trial::MAX_RUN_NODE_STEPS`]): its
+    /// steps kept shrinking.
+    #[error(
+        "simulation stopped at t = {time_s:.6} s (phase {phase}): it took {node_steps:.2e} \
+         node-steps, more than the {limit:.0e} a trial may (steps kept shrinking: try longer \
+         segments or a stiffer fabric)"
+    )]
+    WorkExceeded {
+        /// Simulated time when it stopped \[s\].
+        time_s: f64,
+        /// Phase of the trial.
+        phase: Phase,
+        /// Node-steps spent, retried steps included.
+        node_steps: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// A run file could not be read (JSON syntax, unknown key, wrong format or version).
     #[error("invalid run file: {message}")]
     RunFile {

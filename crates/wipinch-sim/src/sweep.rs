@@ -291,6 +291,7 @@ fn failure_kind(e: &crate::Error) -> String {
             S::Penetrated { .. } => "penetrated",
         }
         .into(),
+        E::WorkExceeded { .. } => "work-exceeded".into(),
         E::OutOfRange(_) | E::Fabric(_) => "invalid-trial-parameters".into(),
         _ => "other".into(),
     }

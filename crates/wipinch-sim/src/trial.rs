@@ -481,6 +481,16 @@ impl Trial<'_> {
     /// the size the next steps start from). Returns the size taken and its cost.
     fn take_step(&mut self, mut h_try: f64, phase: Phase) -> Result<(f64, StepStats), Error> {
         loop {
+            let nodes = self.world.positions().len() / 2;
+            let spent = ((self.steps + self.rejected) * nodes) as f64;
+            if spent > MAX_RUN_NODE_STEPS {
+                return Err(Error::WorkExceeded {
+                    time_s: self.world.time_s(),
+                    phase,
+                    node_steps: spent,
+                    limit: MAX_RUN_NODE_STEPS,
+                });
+            }
             let next = self.trajectory.poses(self.world.time_s() + h_try);
             match self.world.step(h_try, &next, &self.settings) {
                 Ok(stats) => return Ok((h_try, stats)),
@@ -567,6 +577,13 @@ impl Trial<'_> {
 /// settle 1.2e6 (3 s), a 100 cm strip at 0.05 mm 2.04e6 (46 s, as its steps shrink); anything
 /// beyond 2e6 is refused up front instead of running for minutes or hours.
 pub const MAX_WORK_NODE_STEPS: f64 = 2e6;
+
+/// The most work a trial may actually spend, in node-steps of every step tried (accepted or
+/// retried): five times the up-front bound. Steps shrink where contact is hard (a limp strip
+/// at fine segments retries steps down to the smallest size for many seconds of simulated
+/// time), and without this cap such a run goes on for hours; with it, it stops after about a
+/// minute on one core with [`Error::WorkExceeded`].
+pub const MAX_RUN_NODE_STEPS: f64 = 5.0 * MAX_WORK_NODE_STEPS;
 
 /// Checks the scenario's own motion against the work bound ([`MAX_WORK_NODE_STEPS`]) without
 /// running it.

@@ -4,6 +4,7 @@
 mod arch;
 mod buckling;
 mod contact;
+mod extremes;
 mod friction;
 mod run_file;
 mod statics;
