@@ -34,6 +34,31 @@ pub(crate) enum Command {
     /// Write a self-contained HTML report (animation, plots, tables) of run and sweep files,
     /// and optionally their static figures as SVG or PNG.
     View(ViewArgs),
+    /// The paper's experiments as a benchmark: Table 2 predicted beside the measured rates, and
+    /// the same model's predictions for the held-back fabrics of Table 3.
+    Experiments(ExperimentsArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ExperimentsArgs {
+    /// The physics: `ideal` (the elastic strip with exact Coulomb friction, nothing fitted).
+    #[arg(long, default_value = "ideal", value_parser = ["ideal"])]
+    pub(crate) model: String,
+    /// Trials per cell (1 to 1000; the paper ran 10).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub(crate) trials: u32,
+    /// Seed of the trials' scatter.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Segment length of every trial (mm | cm | m).
+    #[arg(long, default_value = "1mm", allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
+    pub(crate) segment_length: Mm,
+    /// Worker threads; default: the machine's cores. Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub(crate) jobs: Option<u32>,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub(crate) json: bool,
 }
 
 #[derive(Debug, Args)]

@@ -40,6 +40,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod error;
+pub mod experiments;
 pub mod linalg;
 pub mod rod;
 pub mod run_file;

@@ -4,6 +4,7 @@
 mod analyze;
 mod classify;
 mod detect;
+mod experiments;
 mod fabrics;
 mod scene;
 mod simulate;
@@ -26,6 +27,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Simulate(a) => simulate::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::View(a) => view::run(&a),
+        Command::Experiments(a) => experiments::run(&a),
     }
 }
 

@@ -1,0 +1,113 @@
+//! `wipinch experiments`: the paper's Table 2 predicted beside its measurements, and the same
+//! model's predictions for the held-back fabrics of Table 3.
+
+use crate::cli::ExperimentsArgs;
+use anyhow::Result;
+use std::io::Write;
+use wipinch_sim::experiments::{
+    ExperimentTable, Experiments, ExperimentsSpec, Model, run as run_experiments,
+};
+use wipinch_sim::sweep::Uncertainty;
+
+pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
+    let spec = ExperimentsSpec {
+        model: Model::Ideal,
+        trials: args.trials as usize,
+        seed: args.seed,
+        segment_length: args.segment_length,
+        uncertainty: Uncertainty::default(),
+    };
+    let mut check = wipinch_sim::Scenario::default();
+    check.strip.segment_length = spec.segment_length;
+    check.validate().map_err(|e| crate::bad_input(format!("--segment-length: {e}")))?;
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
+        |j| j as usize,
+    );
+    let start = std::time::Instant::now();
+    let e = run_experiments(&spec, jobs);
+    if args.json {
+        return super::print_json(&serde_json::to_value(&e)?);
+    }
+    print(&e, start.elapsed().as_secs_f64())
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or("–".into(), |p| format!("{p:.0}"))
+}
+
+fn threshold(t: &ExperimentTable) -> String {
+    match (t.threshold_cm, t.threshold) {
+        (Some(v), _) => format!("{v:.1}"),
+        (None, "below-range") => "below".into(),
+        (None, "above-range") => "above".into(),
+        _ => "–".into(),
+    }
+}
+
+fn print(e: &Experiments, secs: f64) -> Result<()> {
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "model {}: the elastic strip with exact Coulomb friction (kinetic = static), nothing fitted; \
+         {} trials per cell, seed {}, {} mm segments",
+        e.model.name(),
+        e.trials,
+        e.seed,
+        e.segment_length_mm
+    )?;
+    for experiment in ["Table 2", "Table 3"] {
+        let rows: Vec<&ExperimentTable> =
+            e.tables.iter().filter(|t| t.experiment == experiment).collect();
+        writeln!(o)?;
+        if experiment == "Table 2" {
+            writeln!(
+                o,
+                "Table 2 (handkerchief, L = 6 cm, PVC floor): predicted % (measured %); * = Eq. 15 says it stands"
+            )?;
+        } else {
+            writeln!(
+                o,
+                "Table 3 fabrics (L = 6 cm, l = 4 cm, wood floor, 2 cm strips): predicted %, measurements held back"
+            )?;
+        }
+        for t in rows {
+            let cells: Vec<String> = t
+                .cells
+                .iter()
+                .map(|c| {
+                    let measured = c.measured_pct.map_or(String::new(), |m| format!(" ({m:.0})"));
+                    let eq = if c.eq15 { "*" } else { "" };
+                    format!("{}cm {}{measured}{eq}", c.strip_length_cm, pct(c.predicted_pct))
+                })
+                .collect();
+            let bracket = match (t.measured_threshold_bracket_cm, t.threshold_in_bracket) {
+                (Some([a, b]), Some(ok)) => {
+                    format!(", measured between {a} and {b} cm: {}", if ok { "in" } else { "out" })
+                }
+                _ => String::new(),
+            };
+            writeln!(
+                o,
+                "  {:<13} l = {} cm, Eq. 15 {:.1} cm, 50 % at {}{bracket}",
+                t.fabric,
+                t.l_cm,
+                t.eq15_strip_length_cm,
+                threshold(t)
+            )?;
+            writeln!(o, "    {}", cells.join("  "))?;
+            let failed: usize = t.cells.iter().map(|c| c.failed.values().sum::<usize>()).sum();
+            if failed > 0 {
+                writeln!(o, "    ({failed} trials failed to run; not in the rates)")?;
+            }
+        }
+    }
+    writeln!(o)?;
+    writeln!(
+        o,
+        "Table 2: mean absolute error {:.1} points (Eq. 15 alone: {:.1}); predicted thresholds in \
+         the measured bracket: {} of 3 ({secs:.1} s)",
+        e.table2_mae_pts, e.eq15_table2_mae_pts, e.table2_thresholds_in_bracket
+    )?;
+    Ok(())
+}

@@ -1,0 +1,55 @@
+//! `wipinch experiments`: the benchmark's JSON contract, recomputed from its own cells.
+
+use crate::{bad_input, json};
+
+#[test]
+fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predictions() {
+    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
+    assert_eq!(v["model"], "ideal");
+    for key in ["mu_kinetic_over_static", "cv_mu2"] {
+        let p = &v["parameters"][key];
+        assert_eq!(p["fitted"], false, "{key}: nothing is fitted in the ideal model");
+        assert!(p["source"].as_str().is_some_and(|s| !s.is_empty()));
+    }
+    let tables = v["tables"].as_array().unwrap();
+    let table2: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 2").collect();
+    let held: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 3").collect();
+    assert_eq!(table2.len(), 3);
+    let fabrics: Vec<&str> = held.iter().map(|t| t["fabric"].as_str().unwrap()).collect();
+    assert_eq!(fabrics, ["cotton-a", "cotton-b", "polyester"]);
+    // Table 2's nine cells are all measured; the held-back ones are not published here.
+    let (mut errors, mut eq15_errors) = (Vec::new(), Vec::new());
+    for t in &table2 {
+        for c in t["cells"].as_array().unwrap() {
+            let m = c["measured_pct"].as_f64().expect("Table 2 is measured");
+            errors.push((c["predicted_pct"].as_f64().unwrap() - m).abs());
+            let eq15 = if c["eq15"].as_bool().unwrap() { 100.0 } else { 0.0 };
+            eq15_errors.push((eq15 - m).abs());
+        }
+        assert!(t["measured_threshold_bracket_cm"].is_array());
+    }
+    assert_eq!(errors.len(), 9);
+    let mae = errors.iter().sum::<f64>() / 9.0;
+    assert!((mae - v["table2_mae_pts"].as_f64().unwrap()).abs() < 1e-9);
+    // Eq. 15 (L_e = 14.8 cm) misses three cells: 15 cm at l = 3 (80 %), 4 and 5 cm (0 %).
+    let eq15_mae = eq15_errors.iter().sum::<f64>() / 9.0;
+    assert!((eq15_mae - v["eq15_table2_mae_pts"].as_f64().unwrap()).abs() < 1e-9);
+    assert!((eq15_mae - 220.0 / 9.0).abs() < 1e-9, "{eq15_mae}");
+    for t in &held {
+        assert_eq!(t["l_cm"], 4.0);
+        for c in t["cells"].as_array().unwrap() {
+            assert!(c["measured_pct"].is_null());
+            // Eq. 15's verdict is the strip length against its own L_e.
+            let stands = c["strip_length_cm"].as_f64().unwrap()
+                >= t["eq15_strip_length_cm"].as_f64().unwrap();
+            assert_eq!(c["eq15"].as_bool(), Some(stands));
+        }
+    }
+}
+
+#[test]
+fn experiments_refuse_bad_flags_by_name() {
+    assert!(bad_input(&["experiments", "--trials", "0"]).contains("--trials"));
+    assert!(bad_input(&["experiments", "--model", "magic"]).contains("--model"));
+    assert!(bad_input(&["experiments", "--segment-length", "0.01mm"]).contains("--segment-length"));
+}

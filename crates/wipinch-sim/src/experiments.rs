@@ -1,0 +1,328 @@
+//! The paper's experiments as a benchmark. **Table 2** (the handkerchief, L = 6 cm, l = 3, 4
+//! and 5 cm, strips of 10, 15 and 20 cm on a PVC floor, 10 trials per cell) is predicted by
+//! sweeps and compared with the measured success rates (`wipinch_mech::paper::Table2`); then
+//! the same model, with the same parameters, **predicts** the fabrics of Table 3 (cotton A,
+//! cotton B, polyester: l = 4 cm, a wood floor, 2 cm strips), whose measured rates are held back
+//! to judge it. Eq. 15's verdict stands beside every cell.
+
+use crate::scenario::{Scenario, SimParams};
+use crate::sweep::{SweepSpec, TableRow, Uncertainty, run_trials, table};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use wipinch_mech::Catalogue;
+use wipinch_mech::paper::Table2;
+use wipinch_mech::units::{Cm, Mm};
+
+/// Which physics predicts the experiments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Model {
+    /// Today's simulator: an elastic strip (no bending hysteresis), exact Coulomb friction with
+    /// kinetic = static coefficients, pads that lift at the scenario's speed; nothing fitted.
+    Ideal,
+}
+
+impl Model {
+    /// The name written in tables and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ideal => "ideal",
+        }
+    }
+}
+
+/// How the experiments are run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentsSpec {
+    /// The physics.
+    pub model: Model,
+    /// Trials per cell. Default 10, the paper's.
+    pub trials: usize,
+    /// The sweeps' seed.
+    pub seed: u64,
+    /// Segment length of every trial. Default 1 mm, the simulator's.
+    pub segment_length: Mm,
+    /// Trial-to-trial scatter. Default: the sweeps' documented defaults.
+    pub uncertainty: Uncertainty,
+}
+
+impl Default for ExperimentsSpec {
+    fn default() -> Self {
+        Self {
+            model: Model::Ideal,
+            trials: 10,
+            seed: 1,
+            segment_length: Mm(1.0),
+            uncertainty: Uncertainty::default(),
+        }
+    }
+}
+
+/// A model parameter as the benchmark reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Parameter {
+    /// Its value.
+    pub value: f64,
+    /// Whether it was fitted to Table 2.
+    pub fitted: bool,
+    /// The range the literature gives, when it is a physical parameter with one.
+    pub literature_range: Option<[f64; 2]>,
+    /// Where the value comes from.
+    pub source: String,
+}
+
+/// One cell: predicted beside measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExperimentCell {
+    /// Strip length L_e \[cm\].
+    pub strip_length_cm: f64,
+    /// Predicted success rate \[%\] (absent when no trial ran).
+    pub predicted_pct: Option<f64>,
+    /// Wilson 95 % interval of the prediction \[%\].
+    pub predicted_ci95_pct: Option<[f64; 2]>,
+    /// The paper's measured rate \[%\], where it is published here.
+    pub measured_pct: Option<f64>,
+    /// Eq. 15's verdict: the strip is at least L_e long.
+    pub eq15: bool,
+    /// Trials that failed to run, by kind (not in the rate).
+    pub failed: BTreeMap<String, usize>,
+}
+
+/// One row (fabric × l) of an experiment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExperimentTable {
+    /// Which table of the paper.
+    pub experiment: &'static str,
+    /// Fabric.
+    pub fabric: String,
+    /// Pinch length L \[cm\].
+    pub pinch_length_cm: f64,
+    /// Gap l after the wipe \[cm\].
+    pub l_cm: f64,
+    /// Eq. 15's required strip length \[cm\].
+    pub eq15_strip_length_cm: f64,
+    /// The cells.
+    pub cells: Vec<ExperimentCell>,
+    /// The predicted 50 % strip length \[cm\], when the lengths bracket it.
+    pub threshold_cm: Option<f64>,
+    /// `interpolated`, `below-range`, `above-range` or `unknown` (as a sweep's table).
+    pub threshold: &'static str,
+    /// The two measured lengths between which the measured rate crosses 50 %, where measured.
+    pub measured_threshold_bracket_cm: Option<[f64; 2]>,
+    /// Whether the predicted threshold falls in the measured bracket.
+    pub threshold_in_bracket: Option<bool>,
+}
+
+/// The benchmark's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Experiments {
+    /// The physics.
+    pub model: Model,
+    /// Its parameters (none fitted in the ideal model) and the scatter of the trials.
+    pub parameters: BTreeMap<String, Parameter>,
+    /// Trials per cell.
+    pub trials: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Segment length \[mm\].
+    pub segment_length_mm: f64,
+    /// Table 2's rows, then the predictions for the held-back fabrics.
+    pub tables: Vec<ExperimentTable>,
+    /// Mean absolute error over Table 2's cells \[percentage points\].
+    pub table2_mae_pts: f64,
+    /// The same for Eq. 15 read as 100 % where the strip is at least L_e long, else 0 %.
+    pub eq15_table2_mae_pts: f64,
+    /// Table 2 rows whose predicted threshold lies in the measured bracket.
+    pub table2_thresholds_in_bracket: usize,
+}
+
+/// The gap of the paper's Table 3 experiments \[cm\].
+const TABLE3_GAP_CM: f64 = 4.0;
+
+/// The sweeps of the benchmark: Table 2, the two cottons (10–20 cm every 2 cm), polyester
+/// (14–30 cm every 2 cm); the last two at l = 4 cm.
+pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
+    let cat = Catalogue::embedded();
+    let paper = Table2::embedded();
+    let fabric = |name: &str| cat.get(name).expect("a catalogue fabric (tested)").clone();
+    let mut base = Scenario::default();
+    base.strip.segment_length = spec.segment_length;
+    let sweep = |fabrics: Vec<&str>, gaps: Vec<f64>, lengths: Vec<f64>| SweepSpec {
+        base: base.clone(),
+        params: SimParams::default(),
+        fabrics: fabrics.into_iter().map(fabric).collect(),
+        pinch_lengths: vec![Cm(paper.pinch_length_cm)],
+        finger_gaps: gaps.into_iter().map(Cm).collect(),
+        strip_lengths: lengths.into_iter().map(Cm).collect(),
+        trials: spec.trials,
+        seed: spec.seed,
+        uncertainty: spec.uncertainty.clone(),
+    };
+    let every_2cm = |a: u32, b: u32| (a..=b).step_by(2).map(f64::from).collect::<Vec<_>>();
+    let table2_lengths: Vec<f64> = {
+        let mut v: Vec<f64> =
+            paper.rows[0].success_rate_pct.keys().filter_map(|k| k.parse().ok()).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    vec![
+        (
+            "Table 2",
+            sweep(vec![&paper.fabric], paper.rows.iter().map(|r| r.l_cm).collect(), table2_lengths),
+        ),
+        ("Table 3", sweep(vec!["cotton-a", "cotton-b"], vec![TABLE3_GAP_CM], every_2cm(10, 20))),
+        ("Table 3", sweep(vec!["polyester"], vec![TABLE3_GAP_CM], every_2cm(14, 30))),
+    ]
+}
+
+/// The lengths between which measured rates cross 50 %: the first pair `(a, b)` with
+/// `rate(a) < 50 ≤ rate(b)`.
+fn bracket(measured: &[(f64, f64)]) -> Option<[f64; 2]> {
+    measured.windows(2).find(|w| w[0].1 < 50.0 && w[1].1 >= 50.0).map(|w| [w[0].0, w[1].0])
+}
+
+fn experiment_table(experiment: &'static str, row: &TableRow, paper: &Table2) -> ExperimentTable {
+    let measured =
+        |len: f64| paper.success_rate_pct(&row.fabric, row.pinch_length_cm, row.l_cm, len);
+    let cells: Vec<ExperimentCell> = row
+        .cells
+        .iter()
+        .map(|c| ExperimentCell {
+            strip_length_cm: c.strip_length_cm,
+            predicted_pct: c.success_rate.map(|r| 100.0 * r),
+            predicted_ci95_pct: c.ci95.map(|[a, b]| [100.0 * a, 100.0 * b]),
+            measured_pct: measured(c.strip_length_cm),
+            eq15: c.strip_length_cm >= row.eq15_strip_length_cm,
+            failed: c.failed.clone(),
+        })
+        .collect();
+    let points: Vec<(f64, f64)> =
+        cells.iter().filter_map(|c| Some((c.strip_length_cm, c.measured_pct?))).collect();
+    let measured_bracket = bracket(&points);
+    let in_bracket = measured_bracket
+        .map(|[a, b]| row.threshold_strip_length_cm.is_some_and(|t| (a..=b).contains(&t)));
+    ExperimentTable {
+        experiment,
+        fabric: row.fabric.clone(),
+        pinch_length_cm: row.pinch_length_cm,
+        l_cm: row.l_cm,
+        eq15_strip_length_cm: row.eq15_strip_length_cm,
+        cells,
+        threshold_cm: row.threshold_strip_length_cm,
+        threshold: row.threshold,
+        measured_threshold_bracket_cm: measured_bracket,
+        threshold_in_bracket: in_bracket,
+    }
+}
+
+fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
+    let u = &spec.uncertainty;
+    let scatter = |value: f64, source: &str| Parameter {
+        value,
+        fitted: false,
+        literature_range: None,
+        source: source.into(),
+    };
+    BTreeMap::from([
+        (
+            "mu_kinetic_over_static".into(),
+            Parameter {
+                value: 1.0,
+                fitted: false,
+                literature_range: None,
+                source: "ideal model: kinetic friction equals the measured static coefficients"
+                    .into(),
+            },
+        ),
+        (
+            "cv_mu2".into(),
+            scatter(u.cv_mu2, "sweep default: the paper's 1.07 vs 1.00 on a second board"),
+        ),
+        ("cv_mu1".into(), scatter(u.cv_mu1, "sweep default: a clean silicone pad")),
+        (
+            "cv_bending_rigidity".into(),
+            scatter(u.cv_bending_rigidity, "sweep default: KES-FB2 repeatability"),
+        ),
+        ("cv_areal_weight".into(), scatter(u.cv_areal_weight, "sweep default: weighing")),
+        (
+            "finger_placement_sd_mm".into(),
+            scatter(u.finger_placement_sd.0, "sweep default: SCARA repeatability"),
+        ),
+        (
+            "strip_cut_sd_mm".into(),
+            scatter(u.strip_cut_sd.0, "sweep default: cut with scissors to a mark"),
+        ),
+    ])
+}
+
+/// Runs the benchmark on `jobs` threads (results do not depend on it).
+pub fn run(spec: &ExperimentsSpec, jobs: usize) -> Experiments {
+    let paper = Table2::embedded();
+    let mut tables = Vec::new();
+    for (experiment, sweep) in sweeps(spec) {
+        let indices: Vec<usize> = (0..sweep.total_trials()).collect();
+        let mut records = Vec::with_capacity(indices.len());
+        run_trials(&sweep, &indices, jobs, |r| {
+            records.push(r);
+            Ok::<(), std::convert::Infallible>(())
+        })
+        .unwrap_or_else(|never| match never {});
+        tables.extend(
+            table(&sweep, &records).iter().map(|row| experiment_table(experiment, row, &paper)),
+        );
+    }
+    let mae = |predict: &dyn Fn(&ExperimentCell) -> Option<f64>| {
+        let errors: Vec<f64> = tables
+            .iter()
+            .flat_map(|t| &t.cells)
+            .filter_map(|c| Some((predict(c)? - c.measured_pct?).abs()))
+            .collect();
+        errors.iter().sum::<f64>() / errors.len().max(1) as f64
+    };
+    let table2_mae_pts = mae(&|c| c.predicted_pct);
+    let eq15_table2_mae_pts = mae(&|c| Some(if c.eq15 { 100.0 } else { 0.0 }));
+    let table2_thresholds_in_bracket = tables
+        .iter()
+        .filter(|t| t.experiment == "Table 2" && t.threshold_in_bracket == Some(true))
+        .count();
+    Experiments {
+        model: spec.model,
+        parameters: parameters(spec),
+        trials: spec.trials,
+        seed: spec.seed,
+        segment_length_mm: spec.segment_length.0,
+        tables,
+        table2_mae_pts,
+        eq15_table2_mae_pts,
+        table2_thresholds_in_bracket,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_measured_bracket_is_where_the_rate_first_crosses_half() {
+        assert_eq!(bracket(&[(10.0, 0.0), (15.0, 80.0), (20.0, 100.0)]), Some([10.0, 15.0]));
+        assert_eq!(bracket(&[(10.0, 0.0), (15.0, 0.0), (20.0, 100.0)]), Some([15.0, 20.0]));
+        assert_eq!(bracket(&[(10.0, 60.0), (15.0, 100.0)]), None);
+        assert_eq!(bracket(&[(10.0, 0.0)]), None);
+    }
+
+    #[test]
+    fn the_benchmark_sweeps_are_the_papers_conditions() {
+        let s = sweeps(&ExperimentsSpec::default());
+        assert_eq!(s.len(), 3);
+        let t2 = &s[0].1;
+        assert_eq!(t2.fabrics[0].fabric.name, "handkerchief");
+        assert_eq!(t2.finger_gaps, vec![Cm(3.0), Cm(4.0), Cm(5.0)]);
+        assert_eq!(t2.strip_lengths, vec![Cm(10.0), Cm(15.0), Cm(20.0)]);
+        assert_eq!(s[1].1.strip_lengths.len(), 6);
+        assert_eq!(
+            s[2].1.strip_lengths,
+            (14..=30).step_by(2).map(|v| Cm(f64::from(v))).collect::<Vec<_>>()
+        );
+        assert!(s.iter().all(|(_, w)| w.pinch_lengths == vec![Cm(6.0)] && w.trials == 10));
+    }
+}
