@@ -288,6 +288,7 @@ fn failure_kind(e: &crate::Error) -> String {
             S::ActiveSetCycling { .. } => "active-set-cycling",
             S::NonFinite => "non-finite",
             S::Folded { .. } => "folded",
+            S::SelfCrossed => "self-crossed",
             S::Penetrated { .. } => "penetrated",
         }
         .into(),

@@ -306,6 +306,11 @@ pub enum StepError {
         /// Its turning angle \[rad\].
         angle_rad: f64,
     },
+    /// The solution makes the strip pass through itself: two of its segments, more than π t
+    /// apart along it, cross (self-contact is not modelled, so such a state is not a valid
+    /// answer; layers closer than t are reported in the residual, not refused).
+    #[error("the strip passes through itself (self-contact is not modelled)")]
+    SelfCrossed,
 }
 
 /// Solver tunables used by [`World::step`].
@@ -752,6 +757,10 @@ impl World {
         }
         if let Some((node, angle_rad)) = self.rod.turn_beyond(&q, FOLD_RAD) {
             return Err(StepError::Folded { node, angle_rad });
+        }
+        // Segments that cross are at distance 0: the overlap is then the whole thickness.
+        if self.residual.self_overlap_m >= self.thickness_m {
+            return Err(StepError::SelfCrossed);
         }
         if let Some(h) = h_s {
             let inv_h = 1.0 / h;

@@ -174,7 +174,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         r.penetration_m,
         r.self_overlap_m,
         if r.self_overlap_m > 0.0 {
-            " (the strip passes through itself: no self-contact in the model)"
+            " (two layers of the strip came closer than its thickness: no self-contact in the model)"
         } else {
             ""
         }

@@ -4,7 +4,9 @@
 
 use wipinch_mech::Catalogue;
 use wipinch_mech::units::{Cm, Mm, Mu};
-use wipinch_sim::{ContactResidual, ContactState, PadControl, RunFile, Scenario, SimParams, run};
+use wipinch_sim::{
+    ContactResidual, ContactState, PadControl, Record, RunFile, Scenario, SimParams, StepError, run,
+};
 
 /// Coulomb's law holds where the excess is at most this fraction of the interface's capacity
 /// μ_s N plus [`ABS_N`]; a surface pushes only where its normal force is at least −[`ABS_N`]
@@ -174,17 +176,13 @@ fn scenario(fabric: &str, strip_cm: f64, travel_cm: f64, mu2: Option<f64>) -> Sc
 #[test]
 fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
-    let mut overlapped = false;
     for sc in [
         scenario("handkerchief", 10.0, 3.0, None),
         scenario("handkerchief", 15.0, 2.0, Some(0.5)),
         scenario("polyester", 20.0, 1.0, None),
-        // A long wipe whose wrinkle's legs pass through each other (no self-contact).
-        scenario("handkerchief", 20.0, 4.9, None),
     ] {
         let r = run(&sc, &params).unwrap();
         let recomputed = recompute(&r);
-        overlapped |= r.outcome.max_contact_residual.self_overlap_m > 0.0;
         let mut largest = ContactResidual::default();
         for (s, Recomputed { residual: want, .. }) in r.steps().zip(&recomputed) {
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-18;
@@ -203,7 +201,34 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
         }
         assert_eq!(r.outcome.max_contact_residual, largest);
     }
-    assert!(overlapped, "the long wipe's legs cross: its self-overlap is reported");
+}
+
+/// A long wipe (4.9 cm of the 6 cm) pushes the wrinkle's legs into each other. With no
+/// self-contact in the model, the run must stop there with a named failure, and no step it
+/// accepted before may have the strip through itself (recomputed here from the states alone).
+#[test]
+fn a_wipe_that_pushes_the_legs_through_each_other_is_refused() {
+    let sc = scenario("handkerchief", 20.0, 4.9, None);
+    let params = SimParams { frame_interval_s: None, ..SimParams::default() };
+    let mut records: Vec<Record> = Vec::new();
+    let e = wipinch_sim::simulate(&sc, &params, &mut records).unwrap_err();
+    match &e {
+        wipinch_sim::Error::StepFailed { reason: StepError::SelfCrossed, phase, .. } => {
+            assert_eq!(*phase, wipinch_sim::Phase::Wipe, "{e}");
+        }
+        other => panic!("expected the strip to be refused passing through itself, got {other}"),
+    }
+    let half_t = 0.5 * sc.thickness().m();
+    let mut closest = f64::INFINITY;
+    for r in &records {
+        let Record::Step(s) = r else { continue };
+        let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
+        let least = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * 2.0 * half_t, ds);
+        assert!(least > 0.0, "an accepted step at t = {} s has crossing segments", s.t_s);
+        closest = closest.min(least);
+    }
+    // The legs had come within a thickness of each other before the refused step.
+    assert!(closest < 2.0 * half_t, "closest approach {closest} m");
 }
 
 /// The contact issue's grid: the handkerchief at 10/15/20 cm × travel 3/2/1 cm × μ2
