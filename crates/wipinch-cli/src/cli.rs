@@ -41,9 +41,16 @@ pub(crate) enum Command {
 
 #[derive(Debug, Args)]
 pub(crate) struct ExperimentsArgs {
-    /// The physics: `ideal` (the elastic strip with exact Coulomb friction, nothing fitted).
-    #[arg(long, default_value = "ideal", value_parser = ["ideal"])]
+    /// The physics: `kinetic` (kinetic friction a fitted fraction of static) or `ideal` (the
+    /// elastic strip with kinetic = static friction, nothing fitted).
+    #[arg(long, default_value = "kinetic", value_parser = ["kinetic", "ideal"])]
     pub(crate) model: String,
+    /// μk/μs of the kinetic model instead of its fitted value, in (0, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) kinetic_over_static: Option<f64>,
+    /// Fit the kinetic model's μk/μs to Table 2 over its literature range and print the grid.
+    #[arg(long, conflicts_with_all = ["kinetic_over_static", "model"])]
+    pub(crate) calibrate: bool,
     /// Trials per cell (1 to 1000; the paper ran 10).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub(crate) trials: u32,

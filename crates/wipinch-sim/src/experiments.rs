@@ -17,9 +17,13 @@ use wipinch_mech::units::{Cm, Mm};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Model {
-    /// Today's simulator: an elastic strip (no bending hysteresis), exact Coulomb friction with
-    /// kinetic = static coefficients, pads that lift at the scenario's speed; nothing fitted.
+    /// The elastic strip (no bending hysteresis) with exact Coulomb friction, kinetic = static
+    /// coefficients, pads that lift at the scenario's speed; nothing fitted.
     Ideal,
+    /// The ideal model with kinetic friction below static on the floor and the pads: a
+    /// sliding interface carries μk = r·μs (the Stribeck law's limit of a sharp transition),
+    /// one global ratio r fitted to Table 2 inside its literature range.
+    Kinetic,
 }
 
 impl Model {
@@ -27,15 +31,32 @@ impl Model {
     pub fn name(self) -> &'static str {
         match self {
             Self::Ideal => "ideal",
+            Self::Kinetic => "kinetic",
         }
     }
 }
+
+/// The kinetic model's μk/μs, fitted to Table 2 by [`calibrate`] (`wipinch experiments
+/// --calibrate`: 10 trials per cell, seed 1, 1 mm segments, the grid [`KINETIC_GRID`]; Table 2's
+/// error is 16.7 points there, and falls all the way to the range's lower end).
+pub const KINETIC_OVER_STATIC: f64 = 0.70;
+
+/// The literature range of μk/μs for fabric on solids: 0.7–0.9 (Textile Research Journal 1997,
+/// doi 10.1177/004051759706701103; Das, Kothari & Vandana, AUTEX Research Journal 2005; the
+/// range as recalled in `shared/notes/real-cloth-physics.md`, not checked against the papers).
+pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
+
+/// The ratios [`calibrate`] tries: the literature range every 0.02.
+pub const KINETIC_GRID: [f64; 11] =
+    [0.70, 0.72, 0.74, 0.76, 0.78, 0.80, 0.82, 0.84, 0.86, 0.88, 0.90];
 
 /// How the experiments are run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExperimentsSpec {
     /// The physics.
     pub model: Model,
+    /// μk/μs of the kinetic model (ignored by the ideal one). Default [`KINETIC_OVER_STATIC`].
+    pub kinetic_over_static: f64,
     /// Trials per cell. Default 10, the paper's.
     pub trials: usize,
     /// The sweeps' seed.
@@ -49,7 +70,8 @@ pub struct ExperimentsSpec {
 impl Default for ExperimentsSpec {
     fn default() -> Self {
         Self {
-            model: Model::Ideal,
+            model: Model::Kinetic,
+            kinetic_over_static: KINETIC_OVER_STATIC,
             trials: 10,
             seed: 1,
             segment_length: Mm(1.0),
@@ -147,6 +169,9 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     let fabric = |name: &str| cat.get(name).expect("a catalogue fabric (tested)").clone();
     let mut base = Scenario::default();
     base.strip.segment_length = spec.segment_length;
+    if spec.model == Model::Kinetic {
+        base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
+    }
     let sweep = |fabrics: Vec<&str>, gaps: Vec<f64>, lengths: Vec<f64>| SweepSpec {
         base: base.clone(),
         params: SimParams::default(),
@@ -223,17 +248,25 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
         literature_range: None,
         source: source.into(),
     };
+    let ratio = match spec.model {
+        Model::Ideal => Parameter {
+            value: 1.0,
+            fitted: false,
+            literature_range: None,
+            source: "ideal model: kinetic friction equals the measured static coefficients".into(),
+        },
+        Model::Kinetic => Parameter {
+            value: spec.kinetic_over_static,
+            fitted: true,
+            literature_range: Some(KINETIC_RANGE),
+            source: "fitted to Table 2 (wipinch experiments --calibrate) within the range of \
+                     Textile Research Journal 1997 (doi 10.1177/004051759706701103) and Das, \
+                     Kothari & Vandana, AUTEX Research Journal 2005 (range as recalled, unchecked)"
+                .into(),
+        },
+    };
     BTreeMap::from([
-        (
-            "mu_kinetic_over_static".into(),
-            Parameter {
-                value: 1.0,
-                fitted: false,
-                literature_range: None,
-                source: "ideal model: kinetic friction equals the measured static coefficients"
-                    .into(),
-            },
-        ),
+        ("mu_kinetic_over_static".into(), ratio),
         (
             "cv_mu2".into(),
             scatter(u.cv_mu2, "sweep default: the paper's 1.07 vs 1.00 on a second board"),
@@ -255,32 +288,89 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
     ])
 }
 
+/// One ratio tried by [`calibrate`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CalibrationPoint {
+    /// μk/μs.
+    pub kinetic_over_static: f64,
+    /// Table 2's mean absolute error \[points\].
+    pub table2_mae_pts: f64,
+    /// Table 2 rows whose predicted threshold lies in the measured bracket.
+    pub thresholds_in_bracket: usize,
+}
+
+/// Fits the kinetic model's one parameter to Table 2 alone: every ratio of [`KINETIC_GRID`]
+/// (the literature range), scored by Table 2's mean absolute error, ties broken by more
+/// thresholds in their bracket, then by the ratio nearer 1 (the least departure from the
+/// measured static friction). Returns the grid and its best point.
+pub fn calibrate(spec: &ExperimentsSpec, jobs: usize) -> (Vec<CalibrationPoint>, CalibrationPoint) {
+    let paper = Table2::embedded();
+    let grid: Vec<CalibrationPoint> = KINETIC_GRID
+        .iter()
+        .map(|&r| {
+            let s =
+                ExperimentsSpec { model: Model::Kinetic, kinetic_over_static: r, ..spec.clone() };
+            let (_, sweep) = sweeps(&s).swap_remove(0);
+            let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs))
+                .iter()
+                .map(|row| experiment_table("Table 2", row, &paper))
+                .collect();
+            CalibrationPoint {
+                kinetic_over_static: r,
+                table2_mae_pts: mae(&tables, &|c| c.predicted_pct),
+                thresholds_in_bracket: tables
+                    .iter()
+                    .filter(|t| t.threshold_in_bracket == Some(true))
+                    .count(),
+            }
+        })
+        .collect();
+    let best = *grid
+        .iter()
+        .min_by(|a, b| {
+            a.table2_mae_pts
+                .total_cmp(&b.table2_mae_pts)
+                .then(b.thresholds_in_bracket.cmp(&a.thresholds_in_bracket))
+                .then(b.kinetic_over_static.total_cmp(&a.kinetic_over_static))
+        })
+        .expect("the grid is not empty");
+    (grid, best)
+}
+
+/// Every trial of `sweep`, on `jobs` threads, in index order.
+fn run_sweep(sweep: &SweepSpec, jobs: usize) -> Vec<crate::sweep::TrialRecord> {
+    let indices: Vec<usize> = (0..sweep.total_trials()).collect();
+    let mut records = Vec::with_capacity(indices.len());
+    run_trials(sweep, &indices, jobs, |r| {
+        records.push(r);
+        Ok::<(), std::convert::Infallible>(())
+    })
+    .unwrap_or_else(|never| match never {});
+    records
+}
+
+/// Mean absolute error of `predict` against the measured cells of `tables` \[points\].
+fn mae(tables: &[ExperimentTable], predict: &dyn Fn(&ExperimentCell) -> Option<f64>) -> f64 {
+    let errors: Vec<f64> = tables
+        .iter()
+        .flat_map(|t| &t.cells)
+        .filter_map(|c| Some((predict(c)? - c.measured_pct?).abs()))
+        .collect();
+    errors.iter().sum::<f64>() / errors.len().max(1) as f64
+}
+
 /// Runs the benchmark on `jobs` threads (results do not depend on it).
 pub fn run(spec: &ExperimentsSpec, jobs: usize) -> Experiments {
     let paper = Table2::embedded();
     let mut tables = Vec::new();
     for (experiment, sweep) in sweeps(spec) {
-        let indices: Vec<usize> = (0..sweep.total_trials()).collect();
-        let mut records = Vec::with_capacity(indices.len());
-        run_trials(&sweep, &indices, jobs, |r| {
-            records.push(r);
-            Ok::<(), std::convert::Infallible>(())
-        })
-        .unwrap_or_else(|never| match never {});
+        let records = run_sweep(&sweep, jobs);
         tables.extend(
             table(&sweep, &records).iter().map(|row| experiment_table(experiment, row, &paper)),
         );
     }
-    let mae = |predict: &dyn Fn(&ExperimentCell) -> Option<f64>| {
-        let errors: Vec<f64> = tables
-            .iter()
-            .flat_map(|t| &t.cells)
-            .filter_map(|c| Some((predict(c)? - c.measured_pct?).abs()))
-            .collect();
-        errors.iter().sum::<f64>() / errors.len().max(1) as f64
-    };
-    let table2_mae_pts = mae(&|c| c.predicted_pct);
-    let eq15_table2_mae_pts = mae(&|c| Some(if c.eq15 { 100.0 } else { 0.0 }));
+    let table2_mae_pts = mae(&tables, &|c| c.predicted_pct);
+    let eq15_table2_mae_pts = mae(&tables, &|c| Some(if c.eq15 { 100.0 } else { 0.0 }));
     let table2_thresholds_in_bracket = tables
         .iter()
         .filter(|t| t.experiment == "Table 2" && t.threshold_in_bracket == Some(true))

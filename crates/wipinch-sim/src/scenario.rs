@@ -36,6 +36,7 @@
 //! [friction]
 //! mu1_kinetic = 2.07               # pad–fabric kinetic coefficient (default: μ1 static)
 //! mu2_kinetic = 1.07               # fabric–floor kinetic coefficient (default: μ2 static)
+//! kinetic_over_static = 1.0        # μk/μs where a kinetic coefficient is not given (0, 1]
 //!
 //! [motion]
 //! approach_height_mm = 0.0         # pads start this high above the cloth, ≥ 0
@@ -166,6 +167,10 @@ pub struct FrictionSpec {
     /// Fabric–floor kinetic coefficient; default μ2.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mu2_kinetic: Option<Mu>,
+    /// Kinetic over static coefficient, for both interfaces where their own kinetic coefficient
+    /// is not given (a sweep's scattered μ keeps this ratio); default 1 (kinetic = static).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kinetic_over_static: Option<f64>,
 }
 
 /// Speeds and durations of the phases press → wipe → release → settle.
@@ -373,14 +378,18 @@ impl Scenario {
         self.fingers.pinch_length - self.fingers.travel
     }
 
-    /// Kinetic pad–fabric friction: the scenario's, else the static μ1.
+    /// Kinetic pad–fabric friction: the scenario's, else the static μ1 times
+    /// `friction.kinetic_over_static`.
     pub fn mu1_kinetic(&self) -> Mu {
-        self.friction.mu1_kinetic.unwrap_or(self.fabric.mu1_pad)
+        let ratio = self.friction.kinetic_over_static.unwrap_or(1.0);
+        self.friction.mu1_kinetic.unwrap_or(Mu(self.fabric.mu1_pad.0 * ratio))
     }
 
-    /// Kinetic fabric–floor friction: the scenario's, else the static μ2.
+    /// Kinetic fabric–floor friction: the scenario's, else the static μ2 times
+    /// `friction.kinetic_over_static`.
     pub fn mu2_kinetic(&self) -> Mu {
-        self.friction.mu2_kinetic.unwrap_or(self.fabric.mu2_floor)
+        let ratio = self.friction.kinetic_over_static.unwrap_or(1.0);
+        self.friction.mu2_kinetic.unwrap_or(Mu(self.fabric.mu2_floor.0 * ratio))
     }
 
     /// Checks every field; the error names the field, the value and what is allowed.
@@ -457,6 +466,9 @@ impl Scenario {
                     format!("> 0 and ≤ the static coefficient {}", mu_s.0),
                 )?;
             }
+        }
+        if let Some(r) = self.friction.kinetic_over_static {
+            check("friction.kinetic_over_static", r, r > 0.0 && r <= 1.0, "in (0, 1]")?;
         }
         non_negative("motion.approach_height_mm", mo.approach_height.0)?;
         positive("motion.press_speed_cm_s", mo.press_speed.0)?;

@@ -5,13 +5,25 @@ use crate::cli::ExperimentsArgs;
 use anyhow::Result;
 use std::io::Write;
 use wipinch_sim::experiments::{
-    ExperimentTable, Experiments, ExperimentsSpec, Model, run as run_experiments,
+    ExperimentTable, Experiments, ExperimentsSpec, KINETIC_OVER_STATIC, Model, calibrate,
+    run as run_experiments,
 };
 use wipinch_sim::sweep::Uncertainty;
 
 pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
+    let model = if args.model == "ideal" { Model::Ideal } else { Model::Kinetic };
+    let ratio = args.kinetic_over_static.unwrap_or(KINETIC_OVER_STATIC);
+    if !(ratio > 0.0 && ratio <= 1.0) {
+        return Err(crate::bad_input(format!("--kinetic-over-static {ratio}: must be in (0, 1]")));
+    }
+    if args.kinetic_over_static.is_some() && model == Model::Ideal {
+        return Err(crate::bad_input(
+            "--kinetic-over-static: the ideal model has kinetic = static friction; use --model kinetic",
+        ));
+    }
     let spec = ExperimentsSpec {
-        model: Model::Ideal,
+        model,
+        kinetic_over_static: ratio,
         trials: args.trials as usize,
         seed: args.seed,
         segment_length: args.segment_length,
@@ -25,6 +37,30 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         |j| j as usize,
     );
     let start = std::time::Instant::now();
+    if args.calibrate {
+        let (grid, best) = calibrate(&spec, jobs);
+        if args.json {
+            return super::print_json(&serde_json::json!({ "grid": grid, "best": best }));
+        }
+        let mut o = std::io::stdout().lock();
+        writeln!(o, "μk/μs   Table 2 MAE   thresholds in bracket")?;
+        for p in &grid {
+            writeln!(
+                o,
+                "{:<7.2} {:>8.1} pts   {} of 3",
+                p.kinetic_over_static, p.table2_mae_pts, p.thresholds_in_bracket
+            )?;
+        }
+        writeln!(
+            o,
+            "best: μk/μs = {:.2} ({:.1} points, {} of 3 thresholds in bracket; {:.1} s)",
+            best.kinetic_over_static,
+            best.table2_mae_pts,
+            best.thresholds_in_bracket,
+            start.elapsed().as_secs_f64()
+        )?;
+        return Ok(());
+    }
     let e = run_experiments(&spec, jobs);
     if args.json {
         return super::print_json(&serde_json::to_value(&e)?);
@@ -47,10 +83,19 @@ fn threshold(t: &ExperimentTable) -> String {
 
 fn print(e: &Experiments, secs: f64) -> Result<()> {
     let mut o = std::io::stdout().lock();
+    let what = match e.model {
+        Model::Ideal => {
+            "the elastic strip with exact Coulomb friction (kinetic = static), nothing fitted"
+                .into()
+        }
+        Model::Kinetic => format!(
+            "the elastic strip with kinetic friction {:.2} of static (fitted to Table 2)",
+            e.parameters["mu_kinetic_over_static"].value
+        ),
+    };
     writeln!(
         o,
-        "model {}: the elastic strip with exact Coulomb friction (kinetic = static), nothing fitted; \
-         {} trials per cell, seed {}, {} mm segments",
+        "model {}: {what}; {} trials per cell, seed {}, {} mm segments",
         e.model.name(),
         e.trials,
         e.seed,

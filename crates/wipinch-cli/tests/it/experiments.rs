@@ -4,13 +4,33 @@ use crate::{bad_input, json};
 
 #[test]
 fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predictions() {
-    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
-    assert_eq!(v["model"], "ideal");
+    let ideal = json(&[
+        "experiments",
+        "--model",
+        "ideal",
+        "--trials",
+        "1",
+        "--segment-length",
+        "5mm",
+        "--json",
+    ]);
+    assert_eq!(ideal["model"], "ideal");
     for key in ["mu_kinetic_over_static", "cv_mu2"] {
-        let p = &v["parameters"][key];
+        let p = &ideal["parameters"][key];
         assert_eq!(p["fitted"], false, "{key}: nothing is fitted in the ideal model");
         assert!(p["source"].as_str().is_some_and(|s| !s.is_empty()));
     }
+    // The default model fits one parameter, inside its literature range.
+    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
+    assert_eq!(v["model"], "kinetic");
+    let fitted: Vec<_> =
+        v["parameters"].as_object().unwrap().iter().filter(|(_, p)| p["fitted"] == true).collect();
+    assert_eq!(fitted.len(), 1, "{fitted:?}");
+    let (name, p) = fitted[0];
+    assert_eq!(name, "mu_kinetic_over_static");
+    let [lo, hi] =
+        [p["literature_range"][0].as_f64().unwrap(), p["literature_range"][1].as_f64().unwrap()];
+    assert!((lo..=hi).contains(&p["value"].as_f64().unwrap()), "{p}");
     let tables = v["tables"].as_array().unwrap();
     let table2: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 2").collect();
     let held: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 3").collect();
@@ -52,4 +72,10 @@ fn experiments_refuse_bad_flags_by_name() {
     assert!(bad_input(&["experiments", "--trials", "0"]).contains("--trials"));
     assert!(bad_input(&["experiments", "--model", "magic"]).contains("--model"));
     assert!(bad_input(&["experiments", "--segment-length", "0.01mm"]).contains("--segment-length"));
+    assert!(
+        bad_input(&["experiments", "--kinetic-over-static", "1.5"])
+            .contains("--kinetic-over-static")
+    );
+    let e = bad_input(&["experiments", "--model", "ideal", "--kinetic-over-static", "0.8"]);
+    assert!(e.contains("--kinetic-over-static") && e.contains("ideal"), "{e}");
 }

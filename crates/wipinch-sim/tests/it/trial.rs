@@ -117,3 +117,19 @@ fn a_collapsing_wrinkle_never_gains_energy_after_release() {
     eprintln!("bending + gravity: {e0:.4e} J at release, at most {highest:.4e} J after");
     assert!(highest <= 1.1 * e0, "{highest:.4e} J after the release began, {e0:.4e} J at it");
 }
+
+/// A kinetic/static ratio of 1 is today's model, bit for bit; below 1 it changes the run.
+#[test]
+fn kinetic_ratio_of_one_is_the_ideal_model_bit_for_bit() {
+    let mut sc = wipinch_sim::Scenario::default();
+    sc.strip.segment_length = wipinch_mech::units::Mm(4.0);
+    let params = wipinch_sim::SimParams::default();
+    let ideal = wipinch_sim::run_outcome(&sc, &params).unwrap();
+    sc.friction.kinetic_over_static = Some(1.0);
+    assert_eq!(wipinch_sim::run_outcome(&sc, &params).unwrap(), ideal);
+    sc.friction.kinetic_over_static = Some(0.7);
+    assert_ne!(wipinch_sim::run_outcome(&sc, &params).unwrap(), ideal);
+    sc.friction.kinetic_over_static = Some(0.0);
+    let e = sc.validate().unwrap_err().to_string();
+    assert!(e.contains("friction.kinetic_over_static"), "{e}");
+}
