@@ -4,6 +4,7 @@
 
 use crate::{Error, RunView, SweepView};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::sync::Once;
 
@@ -84,34 +85,80 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, v: &RunView) -> Result<(), Error>
+/// A panel's chart over `x` × `y`, its mesh drawn.
+type Panel2d<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Fills `root`, writes `title` on its top strip and splits the rest into `panels` rows.
+fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    panels: usize,
+) -> Result<Vec<DrawingArea<DB, Shift>>, Error>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(plot_error)?;
-    let panels = run_panels(v);
-    let (title, rest) = root.split_vertically(30);
-    title
-        .draw_text(&v.title, &(FAMILY, 16).into_font().color(&BLACK), (10, 8))
+    let (top, rest) = root.split_vertically(30);
+    top.draw_text(title, &(FAMILY, 16).into_font().color(&BLACK), (10, 8)).map_err(plot_error)?;
+    Ok(rest.split_evenly((panels.max(1), 1)))
+}
+
+/// One panel: its caption, axes over `x` × `y` and the mesh with `x_desc`.
+fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+) -> Result<Panel2d<'a, DB>, Error>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FAMILY, 14))
+        .margin(8)
+        .x_label_area_size(28)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x, y)
         .map_err(plot_error)?;
-    let areas = rest.split_evenly((panels.len(), 1));
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .label_style((FAMILY, 11))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(chart)
+}
+
+/// The panel's legend of its labelled series, at `position`.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Panel2d<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<(), Error>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FAMILY, 11))
+        .background_style(WHITE.mix(0.85))
+        .border_style(COLOURS[5])
+        .draw()
+        .map_err(plot_error)
+}
+
+fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, v: &RunView) -> Result<(), Error>
+where
+    DB::ErrorType: 'static,
+{
+    let panels = run_panels(v);
+    let areas = titled(root, &v.title, panels.len())?;
     let t_end = v.series.t_s.last().copied().unwrap_or(1.0);
     for (p, area) in panels.iter().zip(&areas) {
         let (y0, y1) = range(p.series.iter().flat_map(|(_, s)| s.iter().copied()));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, (FAMILY, 14))
-            .margin(8)
-            .x_label_area_size(28)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("t [s]")
-            .label_style((FAMILY, 11))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(plot_error)?;
+        let mut chart = panel(area, &p.title, 0.0..t_end, y0..y1, "t [s]")?;
         for st in &v.stages {
             let line = [(st.start_s, y0), (st.start_s, y1)];
             chart.draw_series(LineSeries::new(line, COLOURS[5].mix(0.4))).map_err(plot_error)?;
@@ -136,14 +183,7 @@ where
                     PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FAMILY, 11))
-            .background_style(WHITE.mix(0.85))
-            .border_style(COLOURS[5])
-            .draw()
-            .map_err(plot_error)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     root.present().map_err(plot_error)
 }
@@ -152,12 +192,7 @@ fn draw_sweep<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, v: &SweepView) 
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(plot_error)?;
-    let (title, rest) = root.split_vertically(30);
-    title
-        .draw_text(&v.title, &(FAMILY, 16).into_font().color(&BLACK), (10, 8))
-        .map_err(plot_error)?;
-    let areas = rest.split_evenly((v.rows.len(), 1));
+    let areas = titled(root, &v.title, v.rows.len())?;
     for (r, area) in v.rows.iter().zip(&areas) {
         let lens = r
             .cells
@@ -166,26 +201,9 @@ where
             .chain(r.paper.iter().map(|p| p.strip_length_cm))
             .chain([r.eq15_strip_length_cm]);
         let (x0, x1) = range(lens);
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!(
-                    "{}, L = {} cm, l = {} cm: success [%]",
-                    r.fabric, r.pinch_length_cm, r.l_cm
-                ),
-                (FAMILY, 14),
-            )
-            .margin(8)
-            .x_label_area_size(28)
-            .y_label_area_size(48)
-            .build_cartesian_2d(x0..x1, 0.0..100.0)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("strip length L_e [cm]")
-            .label_style((FAMILY, 11))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(plot_error)?;
+        let caption =
+            format!("{}, L = {} cm, l = {} cm: success [%]", r.fabric, r.pinch_length_cm, r.l_cm);
+        let mut chart = panel(area, &caption, x0..x1, 0.0..100.0, "strip length L_e [cm]")?;
         let ran: Vec<_> = r
             .cells
             .iter()
@@ -233,14 +251,7 @@ where
             .map_err(plot_error)?
             .label("Eq. 15")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], COLOURS[5]));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font((FAMILY, 11))
-            .background_style(WHITE.mix(0.85))
-            .border_style(COLOURS[5])
-            .draw()
-            .map_err(plot_error)?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     }
     root.present().map_err(plot_error)
 }
