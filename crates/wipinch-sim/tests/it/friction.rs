@@ -18,8 +18,8 @@ fn pulled_strip(factor: f64, mu: f64, kinetic: f64) -> wipinch_sim::World {
 #[test]
 fn static_hold_below_the_friction_limit_has_no_creep() {
     // Up to 0.99 of its static capacity. (With kinetic friction below static, μk = 0.72 μs,
-    // the same hold fails to converge after 3.64 s at either load: a known defect, see the
-    // README's kinetic model.)
+    // the same strip slides away from the first step: a known defect of the kinetic model,
+    // see the README.)
     for factor in [0.95, 0.99] {
         static_hold(factor, 1.0);
     }
