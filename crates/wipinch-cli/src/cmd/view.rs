@@ -4,6 +4,7 @@
 use crate::bad_input;
 use crate::cli::ViewArgs;
 use anyhow::{Context, Result};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use wipinch_sim::RunFile;
 use wipinch_sim::sweep::{SweepSpec, TrialRecord, table};
@@ -124,40 +125,35 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
             Input::Run(run) => {
                 slots.push((stem, Slot::Done(run_view(&path.display().to_string(), &run)?)));
             }
-            Input::Sweep(spec, records) => {
-                let key = serde_json::to_value(&spec)?;
-                let found = sweeps
-                    .iter()
-                    .position(|(s, _)| serde_json::to_value(s).ok().as_ref() == Some(&key));
-                match found {
-                    Some(k) => sweeps[k].1.extend(records),
-                    None => {
-                        slots.push((stem, Slot::Sweep(sweeps.len())));
-                        sweeps.push((*spec, records));
-                    }
+            Input::Sweep(spec, records) => match sweeps.iter().position(|(s, _)| *s == *spec) {
+                Some(k) => sweeps[k].1.extend(records),
+                None => {
+                    slots.push((stem, Slot::Sweep(sweeps.len())));
+                    sweeps.push((*spec, records));
                 }
-            }
+            },
         }
     }
-    let mut views: Vec<(String, View)> = Vec::new();
+    let mut stems = Vec::with_capacity(slots.len());
+    let mut views = Vec::with_capacity(slots.len());
     for (stem, slot) in slots {
-        let view = match slot {
+        stems.push(stem);
+        views.push(match slot {
             Slot::Done(v) => v,
             Slot::Sweep(k) => sweep_view(&sweeps[k].0, &sweeps[k].1)?,
-        };
-        views.push((stem, view));
+        });
     }
-    let only: Vec<View> = views.iter().map(|(_, v)| v.clone()).collect();
-    write_report("--out", &args.out, &only)?;
-    println!("report written to {} ({} views)", args.out.display(), only.len());
+    write_report("--out", &args.out, &views)?;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "report written to {} ({} views)", args.out.display(), views.len())?;
     for (format, dir) in formats {
         std::fs::create_dir_all(dir).with_context(|| {
             format!("--{} {}: cannot create the folder", format.extension(), dir.display())
         })?;
-        for (stem, view) in &views {
+        for (stem, view) in stems.iter().zip(&views) {
             let path = dir.join(format!("{stem}.{}", format.extension()));
             if write_figure(&format!("--{}", format.extension()), &path, format, view)? {
-                println!("figure written to {}", path.display());
+                writeln!(out, "figure written to {}", path.display())?;
             }
         }
     }
