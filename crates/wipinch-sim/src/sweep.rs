@@ -210,12 +210,12 @@ impl SweepSpec {
     }
 
     /// Number of trials in the sweep.
+    /// Number of trials in the sweep (saturating: a specification read from a file may
+    /// claim any sizes).
     pub fn total_trials(&self) -> usize {
-        self.fabrics.len()
-            * self.pinch_lengths.len()
-            * self.finger_gaps.len()
-            * self.strip_lengths.len()
-            * self.trials
+        [self.pinch_lengths.len(), self.finger_gaps.len(), self.strip_lengths.len(), self.trials]
+            .into_iter()
+            .fold(self.fabrics.len(), usize::saturating_mul)
     }
 
     /// The nominal scenario of a cell (no scatter).
@@ -386,7 +386,8 @@ pub fn table(spec: &SweepSpec, records: &[TrialRecord]) -> Vec<TableRow> {
             continue;
         }
         seen[r.index] = true;
-        let t = &mut tally[r.cell];
+        // The cell is the index's (a record read from a file may carry another).
+        let t = &mut tally[r.index / spec.trials];
         match &r.end {
             TrialEnd::Failed(kind) => *t.2.entry(kind.clone()).or_insert(0) += 1,
             end => {
@@ -460,6 +461,36 @@ fn threshold(cells: &[TableCell]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Found by the `sweep_json` fuzz target: a record read from a file whose `cell` disagrees
+    /// with its index (cell 5 of a one-cell sweep) indexed past the table.
+    #[test]
+    fn issue_14_a_record_with_a_foreign_cell_counts_under_its_index() {
+        let spec = SweepSpec {
+            base: Scenario::default(),
+            params: SimParams::default(),
+            fabrics: vec![Scenario::default().fabric],
+            pinch_lengths: vec![Cm(6.0)],
+            finger_gaps: vec![Cm(3.0)],
+            strip_lengths: vec![Cm(10.0)],
+            trials: 2,
+            seed: 1,
+            uncertainty: Uncertainty::none(),
+        };
+        let record = |index, cell| TrialRecord {
+            index,
+            cell,
+            trial: index % 2,
+            end: TrialEnd::Stands,
+            peak_height_before: Mm(20.0),
+            peak_height_after: Mm(20.0),
+        };
+        let rows = table(&spec, &[record(0, 0), record(1, 5)]);
+        assert_eq!((rows[0].cells[0].trials, rows[0].cells[0].successes), (2, 2));
+        // Sizes claimed by a file saturate instead of overflowing.
+        let huge = SweepSpec { trials: usize::MAX, ..spec };
+        assert_eq!(huge.total_trials(), usize::MAX);
+    }
 
     #[test]
     fn wilson_interval_matches_the_closed_form_at_known_points() {

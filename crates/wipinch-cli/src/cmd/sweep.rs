@@ -180,6 +180,23 @@ pub(crate) fn read_file(
             header.format, header.version
         )));
     }
+    // A header sized beyond what the flags allow is not one `sweep` wrote (and would size
+    // the table's allocations).
+    let s = &header.spec;
+    let lists =
+        [s.fabrics.len(), s.pinch_lengths.len(), s.finger_gaps.len(), s.strip_lengths.len()];
+    if !(1..=MAX_TRIALS).contains(&s.trials)
+        || lists.iter().any(|&n| n == 0 || n > MAX_VALUES)
+        || s.total_trials() > MAX_TRIALS * MAX_VALUES
+    {
+        return Err(bad_input(format!(
+            "{shown}: line 1: the sweep's specification holds {} trials per cell and lists of \
+             {lists:?} fabrics, pinch lengths, gaps and strip lengths; a sweep has 1 to \
+             {MAX_TRIALS} trials per cell, 1 to {MAX_VALUES} of each, at most {} trials",
+            s.trials,
+            MAX_TRIALS * MAX_VALUES
+        )));
+    }
     if let Some(spec) = spec
         && serde_json::to_value(spec)? != serde_json::to_value(&header.spec)?
     {
@@ -195,7 +212,13 @@ pub(crate) fn read_file(
     for (k, line) in rest.iter().enumerate() {
         let last = k + 1 == rest.len();
         match serde_json::from_str::<TrialRecord>(line.trim_end()) {
-            Ok(r) if line.ends_with('\n') && r.index < total => {
+            // A record's cell and trial must be its index's.
+            Ok(r)
+                if line.ends_with('\n')
+                    && r.index < total
+                    && r.cell == r.index / header.spec.trials
+                    && r.trial == r.index % header.spec.trials =>
+            {
                 keep += line.len() as u64;
                 records.push(r);
             }

@@ -142,6 +142,31 @@ fn deterministic_cells_are_all_or_nothing_and_agree_with_simulate() {
     }
 }
 
+/// A sweep file whose record's cell disagrees with its index, or whose header claims absurd
+/// sizes (the `sweep_json` fuzz target found the first panicking `sweep report`).
+#[test]
+fn issue_14_corrupt_sweep_files_are_refused_by_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.jsonl");
+    ok(&sweep(&["--json", "--out", path.to_str().unwrap()]));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let bad = lines[1].replacen("\"cell\":0", "\"cell\":5", 1);
+    assert_ne!(bad, lines[1], "{}", lines[1]);
+    lines[1] = bad;
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let out = wipinch().args(["sweep", "report"]).arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("line 2 is not a trial record"), "{err}");
+    let header = lines[0].replacen("\"trials\":", "\"trials\":1000000000000", 1);
+    std::fs::write(&path, header + "\n").unwrap();
+    let out = wipinch().args(["sweep", "report"]).arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("line 1") && err.contains("trials per cell"), "{err}");
+}
+
 #[test]
 fn bad_sweep_input_names_the_flag() {
     let dir = tempfile::tempdir().unwrap();
