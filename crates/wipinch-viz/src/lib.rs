@@ -34,7 +34,7 @@ mod sweep;
 
 pub use detection::{CandidateView, DetectionView};
 pub use html::report_html;
-pub use run::{RunView, Series, StageSpan, StateView, StepView, ViewLimits};
+pub use run::{Configuration, RunView, Series, StageSpan, StateView, StepView, ViewLimits};
 pub use sweep::{PaperCell, SweepRowView, SweepView};
 
 /// One thing a report shows.

@@ -67,13 +67,9 @@ impl PadView {
     }
 }
 
-/// A playback frame.
+/// Node positions, contact states and pads: what a frame and a step both show.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StateView {
-    /// Time \[s\].
-    pub t_s: f64,
-    /// Phase.
-    pub phase: Phase,
+pub struct Configuration {
     /// Node x \[µm\].
     pub x_um: Vec<i64>,
     /// Node z \[µm\].
@@ -85,20 +81,36 @@ pub struct StateView {
     pub pads: Vec<PadView>,
 }
 
-fn positions(nodes: &[[f64; 2]]) -> (Vec<i64>, Vec<i64>) {
-    nodes.iter().map(|p| (um(p[0]), um(p[1]))).unzip()
+impl Configuration {
+    fn new(nodes: &[[f64; 2]], contacts: &[ContactState], pads: &[FramePad]) -> Self {
+        let (x_um, z_um) = nodes.iter().map(|p| (um(p[0]), um(p[1]))).unzip();
+        Self {
+            x_um,
+            z_um,
+            contacts: contacts.iter().map(|&c| contact_code(c)).collect(),
+            pads: pads.iter().map(PadView::new).collect(),
+        }
+    }
+}
+
+/// A playback frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateView {
+    /// Time \[s\].
+    pub t_s: f64,
+    /// Phase.
+    pub phase: Phase,
+    /// The state at that time.
+    #[serde(flatten)]
+    pub state: Configuration,
 }
 
 impl StateView {
     fn new(f: &Frame) -> Self {
-        let (x_um, z_um) = positions(&f.nodes_m);
         Self {
             t_s: f.t_s,
             phase: f.phase,
-            x_um,
-            z_um,
-            contacts: f.contacts.iter().map(|&c| contact_code(c)).collect(),
-            pads: f.pads.iter().map(PadView::new).collect(),
+            state: Configuration::new(&f.nodes_m, &f.contacts, &f.pads),
         }
     }
 }
@@ -118,7 +130,7 @@ pub struct StepView {
     pub passes: usize,
     /// The state at the end of the step.
     #[serde(flatten)]
-    pub state: StepPositions,
+    pub state: Configuration,
     /// Floor force per node, `[normal, tangential]` flattened \[N\].
     pub floor_n: Vec<f64>,
     /// Pad force per node, `[normal, tangential]` flattened \[N\].
@@ -129,38 +141,19 @@ pub struct StepView {
     pub residual: ContactResidual,
 }
 
-/// Node positions, contact states and pads of a step (the shape a frame has).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StepPositions {
-    /// Node x \[µm\].
-    pub x_um: Vec<i64>,
-    /// Node z \[µm\].
-    pub z_um: Vec<i64>,
-    /// Contact state per node (letters as in [`StateView::contacts`]).
-    pub contacts: String,
-    /// The pads.
-    pub pads: Vec<PadView>,
-}
-
 fn flat(forces: &[[f64; 2]]) -> Vec<f64> {
     forces.iter().flat_map(|f| [sig(f[0]), sig(f[1])]).collect()
 }
 
 impl StepView {
     fn new(s: &StepState) -> Self {
-        let (x_um, z_um) = positions(&s.nodes_m);
         Self {
             t_s: s.t_s,
             step_s: s.step_s,
             phase: s.phase,
             newton_iterations: s.newton_iterations,
             passes: s.passes,
-            state: StepPositions {
-                x_um,
-                z_um,
-                contacts: s.contacts.iter().map(|&c| contact_code(c)).collect(),
-                pads: s.pads.iter().map(PadView::new).collect(),
-            },
+            state: Configuration::new(&s.nodes_m, &s.contacts, &s.pads),
             floor_n: flat(&s.floor_forces_n),
             pad_n: flat(&s.pad_forces_n),
             face_n: flat(&s.face_forces_n),

@@ -31,8 +31,8 @@ fn run_view_holds_every_frame_and_step_as_the_run_file_does() {
     for (f, fv) in frames.iter().zip(&v.frames) {
         assert_eq!(f.t_s, fv.t_s);
         for (k, p) in f.nodes_m.iter().enumerate() {
-            assert!((p[0] * 1e6 - fv.x_um[k] as f64).abs() <= 0.5);
-            assert!((p[1] * 1e6 - fv.z_um[k] as f64).abs() <= 0.5);
+            assert!((p[0] * 1e6 - fv.state.x_um[k] as f64).abs() <= 0.5);
+            assert!((p[1] * 1e6 - fv.state.z_um[k] as f64).abs() <= 0.5);
         }
         let letters: String = f
             .contacts
@@ -47,7 +47,7 @@ fn run_view_holds_every_frame_and_step_as_the_run_file_does() {
                 other => panic!("unknown contact state {other}"),
             })
             .collect();
-        assert_eq!(letters, fv.contacts);
+        assert_eq!(letters, fv.state.contacts);
     }
     for (s, sv) in steps.iter().zip(&v.steps) {
         for (k, f) in s.floor_forces_n.iter().enumerate() {
