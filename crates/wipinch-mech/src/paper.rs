@@ -38,10 +38,34 @@ pub struct Table2Row {
     pub success_rate_pct: BTreeMap<String, f64>,
 }
 
+/// Strip lengths, gaps and pinch lengths closer than this are the same \[cm\].
+const SAME_CM: f64 = 1e-6;
+
+impl Table2Row {
+    /// The row's cells as `(strip length [cm], success rate [%])`, by strip length.
+    pub fn cells(&self) -> Vec<(f64, f64)> {
+        let mut cells: Vec<(f64, f64)> = self
+            .success_rate_pct
+            .iter()
+            .filter_map(|(k, &v)| Some((k.parse::<f64>().ok()?, v)))
+            .collect();
+        cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+        cells
+    }
+}
+
 impl Table2 {
     /// The embedded table.
     pub fn embedded() -> Self {
         serde_json::from_str(TABLE2_JSON).expect("the embedded Table 2 is valid (tested)")
+    }
+
+    /// The row of this fabric, L and l (all in cm), if the paper measured it.
+    pub fn row(&self, fabric: &str, pinch_cm: f64, l_cm: f64) -> Option<&Table2Row> {
+        if fabric != self.fabric || (pinch_cm - self.pinch_length_cm).abs() > SAME_CM {
+            return None;
+        }
+        self.rows.iter().find(|r| (r.l_cm - l_cm).abs() < SAME_CM)
     }
 
     /// The measured success rate \[%\] for this fabric, L, l and strip length (all in cm), if
@@ -53,15 +77,8 @@ impl Table2 {
         l_cm: f64,
         strip_cm: f64,
     ) -> Option<f64> {
-        const SAME_CM: f64 = 1e-6;
-        if fabric != self.fabric || (pinch_cm - self.pinch_length_cm).abs() > SAME_CM {
-            return None;
-        }
-        let row = self.rows.iter().find(|r| (r.l_cm - l_cm).abs() < SAME_CM)?;
-        row.success_rate_pct
-            .iter()
-            .find(|(k, _)| k.parse::<f64>().is_ok_and(|v| (v - strip_cm).abs() < SAME_CM))
-            .map(|(_, &v)| v)
+        let cells = self.row(fabric, pinch_cm, l_cm)?.cells();
+        cells.iter().find(|(len, _)| (len - strip_cm).abs() < SAME_CM).map(|&(_, pct)| pct)
     }
 }
 

@@ -184,12 +184,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
         uncertainty: spec.uncertainty.clone(),
     };
     let every_2cm = |a: u32, b: u32| (a..=b).step_by(2).map(f64::from).collect::<Vec<_>>();
-    let table2_lengths: Vec<f64> = {
-        let mut v: Vec<f64> =
-            paper.rows[0].success_rate_pct.keys().filter_map(|k| k.parse().ok()).collect();
-        v.sort_by(f64::total_cmp);
-        v
-    };
+    let table2_lengths: Vec<f64> = paper.rows[0].cells().iter().map(|c| c.0).collect();
     vec![
         (
             "Table 2",

@@ -81,22 +81,15 @@ impl SweepView {
 
 /// The paper's cells of a row: every strip length it measured for this fabric, L and l.
 fn paper_row(paper: &Table2, r: &TableRow) -> Vec<PaperCell> {
-    let Some(row) = paper.rows.iter().find(|p| (p.l_cm - r.l_cm).abs() < 1e-6) else {
+    let Some(row) = paper.row(&r.fabric, r.pinch_length_cm, r.l_cm) else {
         return Vec::new();
     };
-    let mut cells: Vec<PaperCell> = row
-        .success_rate_pct
-        .keys()
-        .filter_map(|k| k.parse::<f64>().ok())
-        .filter_map(|len| {
-            let pct = paper.success_rate_pct(&r.fabric, r.pinch_length_cm, r.l_cm, len)?;
-            Some(PaperCell {
-                strip_length_cm: len,
-                success_rate: pct / 100.0,
-                trials: paper.trials_per_cell,
-            })
+    row.cells()
+        .into_iter()
+        .map(|(len, pct)| PaperCell {
+            strip_length_cm: len,
+            success_rate: pct / 100.0,
+            trials: paper.trials_per_cell,
         })
-        .collect();
-    cells.sort_by(|a, b| a.strip_length_cm.total_cmp(&b.strip_length_cm));
-    cells
+        .collect()
 }
