@@ -3,7 +3,7 @@
 use crate::args;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
-use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, MmPerS, Mu, Seconds};
+use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, MmPerS, Mu, PerCm, Seconds};
 
 /// Plan, simulate and check single-arm fabric pinching by wiping deformation.
 #[derive(Debug, Parser)]
@@ -150,6 +150,11 @@ pub(crate) struct ExperimentsArgs {
     /// | m); default 0, as calibrated.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Mm>)]
     pub(crate) open_distance: Option<Mm>,
+    /// Bending hysteresis of every fabric as 2HB/B (1/cm | 1/m): each hinge's moment–curvature
+    /// loop has the fabric's slope B and width 2HB (cotton 0.5–1.5 /cm); default: elastic
+    /// bending, as calibrated. Either model.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<PerCm>)]
+    pub(crate) hysteresis: Option<PerCm>,
     /// Fit the kinetic model's μk/μs to Table 2 over its literature range and print the grid.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "model"])]
     pub(crate) calibrate: bool,

@@ -1,7 +1,7 @@
 //! Fabric properties, the contact data of the paper's setup, and the embedded catalogue
 //! (`data/fabrics.toml`, every specimen of the paper's Tables 1, 3, 4).
 
-use crate::units::{Cm, GfCm2PerCm, GfPerCm2, Mm, Mu, Quantity};
+use crate::units::{Cm, GfCm2PerCm, GfCmPerCm, GfPerCm2, Mm, Mu, Quantity};
 use crate::{Error, OutOfRange};
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +23,8 @@ pub struct Fabric {
     pub thickness: Option<Mm>,
     /// KES surface friction coefficient (MIU), if measured.
     pub kes_friction: Option<Mu>,
+    /// KES-FB2 bending hysteresis 2HB per unit width \[gf·cm/cm\], if measured.
+    pub bending_hysteresis: Option<GfCmPerCm>,
     /// Where the numbers come from.
     pub source: String,
 }
@@ -60,6 +62,8 @@ struct FabricRecord {
     thickness_mm: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     kes_friction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bending_hysteresis_gf_cm_per_cm: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -80,6 +84,7 @@ impl TryFrom<FabricRecord> for Specimen {
                 width: Cm(r.width_cm),
                 thickness: r.thickness_mm.map(Mm),
                 kes_friction: r.kes_friction.map(Mu),
+                bending_hysteresis: r.bending_hysteresis_gf_cm_per_cm.map(GfCmPerCm),
                 source: r.source,
             },
             mu1_pad: r.mu1_pad.map_or(DEFAULT_MU1_PAD, Mu),
@@ -103,6 +108,7 @@ impl From<Specimen> for FabricRecord {
             mu1_pad: Some(s.mu1_pad.0),
             thickness_mm: f.thickness.map(|t| t.0),
             kes_friction: f.kes_friction.map(|m| m.0),
+            bending_hysteresis_gf_cm_per_cm: f.bending_hysteresis.map(|h| h.0),
         }
     }
 }
@@ -142,6 +148,9 @@ impl Specimen {
         }
         if let Some(m) = f.kes_friction {
             within("kes_friction", m.0, Mu::RANGE)?;
+        }
+        if let Some(h) = f.bending_hysteresis {
+            within("bending_hysteresis_gf_cm_per_cm", h.0, GfCmPerCm::RANGE)?;
         }
         Ok(())
     }

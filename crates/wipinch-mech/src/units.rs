@@ -256,6 +256,17 @@ quantity!(
     GfCm2, "bending stiffness", "gf*cm2", [("N*m2", 1.0 / (NEWTON_PER_GF * 1e-4))], (1e-6, 1e6)
 );
 quantity!(
+    /// Bending hysteresis per unit width in gf·cm/cm, as the KES-FB2 reports it (2HB, the width
+    /// of the moment–curvature loop).
+    /// Range: 1e-6 to 1e3 gf·cm/cm (KES 2HB of fabrics is 1e-3–1).
+    GfCmPerCm, "bending hysteresis", "gf*cm/cm", [("gf", 1.0), ("N*m/m", 1.0 / NEWTON_PER_GF), ("N", 1.0 / NEWTON_PER_GF)], (1e-6, 1e3)
+);
+quantity!(
+    /// A curvature in 1/cm, the KES-FB2's unit.
+    /// Range: 1e-4 /cm (a 100 m radius) to 1e3 /cm (a 10 µm radius).
+    PerCm, "curvature", "1/cm", [("/cm", 1.0), ("1/m", 0.01), ("/m", 0.01)], (1e-4, 1e3)
+);
+quantity!(
     /// A duration in seconds.
     /// Range: 1 µs to 1e6 s (eleven days).
     Seconds, "duration", "s", [("ms", 1e-3)], (1e-6, 1e6)
@@ -424,6 +435,24 @@ impl GfCm2PerCm {
     /// Bending rigidity K = K′·w of a strip of width `w` (Eq. 11's K).
     pub fn times_width(self, w: Cm) -> GfCm2 {
         GfCm2(self.0 * w.0)
+    }
+}
+
+impl GfCmPerCm {
+    /// In N·m/m (= N).
+    pub fn newton(self) -> f64 {
+        self.0 * NEWTON_PER_GF
+    }
+    /// The moment of a strip of width `w` \[N·m\].
+    pub fn times_width_nm(self, w: Cm) -> f64 {
+        self.newton() * w.m()
+    }
+}
+
+impl PerCm {
+    /// In 1/m.
+    pub fn per_m(self) -> f64 {
+        self.0 * 100.0
     }
 }
 

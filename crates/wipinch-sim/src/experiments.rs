@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use wipinch_mech::Catalogue;
 use wipinch_mech::paper::Table2;
-use wipinch_mech::units::{Cm, Mm, MmPerS};
+use wipinch_mech::units::{Cm, Mm, MmPerS, PerCm};
 
 /// Which physics predicts the experiments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -71,7 +71,15 @@ pub struct ExperimentsSpec {
     /// The paper's step (d): how far the pads open, still pressing, before they lift (either
     /// model). Default 0, as calibrated.
     pub open_distance: Mm,
+    /// Bending hysteresis as 2HB/B (either model; none of the paper's fabrics has a measured
+    /// 2HB): see [`crate::scenario::BendingSpec`]. Default none, elastic bending, as calibrated.
+    pub hysteresis_ratio: Option<PerCm>,
 }
+
+/// The literature range of 2HB/B \[1/cm\] for cotton (KES-FB2; as recalled in
+/// `shared/notes/real-cloth-physics.md`, not checked against the sources); polyester filament
+/// is lower, 0.2–0.5 /cm.
+pub const HYSTERESIS_RANGE_COTTON_PER_CM: [f64; 2] = [0.5, 1.5];
 
 impl Default for ExperimentsSpec {
     fn default() -> Self {
@@ -84,6 +92,7 @@ impl Default for ExperimentsSpec {
             uncertainty: Uncertainty::default(),
             stribeck_velocity: None,
             open_distance: Mm(0.0),
+            hysteresis_ratio: None,
         }
     }
 }
@@ -178,6 +187,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     let mut base = Scenario::default();
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
+    base.bending.hysteresis_ratio = spec.hysteresis_ratio;
     if spec.model == Model::Kinetic {
         base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
         base.friction.stribeck_velocity = spec.stribeck_velocity;
@@ -300,6 +310,20 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                 literature_range: None,
                 source: "chosen by the user (--open-distance): the paper opens the grippers \
                          before lifting (its step d) without saying how far"
+                    .into(),
+            },
+        );
+    }
+    if let Some(r) = spec.hysteresis_ratio {
+        out.insert(
+            "bending_hysteresis_over_rigidity_per_cm".into(),
+            Parameter {
+                value: r.0,
+                fitted: false,
+                literature_range: Some(HYSTERESIS_RANGE_COTTON_PER_CM),
+                source: "chosen by the user (--hysteresis): KES-FB2 2HB/B of cotton, as recalled \
+                         in shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); \
+                         the paper measured no 2HB"
                     .into(),
             },
         );

@@ -6,7 +6,18 @@
 //!   keeps the strip nearly inextensible;
 //! - bending at interior node `k`: `EI φ_k² / (2 ℓ̄_k)` with the turning angle
 //!   `φ_k = atan2(e_{k−1} × e_k, e_{k−1} · e_k)` and the Voronoi length
-//!   `ℓ̄_k = (ℓ̄_{k−1} + ℓ̄_k) / 2` (the strip is flat at rest).
+//!   `ℓ̄_k = (ℓ̄_{k−1} + ℓ̄_k) / 2` (the strip is flat at rest);
+//! - optionally, bending hysteresis ([`BendingFriction`]): at each hinge a friction element in
+//!   parallel with the elastic one, an elastic spring of stiffness `k₀` in series with a
+//!   friction slider that slips at the moment `M_s` (a Jenkins element; Grosberg's frictional
+//!   couple with an elastic range). With the slider's curvature `κ_p` of the last accepted
+//!   step, its incremental energy `ℓ̄_k ψ(φ_k/ℓ̄_k − κ_p)` is the Huber function
+//!   `ψ(d) = k₀d²/2` for `|k₀d| ≤ M_s`, `M_s|d| − M_s²/(2k₀)` beyond: convex and C¹, its
+//!   moment `clamp(k₀ d, −M_s, M_s)`. Minimising it is the return mapping of the slider
+//!   (trial moment clipped to `|M_f| ≤ M_s`); [`Rod::accept_hinge_state`] then moves `κ_p`
+//!   and returns the energy the slip dissipated, `M_s |Δκ_p| ℓ̄_k`. The moment–curvature loop
+//!   of a hinge has slope `B = EI` on both branches and width `2 M_s` (KES-FB2's 2HB times the
+//!   width).
 
 use crate::linalg::Banded;
 use std::ops::Range;
@@ -25,6 +36,44 @@ pub struct Rod {
     axial_per_length: Vec<f64>,
     /// Per node: `EI / ℓ̄_k` (Voronoi length) \[N·m\]; zero at the ends, which have no hinge.
     hinge_stiffness: Vec<f64>,
+    /// Bending hysteresis, with each hinge's slider curvature; `None`: elastic bending.
+    friction: Option<HingeFriction>,
+}
+
+/// Bending hysteresis of a strip (see the module docs): a friction element at every hinge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BendingFriction {
+    /// `M_s`, the moment at which the slider slips \[N·m\]: half the width of the
+    /// moment–curvature loop (KES-FB2's HB times the strip's width).
+    pub moment_nm: f64,
+    /// `κ_y = M_s / k₀`, the curvature change the element takes elastically before it slips
+    /// \[1/m\]: after a reversal the loop crosses from one branch to the other within `2κ_y`.
+    pub yield_curvature_per_m: f64,
+}
+
+/// [`BendingFriction`] with the state of its sliders.
+#[derive(Debug, Clone, PartialEq)]
+struct HingeFriction {
+    law: BendingFriction,
+    /// `k₀ = M_s / κ_y` \[N·m²\].
+    k0: f64,
+    /// Per node: the slider's curvature `κ_p` \[1/m\] (0 at the ends, which have no hinge).
+    slip_curvature: Vec<f64>,
+}
+
+impl HingeFriction {
+    /// The friction element's energy `ℓ̄ ψ`, its moment `dE/dφ` and stiffness `d²E/dφ²` at
+    /// hinge `k` turned by `phi`.
+    fn at(&self, k: usize, voronoi_m: f64, phi: f64) -> (f64, f64, f64) {
+        let BendingFriction { moment_nm: ms, .. } = self.law;
+        let d = phi / voronoi_m - self.slip_curvature[k];
+        let m = self.k0 * d;
+        if m.abs() <= ms {
+            (0.5 * voronoi_m * m * d, m, self.k0 / voronoi_m)
+        } else {
+            (voronoi_m * (ms * d.abs() - 0.5 * ms * ms / self.k0), ms * m.signum(), 0.0)
+        }
+    }
 }
 
 impl Rod {
@@ -50,6 +99,7 @@ impl Rod {
             axial_stiffness_n,
             axial_per_length,
             hinge_stiffness: Vec::new(),
+            friction: None,
         };
         rod.hinge_stiffness = (0..=segments)
             .map(|k| {
@@ -61,6 +111,53 @@ impl Rod {
             })
             .collect();
         rod
+    }
+
+    /// The same strip with bending hysteresis `law` at every hinge, its sliders at zero
+    /// curvature (the strip was last flat). `law` needs `M_s ≥ 0` and `κ_y > 0`.
+    pub fn with_bending_friction(mut self, law: BendingFriction) -> Self {
+        assert!(
+            law.moment_nm >= 0.0 && law.yield_curvature_per_m > 0.0,
+            "bending friction needs M_s ≥ 0 and κ_y > 0: {law:?}"
+        );
+        self.friction = Some(HingeFriction {
+            law,
+            k0: law.moment_nm / law.yield_curvature_per_m,
+            slip_curvature: vec![0.0; self.nodes()],
+        });
+        self
+    }
+
+    /// The strip's bending hysteresis, if it has one.
+    pub fn bending_friction(&self) -> Option<BendingFriction> {
+        self.friction.as_ref().map(|f| f.law)
+    }
+
+    /// Each node's slider curvature `κ_p` \[1/m\] (see the module docs); empty without
+    /// bending hysteresis.
+    pub fn slip_curvatures_per_m(&self) -> &[f64] {
+        self.friction.as_ref().map_or(&[], |f| &f.slip_curvature)
+    }
+
+    /// Accepts `q` as the end of a step: every slider that the step's moment pushed past `M_s`
+    /// moves to where its moment is `±M_s` (the return mapping). Returns the energy the slip
+    /// dissipated, `Σ M_s |Δκ_p| ℓ̄_k` \[J\]; 0 without bending hysteresis.
+    pub fn accept_hinge_state(&mut self, q: &[f64]) -> f64 {
+        let n = self.nodes();
+        let voronoi: Vec<f64> = (0..n).map(|k| self.voronoi_length_m(k)).collect();
+        let Some(f) = self.friction.as_mut() else { return 0.0 };
+        let (ms, k0) = (f.law.moment_nm, f.k0);
+        let mut dissipated = 0.0;
+        for k in 1..n.saturating_sub(1) {
+            let phi = turning_angle(&Segment::of(q, k - 1), &Segment::of(q, k));
+            let d = phi / voronoi[k] - f.slip_curvature[k];
+            if (k0 * d).abs() > ms {
+                let slip = d - ms / k0 * d.signum();
+                f.slip_curvature[k] += slip;
+                dissipated += ms * slip.abs() * voronoi[k];
+            }
+        }
+        dissipated
     }
 
     /// Rest length of each segment \[m\].
@@ -95,7 +192,9 @@ impl Rod {
         0.5 * (left + right)
     }
 
-    /// Elastic energy (stretching + bending) of the node positions `q` \[J\].
+    /// Elastic energy (stretching + bending) of the node positions `q` \[J\]; with bending
+    /// hysteresis, plus the friction elements' incremental energy from their sliders' state,
+    /// which after [`Rod::accept_hinge_state`] is the energy their springs store.
     pub fn elastic_energy(&self, q: &[f64]) -> f64 {
         self.elastic_energy_near(q, 0..self.nodes())
     }
@@ -117,6 +216,9 @@ impl Rod {
             {
                 let phi = turning_angle(&p, &cur);
                 e += 0.5 * self.hinge_stiffness[s] * phi * phi;
+                if let Some(f) = &self.friction {
+                    e += f.at(s, self.voronoi_length_m(s), phi).0;
+                }
             }
             prev = Some(cur);
         }
@@ -189,17 +291,31 @@ impl Rod {
         }
         let lo = segs.start.min(hinges.start.saturating_sub(1));
         let hi = segs.end.max(hinges.end);
-        let RodScratch { segments: geo, moments, terms } = scratch;
+        let RodScratch { segments: geo, moments, stiffness, terms } = scratch;
         geo.clear();
         geo.extend((lo..hi).map(|s| Segment::of(q, s)));
         // moments[h − lo]: m of the hinge at node h (zero where no hinge is evaluated).
         moments.clear();
         moments.resize(hi - lo + 1, 0.0);
+        // stiffness[h − lo]: d m / dφ of the hinge at node h (with bending friction only).
+        stiffness.clear();
         let mut energy = 0.0;
-        for h in hinges {
-            let phi = turning_angle(&geo[h - 1 - lo], &geo[h - lo]);
-            moments[h - lo] = self.hinge_stiffness[h] * phi;
-            energy += 0.5 * moments[h - lo] * phi;
+        if let Some(f) = &self.friction {
+            stiffness.resize(hi - lo + 1, 0.0);
+            for h in hinges {
+                let phi = turning_angle(&geo[h - 1 - lo], &geo[h - lo]);
+                let (e_f, m_f, k_f) = f.at(h, self.voronoi_length_m(h), phi);
+                let elastic = self.hinge_stiffness[h] * phi;
+                moments[h - lo] = elastic + m_f;
+                stiffness[h - lo] = self.hinge_stiffness[h] + k_f;
+                energy += 0.5 * elastic * phi + e_f;
+            }
+        } else {
+            for h in hinges {
+                let phi = turning_angle(&geo[h - 1 - lo], &geo[h - lo]);
+                moments[h - lo] = self.hinge_stiffness[h] * phi;
+                energy += 0.5 * moments[h - lo] * phi;
+            }
         }
         // terms[s + 2 − lo]: the terms of segment s, zero for segments that do not exist (two
         // before the first, one after the last) and V, K outside `segs`.
@@ -228,7 +344,13 @@ impl Rod {
                 t.k = [k(0, 0), k(1, 0), k(1, 1)];
             }
         }
-        let kappa = |h: usize| self.hinge_stiffness.get(h).copied().unwrap_or(0.0);
+        let kappa = |h: usize| {
+            if stiffness.is_empty() {
+                self.hinge_stiffness.get(h).copied().unwrap_or(0.0)
+            } else {
+                h.checked_sub(lo).and_then(|i| stiffness.get(i)).copied().unwrap_or(0.0)
+            }
+        };
         for k in nodes.clone() {
             let (prev, cur) = (&terms[k + 1 - lo], &terms[k + 2 - lo]);
             grad[2 * k] = cur.v[0] - prev.v[0];
@@ -290,6 +412,7 @@ struct SegmentTerms {
 pub(crate) struct RodScratch {
     segments: Vec<Segment>,
     moments: Vec<f64>,
+    stiffness: Vec<f64>,
     terms: Vec<SegmentTerms>,
 }
 
@@ -411,6 +534,115 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn derivatives_with_bending_friction_match_finite_differences() {
+        let law = BendingFriction { moment_nm: 2.0e-6, yield_curvature_per_m: 5.0 };
+        let mut rod = Rod::uniform(6, 0.066, 0.03, 1.3e-7, 2.0).with_bending_friction(law);
+        // Sliders set by an earlier shape, so that hinges sit in both regimes.
+        let earlier: Vec<f64> =
+            wavy(7).iter().enumerate().map(|(i, v)| v * (1.0 + 0.02 * i as f64)).collect();
+        assert!(rod.accept_hinge_state(&earlier) > 0.0);
+        let q = wavy(7);
+        let (n, eps) = (q.len(), 1e-8);
+        let mut g = vec![0.0; n];
+        let mut h = Banded::zeros(n, BANDWIDTH);
+        rod.elastic_derivatives(&q, &mut g, Some(&mut h));
+        let (mut slipping, mut sticking) = (0, 0);
+        for k in 1..6 {
+            let phi = turning_angle(&Segment::of(&q, k - 1), &Segment::of(&q, k));
+            let d = phi / rod.voronoi_length_m(k) - rod.slip_curvatures_per_m()[k];
+            let margin = (law.moment_nm / law.yield_curvature_per_m * d).abs() - law.moment_nm;
+            assert!(margin.abs() > 1e-3 * law.moment_nm, "hinge {k} sits on the kink");
+            if margin > 0.0 { slipping += 1 } else { sticking += 1 }
+        }
+        assert!(slipping > 0 && sticking > 0, "{slipping} slipping, {sticking} sticking");
+        for i in 0..n {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[i] += eps;
+            qm[i] -= eps;
+            let fd = (rod.elastic_energy(&qp) - rod.elastic_energy(&qm)) / (2.0 * eps);
+            assert!((fd - g[i]).abs() <= 1e-6 * (1.0 + g[i].abs()), "grad {i}: {fd} vs {}", g[i]);
+            let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
+            rod.elastic_derivatives(&qp, &mut gp, None);
+            rod.elastic_derivatives(&qm, &mut gm, None);
+            for j in 0..n {
+                let fd = (gp[j] - gm[j]) / (2.0 * eps);
+                let hij = h.get(i, j);
+                assert!(
+                    (fd - hij).abs() <= 1e-5 * (1.0 + hij.abs()),
+                    "hess {i},{j}: {fd} vs {hij}"
+                );
+            }
+        }
+    }
+
+    /// One hinge between two segments of length ℓ, turned by φ: positions and the moment
+    /// `dE/dφ` from the kernel's gradient at the turning node's neighbour.
+    fn hinge_moment(rod: &Rod, l: f64, phi: f64) -> (Vec<f64>, f64) {
+        let q = vec![-l, 0.0, 0.0, 0.0, l * phi.cos(), l * phi.sin()];
+        let mut g = vec![0.0; 6];
+        rod.elastic_derivatives(&q, &mut g, None);
+        (q.clone(), g[4] * -l * phi.sin() + g[5] * l * phi.cos())
+    }
+
+    #[test]
+    fn a_hinge_cycled_through_plus_minus_kappa_traces_the_kes_loop() {
+        // KES-FB2 units: B [gf·cm²/cm], 2HB [gf·cm/cm], κ [1/cm]; a 3 cm wide strip.
+        let (gf, cm) = (9.80665e-3, 1e-2);
+        let (b, two_hb, width) = (0.043 * gf * cm * cm / cm, 0.04 * gf * cm / cm, 3.0 * cm);
+        let (ei, ms) = (b * width, 0.5 * two_hb * width);
+        let law = BendingFriction { moment_nm: ms, yield_curvature_per_m: 0.1 / cm };
+        let l = 1e-3;
+        let mut rod = Rod::uniform(2, 2.0 * l, 0.03, ei, 1.0).with_bending_friction(law);
+        // κ: 0 → 2.5 → −2.5 → 2.5 → −2.5 cm⁻¹ (KES cycles to ±2.5 cm⁻¹), in small steps.
+        let (amp, steps) = (2.5 / cm, 20_000);
+        let legs = [(0.0, amp), (amp, -amp), (-amp, amp), (amp, -amp)];
+        let (mut work, mut dissipated) = (vec![0.0; 4], vec![0.0; 4]);
+        let mut branches: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 4];
+        let (mut phi0, mut m0) = (0.0, 0.0);
+        for (leg, &(from, to)) in legs.iter().enumerate() {
+            for i in 1..=steps {
+                let kappa = from + (to - from) * i as f64 / steps as f64;
+                let phi = kappa * l;
+                let (q, m) = hinge_moment(&rod, l, phi);
+                work[leg] += 0.5 * (m + m0) * (phi - phi0);
+                dissipated[leg] += rod.accept_hinge_state(&q);
+                branches[leg].push((kappa, m));
+                (phi0, m0) = (phi, m);
+            }
+        }
+        let at = |leg: usize, kappa: f64| {
+            let b = &branches[leg];
+            b.iter().min_by(|x, y| (x.0 - kappa).abs().total_cmp(&(y.0 - kappa).abs())).unwrap().1
+        };
+        // The third leg (rising) and the fourth (falling), between 0.5 and 1.5 cm⁻¹.
+        let (k1, k2) = (0.5 / cm, 1.5 / cm);
+        let slope_up = (at(2, k2) - at(2, k1)) / (k2 - k1);
+        let slope_down = (at(3, k2) - at(3, k1)) / (k2 - k1);
+        let width_at = |k: f64| at(2, k) - at(3, k);
+        for (what, v, want) in [
+            ("slope rising", slope_up, ei),
+            ("slope falling", slope_down, ei),
+            ("2HB·w at 0.5", width_at(k1), 2.0 * ms),
+            ("2HB·w at 1.0", width_at(1.0 / cm), 2.0 * ms),
+            ("2HB·w at 1.5", width_at(k2), 2.0 * ms),
+        ] {
+            assert!((v - want).abs() <= 1e-9 * want, "{what}: {v} vs {want}");
+        }
+        // A full cycle (legs 2 and 3) dissipates the loop's area, 4 M_s (κ_a − κ_y) ℓ̄, and the
+        // work put in equals it (the stored energy returns to where it was).
+        let area = 4.0 * ms * (amp - law.yield_curvature_per_m) * l;
+        let cycle = dissipated[1] + dissipated[2];
+        assert!((cycle - area).abs() <= 1e-9 * area, "dissipated {cycle} vs {area}");
+        let cycle_work = work[1] + work[2];
+        assert!((cycle_work - area).abs() <= 1e-6 * area, "work {cycle_work} vs {area}");
+        // Over the whole path: work in = stored + dissipated.
+        let (q, _) = hinge_moment(&rod, l, phi0);
+        let stored = rod.elastic_energy(&q);
+        let (w, d): (f64, f64) = (work.iter().sum(), dissipated.iter().sum());
+        assert!((w - stored - d).abs() <= 1e-6 * w, "work {w}, stored {stored}, dissipated {d}");
     }
 
     #[test]

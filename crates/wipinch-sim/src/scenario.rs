@@ -11,7 +11,8 @@
 //! fabric = "handkerchief"          # a catalogue name (`wipinch fabrics`), or a table in the
 //! # \[fabric\]                     # catalogue's schema (name, source, areal_weight_g_per_cm2,
 //! # name = "my-cotton"             # bending_rigidity_gf_cm2_per_cm, width_cm, mu2_floor,
-//! # areal_weight_g_per_cm2 = 0.010 # optional mu1_pad, thickness_mm, kes_friction)
+//! # areal_weight_g_per_cm2 = 0.010 # optional mu1_pad, thickness_mm, kes_friction,
+//! #                                # bending_hysteresis_gf_cm_per_cm)
 //! # bending_rigidity_gf_cm2_per_cm = 0.043
 //! # width_cm = 3.0
 //! # mu2_floor = 1.07
@@ -39,6 +40,10 @@
 //! kinetic_over_static = 1.0        # μk/μs where a kinetic coefficient is not given (0, 1]
 //! # stribeck_velocity_mm_s = 1.0   # v_s of μ(v) = μk + (μs − μk)·exp(−|v|/v_s); none: sharp
 //!
+//! [bending]                        # hysteresis: on when the fabric has a 2HB or a ratio is set
+//! # hysteresis_over_rigidity_per_cm = 1.0  # 2HB/B for a fabric without a 2HB, (0, 10]
+//! yield_curvature_per_cm = 0.1     # κ_y, elastic range of each hinge's friction element
+//!
 //! [motion]
 //! approach_height_mm = 0.0         # pads start this high above the cloth, ≥ 0
 //! press_speed_cm_s = 1.0           # descent speed
@@ -57,7 +62,9 @@
 
 use crate::Error;
 use serde::{Deserialize, Deserializer, Serialize};
-use wipinch_mech::units::{Cm, CmPerS, Gf, Grams, Mm, MmPerS, Mu, Quantity, Seconds};
+use wipinch_mech::units::{
+    Cm, CmPerS, Gf, GfCmPerCm, Grams, Mm, MmPerS, Mu, PerCm, Quantity, Seconds,
+};
 use wipinch_mech::{Catalogue, OutOfRange, Specimen};
 
 /// Thickness of the strip when neither the scenario nor the fabric gives one: a cotton
@@ -179,6 +186,38 @@ pub struct FrictionSpec {
     pub stribeck_velocity: Option<MmPerS>,
 }
 
+/// Bending hysteresis (KES-FB2's 2HB, the paper's named future work): a friction element at
+/// every hinge ([`crate::rod::BendingFriction`]) whose moment–curvature loop has the fabric's
+/// slope B and width 2HB. It is on when the fabric has a measured
+/// `bending_hysteresis_gf_cm_per_cm` (which wins) or `hysteresis_over_rigidity_per_cm` is set;
+/// default off, elastic bending.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BendingSpec {
+    /// 2HB/B \[1/cm\] assumed for a fabric without a measured 2HB: for cotton 0.5–1.5 /cm,
+    /// for polyester filament 0.2–0.5 /cm (KES-FB2 data; `shared/notes/real-cloth-physics.md`).
+    #[serde(rename = "hysteresis_over_rigidity_per_cm", skip_serializing_if = "Option::is_none")]
+    pub hysteresis_ratio: Option<PerCm>,
+    /// κ_y, the curvature change a hinge's friction element takes elastically before it slips:
+    /// after a reversal the loop crosses from one branch to the other within 2κ_y. Default
+    /// 0.1 /cm: KES-FB2 loops cross within about 0.2 /cm of a reversal (Kawabata's curves), a
+    /// tenth of the ±2.5 /cm they span.
+    #[serde(rename = "yield_curvature_per_cm")]
+    pub yield_curvature: PerCm,
+}
+
+impl Default for BendingSpec {
+    fn default() -> Self {
+        Self { hysteresis_ratio: None, yield_curvature: PerCm(0.1) }
+    }
+}
+
+impl BendingSpec {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// Speeds and durations of the phases press → wipe → release → settle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -265,6 +304,9 @@ pub struct Scenario {
     pub fingers: FingerSpec,
     /// Kinetic friction.
     pub friction: FrictionSpec,
+    /// Bending hysteresis (default none).
+    #[serde(skip_serializing_if = "BendingSpec::is_default")]
+    pub bending: BendingSpec,
     /// The motion.
     pub motion: MotionSpec,
     /// Outcome criteria.
@@ -278,6 +320,7 @@ impl Default for Scenario {
             strip: StripSpec::default(),
             fingers: FingerSpec::default(),
             friction: FrictionSpec::default(),
+            bending: BendingSpec::default(),
             motion: MotionSpec::default(),
             criteria: Criteria::default(),
         }
@@ -404,9 +447,42 @@ impl Scenario {
         self.friction.mu2_kinetic.unwrap_or(Mu(self.fabric.mu2_floor.0 * ratio))
     }
 
+    /// The strip's 2HB per unit width: the fabric's, else `bending.hysteresis_over_rigidity_per_cm`
+    /// times its B; `None`: elastic bending.
+    pub fn bending_hysteresis(&self) -> Option<GfCmPerCm> {
+        let f = &self.fabric.fabric;
+        f.bending_hysteresis.or_else(|| {
+            self.bending.hysteresis_ratio.map(|r| GfCmPerCm(r.0 * f.bending_rigidity.0))
+        })
+    }
+
+    /// The hinges' friction law of the strip (SI), from [`Scenario::bending_hysteresis`]:
+    /// `M_s = HB·w`, half the loop's width.
+    pub fn bending_friction(&self) -> Option<crate::rod::BendingFriction> {
+        self.bending_hysteresis().map(|two_hb| crate::rod::BendingFriction {
+            moment_nm: 0.5 * two_hb.times_width_nm(self.fabric.fabric.width),
+            yield_curvature_per_m: self.bending.yield_curvature.per_m(),
+        })
+    }
+
     /// Checks every field; the error names the field, the value and what is allowed.
     pub fn validate(&self) -> Result<(), Error> {
         self.fabric.validate()?;
+        if let Some(r) = self.bending.hysteresis_ratio {
+            check(
+                "bending.hysteresis_over_rigidity_per_cm",
+                r.0,
+                r.0 > 0.0 && r.0 <= 10.0,
+                "in (0, 10] /cm (KES-FB2 2HB/B of fabrics is 0.1–2 /cm)",
+            )?;
+        }
+        let ky = self.bending.yield_curvature.0;
+        check(
+            "bending.yield_curvature_per_cm",
+            ky,
+            (1e-3..=10.0).contains(&ky),
+            "between 0.001 and 10 /cm",
+        )?;
         let (st, fi, mo, cr) = (&self.strip, &self.fingers, &self.motion, &self.criteria);
         let thickness = self.thickness();
         positive("strip.thickness_mm", thickness.0)?;

@@ -265,6 +265,10 @@ pub fn strip_rod(sc: &Scenario, params: &SimParams) -> Rod {
 /// The strip of a scenario on its floor, with the two pads at `poses` (SI units).
 fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
     let rod = strip_rod(sc, params);
+    let rod = match sc.bending_friction() {
+        Some(law) => rod.with_bending_friction(law),
+        None => rod,
+    };
     let len = sc.strip.length.m();
     let segments = rod.nodes() - 1;
     let t = sc.thickness().m();

@@ -406,6 +406,8 @@ pub struct World {
     residual: ContactResidual,
     /// Node accelerations over the last step [m/s²] (for the next step's initial guess).
     accel: Vec<f64>,
+    /// Energy the strip's bending hysteresis dissipated so far \[J\].
+    bending_dissipated_j: f64,
     problem: Problem,
 }
 
@@ -502,13 +504,20 @@ impl World {
             pad_forces: Vec::new(),
             residual: ContactResidual::default(),
             accel: vec![0.0; 2 * n],
+            bending_dissipated_j: 0.0,
             problem: Problem::new(n),
         }
     }
 
-    /// The strip's material and rest geometry.
+    /// The strip's material and rest geometry (with its bending hysteresis' state).
     pub fn rod(&self) -> &Rod {
         &self.rod
+    }
+
+    /// The energy the strip's bending hysteresis has dissipated in the accepted steps and
+    /// static solves so far \[J\] (0 for elastic bending).
+    pub fn bending_dissipated_j(&self) -> f64 {
+        self.bending_dissipated_j
     }
 
     /// Node positions `[x0, z0, x1, z1, …]` \[m\]; `z` is the height of the strip's centreline.
@@ -815,6 +824,7 @@ impl World {
             }
             self.t_s += h;
         }
+        self.bending_dissipated_j += self.rod.accept_hinge_state(&q);
         self.q = q;
         self.contacts = contacts;
         for (pad, pose) in self.pads.iter_mut().zip(next) {

@@ -35,12 +35,15 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         uncertainty: Uncertainty::default(),
         stribeck_velocity: args.stribeck_velocity,
         open_distance: args.open_distance.unwrap_or(wipinch_mech::units::Mm(0.0)),
+        hysteresis_ratio: args.hysteresis,
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
     check.validate().map_err(|e| crate::bad_input(format!("--segment-length: {e}")))?;
     check.motion.open_distance = spec.open_distance;
     check.validate().map_err(|e| crate::bad_input(format!("--open-distance: {e}")))?;
+    check.bending.hysteresis_ratio = spec.hysteresis_ratio;
+    check.validate().map_err(|e| crate::bad_input(format!("--hysteresis: {e}")))?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
         |j| j as usize,
