@@ -135,9 +135,10 @@ pub(crate) struct UrdfArgs {
 
 #[derive(Debug, Args)]
 pub(crate) struct ExperimentsArgs {
-    /// The physics: `kinetic` (kinetic friction a fitted fraction of static) or `ideal` (the
-    /// elastic strip with kinetic = static friction, nothing fitted).
-    #[arg(long, default_value = "kinetic", value_parser = ["kinetic", "ideal"])]
+    /// The physics: `hysteretic` (bending hysteresis 2HB/B and kinetic friction a fraction of
+    /// static, both fitted), `kinetic` (the elastic strip with fitted kinetic friction) or
+    /// `ideal` (the elastic strip with kinetic = static friction, nothing fitted).
+    #[arg(long, default_value = "hysteretic", value_parser = ["hysteretic", "kinetic", "ideal"])]
     pub(crate) model: String,
     /// μk/μs of the kinetic model instead of its fitted value, in (0, 1].
     #[arg(long, allow_hyphen_values = true)]
@@ -151,12 +152,13 @@ pub(crate) struct ExperimentsArgs {
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Mm>)]
     pub(crate) open_distance: Option<Mm>,
     /// Bending hysteresis of every fabric as 2HB/B (1/cm | 1/m): each hinge's moment–curvature
-    /// loop has the fabric's slope B and width 2HB (cotton 0.5–1.5 /cm); default: elastic
-    /// bending, as calibrated. Either model.
+    /// loop has the fabric's slope B and width 2HB (cotton 0.5–1.5 /cm); default: the
+    /// hysteretic model's fitted value, elastic bending in the other models. Any model.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<PerCm>)]
     pub(crate) hysteresis: Option<PerCm>,
-    /// Fit the kinetic model's μk/μs to Table 2 over its literature range and print the grid.
-    #[arg(long, conflicts_with_all = ["kinetic_over_static", "model"])]
+    /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
+    /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
+    #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]
     pub(crate) calibrate: bool,
     /// Trials per cell (1 to 1000; the paper ran 10).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]

@@ -55,4 +55,4 @@ pub use plan::{
     StageId, StagePlan, VERSION, Verdicts, plan,
 };
 pub use trajectory::{Duration, JointTrajectory, TrajectoryPoint};
-pub use verdict::SimVerdict;
+pub use verdict::{PLAN_MODEL, SimVerdict};

@@ -1,23 +1,31 @@
 //! The simulator's verdict on a plan: the trial of steps (b)–(e) with the hand's pads, forces
 //! and speeds, run as Monte Carlo trials with the sweeps' parameter scatter on the best model
-//! the simulator has (kinetic friction at the fitted μk/μs, `wipinch experiments`).
+//! the simulator has ([`PLAN_MODEL`] with its parameters fitted to the paper's Table 2,
+//! `wipinch experiments`).
 
 use crate::checks::{Check, CheckId};
 use crate::params::PlanRequest;
 use crate::plan::Choices;
 use serde::{Deserialize, Serialize};
 use wipinch_mech::units::{Cm, Mm, Mu};
-use wipinch_sim::experiments::KINETIC_OVER_STATIC;
+use wipinch_sim::experiments::Model;
 use wipinch_sim::sweep::{SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
 use wipinch_sim::{Control, Scenario, SimParams};
+
+/// The physics of a plan's trials: the benchmark's best model, bending hysteresis with kinetic
+/// friction (Table 2 within 10 points).
+pub const PLAN_MODEL: Model = Model::Hysteretic;
 
 /// How the simulated trials of a plan ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimVerdict {
-    /// The physics: `kinetic`, with its μk/μs.
+    /// The physics (`wipinch experiments --model`), with its parameters.
     pub model: String,
     /// μk/μs of the model.
     pub kinetic_over_static: f64,
+    /// 2HB/B of the model for a fabric without a measured 2HB \[1/cm\] (none: elastic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hysteresis_over_rigidity_per_cm: Option<f64>,
     /// Trials run.
     pub trials: usize,
     /// The wrinkle formed and stands.
@@ -60,7 +68,9 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     f.control = Control::Force;
     f.press_force = c.press_force;
     f.hold_force = c.hold_force;
-    sc.friction.kinetic_over_static = Some(KINETIC_OVER_STATIC);
+    let (kinetic_over_static, hysteresis) = PLAN_MODEL.fitted();
+    sc.friction.kinetic_over_static = Some(kinetic_over_static);
+    sc.bending.hysteresis_ratio = hysteresis;
     let m = &mut sc.motion;
     m.approach_height = Mm(0.0);
     m.press_speed = p.press_speed.to_cm_per_s();
@@ -77,8 +87,9 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
 pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerdict {
     let p = &req.params;
     let mut v = SimVerdict {
-        model: "kinetic".into(),
-        kinetic_over_static: KINETIC_OVER_STATIC,
+        model: PLAN_MODEL.name().into(),
+        kinetic_over_static: PLAN_MODEL.fitted().0,
+        hysteresis_over_rigidity_per_cm: PLAN_MODEL.fitted().1.map(|h| h.0),
         trials: p.sim_trials,
         stands: 0,
         collapses: 0,
@@ -131,8 +142,16 @@ pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
         false,
         format!(
             "the wrinkle stands in {} of {} simulated trials ({} collapse, {} without a \
-             wrinkle, {} failed; {} model, μk/μs = {})",
-            v.stands, v.trials, v.collapses, v.no_wrinkle, v.failed, v.model, v.kinetic_over_static
+             wrinkle, {} failed; {} model, μk/μs = {}{})",
+            v.stands,
+            v.trials,
+            v.collapses,
+            v.no_wrinkle,
+            v.failed,
+            v.model,
+            v.kinetic_over_static,
+            v.hysteresis_over_rigidity_per_cm
+                .map_or(String::new(), |h| format!(", 2HB/B = {h} /cm"))
         ),
     )
     .fix("a longer strip, or a smaller gap l (in the paper's Table 2, l = 3 cm stood best)")

@@ -24,6 +24,11 @@ pub enum Model {
     /// sliding interface carries μk = r·μs (the Stribeck law's limit of a sharp transition),
     /// one global ratio r fitted to Table 2 inside its literature range.
     Kinetic,
+    /// The kinetic model with bending hysteresis (KES-FB2's 2HB, which no fabric of the paper
+    /// has measured): every hinge's moment–curvature loop has the fabric's slope B and the width
+    /// 2HB = h·B, with one global h fitted to Table 2 inside the literature range of cotton,
+    /// together with r.
+    Hysteretic,
 }
 
 impl Model {
@@ -32,6 +37,19 @@ impl Model {
         match self {
             Self::Ideal => "ideal",
             Self::Kinetic => "kinetic",
+            Self::Hysteretic => "hysteretic",
+        }
+    }
+
+    /// The model's fitted parameters: μk/μs (1 for the ideal model) and 2HB/B (none for the
+    /// elastic models).
+    pub fn fitted(self) -> (f64, Option<PerCm>) {
+        match self {
+            Self::Ideal => (1.0, None),
+            Self::Kinetic => (KINETIC_OVER_STATIC, None),
+            Self::Hysteretic => {
+                (HYSTERETIC_KINETIC_OVER_STATIC, Some(PerCm(HYSTERESIS_OVER_RIGIDITY_PER_CM)))
+            }
         }
     }
 }
@@ -46,6 +64,17 @@ pub const KINETIC_OVER_STATIC: f64 = 0.70;
 /// range as recalled in `shared/notes/real-cloth-physics.md`, not checked against the papers).
 pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
 
+/// The hysteretic model's μk/μs and 2HB/B \[1/cm\], fitted together to Table 2 by
+/// [`calibrate`] (`wipinch experiments --model hysteretic --calibrate`: 10 trials per cell,
+/// seed 1, 1 mm segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`]).
+pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.74;
+/// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
+pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 0.75;
+
+/// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature
+/// range of cotton every 0.25 /cm.
+pub const HYSTERESIS_GRID: [f64; 5] = [0.5, 0.75, 1.0, 1.25, 1.5];
+
 /// The ratios [`calibrate`] tries: the literature range every 0.02.
 pub const KINETIC_GRID: [f64; 11] =
     [0.70, 0.72, 0.74, 0.76, 0.78, 0.80, 0.82, 0.84, 0.86, 0.88, 0.90];
@@ -55,7 +84,8 @@ pub const KINETIC_GRID: [f64; 11] =
 pub struct ExperimentsSpec {
     /// The physics.
     pub model: Model,
-    /// μk/μs of the kinetic model (ignored by the ideal one). Default [`KINETIC_OVER_STATIC`].
+    /// μk/μs of the kinetic and hysteretic models (ignored by the ideal one). Default: the
+    /// model's fitted value ([`Model::fitted`]).
     pub kinetic_over_static: f64,
     /// Trials per cell. Default 10, the paper's.
     pub trials: usize,
@@ -71,8 +101,9 @@ pub struct ExperimentsSpec {
     /// The paper's step (d): how far the pads open, still pressing, before they lift (either
     /// model). Default 0, as calibrated.
     pub open_distance: Mm,
-    /// Bending hysteresis as 2HB/B (either model; none of the paper's fabrics has a measured
-    /// 2HB): see [`crate::scenario::BendingSpec`]. Default none, elastic bending, as calibrated.
+    /// Bending hysteresis as 2HB/B, for every fabric (none of the paper's has a measured 2HB):
+    /// see [`crate::scenario::BendingSpec`]. Default: the model's fitted value (none, elastic
+    /// bending, for the ideal and kinetic models); any model takes one.
     pub hysteresis_ratio: Option<PerCm>,
 }
 
@@ -81,18 +112,29 @@ pub struct ExperimentsSpec {
 /// is lower, 0.2–0.5 /cm.
 pub const HYSTERESIS_RANGE_COTTON_PER_CM: [f64; 2] = [0.5, 1.5];
 
+impl ExperimentsSpec {
+    /// The benchmark as `model` runs it with its fitted parameters.
+    pub fn for_model(model: Model) -> Self {
+        let (kinetic_over_static, hysteresis_ratio) = model.fitted();
+        Self { model, kinetic_over_static, hysteresis_ratio, ..Self::default() }
+    }
+}
+
 impl Default for ExperimentsSpec {
+    /// The hysteretic model with its fitted parameters, 10 trials per cell, seed 1, 1 mm.
     fn default() -> Self {
+        let model = Model::Hysteretic;
+        let (kinetic_over_static, hysteresis_ratio) = model.fitted();
         Self {
-            model: Model::Kinetic,
-            kinetic_over_static: KINETIC_OVER_STATIC,
+            model,
+            kinetic_over_static,
             trials: 10,
             seed: 1,
             segment_length: Mm(1.0),
             uncertainty: Uncertainty::default(),
             stribeck_velocity: None,
             open_distance: Mm(0.0),
-            hysteresis_ratio: None,
+            hysteresis_ratio,
         }
     }
 }
@@ -188,7 +230,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
     base.bending.hysteresis_ratio = spec.hysteresis_ratio;
-    if spec.model == Model::Kinetic {
+    if spec.model != Model::Ideal {
         base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
         base.friction.stribeck_velocity = spec.stribeck_velocity;
     }
@@ -270,9 +312,9 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
             literature_range: None,
             source: "ideal model: kinetic friction equals the measured static coefficients".into(),
         },
-        Model::Kinetic => Parameter {
+        Model::Kinetic | Model::Hysteretic => Parameter {
             value: spec.kinetic_over_static,
-            fitted: true,
+            fitted: spec.kinetic_over_static == spec.model.fitted().0,
             literature_range: Some(KINETIC_RANGE),
             source: "fitted to Table 2 (wipinch experiments --calibrate) within the range of \
                      Textile Research Journal 1997 (doi 10.1177/004051759706701103) and Das, \
@@ -315,20 +357,27 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
         );
     }
     if let Some(r) = spec.hysteresis_ratio {
+        let fitted = Some(r) == spec.model.fitted().1;
+        let how = if fitted {
+            "fitted to Table 2 with μk/μs (wipinch experiments --model hysteretic --calibrate)"
+        } else {
+            "chosen by the user (--hysteresis)"
+        };
         out.insert(
             "bending_hysteresis_over_rigidity_per_cm".into(),
             Parameter {
                 value: r.0,
-                fitted: false,
+                fitted,
                 literature_range: Some(HYSTERESIS_RANGE_COTTON_PER_CM),
-                source: "chosen by the user (--hysteresis): KES-FB2 2HB/B of cotton, as recalled \
-                         in shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); \
-                         the paper measured no 2HB"
-                    .into(),
+                source: format!(
+                    "{how} within KES-FB2 2HB/B of cotton, as recalled in \
+                     shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); the \
+                     paper measured no 2HB; every fabric gets the same ratio"
+                ),
             },
         );
     }
-    if let (Model::Kinetic, Some(v)) = (spec.model, spec.stribeck_velocity) {
+    if let (Model::Kinetic | Model::Hysteretic, Some(v)) = (spec.model, spec.stribeck_velocity) {
         let source = "chosen by the user (--stribeck-velocity), not fitted: no range for fabric \
                       on PVC or wood is cited here";
         out.insert(
@@ -339,28 +388,41 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
     out
 }
 
-/// One ratio tried by [`calibrate`].
+/// One point of the grid [`calibrate`] tries.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CalibrationPoint {
     /// μk/μs.
     pub kinetic_over_static: f64,
+    /// 2HB/B \[1/cm\] (none: elastic bending).
+    pub hysteresis_over_rigidity_per_cm: Option<f64>,
     /// Table 2's mean absolute error \[points\].
     pub table2_mae_pts: f64,
     /// Table 2 rows whose predicted threshold lies in the measured bracket.
     pub thresholds_in_bracket: usize,
 }
 
-/// Fits the kinetic model's one parameter to Table 2 alone: every ratio of [`KINETIC_GRID`]
-/// (the literature range), scored by Table 2's mean absolute error, ties broken by more
-/// thresholds in their bracket, then by the ratio nearer 1 (the least departure from the
-/// measured static friction). Returns the grid and its best point.
-pub fn calibrate(spec: &ExperimentsSpec, jobs: usize) -> (Vec<CalibrationPoint>, CalibrationPoint) {
+/// Fits the model's global parameters to Table 2 alone, over their literature ranges: for the
+/// kinetic model every μk/μs of [`KINETIC_GRID`] (with `spec`'s hysteresis, if any), for the
+/// hysteretic model every pair of [`KINETIC_GRID`] × [`HYSTERESIS_GRID`]. Each point is scored
+/// by Table 2's mean absolute error, ties broken by more thresholds in their bracket, then by
+/// the ratio nearer 1 (the least departure from the measured static friction), then by less
+/// hysteresis. Returns the grid and its best point; the ideal model has nothing to fit (an
+/// empty grid and `None`).
+pub fn calibrate(
+    spec: &ExperimentsSpec,
+    jobs: usize,
+) -> (Vec<CalibrationPoint>, Option<CalibrationPoint>) {
     let paper = Table2::embedded();
-    let grid: Vec<CalibrationPoint> = KINETIC_GRID
+    let hysteresis: Vec<Option<PerCm>> = match spec.model {
+        Model::Ideal => Vec::new(),
+        Model::Kinetic => vec![spec.hysteresis_ratio],
+        Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
+    };
+    let grid: Vec<CalibrationPoint> = hysteresis
         .iter()
-        .map(|&r| {
-            let s =
-                ExperimentsSpec { model: Model::Kinetic, kinetic_over_static: r, ..spec.clone() };
+        .flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h)))
+        .map(|(r, h)| {
+            let s = ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() };
             let (_, sweep) = sweeps(&s).swap_remove(0);
             let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs))
                 .iter()
@@ -368,6 +430,7 @@ pub fn calibrate(spec: &ExperimentsSpec, jobs: usize) -> (Vec<CalibrationPoint>,
                 .collect();
             CalibrationPoint {
                 kinetic_over_static: r,
+                hysteresis_over_rigidity_per_cm: h.map(|h| h.0),
                 table2_mae_pts: mae(&tables, &|c| c.predicted_pct),
                 thresholds_in_bracket: tables
                     .iter()
@@ -376,15 +439,17 @@ pub fn calibrate(spec: &ExperimentsSpec, jobs: usize) -> (Vec<CalibrationPoint>,
             }
         })
         .collect();
-    let best = *grid
-        .iter()
-        .min_by(|a, b| {
-            a.table2_mae_pts
-                .total_cmp(&b.table2_mae_pts)
-                .then(b.thresholds_in_bracket.cmp(&a.thresholds_in_bracket))
-                .then(b.kinetic_over_static.total_cmp(&a.kinetic_over_static))
-        })
-        .expect("the grid is not empty");
+    let best = grid.iter().copied().min_by(|a, b| {
+        a.table2_mae_pts
+            .total_cmp(&b.table2_mae_pts)
+            .then(b.thresholds_in_bracket.cmp(&a.thresholds_in_bracket))
+            .then(b.kinetic_over_static.total_cmp(&a.kinetic_over_static))
+            .then(
+                a.hysteresis_over_rigidity_per_cm
+                    .unwrap_or(0.0)
+                    .total_cmp(&b.hysteresis_over_rigidity_per_cm.unwrap_or(0.0)),
+            )
+    });
     (grid, best)
 }
 

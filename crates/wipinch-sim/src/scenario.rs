@@ -638,6 +638,36 @@ mod tests {
     }
 
     #[test]
+    fn bending_hysteresis_comes_from_the_fabric_else_from_the_ratio() {
+        let mut sc = Scenario::default();
+        assert_eq!(sc.bending_friction(), None, "elastic by default");
+        sc.bending.hysteresis_ratio = Some(PerCm(0.5));
+        // 2HB = 0.5 /cm × 0.043 gf·cm²/cm; M_s = HB·w = 0.01075 gf·cm/cm × 3 cm.
+        let law = sc.bending_friction().unwrap();
+        let want = 0.5 * 0.5 * 0.043 * 9.80665e-3 * 0.03;
+        assert!((law.moment_nm - want).abs() < 1e-15, "{} vs {want}", law.moment_nm);
+        assert!((law.yield_curvature_per_m - 10.0).abs() < 1e-12);
+        sc.fabric.fabric.bending_hysteresis = Some(GfCmPerCm(0.01));
+        assert_eq!(sc.bending_hysteresis(), Some(GfCmPerCm(0.01)), "a measured 2HB wins");
+        for (toml, field) in [
+            (
+                "[bending]\nhysteresis_over_rigidity_per_cm = 0.0\n",
+                "hysteresis_over_rigidity_per_cm",
+            ),
+            (
+                "[bending]\nhysteresis_over_rigidity_per_cm = 12.0\n",
+                "hysteresis_over_rigidity_per_cm",
+            ),
+            ("[bending]\nyield_curvature_per_cm = 0.0\n", "yield_curvature_per_cm"),
+            ("[bending]\nyield_curvature_per_cm = nan\n", "yield_curvature_per_cm"),
+            ("[bending]\nhysteresis = 1.0\n", "hysteresis"),
+        ] {
+            let e = Scenario::from_toml(toml).unwrap_err().to_string();
+            assert!(e.contains(field), "{toml}: {e}");
+        }
+    }
+
+    #[test]
     fn bad_fields_are_named() {
         let e = Scenario::from_toml("[strip]\nlength_cm = -3.0\n").unwrap_err().to_string();
         assert!(e.contains("strip.length_cm") && e.contains("-3"), "{e}");

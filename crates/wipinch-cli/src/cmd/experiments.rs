@@ -5,14 +5,18 @@ use crate::cli::ExperimentsArgs;
 use anyhow::Result;
 use std::io::Write;
 use wipinch_sim::experiments::{
-    ExperimentTable, Experiments, ExperimentsSpec, KINETIC_OVER_STATIC, Model, calibrate,
-    run as run_experiments,
+    ExperimentTable, Experiments, ExperimentsSpec, Model, calibrate, run as run_experiments,
 };
 use wipinch_sim::sweep::Uncertainty;
 
 pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
-    let model = if args.model == "ideal" { Model::Ideal } else { Model::Kinetic };
-    let ratio = args.kinetic_over_static.unwrap_or(KINETIC_OVER_STATIC);
+    let model = match args.model.as_str() {
+        "ideal" => Model::Ideal,
+        "kinetic" => Model::Kinetic,
+        _ => Model::Hysteretic,
+    };
+    let fitted = ExperimentsSpec::for_model(model);
+    let ratio = args.kinetic_over_static.unwrap_or(fitted.kinetic_over_static);
     if !(ratio > 0.0 && ratio <= 1.0) {
         return Err(crate::bad_input(format!("--kinetic-over-static {ratio}: must be in (0, 1]")));
     }
@@ -26,16 +30,21 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
             "--kinetic-over-static: the ideal model has kinetic = static friction; use --model kinetic",
         ));
     }
+    if args.calibrate && model == Model::Ideal {
+        return Err(crate::bad_input(
+            "--calibrate: the ideal model has nothing to fit; use --model kinetic or hysteretic",
+        ));
+    }
     let spec = ExperimentsSpec {
         model,
         kinetic_over_static: ratio,
+        hysteresis_ratio: args.hysteresis.or(fitted.hysteresis_ratio),
         trials: args.trials as usize,
         seed: args.seed,
         segment_length: args.segment_length,
         uncertainty: Uncertainty::default(),
         stribeck_velocity: args.stribeck_velocity,
         open_distance: args.open_distance.unwrap_or(wipinch_mech::units::Mm(0.0)),
-        hysteresis_ratio: args.hysteresis,
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
@@ -54,23 +63,32 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         if args.json {
             return super::print_json(&serde_json::json!({ "grid": grid, "best": best }));
         }
+        let hysteresis =
+            |h: Option<f64>| h.map_or("elastic".to_string(), |h| format!("{h:.2} /cm"));
         let mut o = std::io::stdout().lock();
-        writeln!(o, "μk/μs   Table 2 MAE   thresholds in bracket")?;
+        writeln!(o, "μk/μs   2HB/B       Table 2 MAE   thresholds in bracket")?;
         for p in &grid {
             writeln!(
                 o,
-                "{:<7.2} {:>8.1} pts   {} of 3",
-                p.kinetic_over_static, p.table2_mae_pts, p.thresholds_in_bracket
+                "{:<7.2} {:<11} {:>8.1} pts   {} of 3",
+                p.kinetic_over_static,
+                hysteresis(p.hysteresis_over_rigidity_per_cm),
+                p.table2_mae_pts,
+                p.thresholds_in_bracket
             )?;
         }
-        writeln!(
-            o,
-            "best: μk/μs = {:.2} ({:.1} points, {} of 3 thresholds in bracket; {:.1} s)",
-            best.kinetic_over_static,
-            best.table2_mae_pts,
-            best.thresholds_in_bracket,
-            start.elapsed().as_secs_f64()
-        )?;
+        if let Some(best) = best {
+            writeln!(
+                o,
+                "best: μk/μs = {:.2}, 2HB/B {} ({:.1} points, {} of 3 thresholds in bracket; \
+                 {:.1} s)",
+                best.kinetic_over_static,
+                hysteresis(best.hysteresis_over_rigidity_per_cm),
+                best.table2_mae_pts,
+                best.thresholds_in_bracket,
+                start.elapsed().as_secs_f64()
+            )?;
+        }
         return Ok(());
     }
     let e = run_experiments(&spec, jobs);
@@ -102,6 +120,12 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
         }
         Model::Kinetic => format!(
             "the elastic strip with kinetic friction {:.2} of static (fitted to Table 2)",
+            e.parameters["mu_kinetic_over_static"].value
+        ),
+        Model::Hysteretic => format!(
+            "the strip with bending hysteresis 2HB/B = {} /cm and kinetic friction {:.2} of \
+             static (both fitted to Table 2)",
+            e.parameters.get("bending_hysteresis_over_rigidity_per_cm").map_or(0.0, |p| p.value),
             e.parameters["mu_kinetic_over_static"].value
         ),
     };

@@ -20,17 +20,35 @@ fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predi
         assert_eq!(p["fitted"], false, "{key}: nothing is fitted in the ideal model");
         assert!(p["source"].as_str().is_some_and(|s| !s.is_empty()));
     }
-    // The default model fits one parameter, inside its literature range.
+    // The default model fits two global parameters, each inside its literature range; the
+    // kinetic model one.
+    let fitted_of = |v: &serde_json::Value| -> Vec<String> {
+        let params = v["parameters"].as_object().unwrap();
+        let fitted: Vec<_> = params.iter().filter(|(_, p)| p["fitted"] == true).collect();
+        for (name, p) in &fitted {
+            let range = &p["literature_range"];
+            let [lo, hi] = [range[0].as_f64().unwrap(), range[1].as_f64().unwrap()];
+            assert!((lo..=hi).contains(&p["value"].as_f64().unwrap()), "{name}: {p}");
+        }
+        fitted.into_iter().map(|(n, _)| n.clone()).collect()
+    };
+    let kinetic = json(&[
+        "experiments",
+        "--model",
+        "kinetic",
+        "--trials",
+        "1",
+        "--segment-length",
+        "5mm",
+        "--json",
+    ]);
+    assert_eq!(fitted_of(&kinetic), ["mu_kinetic_over_static"]);
     let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
-    assert_eq!(v["model"], "kinetic");
-    let fitted: Vec<_> =
-        v["parameters"].as_object().unwrap().iter().filter(|(_, p)| p["fitted"] == true).collect();
-    assert_eq!(fitted.len(), 1, "{fitted:?}");
-    let (name, p) = fitted[0];
-    assert_eq!(name, "mu_kinetic_over_static");
-    let [lo, hi] =
-        [p["literature_range"][0].as_f64().unwrap(), p["literature_range"][1].as_f64().unwrap()];
-    assert!((lo..=hi).contains(&p["value"].as_f64().unwrap()), "{p}");
+    assert_eq!(v["model"], "hysteretic");
+    assert_eq!(
+        fitted_of(&v),
+        ["bending_hysteresis_over_rigidity_per_cm", "mu_kinetic_over_static"]
+    );
     let tables = v["tables"].as_array().unwrap();
     let table2: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 2").collect();
     let held: Vec<_> = tables.iter().filter(|t| t["experiment"] == "Table 3").collect();
@@ -99,6 +117,20 @@ fn a_stribeck_velocity_is_reported_as_chosen_not_fitted() {
     let p = &v["parameters"]["open_distance_mm"];
     assert_eq!(p["value"], 1.0);
     assert_eq!(p["fitted"], false);
+    // Hysteresis given by hand is the user's choice in any model.
+    let v = json(&[
+        "experiments",
+        "--hysteresis",
+        "1.25/cm",
+        "--trials",
+        "1",
+        "--segment-length",
+        "5mm",
+        "--json",
+    ]);
+    let p = &v["parameters"]["bending_hysteresis_over_rigidity_per_cm"];
+    assert_eq!(p["value"], 1.25);
+    assert_eq!(p["fitted"], false);
 }
 
 #[test]
@@ -112,4 +144,10 @@ fn experiments_refuse_bad_flags_by_name() {
     );
     let e = bad_input(&["experiments", "--model", "ideal", "--kinetic-over-static", "0.8"]);
     assert!(e.contains("--kinetic-over-static") && e.contains("ideal"), "{e}");
+    let e = bad_input(&["experiments", "--model", "ideal", "--calibrate"]);
+    assert!(e.contains("--calibrate") && e.contains("ideal"), "{e}");
+    for bad in ["0/cm", "11/cm", "1", "-1/cm", "nan/cm"] {
+        let e = bad_input(&["experiments", "--hysteresis", bad]);
+        assert!(e.contains("--hysteresis"), "{bad}: {e}");
+    }
 }

@@ -195,6 +195,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("experiments --stribeck-velocity 1mm", 2, "--stribeck-velocity"),
     ("experiments --model ideal --stribeck-velocity 1mm/s", 2, "--stribeck-velocity"),
     ("experiments --open-distance -1mm", 2, "--open-distance"),
+    ("experiments --hysteresis 20/cm", 2, "--hysteresis"),
+    ("experiments --hysteresis 1/cm --calibrate", 2, "--hysteresis"),
     ("experiments --open-distance 7cm", 2, "--open-distance"),
     // the command line itself
     ("fabrics --bogus", 2, "--bogus"),

@@ -1,6 +1,6 @@
 //! The embedded catalogue and user fabric files.
 
-use wipinch_mech::units::{Cm, Mm, Mu};
+use wipinch_mech::units::{Cm, GfCmPerCm, Mm, Mu};
 use wipinch_mech::{Catalogue, Error};
 
 #[test]
@@ -48,6 +48,22 @@ fn user_fabric_file_loads_with_defaults() {
     let d = cat.get("denim").unwrap();
     assert_eq!(d.mu1_pad, wipinch_mech::fabric::DEFAULT_MU1_PAD);
     assert_eq!(d.fabric.thickness, Some(Mm(0.8)));
+    assert_eq!(d.fabric.bending_hysteresis, None);
+    // A measured KES-FB2 2HB is read, kept through a round trip, and validated by name.
+    let with = ONE.replace(
+        "thickness_mm = 0.8",
+        "thickness_mm = 0.8\nbending_hysteresis_gf_cm_per_cm = 0.05",
+    );
+    let cat = Catalogue::from_toml(&with, None).unwrap();
+    let d = cat.get("denim").unwrap();
+    assert_eq!(d.fabric.bending_hysteresis, Some(GfCmPerCm(0.05)));
+    let back: wipinch_mech::Specimen = toml::from_str(&toml::to_string(d).unwrap()).unwrap();
+    assert_eq!(&back, d);
+    for bad in ["0.0", "-0.05", "nan", "5000.0"] {
+        let text = with.replace("= 0.05", &format!("= {bad}"));
+        let err = Catalogue::from_toml(&text, None).unwrap_err().to_string();
+        assert!(err.contains("bending_hysteresis_gf_cm_per_cm"), "{bad}: {err}");
+    }
 }
 
 #[test]

@@ -242,10 +242,12 @@ fn bad_tunables_are_refused_by_name() {
     assert!(plan(&req, 1).unwrap_err().to_string().contains("pose.edge_m[0]"));
 }
 
-/// Forced past Eq. 9, the plan's own trial shows it: the pad slides over the cloth, which stays
-/// stuck to the floor under it, and the strip's near end lags the pad's travel (it moves at
-/// all only once the fingertip's front face meets the seed ripple and pushes it, after about a
-/// third of the travel); with the paper's pad the cloth moves with the pad the whole travel.
+/// Forced past Eq. 9, the plan's own trial shows it: at the start of the wipe the pad slides
+/// over the cloth, which stays stuck to the floor under it, where the paper's pad carries the
+/// cloth from the first step. With the hand's blunt fingertip the pad slides only until its
+/// front face meets the cloth: the cloth then hooks on that face, the bending hysteresis of the
+/// plan's model keeping the hook, and is pushed along. With the pad face alone (no fingertip)
+/// it slides the whole wipe and no wrinkle forms, as Eq. 9 says.
 #[test]
 fn forced_past_eq_9_the_pad_slips_on_the_cloth_in_the_simulator() {
     use wipinch_sim::{ContactState, Phase};
@@ -253,30 +255,38 @@ fn forced_past_eq_9_the_pad_slips_on_the_cloth_in_the_simulator() {
     req.params.sim_segment_length = wipinch_mech::units::Mm(2.0);
     let params = wipinch_sim::SimParams::default();
     let travel = Cm(3.0).m();
-    // How far the near end moved over the wipe, and whether the cloth under gripper i stayed
-    // on the floor while the pad moved over it in the wipe's first frames.
+    // Whether the cloth under gripper i stays on the floor in the wipe's first step, how far
+    // the strip's near end moved over the wipe, and whether a wrinkle formed.
     let wipe = |sc: &wipinch_sim::Scenario| {
         let run = wipinch_sim::run(sc, &params).unwrap();
-        let frames: Vec<_> = run.frames().filter(|f| f.phase == Phase::Wipe).collect();
-        let early = frames[frames.len() / 10];
-        let under_pad_on_floor = early
+        let first = run.steps().find(|s| s.phase == Phase::Wipe).unwrap();
+        let pad_x = first.pads[0].center_m[0];
+        let under: Vec<_> = first
             .nodes_m
             .iter()
-            .zip(&early.contacts)
-            .filter(|(n, _)| (n[0] - early.pads[0].center_m[0]).abs() < 4e-3)
-            .all(|(_, c)| *c == ContactState::FloorStick);
+            .zip(&first.contacts)
+            .filter(|(n, _)| (n[0] - pad_x).abs() < 4e-3)
+            .map(|(_, c)| *c)
+            .collect();
+        assert!(!under.is_empty());
+        let frames: Vec<_> = run.frames().filter(|f| f.phase == Phase::Wipe).collect();
         let moved = frames.last().unwrap().nodes_m[0][0] - frames[0].nodes_m[0][0];
-        (under_pad_on_floor, moved)
+        let formed = run.outcome.formed;
+        (under.iter().all(|c| *c == ContactState::FloorStick), moved, formed)
     };
-    let (on_floor, moved) = wipe(&plan(&req, 1).unwrap().scenario);
+    let (on_floor, moved, _) = wipe(&plan(&req, 1).unwrap().scenario);
     assert!(!on_floor && moved > 0.95 * travel, "paper's pad: moved {moved} m");
     req.hand.pad.mu1 = Mu(0.9);
     req.force = true;
     let p = plan(&req, 1).unwrap();
     assert!(!p.feasible && p.stages.len() == 8);
     assert_eq!(p.scenario.fabric.mu1_pad, Mu(0.9), "the trial uses the hand's pad");
-    let (on_floor, moved) = wipe(&p.scenario);
-    assert!(on_floor && moved < 0.8 * travel, "μ1 = 0.9: moved {moved} m");
+    let (on_floor, _, _) = wipe(&p.scenario);
+    assert!(on_floor, "μ1 = 0.9: the pad slides over the cloth");
+    let mut face_only = p.scenario.clone();
+    face_only.fingers.pad_height = wipinch_mech::units::Mm(0.0);
+    let (on_floor, moved, formed) = wipe(&face_only);
+    assert!(on_floor && moved < 0.05 * travel && !formed, "face only: moved {moved} m");
 }
 
 /// Forced onto a 10 cm strip, the plan's nominal trial forms a wrinkle that does not stand.

@@ -6,6 +6,7 @@ mod buckling;
 mod contact;
 mod extremes;
 mod friction;
+mod hysteresis;
 mod run_file;
 mod statics;
 mod trial;
