@@ -135,6 +135,14 @@ pub struct Outcome {
     pub rejected_steps: usize,
     /// Newton iterations over all accepted steps.
     pub newton_iterations: usize,
+    /// Energy the strip's bending hysteresis dissipated over the trial \[mJ\] (absent, 0, for
+    /// an elastic strip).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub bending_dissipated_mj: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The paper's pad motion: both pads come down onto the cloth and press, finger i travels
@@ -588,6 +596,7 @@ impl Trial<'_> {
             steps: self.steps,
             rejected_steps: self.rejected,
             newton_iterations: self.newton,
+            bending_dissipated_mj: self.world.bending_dissipated_j() * 1e3,
         }
     }
 }

@@ -171,6 +171,13 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     if let (Some(p), Some(t)) = (o.collapse_phase, o.collapse_time_s) {
         writeln!(out, "collapse began: {p} phase, t = {t:.3} s")?;
     }
+    if let Some(two_hb) = sc.bending_hysteresis() {
+        writeln!(
+            out,
+            "bending hysteresis 2HB = {:.4} gf·cm/cm: dissipated {:.3e} mJ",
+            two_hb.0, o.bending_dissipated_mj
+        )?;
+    }
     writeln!(
         out,
         "min contact gap {:.1e} m, max strain {:.1e}; {:.2} s simulated in {} steps ({} retried, {} Newton iterations), {wall_ms:.0} ms",
