@@ -506,18 +506,15 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn derivatives_match_finite_differences() {
-        let rod = Rod::uniform(6, 0.066, 0.03, 1.3e-7, 2.0);
-        let q = wavy(7);
+    /// The rod's gradient and Hessian at `q` against central differences of its energy and
+    /// gradient with step `eps`.
+    fn assert_derivatives_match_finite_differences(rod: &Rod, q: &[f64], eps: f64) {
         let n = q.len();
         let mut g = vec![0.0; n];
         let mut h = Banded::zeros(n, BANDWIDTH);
-        rod.elastic_derivatives(&q, &mut g, Some(&mut h));
-        let eps = 1e-7;
+        rod.elastic_derivatives(q, &mut g, Some(&mut h));
         for i in 0..n {
-            let mut qp = q.clone();
-            let mut qm = q.clone();
+            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
             qp[i] += eps;
             qm[i] -= eps;
             let fd = (rod.elastic_energy(&qp) - rod.elastic_energy(&qm)) / (2.0 * eps);
@@ -537,6 +534,12 @@ mod tests {
     }
 
     #[test]
+    fn derivatives_match_finite_differences() {
+        let rod = Rod::uniform(6, 0.066, 0.03, 1.3e-7, 2.0);
+        assert_derivatives_match_finite_differences(&rod, &wavy(7), 1e-7);
+    }
+
+    #[test]
     fn derivatives_with_bending_friction_match_finite_differences() {
         let law = BendingFriction { moment_nm: 2.0e-6, yield_curvature_per_m: 5.0 };
         let mut rod = Rod::uniform(6, 0.066, 0.03, 1.3e-7, 2.0).with_bending_friction(law);
@@ -545,10 +548,6 @@ mod tests {
             wavy(7).iter().enumerate().map(|(i, v)| v * (1.0 + 0.02 * i as f64)).collect();
         assert!(rod.accept_hinge_state(&earlier) > 0.0);
         let q = wavy(7);
-        let (n, eps) = (q.len(), 1e-8);
-        let mut g = vec![0.0; n];
-        let mut h = Banded::zeros(n, BANDWIDTH);
-        rod.elastic_derivatives(&q, &mut g, Some(&mut h));
         let (mut slipping, mut sticking) = (0, 0);
         for k in 1..6 {
             let phi = turning_angle(&Segment::of(&q, k - 1), &Segment::of(&q, k));
@@ -558,24 +557,7 @@ mod tests {
             if margin > 0.0 { slipping += 1 } else { sticking += 1 }
         }
         assert!(slipping > 0 && sticking > 0, "{slipping} slipping, {sticking} sticking");
-        for i in 0..n {
-            let (mut qp, mut qm) = (q.clone(), q.clone());
-            qp[i] += eps;
-            qm[i] -= eps;
-            let fd = (rod.elastic_energy(&qp) - rod.elastic_energy(&qm)) / (2.0 * eps);
-            assert!((fd - g[i]).abs() <= 1e-6 * (1.0 + g[i].abs()), "grad {i}: {fd} vs {}", g[i]);
-            let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
-            rod.elastic_derivatives(&qp, &mut gp, None);
-            rod.elastic_derivatives(&qm, &mut gm, None);
-            for j in 0..n {
-                let fd = (gp[j] - gm[j]) / (2.0 * eps);
-                let hij = h.get(i, j);
-                assert!(
-                    (fd - hij).abs() <= 1e-5 * (1.0 + hij.abs()),
-                    "hess {i},{j}: {fd} vs {hij}"
-                );
-            }
-        }
+        assert_derivatives_match_finite_differences(&rod, &q, 1e-8);
     }
 
     /// One hinge between two segments of length ℓ, turned by φ: positions and the moment
