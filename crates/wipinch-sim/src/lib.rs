@@ -39,6 +39,7 @@
 // Numeric kernels index several arrays by the same degree of freedom; index loops read clearer.
 #![allow(clippy::needless_range_loop)]
 
+pub mod energy;
 mod error;
 pub mod experiments;
 pub mod linalg;

@@ -139,6 +139,20 @@ impl Rod {
         self.friction.as_ref().map_or(&[], |f| &f.slip_curvature)
     }
 
+    /// Sets every node's slider curvature `κ_p` \[1/m\] (a state read back from a run file).
+    /// Returns false, changing nothing, without bending hysteresis or when `slip` does not
+    /// hold one value per node.
+    pub fn set_slip_curvatures_per_m(&mut self, slip: &[f64]) -> bool {
+        let n = self.nodes();
+        match self.friction.as_mut() {
+            Some(f) if slip.len() == n => {
+                f.slip_curvature.copy_from_slice(slip);
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// Accepts `q` as the end of a step: every slider that the step's moment pushed past `M_s`
     /// moves to where its moment is `±M_s` (the return mapping). Returns the energy the slip
     /// dissipated, `Σ M_s |Δκ_p| ℓ̄_k` \[J\]; 0 without bending hysteresis.

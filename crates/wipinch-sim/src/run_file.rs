@@ -111,6 +111,10 @@ pub struct StepState {
     /// existed).
     #[serde(default)]
     pub face_forces_n: Vec<[f64; 2]>,
+    /// Per node, the curvature of its hinge's bending-friction slider after the step \[1/m\]
+    /// (see [`crate::rod`]; empty for an elastic strip).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub slip_curvatures_per_m: Vec<f64>,
     /// How far these forces are from Coulomb's law and the normal contact conditions.
     pub residual: ContactResidual,
 }
@@ -233,10 +237,15 @@ impl RunFile {
                     ],
                 ),
             };
-            if let Record::Step(s) = r
-                && !s.face_forces_n.is_empty()
-            {
-                lists.push(("face_forces_n", s.face_forces_n.len()));
+            if let Record::Step(s) = r {
+                for (name, len) in [
+                    ("face_forces_n", s.face_forces_n.len()),
+                    ("slip_curvatures_per_m", s.slip_curvatures_per_m.len()),
+                ] {
+                    if len > 0 {
+                        lists.push((name, len));
+                    }
+                }
             }
             if n != nodes {
                 return Err(format!("record {k} has {n} nodes; record 0 has {nodes}"));

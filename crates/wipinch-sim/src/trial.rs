@@ -402,6 +402,7 @@ fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState 
         floor_forces_n: forces.iter().map(|f| [f.floor_normal_n, f.floor_tangential_n]).collect(),
         pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
         face_forces_n: forces.iter().map(|f| f.face_n).collect(),
+        slip_curvatures_per_m: w.rod().slip_curvatures_per_m().to_vec(),
         residual: w.contact_residual(),
     }
 }

@@ -9,6 +9,7 @@ use serde_json::json;
 use std::io::Write;
 use std::path::Path;
 use wipinch_mech::units::Cm;
+use wipinch_sim::energy::energy_budget;
 use wipinch_sim::{Outcome, RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
 
 /// The trial of a plan file: its steps (b)–(e).
@@ -128,21 +129,26 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         (None, None) => (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None, None),
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    if let Some(view) = &args.view {
-        let run = match (run, &args.out) {
-            (Some(run), _) => run,
-            (None, Some(out)) => {
-                let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
-                RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?
-            }
-            (None, None) => unreachable!("a run for --view is kept in memory or written"),
-        };
-        let v = super::view::run_view("the run", &run)?;
+    // The whole run, for the report and the energy budget: kept in memory or read back.
+    let run = match (run, &args.out) {
+        (Some(run), _) => Some(run),
+        (None, Some(out)) => {
+            let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
+            Some(RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?)
+        }
+        (None, None) => None,
+    };
+    if let (Some(view), Some(run)) = (&args.view, &run) {
+        let v = super::view::run_view("the run", run)?;
         super::view::write_report("--view", view, &[v])?;
     }
+    let budget = run.as_ref().map(energy_budget).transpose()?;
     if args.json {
         let mut outcome = serde_json::to_value(&o)?;
         outcome["wall_time_ms"] = json!(wall_ms);
+        if let Some(b) = budget {
+            outcome["energy_budget"] = serde_json::to_value(b)?;
+        }
         return super::print_json(&outcome);
     }
     let mut out = std::io::stdout().lock();
@@ -198,6 +204,24 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             ""
         }
     )?;
+    if let Some(b) = budget {
+        let mj = |j: f64| j * 1e3;
+        writeln!(
+            out,
+            "energy [mJ] (from the run's steps): pads {:+.4}, floor {:+.4}; stored {:+.4}, \
+             gravity {:+.4}, kinetic {:+.2e}, hysteresis {:.4}, numerical {:+.2e} (damping \
+             {:.2e}); imbalance {:.1e}",
+            mj(b.pad_work_j),
+            mj(b.floor_work_j),
+            mj(b.stored_j),
+            mj(b.gravity_j),
+            mj(b.kinetic_j),
+            mj(b.hysteresis_dissipated_j),
+            mj(b.numerical_dissipated_j),
+            mj(b.damping_j),
+            mj(b.imbalance_j)
+        )?;
+    }
     if let (Some(path), Some(frames)) = (&args.out, frames) {
         writeln!(
             out,

@@ -44,6 +44,39 @@ fn check_pads(pads: &Value) {
     }
 }
 
+/// With a run file, `simulate` reports the run's energy budget, recomputed from its steps: a
+/// hysteretic strip dissipates in its hinges what the outcome says, and the books balance.
+#[test]
+fn a_written_run_reports_its_energy_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("h.toml");
+    std::fs::write(&scenario, "[bending]\nhysteresis_over_rigidity_per_cm = 0.75\n").unwrap();
+    let path = dir.path().join("run.json");
+    let out = wipinch()
+        .arg("simulate")
+        .arg(&scenario)
+        .args(FAST)
+        .args(["--json", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let b = &v["energy_budget"];
+    let get = |k: &str| b[k].as_f64().unwrap_or_else(|| panic!("{k} in {b}"));
+    assert!(get("imbalance_j").abs() <= 1e-6 * get("scale_j"), "{b}");
+    let dissipated = v["bending_dissipated_mj"].as_f64().unwrap() * 1e-3;
+    assert!(dissipated > 0.0);
+    assert!((get("hysteresis_dissipated_j") - dissipated).abs() <= 1e-9 * dissipated, "{b}");
+    // The slider states are in the run file, one per node.
+    let run: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let step = run["records"].as_array().unwrap().iter().find(|r| r["kind"] == "step").unwrap();
+    assert_eq!(
+        step["slip_curvatures_per_m"].as_array().unwrap().len(),
+        step["nodes_m"].as_array().unwrap().len()
+    );
+}
+
 #[test]
 fn run_file_follows_the_contract() {
     let dir = tempfile::tempdir().unwrap();

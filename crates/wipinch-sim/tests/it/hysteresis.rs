@@ -87,3 +87,35 @@ fn a_cantilever_loaded_and_unloaded_keeps_the_curvature_of_its_frictional_couple
     eprintln!("work {work:e} J, stored {stored:e} J, dissipated {dissipated:e} J, off {balance:e}");
     assert!(balance.abs() <= 1e-6 * work, "work {work}, stored {stored}, dissipated {dissipated}");
 }
+
+/// The energy budget of whole trials, recomputed from their run files: the work of the pads and
+/// the floor equals what the strip stores, what its hinges dissipated and what the time
+/// integration dissipated, to 1e-6 of the budget's largest term and of the strip's own energy.
+#[test]
+fn a_full_trial_balances_its_energy_books() {
+    use wipinch_mech::units::{Mm, PerCm};
+    use wipinch_sim::energy::energy_budget;
+    use wipinch_sim::{Scenario, SimParams};
+    let params = SimParams::default();
+    for (hysteresis, kinetic) in [(None, None), (Some(PerCm(0.75)), Some(0.74))] {
+        let mut sc = Scenario::default();
+        sc.strip.segment_length = Mm(2.0);
+        sc.bending.hysteresis_ratio = hysteresis;
+        sc.friction.kinetic_over_static = kinetic;
+        let run = wipinch_sim::run(&sc, &params).unwrap();
+        let b = energy_budget(&run).unwrap();
+        eprintln!("{hysteresis:?}: {b:?}");
+        assert!(b.imbalance_j.abs() <= 1e-6 * b.scale_j, "{b:?}");
+        // Also against the strip's own energy, a thousandth of the pads' work (most of which
+        // the floor's friction takes).
+        let strip = b.stored_j.abs() + b.gravity_j.abs() + b.hysteresis_dissipated_j;
+        assert!(b.imbalance_j.abs() <= 1e-6 * strip, "{b:?}");
+        assert!(b.pad_work_j > 0.0 && b.floor_work_j < 0.0, "{b:?}");
+        let reported = run.outcome.bending_dissipated_mj * 1e-3;
+        assert!(
+            (b.hysteresis_dissipated_j - reported).abs() <= 1e-9 * reported.max(1e-30),
+            "{b:?}"
+        );
+        assert_eq!(hysteresis.is_some(), b.hysteresis_dissipated_j > 0.0);
+    }
+}

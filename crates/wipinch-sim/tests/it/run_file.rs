@@ -84,6 +84,22 @@ fn issue_15_run_files_whose_records_disagree_on_their_sizes_are_refused() {
     let e = RunFile::from_json(&text(&one_pad)).unwrap_err().to_string();
     assert!(e.contains("record 0 has 1 pads"), "{e}");
     assert_eq!(RunFile::from_json(&text(&good)).unwrap(), good);
+    // Slider states, where a step has them, are one per node; a hysteretic run's energy budget
+    // needs them in every step.
+    let mut sliders = good.clone();
+    let steps = sliders.records.iter_mut().filter_map(|r| match r {
+        Record::Step(s) => Some(s),
+        Record::Frame(_) => None,
+    });
+    for (k, s) in steps.enumerate() {
+        s.slip_curvatures_per_m = vec![0.0; if k == 0 { 3 } else { s.nodes_m.len() }];
+    }
+    let e = RunFile::from_json(&text(&sliders)).unwrap_err().to_string();
+    assert!(e.contains("slip_curvatures_per_m") && e.contains("entries"), "{e}");
+    let mut hysteretic = good.clone();
+    hysteretic.scenario.bending.hysteresis_ratio = Some(wipinch_mech::units::PerCm(1.0));
+    let e = wipinch_sim::energy::energy_budget(&hysteretic).unwrap_err().to_string();
+    assert!(e.contains("sliders"), "{e}");
 }
 
 /// A run in the simulator's contract, built by hand: a strip of 41 nodes 5 mm apart; the pads

@@ -1,0 +1,154 @@
+//! The energy budget of a run, recomputed from its run file alone: what the pads and the floor
+//! did to the strip, what it stores, what its bending hysteresis and the time integration
+//! dissipated — and how far the books are from balancing.
+//!
+//! Each accepted backward-Euler step from `q₀` (velocity `v₀`) to `q₁`, `v₁ = (q₁ − q₀)/h`,
+//! solves `M (v₁ − v₀)/h = f_contact − ∇Ψ(q₁) − M g e_z` node by node, where `Ψ` is the strip's
+//! incremental energy (its elastic energy plus, with bending hysteresis, each hinge's friction
+//! element from the sliders of the step before). Dotted with `Δq = q₁ − q₀` it gives, exactly,
+//!
+//! `W_contact = ΔKE + ½ Σ m |v₁ − v₀|² + ΔU_g + ∇Ψ(q₁)·Δq`,
+//!
+//! with `W_contact = f_contact · Δq` the work of the floor's, the pads' and the fingertips'
+//! forces as the run file reports them. `∇Ψ(q₁)·Δq` splits into the change of the stored
+//! energy, the energy the sliders dissipated (`Σ M_s |Δκ_p| ℓ̄`, from the sliders the run file
+//! holds) and what is left, the integrator's error of the elastic energy (`∇Ψ(q₁)·Δq` against
+//! `Ψ(q₁) − Ψ(q₀)`, second order in the step; it dissipates for a convex energy). With
+//! `½ Σ m |v₁ − v₀|²`, backward Euler's damping of the motion, it is the run's numerical
+//! dissipation. The imbalance — the left side minus the right, summed over the steps — is zero
+//! to the solver's force tolerance when the reported forces are the ones that acted.
+
+use crate::rod::Rod;
+use crate::run_file::{Record, RunFile};
+use crate::{Error, strip_rod};
+use serde::Serialize;
+use wipinch_mech::units::G_STANDARD;
+
+/// A run's energy budget \[J\], summed over its accepted steps.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EnergyBudget {
+    /// Work of the pads and fingertips on the strip (pressing, dragging, pushing).
+    pub pad_work_j: f64,
+    /// Work of the floor on the strip: its friction on sliding nodes and landings (≤ 0).
+    pub floor_work_j: f64,
+    /// Kinetic energy at the end (the strip starts at rest).
+    pub kinetic_j: f64,
+    /// Change of the strip's gravitational energy.
+    pub gravity_j: f64,
+    /// Change of the energy the strip stores: bending, stretching and, with hysteresis, the
+    /// friction elements' springs.
+    pub stored_j: f64,
+    /// Dissipated by the bending hysteresis' sliders.
+    pub hysteresis_dissipated_j: f64,
+    /// Dissipated by the time integration: backward Euler's damping `½ Σ m |Δv|²` plus its
+    /// error in the elastic energy.
+    pub numerical_dissipated_j: f64,
+    /// The part of it that is damping, `½ Σ m |Δv|²`.
+    pub damping_j: f64,
+    /// Work in minus everything above: zero to the solver's tolerance.
+    pub imbalance_j: f64,
+    /// The largest term of the budget, the scale of the imbalance.
+    pub scale_j: f64,
+}
+
+/// Recomputes the budget of `run` from its scenario and its step records. Fails when the run
+/// has no initial frame, a step has no positive duration, or a strip with bending hysteresis
+/// lacks its sliders' states.
+pub fn energy_budget(run: &RunFile) -> Result<EnergyBudget, Error> {
+    let bad = |message: &str| Error::RunFile { message: message.into() };
+    let sc = &run.scenario;
+    let mut rod: Rod = strip_rod(sc, &run.params);
+    let hysteretic = match sc.bending_friction() {
+        Some(law) => {
+            rod = rod.with_bending_friction(law);
+            true
+        }
+        None => false,
+    };
+    let masses = rod.node_masses_kg().to_vec();
+    let n = masses.len();
+    let Some(Record::Frame(first)) = run.records.first() else {
+        return Err(bad("the energy budget needs the run's initial frame (record 0)"));
+    };
+    if first.nodes_m.len() != n {
+        return Err(bad("the run's strip does not have the scenario's nodes"));
+    }
+    let flat = |nodes: &[[f64; 2]]| nodes.iter().flatten().copied().collect::<Vec<f64>>();
+    let mut q0 = flat(&first.nodes_m);
+    let mut v0: Vec<f64> = vec![0.0; 2 * n];
+    let mut slip0 = vec![0.0; if hysteretic { n } else { 0 }];
+    let law = sc.bending_friction();
+    let mut grad = vec![0.0; 2 * n];
+    let mut b = EnergyBudget::default();
+    let mut stored0 = rod.elastic_energy(&q0);
+    let stored_start = stored0;
+    for s in run.steps() {
+        if hysteretic && s.slip_curvatures_per_m.len() != n {
+            return Err(bad("a step of a strip with bending hysteresis lacks its sliders"));
+        }
+        if !(s.step_s > 0.0 && s.step_s.is_finite()) {
+            return Err(bad("a step's \"step_s\" is not a positive duration"));
+        }
+        let q1 = flat(&s.nodes_m);
+        let inv_h = 1.0 / s.step_s;
+        let (mut w_pad, mut w_floor, mut ke, mut damping, mut grav) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in 0..n {
+            let (dx, dz) = (q1[2 * k] - q0[2 * k], q1[2 * k + 1] - q0[2 * k + 1]);
+            let [fl_n, fl_t] = s.floor_forces_n[k];
+            let [pad_n, pad_t] = s.pad_forces_n[k];
+            let [face_x, face_z] = s.face_forces_n.get(k).copied().unwrap_or_default();
+            w_floor += fl_t * dx + fl_n * dz;
+            w_pad += pad_t * dx - pad_n * dz + face_x * dx + face_z * dz;
+            let (vx, vz) = (dx * inv_h, dz * inv_h);
+            let m = masses[k];
+            ke += 0.5 * m * (vx * vx + vz * vz - v0[2 * k].powi(2) - v0[2 * k + 1].powi(2));
+            damping += 0.5 * m * ((vx - v0[2 * k]).powi(2) + (vz - v0[2 * k + 1]).powi(2));
+            grav += m * G_STANDARD * dz;
+            v0[2 * k] = vx;
+            v0[2 * k + 1] = vz;
+        }
+        // ∇Ψ(q₁)·Δq and Ψ(q₁) with the sliders of the step before.
+        rod.elastic_derivatives(&q1, &mut grad, None);
+        let elastic_work: f64 =
+            grad.iter().zip(q1.iter().zip(&q0)).map(|(g, (a, b))| g * (a - b)).sum();
+        let incremental = rod.elastic_energy(&q1);
+        let mut hysteresis = 0.0;
+        if let Some(law) = law {
+            let slip1 = &s.slip_curvatures_per_m;
+            hysteresis = (0..n)
+                .map(|k| law.moment_nm * (slip1[k] - slip0[k]).abs() * rod.voronoi_length_m(k))
+                .sum();
+            rod.set_slip_curvatures_per_m(slip1);
+            slip0.copy_from_slice(slip1);
+        }
+        let stored1 = rod.elastic_energy(&q1);
+        b.pad_work_j += w_pad;
+        b.floor_work_j += w_floor;
+        b.kinetic_j += ke;
+        b.damping_j += damping;
+        b.gravity_j += grav;
+        b.hysteresis_dissipated_j += hysteresis;
+        // Damping plus the elastic energy's integration error, ∇Ψ·Δq against Ψ(q₁) − Ψ(q₀).
+        let numerical = damping + elastic_work - (incremental - stored0);
+        b.numerical_dissipated_j += numerical;
+        // Zero when the forces balance the step (W = ΔKE + damping + ΔU + ∇Ψ·Δq) and the
+        // sliders moved as the return mapping moves them (Ψ(q₁) = stored + dissipated).
+        b.imbalance_j +=
+            w_pad + w_floor - (ke + grav + (stored1 - stored0) + hysteresis + numerical);
+        stored0 = stored1;
+        q0 = q1;
+    }
+    b.stored_j = stored0 - stored_start;
+    b.scale_j = [
+        b.pad_work_j,
+        b.floor_work_j,
+        b.kinetic_j,
+        b.gravity_j,
+        b.stored_j,
+        b.hysteresis_dissipated_j,
+        b.numerical_dissipated_j,
+    ]
+    .iter()
+    .fold(0.0, |m, v| m.max(v.abs()));
+    Ok(b)
+}
