@@ -156,6 +156,10 @@ pub(crate) struct ExperimentsArgs {
     /// hysteretic model's fitted value, elastic bending in the other models. Any model.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<PerCm>)]
     pub(crate) hysteresis: Option<PerCm>,
+    /// Non-uniform strips: K′ and ρ vary along every strip with this coefficient of variation,
+    /// in [0, 1) (lognormal, correlated over 2 cm, each trial its own profile); default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) variation: Option<f64>,
     /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
     /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]

@@ -105,6 +105,9 @@ pub struct ExperimentsSpec {
     /// see [`crate::scenario::BendingSpec`]. Default: the model's fitted value (none, elastic
     /// bending, for the ideal and kinetic models); any model takes one.
     pub hysteresis_ratio: Option<PerCm>,
+    /// Coefficient of variation of K′ and ρ along every strip (each trial its own profile; see
+    /// [`crate::scenario::VariationSpec`]). Default 0, uniform strips, as calibrated.
+    pub variation_cv: f64,
 }
 
 /// The literature range of 2HB/B \[1/cm\] for cotton (KES-FB2; as recalled in
@@ -135,6 +138,7 @@ impl Default for ExperimentsSpec {
             stribeck_velocity: None,
             open_distance: Mm(0.0),
             hysteresis_ratio,
+            variation_cv: 0.0,
         }
     }
 }
@@ -230,6 +234,8 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
     base.bending.hysteresis_ratio = spec.hysteresis_ratio;
+    base.variation.bending_rigidity_cv = spec.variation_cv;
+    base.variation.areal_weight_cv = spec.variation_cv;
     if spec.model != Model::Ideal {
         base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
         base.friction.stribeck_velocity = spec.stribeck_velocity;
@@ -374,6 +380,19 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                      shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); the \
                      paper measured no 2HB; every fabric gets the same ratio"
                 ),
+            },
+        );
+    }
+    if spec.variation_cv > 0.0 {
+        out.insert(
+            "variation_cv".into(),
+            Parameter {
+                value: spec.variation_cv,
+                fitted: false,
+                literature_range: None,
+                source: "chosen by the user (--variation): K′ and ρ vary along each strip as \
+                         lognormal fields of this CV, correlated over 2 cm"
+                    .into(),
             },
         );
     }

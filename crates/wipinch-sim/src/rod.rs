@@ -113,6 +113,35 @@ impl Rod {
         rod
     }
 
+    /// The same strip with its material varying along it: the bending stiffness of the hinge
+    /// at node `k` is `EI · ei_factor[k]` (the ends have no hinge: their factors are unused)
+    /// and the mass per length of segment `s` is the uniform one times `mass_factor[s]` (node
+    /// masses are half of each adjacent segment's, as in [`Rod::uniform`]). Factors must be
+    /// positive and finite, one per node and one per segment.
+    pub fn with_profile(mut self, ei_factor: &[f64], mass_factor: &[f64]) -> Self {
+        let n = self.nodes();
+        assert!(
+            ei_factor.len() == n && mass_factor.len() == n - 1,
+            "one bending factor per node and one mass factor per segment"
+        );
+        assert!(
+            ei_factor.iter().chain(mass_factor).all(|f| *f > 0.0 && f.is_finite()),
+            "factors must be positive and finite"
+        );
+        for (h, f) in self.hinge_stiffness.iter_mut().zip(ei_factor) {
+            *h *= f;
+        }
+        let length: f64 = self.rest_lengths_m.iter().sum();
+        let per_length = self.node_masses_kg.iter().sum::<f64>() / length;
+        self.node_masses_kg.fill(0.0);
+        for (s, (l, f)) in self.rest_lengths_m.iter().zip(mass_factor).enumerate() {
+            let half = 0.5 * per_length * l * f;
+            self.node_masses_kg[s] += half;
+            self.node_masses_kg[s + 1] += half;
+        }
+        self
+    }
+
     /// The same strip with bending hysteresis `law` at every hinge, its sliders at zero
     /// curvature (the strip was last flat). `law` needs `M_s ≥ 0` and `κ_y > 0`.
     pub fn with_bending_friction(mut self, law: BendingFriction) -> Self {

@@ -40,6 +40,12 @@
 //! kinetic_over_static = 1.0        # μk/μs where a kinetic coefficient is not given (0, 1]
 //! # stribeck_velocity_mm_s = 1.0   # v_s of μ(v) = μk + (μs − μk)·exp(−|v|/v_s); none: sharp
 //!
+//! [variation]                      # the strip's own non-uniformity (default: uniform)
+//! bending_rigidity_cv = 0.0        # K′ along the strip: lognormal, mean 1, this CV, [0, 1)
+//! areal_weight_cv = 0.0            # ρ along the strip, likewise
+//! correlation_length_cm = 2.0      # exponential correlation length of both
+//! seed = 1                         # the profile's seed (a sweep draws one per trial)
+//!
 //! [bending]                        # hysteresis: on when the fabric has a 2HB or a ratio is set
 //! # hysteresis_over_rigidity_per_cm = 1.0  # 2HB/B for a fabric without a 2HB, (0, 10]
 //! yield_curvature_per_cm = 0.1     # κ_y, elastic range of each hinge's friction element
@@ -186,6 +192,48 @@ pub struct FrictionSpec {
     pub stribeck_velocity: Option<MmPerS>,
 }
 
+/// The strip's own non-uniformity: its bending rigidity and its areal weight vary along it as
+/// independent lognormal fields of mean 1 (the catalogue's values are the means), each with
+/// the given coefficient of variation and an exponential correlation over the given length
+/// (an Ornstein–Uhlenbeck process along the strip, drawn from `seed`). Bending hysteresis,
+/// where it is on, keeps the friction moment of the mean K′. Default uniform.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VariationSpec {
+    /// Coefficient of variation of K′ along the strip, in [0, 1). Default 0.
+    pub bending_rigidity_cv: f64,
+    /// Coefficient of variation of ρ along the strip, in [0, 1). Default 0.
+    pub areal_weight_cv: f64,
+    /// Distance over which the variations decorrelate (to 1/e). Default 2 cm, about the
+    /// repeat of the unevenness of a woven cotton.
+    #[serde(rename = "correlation_length_cm")]
+    pub correlation_length: Cm,
+    /// Seed of the profile (a sweep draws one per trial). Default 1.
+    pub seed: u64,
+}
+
+impl Default for VariationSpec {
+    fn default() -> Self {
+        Self {
+            bending_rigidity_cv: 0.0,
+            areal_weight_cv: 0.0,
+            correlation_length: Cm(2.0),
+            seed: 1,
+        }
+    }
+}
+
+impl VariationSpec {
+    /// Whether the strip is uniform (both coefficients of variation 0).
+    pub fn is_uniform(&self) -> bool {
+        self.bending_rigidity_cv == 0.0 && self.areal_weight_cv == 0.0
+    }
+
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// Bending hysteresis (KES-FB2's 2HB, the paper's named future work): a friction element at
 /// every hinge ([`crate::rod::BendingFriction`]) whose moment–curvature loop has the fabric's
 /// slope B and width 2HB. It is on when the fabric has a measured
@@ -307,6 +355,9 @@ pub struct Scenario {
     /// Bending hysteresis (default none).
     #[serde(skip_serializing_if = "BendingSpec::is_default")]
     pub bending: BendingSpec,
+    /// Non-uniformity along the strip (default none).
+    #[serde(skip_serializing_if = "VariationSpec::is_default")]
+    pub variation: VariationSpec,
     /// The motion.
     pub motion: MotionSpec,
     /// Outcome criteria.
@@ -321,6 +372,7 @@ impl Default for Scenario {
             fingers: FingerSpec::default(),
             friction: FrictionSpec::default(),
             bending: BendingSpec::default(),
+            variation: VariationSpec::default(),
             motion: MotionSpec::default(),
             criteria: Criteria::default(),
         }
@@ -476,6 +528,20 @@ impl Scenario {
                 "in (0, 10] /cm (KES-FB2 2HB/B of fabrics is 0.1–2 /cm)",
             )?;
         }
+        let va = &self.variation;
+        for (field, cv) in [
+            ("variation.bending_rigidity_cv", va.bending_rigidity_cv),
+            ("variation.areal_weight_cv", va.areal_weight_cv),
+        ] {
+            check(field, cv, (0.0..1.0).contains(&cv), "in [0, 1)")?;
+        }
+        let corr = va.correlation_length;
+        check(
+            "variation.correlation_length_cm",
+            corr.0,
+            (0.01..=1000.0).contains(&corr.0),
+            "between 0.01 and 1000 cm",
+        )?;
         let ky = self.bending.yield_curvature.0;
         check(
             "bending.yield_curvature_per_cm",
@@ -661,6 +727,10 @@ mod tests {
             ("[bending]\nyield_curvature_per_cm = 0.0\n", "yield_curvature_per_cm"),
             ("[bending]\nyield_curvature_per_cm = nan\n", "yield_curvature_per_cm"),
             ("[bending]\nhysteresis = 1.0\n", "hysteresis"),
+            ("[variation]\nbending_rigidity_cv = 1.0\n", "variation.bending_rigidity_cv"),
+            ("[variation]\nareal_weight_cv = -0.1\n", "variation.areal_weight_cv"),
+            ("[variation]\ncorrelation_length_cm = 0.0\n", "variation.correlation_length_cm"),
+            ("[variation]\nseed = -1\n", "seed"),
         ] {
             let e = Scenario::from_toml(toml).unwrap_err().to_string();
             assert!(e.contains(field), "{toml}: {e}");

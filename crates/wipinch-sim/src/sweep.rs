@@ -144,10 +144,10 @@ pub struct TrialRecord {
 /// SplitMix64: a counter-based generator (one 64-bit state, each output a bijective mix of the
 /// next counter value).
 #[derive(Debug, Clone)]
-struct SplitMix64(u64);
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -170,7 +170,7 @@ impl SplitMix64 {
     }
 
     /// Standard normal truncated to |z| ≤ 3 (Box–Muller, redrawn beyond).
-    fn normal(&mut self) -> f64 {
+    pub(crate) fn normal(&mut self) -> f64 {
         loop {
             let (u, v) = (self.uniform(), self.uniform());
             let z = (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos();
@@ -247,6 +247,11 @@ impl SweepSpec {
         sc.fingers.pinch_length = sc.fingers.pinch_length + Mm(dj - di).to_cm();
         sc.strip.offset = sc.strip.offset - Mm(0.5 * (di + dj)).to_cm();
         sc.strip.length = sc.strip.length + Mm(shift(u.strip_cut_sd)).to_cm();
+        // A strip that varies along its length gets its own profile in every trial (drawn
+        // last, so the draws above are those of a uniform strip).
+        if !sc.variation.is_uniform() {
+            sc.variation.seed = g.next();
+        }
         sc
     }
 
@@ -490,6 +495,36 @@ mod tests {
         // Sizes claimed by a file saturate instead of overflowing.
         let huge = SweepSpec { trials: usize::MAX, ..spec };
         assert_eq!(huge.total_trials(), usize::MAX);
+    }
+
+    /// A non-uniform strip gets its own profile in every trial, drawn after the other
+    /// parameters (which stay those of a uniform strip); a uniform one keeps its seed.
+    #[test]
+    fn every_trial_of_a_non_uniform_strip_has_its_own_profile() {
+        let spec = |cv: f64| {
+            let mut base = Scenario::default();
+            base.variation.bending_rigidity_cv = cv;
+            SweepSpec {
+                base,
+                params: SimParams::default(),
+                fabrics: vec![Scenario::default().fabric],
+                pinch_lengths: vec![Cm(6.0)],
+                finger_gaps: vec![Cm(3.0)],
+                strip_lengths: vec![Cm(10.0)],
+                trials: 3,
+                seed: 1,
+                uncertainty: Uncertainty::default(),
+            }
+        };
+        let (uniform, varied) = (spec(0.0), spec(0.1));
+        let seeds: Vec<u64> = (0..3).map(|t| varied.trial_scenario(0, t).variation.seed).collect();
+        assert!(seeds[0] != seeds[1] && seeds[1] != seeds[2] && seeds[0] != seeds[2]);
+        for t in 0..3 {
+            let (a, mut b) = (uniform.trial_scenario(0, t), varied.trial_scenario(0, t));
+            assert_eq!(a.variation.seed, 1, "a uniform strip keeps its seed");
+            b.variation = a.variation.clone();
+            assert_eq!(a, b, "trial {t}: the other draws are those of the uniform strip");
+        }
     }
 
     #[test]

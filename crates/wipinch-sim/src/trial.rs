@@ -14,6 +14,7 @@ use crate::Error;
 use crate::rod::Rod;
 use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
+use crate::sweep::SplitMix64;
 use crate::world::{
     ContactResidual, Floor, Pad, PadControl, PadPose, StepSettings, StepStats, World,
 };
@@ -260,14 +261,53 @@ impl PadTrajectory for PinchMotion {
 }
 
 /// The discretised strip of a scenario: the rod a run of it simulates (node masses, rest
-/// lengths, EI, EA), for recomputing energies from a run file's node positions.
+/// lengths, EI, EA, and their variation along the strip), for recomputing energies from a run
+/// file's node positions.
 pub fn strip_rod(sc: &Scenario, params: &SimParams) -> Rod {
     let f = &sc.fabric.fabric;
     let ei = f.bending_rigidity.times_width(f.width).newton_m2();
     let mass_per_len = f.areal_weight.kg_per_m2() * f.width.m();
     let segments =
         (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round().max(2.0) as usize;
-    Rod::uniform(segments, sc.strip.length.m(), mass_per_len, ei, params.axial_stiffness_n)
+    let rod =
+        Rod::uniform(segments, sc.strip.length.m(), mass_per_len, ei, params.axial_stiffness_n);
+    let va = &sc.variation;
+    if va.is_uniform() {
+        return rod;
+    }
+    let ds = sc.strip.length.m() / segments as f64;
+    let corr = va.correlation_length.m();
+    let mut g = SplitMix64(va.seed);
+    // Two independent streams: K′ at the nodes (hinges), ρ at the segments.
+    let ei_factor = lognormal_profile(segments + 1, ds, corr, va.bending_rigidity_cv, &mut g);
+    let mass_factor = lognormal_profile(segments, ds, corr, va.areal_weight_cv, &mut g);
+    rod.with_profile(&ei_factor, &mass_factor)
+}
+
+/// `n` samples `Δs` apart of a lognormal field of mean 1 and coefficient of variation `cv`
+/// whose logarithm is a stationary Ornstein–Uhlenbeck process with correlation length `corr`:
+/// `y₀ = z₀`, `y_{k+1} = r y_k + √(1 − r²) z_{k+1}` with `r = exp(−Δs/corr)` and standard normal
+/// `z` (truncated at ±3, as the sweeps draw them), factor `exp(σ y − σ²/2)` with
+/// `σ² = ln(1 + cv²)`.
+pub(crate) fn lognormal_profile(
+    n: usize,
+    ds: f64,
+    corr: f64,
+    cv: f64,
+    g: &mut SplitMix64,
+) -> Vec<f64> {
+    let sigma = (1.0 + cv * cv).ln().sqrt();
+    let r = (-ds / corr).exp();
+    let innovation = (1.0 - r * r).sqrt();
+    let mut y = g.normal();
+    (0..n)
+        .map(|k| {
+            if k > 0 {
+                y = r * y + innovation * g.normal();
+            }
+            (sigma * y - 0.5 * sigma * sigma).exp()
+        })
+        .collect()
 }
 
 /// The strip of a scenario on its floor, with the two pads at `poses` (SI units).
@@ -734,4 +774,36 @@ pub fn run(scenario: &Scenario, params: &SimParams) -> Result<RunFile, Error> {
 pub fn run_outcome(scenario: &Scenario, params: &SimParams) -> Result<Outcome, Error> {
     let params = SimParams { frame_interval_s: None, ..params.clone() };
     simulate(scenario, &params, &mut Discard)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The profile's statistics over a long strip against what it is built to have: mean 1,
+    /// the requested coefficient of variation, and a correlation of its logarithm that falls
+    /// to 1/e over the correlation length; the same seed gives the same profile.
+    #[test]
+    fn lognormal_profiles_have_their_mean_spread_and_correlation() {
+        let (n, ds, corr, cv) = (400_000, 1e-3, 0.02, 0.2);
+        let p = lognormal_profile(n, ds, corr, cv, &mut SplitMix64(7));
+        assert_eq!(p, lognormal_profile(n, ds, corr, cv, &mut SplitMix64(7)));
+        assert_ne!(p, lognormal_profile(n, ds, corr, cv, &mut SplitMix64(8)));
+        let mean = p.iter().sum::<f64>() / n as f64;
+        let sd = (p.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+        // The normals are truncated at ±3σ (variance 0.973): the CV comes out 1–2 % low.
+        assert!((mean - 1.0).abs() < 0.01, "mean {mean}");
+        assert!((sd / mean / cv - 1.0).abs() < 0.05, "cv {}", sd / mean);
+        let logs: Vec<f64> = p.iter().map(|v| v.ln()).collect();
+        let m = logs.iter().sum::<f64>() / n as f64;
+        let var = logs.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n as f64;
+        for lag_m in [0.01, 0.02, 0.04] {
+            let lag = (lag_m / ds) as usize;
+            let cov = (0..n - lag).map(|k| (logs[k] - m) * (logs[k + lag] - m)).sum::<f64>()
+                / (n - lag) as f64;
+            let want = (-lag_m / corr).exp();
+            assert!((cov / var - want).abs() < 0.03, "lag {lag_m} m: {} vs {want}", cov / var);
+        }
+        assert!(p.iter().all(|v| *v > 0.0 && v.is_finite()));
+    }
 }

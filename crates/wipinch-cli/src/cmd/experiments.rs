@@ -45,6 +45,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         uncertainty: Uncertainty::default(),
         stribeck_velocity: args.stribeck_velocity,
         open_distance: args.open_distance.unwrap_or(wipinch_mech::units::Mm(0.0)),
+        variation_cv: args.variation.unwrap_or(0.0),
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
@@ -53,6 +54,8 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     check.validate().map_err(|e| crate::bad_input(format!("--open-distance: {e}")))?;
     check.bending.hysteresis_ratio = spec.hysteresis_ratio;
     check.validate().map_err(|e| crate::bad_input(format!("--hysteresis: {e}")))?;
+    check.variation.bending_rigidity_cv = spec.variation_cv;
+    check.validate().map_err(|e| crate::bad_input(format!("--variation: {e}")))?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
         |j| j as usize,

@@ -196,6 +196,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("experiments --model ideal --stribeck-velocity 1mm/s", 2, "--stribeck-velocity"),
     ("experiments --open-distance -1mm", 2, "--open-distance"),
     ("experiments --hysteresis 20/cm", 2, "--hysteresis"),
+    ("experiments --variation 1.5", 2, "--variation"),
+    ("experiments --variation nan", 2, "--variation"),
     ("experiments --hysteresis 1/cm --calibrate", 2, "--hysteresis"),
     ("experiments --open-distance 7cm", 2, "--open-distance"),
     // the command line itself

@@ -3,7 +3,8 @@
 
 use crate::{EI, G, Q, settings, straight};
 use std::f64::consts::PI;
-use wipinch_sim::Floor;
+use wipinch_sim::rod::Rod;
+use wipinch_sim::{Floor, World};
 
 /// Complete elliptic integrals K(k) and E(k) (modulus k) by the arithmetic–geometric mean.
 fn elliptic_ke(k: f64) -> (f64, f64) {
@@ -203,4 +204,72 @@ fn lift_off_length_with_clamped_horizontal_end() {
     assert!(lift / a_ref <= 0.05, "linear theory needs h/a ≤ 0.05");
     assert!((a / a_ref - 1.0).abs() < 0.02, "detached length {a} vs {a_ref}");
     let _ = G;
+}
+
+/// A heavy cantilever whose bending stiffness and weight vary along it (`EI(σ)`, `q(σ)` in
+/// arc length σ from the strip's start): the simulator's tip drop against a shooting solution
+/// of `M' = −Q(s) cos θ`, `θ' = M / EI`, `M(ℓ) = 0`, `Q(s) = ∫_s^ℓ q` written here.
+#[test]
+fn a_non_uniform_heavy_cantilever_droops_as_its_ode_says() {
+    use std::f64::consts::TAU;
+    // About one bending length (EI/q)^⅓ ≈ 3.5 cm: the drop is sensitive to the profile.
+    let (segments, len) = (200, 0.035);
+    let ds = len / segments as f64;
+    let ei_of = |sigma: f64| EI * (1.0 + 0.4 * (TAU * sigma / len).sin());
+    let q_of = |sigma: f64| Q * (1.0 - 0.3 * (TAU * sigma / len).cos());
+    let ei_factor: Vec<f64> = (0..=segments).map(|k| ei_of(k as f64 * ds) / EI).collect();
+    let mass_factor: Vec<f64> = (0..segments).map(|s| q_of((s as f64 + 0.5) * ds) / Q).collect();
+    let rod = Rod::uniform(segments, len, Q / G, EI, 500.0).with_profile(&ei_factor, &mass_factor);
+    let q0 = (0..=segments).flat_map(|k| [k as f64 * ds, 0.0]).collect();
+    let mut w = World::new(rod, q0, 3e-4, G);
+    for d in 0..4 {
+        w.clamp(d, w.positions()[d]);
+    }
+    w.solve_static(&settings(300)).expect("the cantilever converges");
+    let drop = -w.positions()[2 * segments + 1];
+    // The clamp acts at the middle of its segment (σ = Δs/2), as in the uniform test.
+    let (s0, l) = (0.5 * ds, len - 0.5 * ds);
+    // Q(s) = ∫_s^ℓ q, the weight beyond the section, in closed form.
+    let phase = |s: f64| (TAU * (s0 + s) / len).sin();
+    let shear = |s: f64| Q * ((l - s) - 0.3 * len / TAU * (phase(l) - phase(s)));
+    let integrate = |m0: f64| {
+        let n = 2000;
+        let h = l / n as f64;
+        // State: θ (down), M, z (drop).
+        let f = |s: f64, y: [f64; 3]| [y[1] / ei_of(s0 + s), -shear(s) * y[0].cos(), y[0].sin()];
+        let mut y = [0.0, m0, 0.0];
+        for i in 0..n {
+            let s = i as f64 * h;
+            let add = |a: [f64; 3], b: [f64; 3], k: f64| {
+                [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]]
+            };
+            let k1 = f(s, y);
+            let k2 = f(s + h / 2.0, add(y, k1, h / 2.0));
+            let k3 = f(s + h / 2.0, add(y, k2, h / 2.0));
+            let k4 = f(s + h, add(y, k3, h));
+            for j in 0..3 {
+                y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        y
+    };
+    // Bisect the root moment for a moment-free tip.
+    let (mut lo, mut hi) = (0.0, shear(0.0) * l);
+    for _ in 0..60 {
+        let m = 0.5 * (lo + hi);
+        if integrate(m)[1] > 0.0 { hi = m } else { lo = m }
+    }
+    let reference = integrate(0.5 * (lo + hi))[2];
+    eprintln!("non-uniform cantilever: drop {drop:.6e} m vs ODE {reference:.6e} m");
+    assert!((drop / reference - 1.0).abs() < 1e-3, "drop {drop} vs {reference}");
+    // The uniform strip of the same mean EI droops differently: the profile matters.
+    let uniform = Rod::uniform(segments, len, Q / G, EI, 500.0);
+    let mut u =
+        World::new(uniform, (0..=segments).flat_map(|k| [k as f64 * ds, 0.0]).collect(), 3e-4, G);
+    for d in 0..4 {
+        u.clamp(d, u.positions()[d]);
+    }
+    u.solve_static(&settings(300)).unwrap();
+    let uniform_drop = -u.positions()[2 * segments + 1];
+    assert!((uniform_drop / reference - 1.0).abs() > 0.05, "{uniform_drop} vs {reference}");
 }
