@@ -3,6 +3,7 @@
 
 use crate::{G, Q, settings, straight};
 use wipinch_sim::Floor;
+use wipinch_sim::rod::BendingFriction;
 
 /// A strip on the floor pulled at its end by `factor` times its static friction capacity, with
 /// kinetic friction `kinetic` times static, reached sharply.
@@ -44,6 +45,19 @@ fn static_hold_stays_exact_with_the_stribeck_law() {
     for factor in [0.95, 0.99] {
         hold(pulled_strip_stribeck(factor, 1.07, 0.72, 1e-3));
     }
+    // With every model on: the Stribeck law and bending hysteresis (2HB/B = 0.75 /cm, the
+    // calibrated value).
+    let w = pulled_strip_stribeck(0.99, 1.07, 0.72, 1e-3);
+    let law = BendingFriction { moment_nm: 0.5 * 75.0 * crate::EI, yield_curvature_per_m: 10.0 };
+    let mut all = wipinch_sim::World::new(
+        w.rod().clone().with_bending_friction(law),
+        w.positions().to_vec(),
+        w.thickness_m(),
+        G,
+    );
+    all.set_floor(Some(Floor { mu_static: 1.07, mu_kinetic: 0.72 * 1.07, stribeck_m_s: 1e-3 }));
+    all.set_load(2 * 50, 0.99 * 1.07 * Q * 0.05);
+    hold(all);
     // The reference, the sharp law: the same strip does not hold (it slides away, or a step
     // of its slide fails to converge).
     let mut sharp = pulled_strip(0.99, 1.07, 0.72);
