@@ -57,14 +57,12 @@ pub struct EnergyBudget {
 pub fn energy_budget(run: &RunFile) -> Result<EnergyBudget, Error> {
     let bad = |message: &str| Error::RunFile { message: message.into() };
     let sc = &run.scenario;
+    let law = sc.bending_friction();
     let mut rod: Rod = strip_rod(sc, &run.params);
-    let hysteretic = match sc.bending_friction() {
-        Some(law) => {
-            rod = rod.with_bending_friction(law);
-            true
-        }
-        None => false,
-    };
+    if let Some(law) = law {
+        rod = rod.with_bending_friction(law);
+    }
+    let hysteretic = law.is_some();
     let masses = rod.node_masses_kg().to_vec();
     let n = masses.len();
     let Some(Record::Frame(first)) = run.records.first() else {
@@ -77,7 +75,6 @@ pub fn energy_budget(run: &RunFile) -> Result<EnergyBudget, Error> {
     let mut q0 = flat(&first.nodes_m);
     let mut v0: Vec<f64> = vec![0.0; 2 * n];
     let mut slip0 = vec![0.0; if hysteretic { n } else { 0 }];
-    let law = sc.bending_friction();
     let mut grad = vec![0.0; 2 * n];
     let mut b = EnergyBudget::default();
     let mut stored0 = rod.elastic_energy(&q0);
