@@ -3,7 +3,9 @@
 use crate::args;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
-use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, MmPerS, Mu, PerCm, Seconds};
+use wipinch_mech::units::{
+    Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, MmPerS, Mu, Pascal, PerCm, Seconds,
+};
 
 /// Plan, simulate and check single-arm fabric pinching by wiping deformation.
 #[derive(Debug, Parser)]
@@ -160,6 +162,10 @@ pub(crate) struct ExperimentsArgs {
     /// in [0, 1) (lognormal, correlated over 2 cm, each trial its own profile); default 0.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) variation: Option<f64>,
+    /// Adhesion of the pads to the cloth, as a stress (Pa | kPa): a lifting pad carries the
+    /// cloth under it while the pull per area stays below it; default 0, as calibrated.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Pascal>)]
+    pub(crate) pad_adhesion: Option<Pascal>,
     /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
     /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]

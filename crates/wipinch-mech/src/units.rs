@@ -262,6 +262,11 @@ quantity!(
     GfCmPerCm, "bending hysteresis", "gf*cm/cm", [("gf", 1.0), ("N*m/m", 1.0 / NEWTON_PER_GF), ("N", 1.0 / NEWTON_PER_GF)], (1e-6, 1e3)
 );
 quantity!(
+    /// A stress in pascals (adhesion of a pad to cloth).
+    /// Range: 1 mPa to 1 MPa.
+    Pascal, "stress", "Pa", [("kPa", 1e3), ("N/m2", 1.0)], (1e-3, 1e6)
+);
+quantity!(
     /// A curvature in 1/cm, the KES-FB2's unit.
     /// Range: 1e-4 /cm (a 100 m radius) to 1e3 /cm (a 10 µm radius).
     PerCm, "curvature", "1/cm", [("/cm", 1.0), ("1/m", 0.01), ("/m", 0.01)], (1e-4, 1e3)

@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use wipinch_mech::Catalogue;
 use wipinch_mech::paper::Table2;
-use wipinch_mech::units::{Cm, Mm, MmPerS, PerCm};
+use wipinch_mech::units::{Cm, Mm, MmPerS, Pascal, PerCm};
 
 /// Which physics predicts the experiments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -108,6 +108,9 @@ pub struct ExperimentsSpec {
     /// Coefficient of variation of K′ and ρ along every strip (each trial its own profile; see
     /// [`crate::scenario::VariationSpec`]). Default 0, uniform strips, as calibrated.
     pub variation_cv: f64,
+    /// Adhesion of the pads to the cloth (see [`crate::scenario::FingerSpec::pad_adhesion`]).
+    /// Default 0, as calibrated.
+    pub pad_adhesion: Pascal,
 }
 
 /// The literature range of 2HB/B \[1/cm\] for cotton (KES-FB2; as recalled in
@@ -139,6 +142,7 @@ impl Default for ExperimentsSpec {
             open_distance: Mm(0.0),
             hysteresis_ratio,
             variation_cv: 0.0,
+            pad_adhesion: Pascal(0.0),
         }
     }
 }
@@ -236,6 +240,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     base.bending.hysteresis_ratio = spec.hysteresis_ratio;
     base.variation.bending_rigidity_cv = spec.variation_cv;
     base.variation.areal_weight_cv = spec.variation_cv;
+    base.fingers.pad_adhesion = spec.pad_adhesion;
     if spec.model != Model::Ideal {
         base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
         base.friction.stribeck_velocity = spec.stribeck_velocity;
@@ -380,6 +385,19 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                      shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); the \
                      paper measured no 2HB; every fabric gets the same ratio"
                 ),
+            },
+        );
+    }
+    if spec.pad_adhesion.0 > 0.0 {
+        out.insert(
+            "pad_adhesion_pa".into(),
+            Parameter {
+                value: spec.pad_adhesion.0,
+                fitted: false,
+                literature_range: None,
+                source: "chosen by the user (--pad-adhesion): the paper gives no adhesion of its \
+                         silicone pads"
+                    .into(),
             },
         );
     }

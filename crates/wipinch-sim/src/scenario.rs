@@ -33,6 +33,7 @@
 //! control = "force"                # "force" (press with m1·g + F) or "position" (touch only)
 //! press_force_gf = 0.0             # F_N, extra pressing force of the moving finger i, ≥ 0
 //! hold_force_gf = 0.0              # F_Nj, extra pressing force of the holding finger j, ≥ 0
+//! pad_adhesion_pa = 0.0            # adhesion of the pads to the cloth [Pa], 0–1e5
 //!
 //! [friction]
 //! mu1_kinetic = 2.07               # pad–fabric kinetic coefficient (default: μ1 static)
@@ -69,7 +70,7 @@
 use crate::Error;
 use serde::{Deserialize, Deserializer, Serialize};
 use wipinch_mech::units::{
-    Cm, CmPerS, Gf, GfCmPerCm, Grams, Mm, MmPerS, Mu, PerCm, Quantity, Seconds,
+    Cm, CmPerS, Gf, GfCmPerCm, Grams, Mm, MmPerS, Mu, Pascal, PerCm, Quantity, Seconds,
 };
 use wipinch_mech::{Catalogue, OutOfRange, Specimen};
 
@@ -155,6 +156,12 @@ pub struct FingerSpec {
     /// F_Nj, extra pressing force of finger j. Default 0: its weight only (paper).
     #[serde(rename = "hold_force_gf")]
     pub hold_force: Gf,
+    /// Adhesion of the pads to the cloth, as a stress over their contact \[Pa\]: a lifting
+    /// pad carries the cloth under it while the pull per area stays below this (silicone
+    /// pads are tacky); friction then acts on the pressing force plus the adhesion
+    /// (Derjaguin). Default 0: none (the paper gives none).
+    #[serde(rename = "pad_adhesion_pa")]
+    pub pad_adhesion: Pascal,
 }
 
 impl Default for FingerSpec {
@@ -168,6 +175,7 @@ impl Default for FingerSpec {
             control: Control::Force,
             press_force: Gf(0.0),
             hold_force: Gf(0.0),
+            pad_adhesion: Pascal(0.0),
         }
     }
 }
@@ -542,6 +550,13 @@ impl Scenario {
             (0.01..=1000.0).contains(&corr.0),
             "between 0.01 and 1000 cm",
         )?;
+        let adhesion = self.fingers.pad_adhesion.0;
+        check(
+            "fingers.pad_adhesion_pa",
+            adhesion,
+            (0.0..=1e5).contains(&adhesion),
+            "between 0 and 1e5 Pa",
+        )?;
         let ky = self.bending.yield_curvature.0;
         check(
             "bending.yield_curvature_per_cm",
@@ -731,6 +746,8 @@ mod tests {
             ("[variation]\nareal_weight_cv = -0.1\n", "variation.areal_weight_cv"),
             ("[variation]\ncorrelation_length_cm = 0.0\n", "variation.correlation_length_cm"),
             ("[variation]\nseed = -1\n", "seed"),
+            ("[fingers]\npad_adhesion_pa = -1.0\n", "fingers.pad_adhesion_pa"),
+            ("[fingers]\npad_adhesion_pa = 1e7\n", "fingers.pad_adhesion_pa"),
         ] {
             let e = Scenario::from_toml(toml).unwrap_err().to_string();
             assert!(e.contains(field), "{toml}: {e}");

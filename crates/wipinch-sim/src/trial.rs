@@ -360,6 +360,7 @@ fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
             mu_static: sc.fabric.mu1_pad.0,
             mu_kinetic: sc.mu1_kinetic().0,
             stribeck_m_s,
+            adhesion_n_per_m: sc.fingers.pad_adhesion.0 * sc.fabric.fabric.width.m(),
             pose,
         });
     }

@@ -44,6 +44,13 @@
 //! onto itself, which needs self-contact the model does not have) fails like one that does not
 //! converge, and the trial retries it smaller.
 //!
+//! A pad may adhere to the strip ([`Pad::adhesion_n_per_m`], default 0): its bottom face then
+//! pulls a node it touches up to the node's capacity (the adhesion per length times the
+//! node's Voronoi length) before the contact separates, a rising face takes the nodes it
+//! touches with it off the floor, and the pad's friction acts on the pressing force plus that
+//! capacity (Derjaguin's law `|T| ≤ μ (N + A)`; the kinetic force `−μ_k (λ + A) sign(slip)`).
+//! The reported pull is what exceeds the capacity.
+//!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
 //! flat pad on a rigid floor) except where the strip's bending lifts a node harder than its
@@ -179,6 +186,11 @@ pub struct Pad {
     pub mu_kinetic: f64,
     /// Stribeck velocity pad–strip \[m/s\] (see [`stribeck_mu`]); 0: a sharp drop.
     pub stribeck_m_s: f64,
+    /// Adhesion of the pad's face to the strip per length of strip \[N/m\] (the adhesive
+    /// stress times the strip's width); 0: none. A node under the face may be pulled by it up
+    /// to this times its Voronoi length, and its friction follows Derjaguin's law
+    /// `|T| ≤ μ (N + A)` with that capacity A.
+    pub adhesion_n_per_m: f64,
     /// Current pose.
     pub pose: PadPose,
 }
@@ -367,6 +379,9 @@ struct NodeContact {
     top: Option<usize>,
     floor_n: f64,
     pad_n: f64,
+    /// The adhesion capacity of the pad the node is under \[N\] (0 without adhesion): the
+    /// pad may pull it up to this, and its friction acts on `pad_n + pad_adhesion_n`.
+    pad_adhesion_n: f64,
     /// The side face's push on the node \[N\] (≥ 0 when it pushes).
     side_n: f64,
     /// The top face's push on the node \[N\] (≥ 0 when it pushes).
@@ -381,6 +396,18 @@ struct NodeContact {
     /// The node's slip speeds on the floor and on its pad over its last accepted step \[m/s\].
     floor_slip_m_s: f64,
     pad_slip_m_s: f64,
+}
+
+impl NodeContact {
+    /// The normal force the pad interface's friction acts on: the pad's push, plus the
+    /// adhesion capacity where the pad adheres (Derjaguin), never below 0.
+    fn pad_friction_n(&self) -> f64 {
+        if self.pad_adhesion_n > 0.0 {
+            (self.pad_n + self.pad_adhesion_n).max(0.0)
+        } else {
+            self.pad_n.max(0.0)
+        }
+    }
 }
 
 /// A strip with its surroundings and its state.
@@ -976,16 +1003,23 @@ impl World {
                 let pad = &self.pads[p];
                 stribeck_mu(pad.mu_static, pad.mu_kinetic, pad.stribeck_m_s, c.pad_slip_m_s)
             });
+            c.pad_adhesion_n = start.under[k]
+                .map_or(0.0, |p| self.pads[p].adhesion_n_per_m * self.rod.voronoi_length_m(k));
             if let Some(p) = start.under[k] {
                 if next[p].press_force_n().is_some() {
                     c.pad = Some(p);
                     c.floor = true;
                     c.pad_n = start.press[k];
                 } else if c.pad != Some(p) {
-                    if q0[2 * k + 1] >= pb.upper_m(2 * k + 1) - ON_BOUND_M {
+                    // An adhering face takes a node it touches at the step's start even as it
+                    // moves away from it.
+                    let touching = c.pad_adhesion_n > 0.0
+                        && q0[2 * k + 1] >= self.pads[p].pose.bottom_z_m - half - ON_BOUND_M;
+                    if touching || q0[2 * k + 1] >= pb.upper_m(2 * k + 1) - ON_BOUND_M {
                         c.pad = Some(p);
                     }
                 } else if next[p].bottom_z_m > self.pads[p].pose.bottom_z_m
+                    && c.pad_adhesion_n == 0.0
                     && (self.pads[p].pose.press_force_n().is_some()
                         || c.pad_n <= SEPARATION_TOL * start.tol)
                 {
@@ -1004,8 +1038,13 @@ impl World {
                 && c.floor
                 && pb.upper_m(2 * k + 1) > pb.lower_m(2 * k + 1) + ON_BOUND_M
             {
-                // Cannot touch both a raised pad face and the floor.
-                c.pad = None;
+                // Cannot touch both a raised pad face and the floor: an adhering face takes the
+                // node with it (it lets go if it pulls beyond its capacity), else the node stays.
+                if c.pad_adhesion_n > 0.0 {
+                    c.floor = false;
+                } else {
+                    c.pad = None;
+                }
             }
             // A node stays against a side face it touched while that face does not move away
             // from it, or while it pushed on it (no adhesion).
@@ -1127,7 +1166,7 @@ impl World {
                     pb.push_smoothed(k, q0[2 * k], mu * c.floor_n.max(0.0));
                 }
                 if let Some(p) = c.pad {
-                    let weight = self.pads[p].mu_static * c.pad_n.max(0.0);
+                    let weight = self.pads[p].mu_static * c.pad_friction_n();
                     pb.push_smoothed(k, q0[2 * k] + start.shifts[p], weight);
                 }
             } else if start.friction {
@@ -1165,7 +1204,16 @@ impl World {
                         None => dir,
                     };
                     match sign_of_reaction {
-                        Some(r) => following += r * mu * d,
+                        Some(r) => {
+                            following += r * mu * d;
+                            if s == Surface::Pad && c.pad_adhesion_n > 0.0 {
+                                // Derjaguin: −μ (λ + A) sign; λ follows, A is constant.
+                                pb.add_force(2 * k, -(mu * c.pad_adhesion_n * d));
+                            }
+                        }
+                        None if s == Surface::Pad => {
+                            pb.add_force(2 * k, -(mu * c.pad_friction_n() * d))
+                        }
                         None => pb.add_force(2 * k, -(mu * n.max(0.0) * d)),
                     }
                 }
@@ -1239,7 +1287,7 @@ impl World {
                 }
             } else if c.pad.is_some() {
                 c.pad_n = -rz;
-                if -rz < -SEPARATION_TOL * tol && landed.is_none() {
+                if -rz < -(c.pad_adhesion_n + SEPARATION_TOL * tol) && landed.is_none() {
                     c.pad = None;
                     changes += 1;
                 }
@@ -1388,10 +1436,10 @@ impl World {
                     Some(p) => {
                         let pad = &self.pads[p];
                         let shift = start.shifts[p];
-                        let pad_kinetic = |d: f64| -c.pad_mu * c.pad_n.max(0.0) * d;
+                        let pad_kinetic = |d: f64| -c.pad_mu * c.pad_friction_n() * d;
                         (f.pad_tangential_n, f.floor_tangential_n) = match c.stuck {
                             Some(_) if c.floor && shift == 0.0 => {
-                                let cap_pad = pad.mu_static * c.pad_n.max(0.0);
+                                let cap_pad = pad.mu_static * c.pad_friction_n();
                                 let cap_floor = floor.mu_static * c.floor_n.max(0.0);
                                 let total = cap_pad + cap_floor;
                                 let on_pad = if total > 0.0 { rx * cap_pad / total } else { 0.0 };
@@ -1439,7 +1487,7 @@ impl World {
                 None => (false, false),
             };
             let pad = c.pad.map(|p| self.pads[p]);
-            for (present, sticks, n, t, mu_s, mu_k) in [
+            for (present, sticks, n, t, mu_s, mu_k, adhesion) in [
                 (
                     c.floor,
                     sticks_floor,
@@ -1447,6 +1495,7 @@ impl World {
                     f.floor_tangential_n,
                     floor.mu_static,
                     c.floor_mu,
+                    0.0,
                 ),
                 (
                     pad.is_some(),
@@ -1455,11 +1504,14 @@ impl World {
                     f.pad_tangential_n,
                     pad.map_or(0.0, |p| p.mu_static),
                     c.pad_mu,
+                    c.pad_adhesion_n,
                 ),
             ] {
                 if !present {
                     continue;
                 }
+                // An adhering pad may pull up to its capacity; friction acts on N + A.
+                let n = if adhesion > 0.0 { n + adhesion } else { n };
                 r.pull_n = r.pull_n.max(-n);
                 if !start.friction {
                     continue;
@@ -1638,7 +1690,7 @@ fn stick_capacity(
     if let Some(p) = c.pad
         && (shifts[p] - xs).abs() <= SAME_MOTION_M
     {
-        cap += pads[p].mu_static * c.pad_n.max(0.0);
+        cap += pads[p].mu_static * c.pad_friction_n();
         with_pad = true;
     }
     (cap, with_floor, with_pad)

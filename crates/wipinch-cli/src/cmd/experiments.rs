@@ -46,6 +46,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         stribeck_velocity: args.stribeck_velocity,
         open_distance: args.open_distance.unwrap_or(wipinch_mech::units::Mm(0.0)),
         variation_cv: args.variation.unwrap_or(0.0),
+        pad_adhesion: args.pad_adhesion.unwrap_or(wipinch_mech::units::Pascal(0.0)),
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
@@ -56,6 +57,8 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     check.validate().map_err(|e| crate::bad_input(format!("--hysteresis: {e}")))?;
     check.variation.bending_rigidity_cv = spec.variation_cv;
     check.validate().map_err(|e| crate::bad_input(format!("--variation: {e}")))?;
+    check.fingers.pad_adhesion = spec.pad_adhesion;
+    check.validate().map_err(|e| crate::bad_input(format!("--pad-adhesion: {e}")))?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
         |j| j as usize,

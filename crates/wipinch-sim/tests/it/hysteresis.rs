@@ -97,11 +97,17 @@ fn a_full_trial_balances_its_energy_books() {
     use wipinch_sim::energy::energy_budget;
     use wipinch_sim::{Scenario, SimParams};
     let params = SimParams::default();
-    for (hysteresis, kinetic) in [(None, None), (Some(PerCm(0.75)), Some(0.74))] {
+    // Elastic; hysteretic; hysteretic with pads that adhere (50 Pa: they carry the cloth up).
+    for (hysteresis, kinetic, adhesion) in [
+        (None, None, 0.0),
+        (Some(PerCm(0.75)), Some(0.74), 0.0),
+        (Some(PerCm(0.75)), Some(0.74), 50.0),
+    ] {
         let mut sc = Scenario::default();
         sc.strip.segment_length = Mm(2.0);
         sc.bending.hysteresis_ratio = hysteresis;
         sc.friction.kinetic_over_static = kinetic;
+        sc.fingers.pad_adhesion = wipinch_mech::units::Pascal(adhesion);
         let run = wipinch_sim::run(&sc, &params).unwrap();
         let b = energy_budget(&run).unwrap();
         eprintln!("{hysteresis:?}: {b:?}");

@@ -1,6 +1,7 @@
 //! Integration tests of wipinch-sim: each physics check against an independent reference
 //! computed in the test (closed forms, elliptic integrals, a shooting solution).
 
+mod adhesion;
 mod arch;
 mod buckling;
 mod contact;
