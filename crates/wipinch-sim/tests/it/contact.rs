@@ -36,6 +36,9 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
     let half_pad = 0.5 * sc.fingers.pad_length.m();
     let pad_height = sc.fingers.pad_height.m();
     let half_t = 0.5 * sc.thickness().m();
+    // An adhering pad may pull a node up to the adhesion over its Voronoi length, and its
+    // friction acts on the normal force plus that capacity (Derjaguin).
+    let adhesion_n_per_m = sc.fingers.pad_adhesion.0 * sc.fabric.fabric.width.m();
     let steps: Vec<_> = run.steps().collect();
     let mut out = Vec::new();
     for (i, s) in steps.iter().enumerate() {
@@ -66,13 +69,18 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
                 ContactState::PadStick => (on_floor && together, true),
                 _ => (false, false),
             };
-            for (present, sticks, [n, t], mu_s, mu_k) in [
-                (on_floor, floor_sticks, s.floor_forces_n[k], mu2_s, mu2_k),
-                (under_pad, pad_sticks, s.pad_forces_n[k], mu1_s, mu1_k),
+            let last = s.nodes_m.len() - 1;
+            let ds = sc.strip.length.m() / last as f64;
+            let voronoi = if k == 0 || k == last { 0.5 * ds } else { ds };
+            let capacity = adhesion_n_per_m * voronoi;
+            for (present, sticks, [n, t], mu_s, mu_k, adhesion) in [
+                (on_floor, floor_sticks, s.floor_forces_n[k], mu2_s, mu2_k, 0.0),
+                (under_pad, pad_sticks, s.pad_forces_n[k], mu1_s, mu1_k, capacity),
             ] {
                 if !present {
                     continue;
                 }
+                let n = n + adhesion;
                 r.pull_n = r.pull_n.max(-n);
                 beyond = beyond.max(-n - ABS_N);
                 let n = n.max(0.0);
@@ -252,12 +260,23 @@ fn grid() -> Vec<Scenario> {
         sc.fabric.fabric.bending_rigidity.0 *= factor;
         cases.push(sc);
     }
+    // The model of `experiments` and the planner (kinetic friction and bending hysteresis),
+    // alone and with pads that adhere enough to carry the cloth up (50 Pa).
+    let (kinetic, hysteresis) = wipinch_sim::experiments::Model::Hysteretic.fitted();
+    for (strip, travel, adhesion_pa) in [(15.0, 2.0, 0.0), (20.0, 3.0, 50.0), (10.0, 3.0, 10.0)] {
+        let mut sc = scenario("handkerchief", strip, travel, None);
+        sc.friction.kinetic_over_static = Some(kinetic);
+        sc.bending.hysteresis_ratio = hysteresis;
+        sc.fingers.pad_adhesion = wipinch_mech::units::Pascal(adhesion_pa);
+        cases.push(sc);
+    }
     cases
 }
 
 /// In every accepted step of every trial of the grid, recomputed from the run file alone:
 /// stuck interfaces hold within μ_s N, sliding ones carry μ_k N, neither the floor nor any face
-/// of a pad pulls (tolerances [`REL`], [`ABS_N`]), and no node is inside the floor or a pad
+/// of a pad pulls (an adhering pad: beyond its capacity, with friction on N plus it; tolerances
+/// [`REL`], [`ABS_N`]), and no node is inside the floor or a pad
 /// (the rigid fingertips, 10 mm tall) by more than [`PENETRATION_M`]. The strip never passes
 /// through itself either (no self-contact is modelled, so this says the grid does not need
 /// it): no two of its segments further apart along it than π t (the arc of the tightest fold
