@@ -9,8 +9,10 @@ use serde_json::json;
 use std::io::Write;
 use std::path::Path;
 use wipinch_mech::units::Cm;
-use wipinch_sim::energy::energy_budget;
-use wipinch_sim::{Outcome, RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
+use wipinch_sim::energy::{EnergyBooks, EnergyBudget, energy_budget};
+use wipinch_sim::{
+    Outcome, Record, RunFile, RunFileWriter, RunHeader, RunObserver, Scenario, SimParams,
+};
 
 /// The trial of a plan file: its steps (b)–(e).
 fn plan_scenario(path: &Path) -> Result<Scenario> {
@@ -69,21 +71,52 @@ fn run_error(e: wipinch_sim::Error) -> anyhow::Error {
     }
 }
 
+/// Passes every record on to `inner` and keeps the run's energy books as the records stream.
+struct Audited<'a, O> {
+    inner: &'a mut O,
+    books: EnergyBooks,
+    error: Option<wipinch_sim::Error>,
+}
+
+impl<O: RunObserver> RunObserver for Audited<'_, O> {
+    fn wants_steps(&self) -> bool {
+        self.inner.wants_steps()
+    }
+    fn record(&mut self, record: Record) -> std::io::Result<()> {
+        if self.error.is_none()
+            && let Err(e) = self.books.add(&record)
+        {
+            self.error = Some(e);
+        }
+        self.inner.record(record)
+    }
+}
+
 /// Streams the run to `path` as it is computed: written to `<path>.part` and renamed when
 /// complete, so a failed or interrupted run never leaves a truncated file under the name.
-/// Returns the outcome and the number of frames written.
-fn run_to_file(sc: &Scenario, params: &SimParams, path: &Path) -> Result<(Outcome, usize)> {
+/// Returns the outcome, the number of frames written and the run's energy budget.
+fn run_to_file(
+    sc: &Scenario,
+    params: &SimParams,
+    path: &Path,
+) -> Result<(Outcome, usize, EnergyBudget)> {
     let shown = path.display();
     let part = super::partial_path(path);
     let file = std::fs::File::create(&part)
         .with_context(|| format!("--out {shown}: cannot create {}", part.display()))?;
-    let result = (|| -> Result<(Outcome, usize)> {
+    let result = (|| -> Result<(Outcome, usize, EnergyBudget)> {
         let mut writer =
             RunFileWriter::new(std::io::BufWriter::new(file), &RunHeader::new(sc, params))?;
-        let outcome = wipinch_sim::simulate(sc, params, &mut writer).map_err(run_error)?;
+        let mut audited =
+            Audited { inner: &mut writer, books: EnergyBooks::new(sc, params), error: None };
+        let outcome = wipinch_sim::simulate(sc, params, &mut audited).map_err(run_error)?;
+        let budget = match audited.error {
+            Some(e) => Err(e),
+            None => audited.books.budget(),
+        }?;
         let frames = writer.frames_written();
         writer.finish(&outcome)?.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        Ok((outcome, frames))
+        Ok((outcome, frames, budget))
     })();
     match result {
         Ok(r) => {
@@ -117,32 +150,33 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     }
     let params = SimParams::default();
     let start = std::time::Instant::now();
-    let (o, frames, run) = match (&args.out, &args.view) {
+    let (o, frames, run, budget) = match (&args.out, &args.view) {
         (Some(path), _) => {
-            let (o, frames) = run_to_file(&sc, &params, path)?;
-            (o, Some(frames), None)
+            let (o, frames, budget) = run_to_file(&sc, &params, path)?;
+            (o, Some(frames), None, Some(budget))
         }
         (None, Some(_)) => {
             let (o, run) = run_to_memory(&sc, &params)?;
-            (o, None, Some(run))
+            let budget = energy_budget(&run)?;
+            (o, None, Some(run), Some(budget))
         }
-        (None, None) => (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None, None),
+        (None, None) => {
+            (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None, None, None)
+        }
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    // The whole run, for the report and the energy budget: kept in memory or read back.
-    let run = match (run, &args.out) {
-        (Some(run), _) => Some(run),
-        (None, Some(out)) => {
-            let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
-            Some(RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?)
-        }
-        (None, None) => None,
-    };
-    if let (Some(view), Some(run)) = (&args.view, &run) {
-        let v = super::view::run_view("the run", run)?;
+    if let Some(view) = &args.view {
+        let run = match (run, &args.out) {
+            (Some(run), _) => run,
+            (None, Some(out)) => {
+                let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
+                RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?
+            }
+            (None, None) => unreachable!("a run for --view is kept in memory or written"),
+        };
+        let v = super::view::run_view("the run", &run)?;
         super::view::write_report("--view", view, &[v])?;
     }
-    let budget = run.as_ref().map(energy_budget).transpose()?;
     if args.json {
         let mut outcome = serde_json::to_value(&o)?;
         outcome["wall_time_ms"] = json!(wall_ms);
