@@ -310,19 +310,17 @@ fn experiment_table(experiment: &'static str, row: &TableRow, paper: &Table2) ->
 
 fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
     let u = &spec.uncertainty;
-    let scatter = |value: f64, source: &str| Parameter {
+    // A value nobody fitted, with no literature range cited here.
+    let unfitted = |value: f64, source: &str| Parameter {
         value,
         fitted: false,
         literature_range: None,
         source: source.into(),
     };
     let ratio = match spec.model {
-        Model::Ideal => Parameter {
-            value: 1.0,
-            fitted: false,
-            literature_range: None,
-            source: "ideal model: kinetic friction equals the measured static coefficients".into(),
-        },
+        Model::Ideal => {
+            unfitted(1.0, "ideal model: kinetic friction equals the measured static coefficients")
+        }
         Model::Kinetic | Model::Hysteretic => Parameter {
             value: spec.kinetic_over_static,
             fitted: spec.kinetic_over_static == spec.model.fitted().0,
@@ -337,34 +335,51 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
         ("mu_kinetic_over_static".into(), ratio),
         (
             "cv_mu2".into(),
-            scatter(u.cv_mu2, "sweep default: the paper's 1.07 vs 1.00 on a second board"),
+            unfitted(u.cv_mu2, "sweep default: the paper's 1.07 vs 1.00 on a second board"),
         ),
-        ("cv_mu1".into(), scatter(u.cv_mu1, "sweep default: a clean silicone pad")),
+        ("cv_mu1".into(), unfitted(u.cv_mu1, "sweep default: a clean silicone pad")),
         (
             "cv_bending_rigidity".into(),
-            scatter(u.cv_bending_rigidity, "sweep default: KES-FB2 repeatability"),
+            unfitted(u.cv_bending_rigidity, "sweep default: KES-FB2 repeatability"),
         ),
-        ("cv_areal_weight".into(), scatter(u.cv_areal_weight, "sweep default: weighing")),
+        ("cv_areal_weight".into(), unfitted(u.cv_areal_weight, "sweep default: weighing")),
         (
             "finger_placement_sd_mm".into(),
-            scatter(u.finger_placement_sd.0, "sweep default: SCARA repeatability"),
+            unfitted(u.finger_placement_sd.0, "sweep default: SCARA repeatability"),
         ),
         (
             "strip_cut_sd_mm".into(),
-            scatter(u.strip_cut_sd.0, "sweep default: cut with scissors to a mark"),
+            unfitted(u.strip_cut_sd.0, "sweep default: cut with scissors to a mark"),
         ),
     ]);
-    if spec.open_distance.0 > 0.0 {
-        out.insert(
-            "open_distance_mm".into(),
-            Parameter {
-                value: spec.open_distance.0,
-                fitted: false,
-                literature_range: None,
-                source: "chosen by the user (--open-distance): the paper opens the grippers \
-                         before lifting (its step d) without saying how far"
-                    .into(),
-            },
+    let mut chosen = |name: &str, value: f64, source: &str| {
+        if value > 0.0 {
+            out.insert(name.into(), unfitted(value, source));
+        }
+    };
+    chosen(
+        "open_distance_mm",
+        spec.open_distance.0,
+        "chosen by the user (--open-distance): the paper opens the grippers before lifting (its \
+         step d) without saying how far",
+    );
+    chosen(
+        "pad_adhesion_pa",
+        spec.pad_adhesion.0,
+        "chosen by the user (--pad-adhesion): the paper gives no adhesion of its silicone pads",
+    );
+    chosen(
+        "variation_cv",
+        spec.variation_cv,
+        "chosen by the user (--variation): K′ and ρ vary along each strip as lognormal fields of \
+         this CV, correlated over 2 cm",
+    );
+    if spec.model != Model::Ideal {
+        chosen(
+            "stribeck_velocity_mm_s",
+            spec.stribeck_velocity.map_or(0.0, |v| v.0),
+            "chosen by the user (--stribeck-velocity), not fitted: no range for fabric on PVC or \
+             wood is cited here",
         );
     }
     if let Some(r) = spec.hysteresis_ratio {
@@ -386,40 +401,6 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                      paper measured no 2HB; every fabric gets the same ratio"
                 ),
             },
-        );
-    }
-    if spec.pad_adhesion.0 > 0.0 {
-        out.insert(
-            "pad_adhesion_pa".into(),
-            Parameter {
-                value: spec.pad_adhesion.0,
-                fitted: false,
-                literature_range: None,
-                source: "chosen by the user (--pad-adhesion): the paper gives no adhesion of its \
-                         silicone pads"
-                    .into(),
-            },
-        );
-    }
-    if spec.variation_cv > 0.0 {
-        out.insert(
-            "variation_cv".into(),
-            Parameter {
-                value: spec.variation_cv,
-                fitted: false,
-                literature_range: None,
-                source: "chosen by the user (--variation): K′ and ρ vary along each strip as \
-                         lognormal fields of this CV, correlated over 2 cm"
-                    .into(),
-            },
-        );
-    }
-    if let (Model::Kinetic | Model::Hysteretic, Some(v)) = (spec.model, spec.stribeck_velocity) {
-        let source = "chosen by the user (--stribeck-velocity), not fitted: no range for fabric \
-                      on PVC or wood is cited here";
-        out.insert(
-            "stribeck_velocity_mm_s".into(),
-            Parameter { value: v.0, fitted: false, literature_range: None, source: source.into() },
         );
     }
     out
