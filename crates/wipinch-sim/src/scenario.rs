@@ -29,6 +29,7 @@
 //! travel_cm = 3.0                  # L − l, how far finger i moves toward finger j
 //! pad_length_mm = 10.0             # flat pad face length
 //! pad_height_mm = 10.0             # rigid fingertip above the face; 0: the face only
+//! corner_contact = false           # segments against the fingertips' corners (experimental)
 //! mass_g = 50.0                    # m1, each finger
 //! control = "force"                # "force" (press with m1·g + F) or "position" (touch only)
 //! press_force_gf = 0.0             # F_N, extra pressing force of the moving finger i, ≥ 0
@@ -162,6 +163,12 @@ pub struct FingerSpec {
     /// (Derjaguin). Default 0: none (the paper gives none).
     #[serde(rename = "pad_adhesion_pa")]
     pub pad_adhesion: Pascal,
+    /// Contact between the fingertips' corners and the strip's segments (not only its nodes):
+    /// a segment's centreline stays `t/2` from every corner of a lifting fingertip, and from
+    /// the top corners of a pressing one (experimental, see the README). Default false: the
+    /// strip touches the faces at its nodes only, and a segment may cut a corner.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub corner_contact: bool,
 }
 
 impl Default for FingerSpec {
@@ -176,6 +183,7 @@ impl Default for FingerSpec {
             press_force: Gf(0.0),
             hold_force: Gf(0.0),
             pad_adhesion: Pascal(0.0),
+            corner_contact: false,
         }
     }
 }

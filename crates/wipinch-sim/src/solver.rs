@@ -18,6 +18,15 @@
 //! the same bounds and length correction, and a line search on Φ plus the friction's work at
 //! the iteration's normal forces (falling back on `½ |residual|²` where that merit does not
 //! descend).
+//!
+//! Linear inequalities on a few degrees of freedom ([`LinearConstraint`]: a pad's corner
+//! against a segment of the strip) are enforced by the range-space method: an active one holds
+//! as an equality in the Newton system, bordered by its multiplier (the direction is the
+//! unconstrained one plus the factorised system's solutions for the constraint rows, weighted
+//! by the multipliers of a small dense system); the line search projects trial points onto the
+//! inactive ones they violate and activates them; the residual is the gradient minus the
+//! constraint forces that fit it best (least squares). With no constraints every path is the
+//! one without them.
 
 use crate::linalg::{BandLu, Banded};
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
@@ -59,6 +68,48 @@ pub(crate) enum Bound {
     /// At the upper bound (for `z`: a pad's bottom face; for `x`: a side face to the right).
     Upper,
 }
+
+/// A linear inequality `Σ coefficient · q[dof] ≥ rhs_m` on up to four degrees of freedom
+/// (unused terms have coefficient 0): a pad's corner against a segment of the strip, or
+/// against one of its nodes. Its terms are `x, z` of one node, then `x, z` of the next.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct LinearConstraint {
+    /// `(degree of freedom, coefficient)`; the coefficients of a contact are those of its
+    /// unit normal (pointing away from the obstacle) shared between the segment's nodes.
+    pub(crate) terms: [(usize, f64); 4],
+    /// The right-hand side \[m\].
+    pub(crate) rhs_m: f64,
+}
+
+impl LinearConstraint {
+    /// `a · q − rhs` \[m\]: ≥ 0 where the constraint holds.
+    pub(crate) fn value(&self, q: &[f64]) -> f64 {
+        self.terms.iter().map(|&(i, c)| c * q[i]).sum::<f64>() - self.rhs_m
+    }
+}
+
+/// A row over the free degrees of freedom: `(position in free, value)`.
+type SparseRow = Vec<(usize, f64)>;
+
+/// A constraint is "on" its boundary within this \[m\] (round-off of positions ~1e-1 m).
+const ON_CONSTRAINT_M: f64 = 1e-13;
+/// A pivot of the dense constraint systems below this fraction of the largest diagonal entry
+/// belongs to a constraint its free degrees of freedom cannot move independently of the
+/// others: its multiplier is left at 0.
+const DENSE_PIVOT_TOL: f64 = 1e-6;
+
+/// A constraint none of whose free degrees of freedom carries this fraction of its normal
+/// (e.g. a segment held flat on the floor under a corner, only its x free, the normal within
+/// 6° of vertical) is left to the bounds that hold the rest: its contact is a tangency those
+/// bounds already keep, and enforcing it through the free x alone would ask for an unbounded
+/// force. In that solve it is neither enforced nor given a force.
+const MIN_FREE_FRACTION: f64 = 0.1;
+
+/// A linear constraint whose multiplier pulls by more than this multiple of the force
+/// tolerance at a solution is released and the solve goes on ...
+const RELEASE_TOL: f64 = 10.0;
+/// ... at most this many times per solve (the caller's pass sees what is left).
+const MAX_RELEASES: usize = 8;
 
 /// Newton settings (a subset of [`crate::SimParams`]).
 #[derive(Debug, Clone, Copy)]
@@ -124,6 +175,13 @@ pub(crate) struct Problem {
     /// the segment's direction.
     soc: Vec<[f64; 5]>,
     scratch: RodScratch,
+    /// Linear inequality constraints, whether each is active, and each one's multiplier (its
+    /// force along its normal, ≥ 0 when it pushes) after the last successful solve.
+    constraints: Vec<LinearConstraint>,
+    constraint_active: Vec<bool>,
+    multipliers: Vec<f64>,
+    /// Per degree of freedom: its position in `free`, or `usize::MAX` when it is not free.
+    free_pos: Vec<usize>,
 }
 
 impl Problem {
@@ -153,6 +211,10 @@ impl Problem {
             weights: vec![[0.0; 2]; nodes],
             soc: vec![[0.0; 5]; nodes.saturating_sub(1)],
             scratch: RodScratch::default(),
+            constraints: Vec::new(),
+            constraint_active: Vec::new(),
+            multipliers: Vec::new(),
+            free_pos: vec![usize::MAX; n],
         }
     }
 
@@ -229,6 +291,46 @@ impl Problem {
     /// on).
     pub(crate) fn active(&self) -> &[Bound] {
         &self.active
+    }
+
+    /// The linear inequality constraints of the next solves and which of them are active (the
+    /// positions must satisfy the active ones as equalities and the others as inequalities).
+    pub(crate) fn set_constraints(
+        &mut self,
+        constraints: Vec<LinearConstraint>,
+        active: Vec<bool>,
+    ) {
+        assert_eq!(constraints.len(), active.len(), "one activity per constraint");
+        self.multipliers = vec![0.0; constraints.len()];
+        self.constraints = constraints;
+        self.constraint_active = active;
+    }
+
+    /// The linear constraints set by [`Problem::set_constraints`].
+    pub(crate) fn constraints(&self) -> &[LinearConstraint] {
+        &self.constraints
+    }
+
+    /// Which linear constraints are active (after a solve: those it ended on).
+    pub(crate) fn constraints_active(&self) -> &[bool] {
+        &self.constraint_active
+    }
+
+    /// Replaces linear constraint `j` (a new linearisation of the same contact).
+    pub(crate) fn replace_constraint(&mut self, j: usize, c: LinearConstraint) {
+        self.constraints[j] = c;
+    }
+
+    /// Sets whether linear constraint `j` is active for the next solve.
+    pub(crate) fn set_constraint_active(&mut self, j: usize, active: bool) {
+        self.constraint_active[j] = active;
+    }
+
+    /// Each linear constraint's multiplier after the last successful solve \[N\]: its force on
+    /// the strip along its normal (≥ 0 pushes), 0 for an inactive one. The solve's gradient
+    /// ([`Problem::solution_gradient`]) has these forces taken out.
+    pub(crate) fn multipliers(&self) -> &[f64] {
+        &self.multipliers
     }
 
     /// Removes node `k`'s smoothed friction terms (an exact pass has none).
@@ -340,9 +442,10 @@ impl Problem {
         elastic + self.node_energy(rod, q, nodes)
     }
 
-    /// ∇Φ at the point [`Problem::minimize`] returned successfully: the entries of fixed degrees
-    /// of freedom are the constraint forces that hold them \[N\]. (Every successful exit of
-    /// `minimize` evaluates the whole gradient at the point it returns.)
+    /// ∇Φ at the point [`Problem::minimize`] returned successfully, less the forces of the
+    /// active linear constraints (`Σ λ_j a_j`): the entries of fixed degrees of freedom are the
+    /// forces that hold them \[N\]. (Every successful exit of `minimize` evaluates the whole
+    /// gradient at the point it returns.)
     pub(crate) fn solution_gradient(&self) -> &[f64] {
         &self.grad
     }
@@ -365,6 +468,74 @@ impl Problem {
     /// terms that touch it are assembled, and the potential compared in the line search is the
     /// part of Φ that changes with it.
     pub(crate) fn minimize(
+        &mut self,
+        rod: &Rod,
+        q: &mut [f64],
+        settings: NewtonSettings,
+    ) -> Result<usize, NewtonFailure> {
+        self.multipliers.fill(0.0);
+        for (c, &on) in self.constraints.iter().zip(&self.constraint_active) {
+            if on && self.enforceable(c) {
+                project_onto(c, q, |i| self.movable(i));
+            }
+        }
+        let mut iterations = self.minimize_bounded(rod, q, settings)?;
+        // A constraint that pulls at the solution lets go, and the solve goes on from there
+        // (the active-set method for the linear constraints; bounds are released by the
+        // caller's passes).
+        for _ in 0..MAX_RELEASES {
+            if !self.constrained() {
+                break;
+            }
+            self.following_residual();
+            let mut released = false;
+            for (on, &l) in self.constraint_active.iter_mut().zip(&self.multipliers) {
+                if *on && l < -RELEASE_TOL * settings.force_tol_n {
+                    *on = false;
+                    released = true;
+                }
+            }
+            if !released {
+                break;
+            }
+            iterations += self.minimize_bounded(rod, q, settings)?;
+        }
+        if self.constrained() {
+            // The multipliers that fit the final residual, and the gradient without their forces.
+            self.following_residual();
+            for (c, &l) in self.constraints.iter().zip(&self.multipliers) {
+                for &(i, a) in &c.terms {
+                    self.grad[i] -= l * a;
+                }
+            }
+        }
+        Ok(iterations)
+    }
+
+    /// Whether any linear constraint is active.
+    fn constrained(&self) -> bool {
+        self.constraint_active.iter().any(|&a| a)
+    }
+
+    /// Whether degree of freedom `i` is free in this solve (neither fixed nor at a bound).
+    fn movable(&self, i: usize) -> bool {
+        !self.fixed[i] && self.active[i] == Bound::Free
+    }
+
+    /// Whether a free degree of freedom carries at least [`MIN_FREE_FRACTION`] of `c`'s
+    /// normal at its node (terms come in pairs `x, z` per node, see [`LinearConstraint`]).
+    fn enforceable(&self, c: &LinearConstraint) -> bool {
+        c.terms.chunks_exact(2).any(|node| {
+            let weight = node[0].1.hypot(node[1].1);
+            weight > 0.0
+                && node
+                    .iter()
+                    .any(|&(i, v)| self.movable(i) && v.abs() >= MIN_FREE_FRACTION * weight)
+        })
+    }
+
+    /// [`Problem::minimize`] before the constraint forces are taken out of the gradient.
+    fn minimize_bounded(
         &mut self,
         rod: &Rod,
         q: &mut [f64],
@@ -398,7 +569,7 @@ impl Problem {
             };
             if expect_converged {
                 self.derivatives(rod, q, 0..nn, false);
-                if max_abs_at(&self.grad, &self.free) <= settings.force_tol_n {
+                if self.free_residual() <= settings.force_tol_n {
                     return Ok(it);
                 }
                 at_q = None;
@@ -415,7 +586,7 @@ impl Problem {
             // pushes into is activated at once and the direction solved again with the same
             // derivatives (nothing moved).
             loop {
-                residual = max_abs_at(&self.grad, &self.free);
+                residual = self.free_residual();
                 if !residual.is_finite() {
                     return Err(NewtonFailure::NonFinite);
                 }
@@ -425,7 +596,11 @@ impl Problem {
                 self.factor_with_shift(false)?;
                 self.rhs.clear();
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
+                if self.constrained() {
+                    self.fit_multipliers();
+                }
                 self.sys.solve_factored(&mut self.rhs);
+                self.border_direction(q, false);
                 // A round-off correction: the residual cannot improve.
                 if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
@@ -519,6 +694,16 @@ impl Problem {
                 any = true;
             }
         }
+        for j in 0..self.constraints.len() {
+            let c = &self.constraints[j];
+            if !self.constraint_active[j] && c.value(q) <= ON_CONSTRAINT_M && self.enforceable(c) {
+                let slope: f64 = c.terms.iter().map(|&(i, a)| a * self.dir[i]).sum();
+                if slope < 0.0 {
+                    self.constraint_active[j] = true;
+                    any = true;
+                }
+            }
+        }
         any
     }
 
@@ -546,6 +731,17 @@ impl Problem {
                 if *v < self.lower_m[i] || *v > self.upper_m[i] {
                     *v = v.max(self.lower_m[i]).min(self.upper_m[i]);
                     clipped = true;
+                }
+            }
+        }
+        // Onto the active constraints (the length correction moves off them) and the violated
+        // inactive ones, along their free degrees of freedom; twice, as they may share nodes.
+        for _ in 0..2 {
+            for (c, &on) in self.constraints.iter().zip(&self.constraint_active) {
+                let v = c.value(&self.trial);
+                if (v < -ON_CONSTRAINT_M || on && v != 0.0) && self.enforceable(c) {
+                    let free = |i: usize| self.free_pos[i] != usize::MAX;
+                    clipped |= project_onto(c, &mut self.trial, free) && !on;
                 }
             }
         }
@@ -669,7 +865,114 @@ impl Problem {
             largest = if r.abs() > largest || r.is_nan() { r.abs() } else { largest };
             self.rhs.push(-r);
         }
+        if self.constrained() {
+            self.fit_multipliers();
+            merit = 0.5 * self.rhs.iter().map(|r| r * r).sum::<f64>();
+            largest = max_abs(&self.rhs);
+        }
         (merit, largest)
+    }
+
+    /// The largest residual force of the free degrees of freedom \[N\]: the gradient's, less
+    /// the constraint forces that fit it best where linear constraints are active (then `rhs`
+    /// holds the negated residual).
+    fn free_residual(&mut self) -> f64 {
+        if self.constrained() {
+            self.following_residual().1
+        } else {
+            max_abs_at(&self.grad, &self.free)
+        }
+    }
+
+    /// The rows of the active linear constraints on the free degrees of freedom, by position in
+    /// `free`: `a` (the constraint itself) and `b` (its force on the residual: `a`, plus on the
+    /// x of a node whose friction follows its normal force, `c` times its z entry). Constraints
+    /// with no free degree of freedom are left out.
+    fn active_rows(&self) -> Vec<(usize, SparseRow, SparseRow)> {
+        let mut rows = Vec::new();
+        for (j, c) in self.constraints.iter().enumerate() {
+            if !self.constraint_active[j] || !self.enforceable(c) {
+                continue;
+            }
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for &(i, coef) in &c.terms {
+                if coef == 0.0 {
+                    continue;
+                }
+                let pos = self.free_pos[i];
+                if pos != usize::MAX {
+                    a.push((pos, coef));
+                    b.push((pos, coef));
+                }
+                let k = i / 2;
+                if i % 2 == 1 && self.following[k] != 0.0 && self.free_pos[2 * k] != usize::MAX {
+                    b.push((self.free_pos[2 * k], self.following[k] * coef));
+                }
+            }
+            if !b.is_empty() {
+                rows.push((j, a, b));
+            }
+        }
+        rows
+    }
+
+    /// Fits the multipliers of the active constraints to the negated residual in `rhs`
+    /// (least squares, `B Bᵀ λ = B r`) and takes their forces out of it: `rhs = −(r − Bᵀ λ)`.
+    fn fit_multipliers(&mut self) {
+        let rows = self.active_rows();
+        let m = rows.len();
+        let dot = |x: &[(usize, f64)], y: &[(usize, f64)]| -> f64 {
+            x.iter()
+                .map(|&(p, u)| y.iter().filter(|e| e.0 == p).map(|e| u * e.1).sum::<f64>())
+                .sum()
+        };
+        let mut mat: Vec<f64> = (0..m * m).map(|e| dot(&rows[e / m].2, &rows[e % m].2)).collect();
+        let mut lam: Vec<f64> = rows
+            .iter()
+            .map(|(_, _, b)| -b.iter().map(|&(p, v)| v * self.rhs[p]).sum::<f64>())
+            .collect();
+        dense_solve(&mut mat, m, &mut lam);
+        self.multipliers.fill(0.0);
+        for ((j, _, b), l) in rows.iter().zip(&lam) {
+            self.multipliers[*j] = *l;
+            for &(p, v) in b {
+                self.rhs[p] += l * v;
+            }
+        }
+    }
+
+    /// Borders the Newton correction in `rhs` (the factorised system's solution, `sys` or with
+    /// `lu` the LU of `jac`) with the active linear constraints: adds `W μ`, `W = K⁻¹ Bᵀ`, with
+    /// the multiplier increments μ that make the corrected step satisfy them as equalities,
+    /// `A (q + d) = rhs` (`A W μ = −value(q) − A d₀`).
+    fn border_direction(&mut self, q: &[f64], lu: bool) {
+        if !self.constrained() {
+            return;
+        }
+        let rows = self.active_rows();
+        let m = rows.len();
+        let mut w = vec![vec![0.0; self.free.len()]; m];
+        for (col, (_, _, b)) in w.iter_mut().zip(&rows) {
+            for &(p, v) in b {
+                col[p] += v;
+            }
+            if lu { self.jac.solve_factored(col) } else { self.sys.solve_factored(col) }
+        }
+        let apply = |a: &[(usize, f64)], x: &[f64]| a.iter().map(|&(p, v)| v * x[p]).sum::<f64>();
+        let mut mat = vec![0.0; m * m];
+        let mut mu = vec![0.0; m];
+        for (r, (j, a, _)) in rows.iter().enumerate() {
+            for (c, col) in w.iter().enumerate() {
+                mat[r * m + c] = apply(a, col);
+            }
+            mu[r] = -self.constraints[*j].value(q) - apply(a, &self.rhs);
+        }
+        dense_solve(&mut mat, m, &mut mu);
+        for (col, u) in w.iter().zip(&mu) {
+            for (d, c) in self.rhs.iter_mut().zip(col) {
+                *d += u * c;
+            }
+        }
     }
 
     /// The Jacobian of [`Problem::following_residual`] on the free degrees of freedom into
@@ -768,6 +1071,7 @@ impl Problem {
                 }
                 self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve_factored(&mut self.rhs);
+                self.border_direction(q, true);
                 if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
                     return Ok(it);
@@ -862,15 +1166,18 @@ impl Problem {
     /// The free degrees of freedom into `free`.
     fn collect_free(&mut self, n: usize) {
         self.free.clear();
+        self.free_pos.fill(usize::MAX);
         let nodes =
             self.fixed[..n].chunks_exact(2).zip(self.active.chunks_exact(2)).zip(&mut self.weights);
         for (k, ((fixed, active), w)) in nodes.enumerate() {
             let (x, z) =
                 (!fixed[0] && active[0] == Bound::Free, !fixed[1] && active[1] == Bound::Free);
             if x {
+                self.free_pos[2 * k] = self.free.len();
                 self.free.push(2 * k);
             }
             if z {
+                self.free_pos[2 * k + 1] = self.free.len();
                 self.free.push(2 * k + 1);
             }
             *w = [f64::from(u8::from(x)), f64::from(u8::from(z))];
@@ -903,6 +1210,63 @@ impl Problem {
         }
         Err(NewtonFailure::NonFinite)
     }
+}
+
+/// Moves the degrees of freedom of `c` that `movable` allows onto its boundary along its
+/// normal (the least such move); whether anything moved.
+fn project_onto(c: &LinearConstraint, q: &mut [f64], movable: impl Fn(usize) -> bool) -> bool {
+    let v = c.value(q);
+    let norm2: f64 = c.terms.iter().filter(|t| movable(t.0)).map(|t| t.1 * t.1).sum();
+    if v == 0.0 || norm2 == 0.0 {
+        return false;
+    }
+    for &(i, a) in &c.terms {
+        if movable(i) {
+            q[i] -= v * a / norm2;
+        }
+    }
+    true
+}
+
+/// Solves the small dense system `mat x = b` (`m × m`, row-major) in place by Gaussian
+/// elimination with partial pivoting; an unknown whose pivot is negligible
+/// ([`DENSE_PIVOT_TOL`] of the largest diagonal entry) is set to 0.
+fn dense_solve(mat: &mut [f64], m: usize, b: &mut [f64]) {
+    let scale = (0..m).fold(0.0_f64, |s, i| s.max(mat[i * m + i].abs()));
+    let mut skip = vec![false; m];
+    for col in 0..m {
+        let piv =
+            (col..m).max_by(|&a, &b| mat[a * m + col].abs().total_cmp(&mat[b * m + col].abs()));
+        let Some(piv) = piv else { break };
+        if mat[piv * m + col].abs() <= DENSE_PIVOT_TOL * scale {
+            skip[col] = true;
+            continue;
+        }
+        for c in 0..m {
+            mat.swap(col * m + c, piv * m + c);
+        }
+        b.swap(col, piv);
+        for r in col + 1..m {
+            let f = mat[r * m + col] / mat[col * m + col];
+            for c in col..m {
+                mat[r * m + c] -= f * mat[col * m + c];
+            }
+            b[r] -= f * b[col];
+        }
+    }
+    for col in (0..m).rev() {
+        if skip[col] {
+            b[col] = 0.0;
+            continue;
+        }
+        let s: f64 = (col + 1..m).map(|c| mat[col * m + c] * b[c]).sum();
+        b[col] = (b[col] - s) / mat[col * m + col];
+    }
+}
+
+/// The largest `|v_i|` (NaN if one of them is NaN).
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| if x.abs() > m || x.is_nan() { x.abs() } else { m })
 }
 
 /// The largest `|v_i|` over the indices `idx` (NaN if one of them is NaN), with four

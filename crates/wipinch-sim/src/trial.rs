@@ -347,6 +347,7 @@ fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
         z_prev = z;
     }
     let mut world = World::new(rod, q, t, G_STANDARD);
+    world.set_corner_contact(sc.fingers.corner_contact);
     let stribeck_m_s = sc.friction.stribeck_velocity.map_or(0.0, |v| v.m_per_s());
     world.set_floor(Some(Floor {
         mu_static: sc.fabric.mu2_floor.0,

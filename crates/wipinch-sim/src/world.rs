@@ -60,7 +60,9 @@
 //! together, in which case their capacities add.
 
 use crate::rod::Rod;
-use crate::solver::{Bound, FRICTION_SMOOTHING_M, NewtonFailure, NewtonSettings, Problem};
+use crate::solver::{
+    Bound, FRICTION_SMOOTHING_M, LinearConstraint, NewtonFailure, NewtonSettings, Problem,
+};
 use serde::{Deserialize, Serialize};
 
 /// A first pass that changes more contact states than this is followed by a smoothed pass that
@@ -362,6 +364,18 @@ pub struct StepSettings {
     pub max_passes: usize,
 }
 
+/// A corner of a pad that may touch a segment of the strip within a step: the step's
+/// [`LinearConstraint`] of the same index keeps the segment's centreline `t/2` from it (see
+/// [`World::corner_candidates`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct CornerContact {
+    pad: usize,
+    /// 0 bottom left, 1 bottom right, 2 top left, 3 top right.
+    corner: usize,
+    /// The segment from node `segment` to `segment + 1`.
+    segment: usize,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Surface {
     Floor,
@@ -435,6 +449,13 @@ pub struct World {
     accel: Vec<f64>,
     /// Energy the strip's bending hysteresis dissipated so far \[J\].
     bending_dissipated_j: f64,
+    /// The corners of the current (last) step, one per linear constraint of `problem`.
+    corners: Vec<CornerContact>,
+    /// The corners `(pad, corner)` in contact play in the current (last) step (see
+    /// [`World::set_corner_constraints`]).
+    corners_in_play: Vec<(usize, usize)>,
+    /// Whether the pads' corners touch the strip's segments ([`World::set_corner_contact`]).
+    corner_contact: bool,
     problem: Problem,
 }
 
@@ -532,6 +553,9 @@ impl World {
             residual: ContactResidual::default(),
             accel: vec![0.0; 2 * n],
             bending_dissipated_j: 0.0,
+            corners: Vec::new(),
+            corners_in_play: Vec::new(),
+            corner_contact: false,
             problem: Problem::new(n),
         }
     }
@@ -582,6 +606,14 @@ impl World {
     /// Puts a floor at `z = 0` (or removes it).
     pub fn set_floor(&mut self, floor: Option<Floor>) {
         self.floor = floor;
+    }
+
+    /// Whether the pads' corners touch the strip's segments (default false: the strip meets the
+    /// pads' faces at its nodes only). With it, a segment's centreline keeps `t/2` from every
+    /// corner in play (see [`World::set_corner_constraints`]), by linear constraints the solver
+    /// holds exactly.
+    pub fn set_corner_contact(&mut self, on: bool) {
+        self.corner_contact = on;
     }
 
     /// Adds a pad; returns its index.
@@ -758,6 +790,7 @@ impl World {
             tol: settings.force_tol_n,
         };
         self.set_bounds(&start, next);
+        self.set_corner_constraints(&start.q0, next);
         let pred: Vec<f64> = match h_s {
             Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
             None => vec![0.0; 2 * nn],
@@ -804,7 +837,9 @@ impl World {
                 continue;
             }
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
-            let changes = check.changes + self.share_press(&mut start, &contacts, &g, next);
+            let changes = check.changes
+                + self.share_press(&mut start, &contacts, &g, next)
+                + self.check_corners(&q, next, start.tol);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
             if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
@@ -820,6 +855,7 @@ impl World {
                 self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
                 self.residual.penetration_m = depth_m;
+                self.add_corner_forces();
                 self.residual.self_overlap_m = self.self_overlap_m(&q);
                 break;
             }
@@ -1226,6 +1262,13 @@ impl World {
                 Bound::Free => z.max(lo).min(hi),
             };
         }
+        // A corner the pass's starting point is beyond holds from the start (the solve projects
+        // the point onto it).
+        for j in 0..pb.constraints().len() {
+            if pb.constraints()[j].value(q) < 0.0 {
+                pb.set_constraint_active(j, true);
+            }
+        }
     }
 
     /// Checks every node's contact state against the solution of an exact pass (`q`, the
@@ -1551,7 +1594,198 @@ impl World {
                 depth = depth.max(inside_by);
             }
         }
+        for (p, pose) in poses.iter().enumerate() {
+            for (i, corner) in self.corner_points(p, pose) {
+                if !self.corners_in_play.contains(&(p, i)) {
+                    continue;
+                }
+                for k in 0..self.rod.nodes() - 1 {
+                    let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
+                    depth = depth.max(half - closest_on_segment(corner, a, b).0);
+                }
+            }
+        }
         depth
+    }
+
+    /// The corners of pad `p` at `pose` that the strip may touch, by index (0 bottom left,
+    /// 1 bottom right, 2 top left, 3 top right); none for a pad of zero height or one that has
+    /// moved away. A pressing pad's bottom corners are left out: in force control the pad
+    /// rests on the cloth with a given force, which its face shares among the nodes under it
+    /// (the face reaching `t/2` beyond the corners); a corner held at the face's height would
+    /// add a force the control does not give.
+    fn corner_points(&self, p: usize, pose: &PadPose) -> Vec<(usize, [f64; 2])> {
+        let pad = &self.pads[p];
+        if !self.corner_contact || pose.control == PadControl::Away || pad.height_m == 0.0 {
+            return Vec::new();
+        }
+        let (half, face) = (0.5 * pad.length_m, self.face_of(pose));
+        let (left, right) = (pose.center_x_m - half, pose.center_x_m + half);
+        let top = face + pad.height_m;
+        let first = if pose.press_force_n().is_some() { 2 } else { 0 };
+        let all = [[left, face], [right, face], [left, top], [right, top]];
+        (first..4).map(|i| (i, all[i])).collect()
+    }
+
+    /// The constraint that keeps the segment from node `k` to `k + 1` at `q` (its closest point
+    /// to the corner at `from`, parameter `s`, its direction `n` from the corner) `t/2` from the
+    /// corner at `to`: `n · ((1 − s) x_k + s x_{k+1}) ≥ n · to + t/2`, linearised with `s` and
+    /// `n` held. `None` where the closest point is a node beside, under or over the pad (its
+    /// faces bound it) or on the corner itself.
+    fn corner_constraint(
+        &self,
+        p: usize,
+        q: &[f64],
+        k: usize,
+        from: [f64; 2],
+        to: [f64; 2],
+        pose: &PadPose,
+    ) -> Option<LinearConstraint> {
+        let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
+        let (dist, s, point) = closest_on_segment(from, a, b);
+        if dist <= 1e-15 {
+            return None;
+        }
+        if s == 0.0 || s == 1.0 {
+            // A node: only where it lies off every face's slab, round the corner.
+            if self.relative_to_pad(p, pose, &point) != PadSide::Away {
+                return None;
+            }
+        }
+        let n = [(point[0] - from[0]) / dist, (point[1] - from[1]) / dist];
+        let w = [1.0 - s, s];
+        Some(LinearConstraint {
+            terms: [
+                (2 * k, w[0] * n[0]),
+                (2 * k + 1, w[0] * n[1]),
+                (2 * k + 2, w[1] * n[0]),
+                (2 * k + 3, w[1] * n[1]),
+            ],
+            rhs_m: n[0] * to[0] + n[1] * to[1] + 0.5 * self.thickness_m,
+        })
+    }
+
+    /// The corner contacts of a step and their constraints: every segment that comes within
+    /// `t/2` plus a segment length plus the pad's motion of a corner at the step's start,
+    /// linearised there ([`World::corner_constraint`]). A contact that pushed in the last step
+    /// starts active. A corner comes into play once the strip is clear of it (`t/2` from every
+    /// segment) at a step's start: a pad that stops pressing may have the cloth's centreline
+    /// within `t/2` of its edge (see [`World::corner_points`]), and lifting frees it.
+    fn set_corner_constraints(&mut self, q0: &[f64], next: &[PadPose]) {
+        let pushed: Vec<CornerContact> = (self.corners.iter().enumerate())
+            .filter(|&(j, _)| {
+                self.problem.constraints_active()[j] && self.problem.multipliers()[j] > 0.0
+            })
+            .map(|(_, c)| *c)
+            .collect();
+        let longest = self.rod.rest_lengths_m().iter().fold(0.0_f64, |m, &l| m.max(l));
+        let (mut corners, mut constraints, mut active) = (Vec::new(), Vec::new(), Vec::new());
+        let mut in_play = Vec::new();
+        for (p, pad) in self.pads.iter().enumerate() {
+            if next[p].control == PadControl::Away {
+                continue;
+            }
+            let from = self.corner_points(p, &pad.pose);
+            for (corner, t) in self.corner_points(p, &next[p]) {
+                // A corner that appears in the step (the pad stops pressing) starts where it ends.
+                let f = &from.iter().find(|c| c.0 == corner).map_or(t, |c| c.1);
+                let t = &t;
+                let clear = (0..self.rod.nodes() - 1).all(|k| {
+                    let (a, b) = ([q0[2 * k], q0[2 * k + 1]], [q0[2 * k + 2], q0[2 * k + 3]]);
+                    closest_on_segment(*f, a, b).0 >= 0.5 * self.thickness_m - PENETRATION_TOL_M
+                });
+                if !(clear || self.corners_in_play.contains(&(p, corner))) {
+                    continue;
+                }
+                in_play.push((p, corner));
+                let reach = 0.5 * self.thickness_m
+                    + longest
+                    + (t[0] - f[0]).hypot(t[1] - f[1])
+                    + self.thickness_m;
+                for segment in 0..self.rod.nodes() - 1 {
+                    let (a, b) = (
+                        [q0[2 * segment], q0[2 * segment + 1]],
+                        [q0[2 * segment + 2], q0[2 * segment + 3]],
+                    );
+                    if closest_on_segment(*f, a, b).0 > reach {
+                        continue;
+                    }
+                    let Some(c) = self.corner_constraint(p, q0, segment, *f, *t, &pad.pose) else {
+                        continue;
+                    };
+                    let contact = CornerContact { pad: p, corner, segment };
+                    active.push(pushed.contains(&contact));
+                    corners.push(contact);
+                    constraints.push(c);
+                }
+            }
+        }
+        self.corners = corners;
+        self.corners_in_play = in_play;
+        self.problem.set_constraints(constraints, active);
+    }
+
+    /// Checks the corner contacts against an exact pass's solution `q`: one that pulls
+    /// separates; one whose linearisation is off by more than the penetration tolerance (an
+    /// active one whose segment is not `t/2` from its corner, an inactive one whose segment
+    /// is closer) is linearised again at `q` and held. Returns the number of changes.
+    fn check_corners(&mut self, q: &[f64], next: &[PadPose], tol: f64) -> usize {
+        let half = 0.5 * self.thickness_m;
+        let mut changes = 0;
+        for (j, cc) in self.corners.iter().enumerate() {
+            let corners = self.corner_points(cc.pad, &next[cc.pad]);
+            let Some(&(_, corner)) = corners.iter().find(|c| c.0 == cc.corner) else { continue };
+            let k = cc.segment;
+            let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
+            let dist = closest_on_segment(corner, a, b).0;
+            let on = self.problem.constraints_active()[j];
+            if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
+                self.problem.set_constraint_active(j, false);
+                changes += 1;
+                continue;
+            }
+            let off = if on { (dist - half).abs() } else { half - dist };
+            if off > PENETRATION_TOL_M {
+                let pose = &next[cc.pad];
+                if let Some(c) = self.corner_constraint(cc.pad, q, k, corner, corner, pose) {
+                    if c == self.problem.constraints()[j] && on {
+                        // Already linearised here: the bounds hold it (see the solver).
+                        continue;
+                    }
+                    self.problem.replace_constraint(j, c);
+                    self.problem.set_constraint_active(j, true);
+                    changes += 1;
+                } else if on {
+                    self.problem.set_constraint_active(j, false);
+                    changes += 1;
+                }
+            }
+        }
+        changes
+    }
+
+    /// Adds the forces of the corners that push on the strip (the last solve's multipliers) to
+    /// the node forces as face forces and to their pads' totals, and their pull to the
+    /// residual.
+    fn add_corner_forces(&mut self) {
+        let (active, lambda) = (self.problem.constraints_active(), self.problem.multipliers());
+        for (j, (cc, c)) in self.corners.iter().zip(self.problem.constraints()).enumerate() {
+            if !active[j] {
+                continue;
+            }
+            let l = lambda[j];
+            self.residual.pull_n = self.residual.pull_n.max(-l);
+            let total = &mut self.pad_forces[cc.pad];
+            total.in_contact = true;
+            for &(i, a) in &c.terms {
+                self.node_forces[i / 2].face_n[i % 2] += l * a;
+                if i % 2 == 0 {
+                    total.tangential_n += l * a;
+                } else if cc.corner < 2 {
+                    total.normal_n -= l * a;
+                }
+            }
+        }
     }
 
     /// How far the strip at `q` overlaps itself \[m\] (see [`ContactResidual::self_overlap_m`]):
@@ -1633,6 +1867,20 @@ fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f
         .min(to_segment(a1, b0, b1))
         .min(to_segment(b0, a0, a1))
         .min(to_segment(b1, a0, a1))
+}
+
+/// The distance from `p` to the segment `a–b` \[m\], the parameter `s ∈ [0, 1]` of the
+/// segment's closest point and that point.
+fn closest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64, [f64; 2]) {
+    let (ex, ez) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = ex * ex + ez * ez;
+    let s = if len2 > 0.0 {
+        (((p[0] - a[0]) * ex + (p[1] - a[1]) * ez) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let point = [a[0] + s * ex, a[1] + s * ez];
+    ((p[0] - point[0]).hypot(p[1] - point[1]), s, point)
 }
 
 /// What checking the contact states against an exact pass's solution found.
