@@ -839,7 +839,7 @@ impl World {
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
             let changes = check.changes
                 + self.share_press(&mut start, &contacts, &g, next)
-                + self.check_corners(&q, next, start.tol);
+                + self.check_corners(&mut contacts, &q, next, start.tol);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
             if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
@@ -1726,10 +1726,18 @@ impl World {
     }
 
     /// Checks the corner contacts against an exact pass's solution `q`: one that pulls
-    /// separates; one whose linearisation is off by more than the penetration tolerance (an
+    /// separates, unless the nearer node of its segment is held by the same pad's bottom face:
+    /// then the two contacts nearly coincide, their split of the reaction is ill-determined,
+    /// and the face lets go of the node instead. One whose linearisation is off by more than the penetration tolerance (an
     /// active one whose segment is not `t/2` from its corner, an inactive one whose segment
     /// is closer) is linearised again at `q` and held. Returns the number of changes.
-    fn check_corners(&mut self, q: &[f64], next: &[PadPose], tol: f64) -> usize {
+    fn check_corners(
+        &mut self,
+        contacts: &mut [NodeContact],
+        q: &[f64],
+        next: &[PadPose],
+        tol: f64,
+    ) -> usize {
         let half = 0.5 * self.thickness_m;
         let mut changes = 0;
         for (j, cc) in self.corners.iter().enumerate() {
@@ -1740,7 +1748,19 @@ impl World {
             let dist = closest_on_segment(corner, a, b).0;
             let on = self.problem.constraints_active()[j];
             if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
-                self.problem.set_constraint_active(j, false);
+                // A corner that pulls next to a node its pad's bottom face holds: the two
+                // contacts nearly coincide, and it is the face that lets go.
+                let t = &self.problem.constraints()[j].terms;
+                let near = if t[0].1.hypot(t[1].1) >= t[2].1.hypot(t[3].1) { k } else { k + 1 };
+                if contacts[near].pad == Some(cc.pad) && next[cc.pad].press_force_n().is_none() {
+                    contacts[near].pad = None;
+                    contacts[near].pad_n = 0.0;
+                    if contacts[near].stuck == Some(Surface::Pad) {
+                        contacts[near].stuck = None;
+                    }
+                } else {
+                    self.problem.set_constraint_active(j, false);
+                }
                 changes += 1;
                 continue;
             }

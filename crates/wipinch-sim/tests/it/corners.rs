@@ -7,17 +7,20 @@ use wipinch_mech::units::{Cm, Mm, Mu};
 use wipinch_sim::energy::energy_budget;
 use wipinch_sim::{PadControl, RunFile, Scenario, SimParams, run};
 
-/// The short wipe whose segments cut the lifting fingertips' corners by up to `t/2` without
-/// corner contact (10 cm strip, 1 cm of travel, μ2 = 1.28, 1 mm segments).
-fn short_wipe(corner_contact: bool) -> RunFile {
+/// A trial of the handkerchief with 1 mm segments: the short wipe whose segments cut the
+/// lifting fingertips' corners by up to `t/2` without corner contact (10 cm strip, 1 cm of
+/// travel, μ2 = 1.28), or the default trial (20 cm, 3 cm, μ2 = 1.07).
+fn trial(short: bool, corner_contact: bool) -> RunFile {
     let mut sc = Scenario {
         fabric: Catalogue::embedded().get("handkerchief").unwrap().clone(),
         ..Scenario::default()
     };
-    sc.fabric.mu2_floor = Mu(1.28);
-    sc.strip.length = Cm(10.0);
+    if short {
+        sc.fabric.mu2_floor = Mu(1.28);
+        sc.strip.length = Cm(10.0);
+        sc.fingers.travel = Cm(1.0);
+    }
     sc.strip.segment_length = Mm(1.0);
-    sc.fingers.travel = Cm(1.0);
     sc.fingers.corner_contact = corner_contact;
     run(&sc, &SimParams::default()).unwrap()
 }
@@ -50,21 +53,21 @@ fn least_corner_clearance_m(r: &RunFile) -> f64 {
 #[test]
 fn segments_keep_half_the_thickness_from_the_lifting_fingertips_corners() {
     let t = 0.3e-3;
-    let without = short_wipe(false);
-    let cut = least_corner_clearance_m(&without);
-    assert!(cut < -0.3 * t, "without corner contact the segments cut a corner: {cut:e} m");
-    let with = short_wipe(true);
-    let clearance = least_corner_clearance_m(&with);
-    assert!(clearance >= -1e-9, "corner contact keeps t/2 to 1 nm: {clearance:e} m");
-    // The corners pushed, and their forces (in the face forces) do the work the books need.
-    let pushed = with
-        .steps()
-        .any(|s| s.contacts.iter().enumerate().any(|(k, _)| s.face_forces_n[k][1] < -1e-6));
-    assert!(pushed, "a bottom corner pushed some node down");
-    assert!(with.outcome.max_contact_residual.pull_n <= 1e-9);
-    let budget = energy_budget(&with).unwrap();
-    assert!(
-        budget.imbalance_j.abs() <= 1e-6 * budget.scale_j,
-        "energy balance with corner forces: {budget:?}"
-    );
+    for short in [true, false] {
+        let cut = least_corner_clearance_m(&trial(short, false));
+        assert!(cut < -0.3 * t, "without corner contact the segments cut a corner: {cut:e} m");
+        let with = trial(short, true);
+        let clearance = least_corner_clearance_m(&with);
+        assert!(clearance >= -1e-9, "corner contact keeps t/2 to 1 nm: {clearance:e} m");
+        // The corners pushed, and their forces (in the face forces) do the work the books need.
+        let pushed = with.steps().any(|s| s.face_forces_n.iter().any(|f| f[1] < -1e-6));
+        assert!(pushed, "a bottom corner pushed some node down");
+        let r = with.outcome.max_contact_residual;
+        assert!(r.pull_n <= 1e-9 && r.penetration_m <= 1e-9, "{r:?}");
+        let budget = energy_budget(&with).unwrap();
+        assert!(
+            budget.imbalance_j.abs() <= 1e-6 * budget.scale_j,
+            "energy balance with corner forces: {budget:?}"
+        );
+    }
 }
