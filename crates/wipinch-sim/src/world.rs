@@ -11,7 +11,10 @@
 //! end of the step, and a face that pulls separates like the floor. One face per node and step
 //! keeps every constraint a bound on one coordinate; a step that ends with a node inside a
 //! pad (it passed the pad's corner within the step) fails and is retried smaller, so every
-//! accepted step has its nodes outside the floor and the pads to 1 nm. The rest of this text is about the floor and the bottom
+//! accepted step has its nodes outside the floor and the pads to 1 nm. With
+//! [`World::set_corner_contact`] the pads' corners also meet the strip's segments, each through
+//! a linear constraint on the segment's two nodes that the solver holds exactly (see
+//! `World::set_corner_constraints`). The rest of this text is about the floor and the bottom
 //! faces, which carry friction. Friction is exact Coulomb friction: a node in stick has its `x` fixed at its
 //! start-of-step value plus the motion of the surface it sticks to (so it cannot creep), and
 //! stays in stick while the force that holds it is inside the friction cone `|r_t| ≤ μ_s λ_n`;
@@ -610,8 +613,8 @@ impl World {
 
     /// Whether the pads' corners touch the strip's segments (default false: the strip meets the
     /// pads' faces at its nodes only). With it, a segment's centreline keeps `t/2` from every
-    /// corner in play (see [`World::set_corner_constraints`]), by linear constraints the solver
-    /// holds exactly.
+    /// corner in play (a lifting pad's four, a pressing pad's top two, each once the strip is
+    /// clear of it), by linear constraints the solver holds exactly.
     pub fn set_corner_contact(&mut self, on: bool) {
         self.corner_contact = on;
     }
