@@ -79,6 +79,11 @@ pub(crate) struct LinearConstraint {
     pub(crate) terms: [(usize, f64); 4],
     /// The right-hand side \[m\].
     pub(crate) rhs_m: f64,
+    /// Per node (first, second): whether the z part of the constraint's force joins the force
+    /// of the bound that holds the node's z (the same body's face): it is then part of that
+    /// reaction in [`Problem::solution_gradient`], and a friction force that follows that
+    /// reaction follows it too.
+    pub(crate) merged_z: [bool; 2],
 }
 
 impl LinearConstraint {
@@ -316,6 +321,12 @@ impl Problem {
         &self.constraint_active
     }
 
+    /// Sets which nodes of linear constraint `j` have its z force merged with their z bound's
+    /// (see [`LinearConstraint::merged_z`]).
+    pub(crate) fn set_merged_z(&mut self, j: usize, merged: [bool; 2]) {
+        self.constraints[j].merged_z = merged;
+    }
+
     /// Replaces linear constraint `j` (a new linearisation of the same contact).
     pub(crate) fn replace_constraint(&mut self, j: usize, c: LinearConstraint) {
         self.constraints[j] = c;
@@ -504,8 +515,10 @@ impl Problem {
             // The multipliers that fit the final residual, and the gradient without their forces.
             self.following_residual();
             for (c, &l) in self.constraints.iter().zip(&self.multipliers) {
-                for &(i, a) in &c.terms {
-                    self.grad[i] -= l * a;
+                for (t, &(i, a)) in c.terms.iter().enumerate() {
+                    if !(t % 2 == 1 && c.merged_z[t / 2]) {
+                        self.grad[i] -= l * a;
+                    }
                 }
             }
         }
@@ -895,7 +908,7 @@ impl Problem {
                 continue;
             }
             let (mut a, mut b) = (Vec::new(), Vec::new());
-            for &(i, coef) in &c.terms {
+            for (t, &(i, coef)) in c.terms.iter().enumerate() {
                 if coef == 0.0 {
                     continue;
                 }
@@ -905,7 +918,11 @@ impl Problem {
                     b.push((pos, coef));
                 }
                 let k = i / 2;
-                if i % 2 == 1 && self.following[k] != 0.0 && self.free_pos[2 * k] != usize::MAX {
+                if i % 2 == 1
+                    && !c.merged_z[t / 2]
+                    && self.following[k] != 0.0
+                    && self.free_pos[2 * k] != usize::MAX
+                {
                     b.push((self.free_pos[2 * k], self.following[k] * coef));
                 }
             }

@@ -1266,11 +1266,14 @@ impl World {
             };
         }
         // A corner the pass's starting point is beyond holds from the start (the solve projects
-        // the point onto it).
-        for j in 0..pb.constraints().len() {
+        // the point onto it). On a node its pad's bottom face holds, the corner's push along z
+        // is part of the pad's normal force (friction follows both: one body, one interface).
+        for (j, cc) in self.corners.iter().enumerate() {
             if pb.constraints()[j].value(q) < 0.0 {
                 pb.set_constraint_active(j, true);
             }
+            let held = |k: usize| contacts[k].pad == Some(cc.pad) && !contacts[k].floor;
+            pb.set_merged_z(j, [held(cc.segment), held(cc.segment + 1)]);
         }
     }
 
@@ -1665,6 +1668,7 @@ impl World {
                 (2 * k + 3, w[1] * n[1]),
             ],
             rhs_m: n[0] * to[0] + n[1] * to[1] + 0.5 * self.thickness_m,
+            merged_z: [false; 2],
         })
     }
 
@@ -1800,7 +1804,11 @@ impl World {
             self.residual.pull_n = self.residual.pull_n.max(-l);
             let total = &mut self.pad_forces[cc.pad];
             total.in_contact = true;
-            for &(i, a) in &c.terms {
+            for (t, &(i, a)) in c.terms.iter().enumerate() {
+                if i % 2 == 1 && c.merged_z[t / 2] {
+                    // Already in the node's pad normal force.
+                    continue;
+                }
                 self.node_forces[i / 2].face_n[i % 2] += l * a;
                 if i % 2 == 0 {
                     total.tangential_n += l * a;
