@@ -1,7 +1,7 @@
 //! Times one default-scenario trial per segment length given on the command line (mm) and
 //! prints its step and Newton counts: `cargo run --release -p wipinch-sim --example probe 1 2`.
 //! `--repeat N` times N runs in this process (min and median); other flags override the
-//! scenario or the solver tunables (see the source).
+//! scenario or the solver tunables (see the source; `--travel-cm`, `--corner-contact`).
 
 use std::time::Instant;
 use wipinch_mech::units::{Cm, Mm, Mu};
@@ -12,6 +12,7 @@ fn main() {
     let mut mms = Vec::new();
     let mut repeat = 1usize;
     let (mut strip_cm, mut mu2, mut seed_mm, mut pad_height_mm) = (None, None, None, None);
+    let (mut travel_cm, mut corner_contact) = (None, false);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |unit: &str| -> f64 {
@@ -24,6 +25,8 @@ fn main() {
             "--ea-n" => params.axial_stiffness_n = value("N"),
             "--tol-n" => params.force_tol_n = value("N"),
             "--strip-cm" => strip_cm = Some(value("cm")),
+            "--travel-cm" => travel_cm = Some(value("cm")),
+            "--corner-contact" => corner_contact = true,
             "--mu2" => mu2 = Some(value("(no unit)")),
             "--seed-mm" => seed_mm = Some(value("mm")),
             "--pad-height-mm" => pad_height_mm = Some(value("mm")),
@@ -37,6 +40,10 @@ fn main() {
         if let Some(cm) = strip_cm {
             scenario.strip.length = Cm(cm);
         }
+        if let Some(cm) = travel_cm {
+            scenario.fingers.travel = Cm(cm);
+        }
+        scenario.fingers.corner_contact = corner_contact;
         if let Some(mm) = seed_mm {
             scenario.strip.seed_bump = Mm(mm);
         }
