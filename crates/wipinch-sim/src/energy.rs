@@ -31,6 +31,9 @@ pub struct EnergyBudget {
     pub pad_work_j: f64,
     /// Work of the floor on the strip: its friction on sliding nodes and landings (≤ 0).
     pub floor_work_j: f64,
+    /// Work of the strip's self-contact forces on it (internal and frictionless: zero but
+    /// for the linearisation of the contacts within a step).
+    pub self_contact_work_j: f64,
     /// Kinetic energy at the end (the strip starts at rest).
     pub kinetic_j: f64,
     /// Change of the strip's gravitational energy.
@@ -132,12 +135,16 @@ impl EnergyBooks {
         let q1 = flat(&s.nodes_m);
         let inv_h = 1.0 / s.step_s;
         let (mut w_pad, mut w_floor, mut ke, mut damping, mut grav) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut w_self = 0.0;
         for k in 0..n {
             let (dx, dz) = (q1[2 * k] - q0[2 * k], q1[2 * k + 1] - q0[2 * k + 1]);
             let [fl_n, fl_t] = s.floor_forces_n[k];
             let [pad_n, pad_t] = s.pad_forces_n[k];
             let [face_x, face_z] = s.face_forces_n.get(k).copied().unwrap_or_default();
             w_floor += fl_t * dx + fl_n * dz;
+            if let Some([sx, sz]) = s.self_forces_n.get(k) {
+                w_self += sx * dx + sz * dz;
+            }
             w_pad += pad_t * dx - pad_n * dz + face_x * dx + face_z * dz;
             let (vx, vz) = (dx * inv_h, dz * inv_h);
             let m = self.masses[k];
@@ -165,6 +172,7 @@ impl EnergyBooks {
         let stored1 = rod.elastic_energy(&q1);
         b.pad_work_j += w_pad;
         b.floor_work_j += w_floor;
+        b.self_contact_work_j += w_self;
         b.kinetic_j += ke;
         b.damping_j += damping;
         b.gravity_j += grav;
@@ -174,8 +182,8 @@ impl EnergyBooks {
         b.numerical_dissipated_j += numerical;
         // Zero when the forces balance the step (W = ΔKE + damping + ΔU + ∇Ψ·Δq) and the
         // sliders moved as the return mapping moves them (Ψ(q₁) = stored + dissipated).
-        b.imbalance_j +=
-            w_pad + w_floor - (ke + grav + (stored1 - self.stored0) + hysteresis + numerical);
+        b.imbalance_j += w_pad + w_floor + w_self
+            - (ke + grav + (stored1 - self.stored0) + hysteresis + numerical);
         self.stored0 = stored1;
         self.q0 = Some(q1);
         Ok(())
@@ -193,6 +201,7 @@ impl EnergyBooks {
         b.scale_j = [
             b.pad_work_j,
             b.floor_work_j,
+            b.self_contact_work_j,
             b.kinetic_j,
             b.gravity_j,
             b.stored_j,

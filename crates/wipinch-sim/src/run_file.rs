@@ -115,6 +115,10 @@ pub struct StepState {
     /// (see [`crate::rod`]; empty for an elastic strip).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub slip_curvatures_per_m: Vec<f64>,
+    /// Per node, the force of the strip's own other layers on it `[along +x, along +z]` \[N\]
+    /// (frictionless self-contact); empty in a step where no layers touch.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub self_forces_n: Vec<[f64; 2]>,
     /// How far these forces are from Coulomb's law and the normal contact conditions.
     pub residual: ContactResidual,
 }
@@ -241,6 +245,7 @@ impl RunFile {
                 for (name, len) in [
                     ("face_forces_n", s.face_forces_n.len()),
                     ("slip_curvatures_per_m", s.slip_curvatures_per_m.len()),
+                    ("self_forces_n", s.self_forces_n.len()),
                 ] {
                     if len > 0 {
                         lists.push((name, len));

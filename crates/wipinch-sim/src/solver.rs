@@ -69,21 +69,22 @@ pub(crate) enum Bound {
     Upper,
 }
 
-/// A linear inequality `Σ coefficient · q[dof] ≥ rhs_m` on up to four degrees of freedom
-/// (unused terms have coefficient 0): a pad's corner against a segment of the strip, or
-/// against one of its nodes. Its terms are `x, z` of one node, then `x, z` of the next.
+/// A linear inequality `Σ coefficient · q[dof] ≥ rhs_m` on up to three nodes (unused terms
+/// have coefficient 0): a pad's corner against a segment of the strip or one of its nodes, or
+/// a node of the strip against one of its own segments. Its terms are `x, z` of one node,
+/// then of the next, then of the last.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct LinearConstraint {
     /// `(degree of freedom, coefficient)`; the coefficients of a contact are those of its
     /// unit normal (pointing away from the obstacle) shared between the segment's nodes.
-    pub(crate) terms: [(usize, f64); 4],
+    pub(crate) terms: [(usize, f64); 6],
     /// The right-hand side \[m\].
     pub(crate) rhs_m: f64,
     /// Per node (first, second): whether the z part of the constraint's force joins the force
     /// of the bound that holds the node's z (the same body's face): it is then part of that
     /// reaction in [`Problem::solution_gradient`], and a friction force that follows that
     /// reaction follows it too.
-    pub(crate) merged_z: [bool; 2],
+    pub(crate) merged_z: [bool; 3],
 }
 
 impl LinearConstraint {
@@ -323,7 +324,7 @@ impl Problem {
 
     /// Sets which nodes of linear constraint `j` have its z force merged with their z bound's
     /// (see [`LinearConstraint::merged_z`]).
-    pub(crate) fn set_merged_z(&mut self, j: usize, merged: [bool; 2]) {
+    pub(crate) fn set_merged_z(&mut self, j: usize, merged: [bool; 3]) {
         self.constraints[j].merged_z = merged;
     }
 
@@ -634,6 +635,10 @@ impl Problem {
             expect_converged = false;
             self.slope_grad.clear();
             self.slope_grad.extend(self.free.iter().map(|&i| self.grad[i]));
+            if !self.constraints.is_empty() {
+                // The constraints read the trial point outside the range too.
+                self.trial.copy_from_slice(q);
+            }
             for attempt in 0..MAX_BACKTRACKS {
                 let (qs, dirs) = (&q[span.clone()], &self.dir[span.clone()]);
                 for ((t, &qi), &d) in self.trial[span.clone()].iter_mut().zip(qs).zip(dirs) {

@@ -348,6 +348,7 @@ fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
     }
     let mut world = World::new(rod, q, t, G_STANDARD);
     world.set_corner_contact(sc.fingers.corner_contact);
+    world.set_self_contact(sc.strip.self_contact);
     let stribeck_m_s = sc.friction.stribeck_velocity.map_or(0.0, |v| v.m_per_s());
     world.set_floor(Some(Floor {
         mu_static: sc.fabric.mu2_floor.0,
@@ -445,6 +446,11 @@ fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState 
         pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
         face_forces_n: forces.iter().map(|f| f.face_n).collect(),
         slip_curvatures_per_m: w.rod().slip_curvatures_per_m().to_vec(),
+        self_forces_n: if forces.iter().any(|f| f.self_n != [0.0; 2]) {
+            forces.iter().map(|f| f.self_n).collect()
+        } else {
+            Vec::new()
+        },
         residual: w.contact_residual(),
     }
 }

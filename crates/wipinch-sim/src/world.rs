@@ -253,6 +253,9 @@ pub struct NodeForces {
     /// Force of a pad's side or top face `[along +x, along +z]` \[N\] (those faces are
     /// frictionless and push away from their pad).
     pub face_n: [f64; 2],
+    /// Force of the strip's own layers on the node `[along +x, along +z]` \[N\]
+    /// (frictionless self-contact; the strip's internal forces, summing to zero over it).
+    pub self_n: [f64; 2],
 }
 
 /// How far one accepted step's contact forces are from Coulomb's law and the normal contact
@@ -280,7 +283,8 @@ pub struct ContactResidual {
     /// How far the strip overlaps itself \[m\], ≥ 0: `t` minus the least distance between the
     /// centrelines of two of its segments more than π t apart along it (the arc of the
     /// tightest fold whose faces touch), where that is below `t`; `t` or more where segments
-    /// cross. Self-contact is not modelled: this only reports it.
+    /// cross. Without self-contact this only reports it; with it, no accepted step has more
+    /// than 1 nm.
     #[serde(default)]
     pub self_overlap_m: f64,
 }
@@ -350,9 +354,10 @@ pub enum StepError {
         angle_rad: f64,
     },
     /// The solution makes the strip pass through itself: two of its segments, more than π t
-    /// apart along it, cross (self-contact is not modelled, so such a state is not a valid
-    /// answer; layers closer than t are reported in the residual, not refused).
-    #[error("the strip passes through itself (self-contact is not modelled)")]
+    /// apart along it, cross. With self-contact off ([`World::set_self_contact`]) such a state
+    /// is not a valid answer; layers closer than t are reported in the residual, not refused.
+    /// (With it on, layers closer than `t − 1 nm` are a penetration and retried smaller.)
+    #[error("the strip passes through itself (self-contact is off: `[strip] self_contact`)")]
     SelfCrossed,
 }
 
@@ -375,6 +380,15 @@ struct CornerContact {
     pad: usize,
     /// 0 bottom left, 1 bottom right, 2 top left, 3 top right.
     corner: usize,
+    /// The segment from node `segment` to `segment + 1`.
+    segment: usize,
+}
+
+/// A node of the strip that may touch one of its own segments within a step (see
+/// [`World::self_candidates`]); its linear constraint follows the corners' in the solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct SelfContact {
+    node: usize,
     /// The segment from node `segment` to `segment + 1`.
     segment: usize,
 }
@@ -459,6 +473,10 @@ pub struct World {
     corners_in_play: Vec<(usize, usize)>,
     /// Whether the pads' corners touch the strip's segments ([`World::set_corner_contact`]).
     corner_contact: bool,
+    /// The self-contacts of the current (last) step, whose constraints follow the corners'.
+    self_contacts: Vec<SelfContact>,
+    /// Whether the strip touches itself ([`World::set_self_contact`]).
+    self_contact: bool,
     problem: Problem,
 }
 
@@ -559,6 +577,8 @@ impl World {
             corners: Vec::new(),
             corners_in_play: Vec::new(),
             corner_contact: false,
+            self_contacts: Vec::new(),
+            self_contact: false,
             problem: Problem::new(n),
         }
     }
@@ -617,6 +637,15 @@ impl World {
     /// clear of it), by linear constraints the solver holds exactly.
     pub fn set_corner_contact(&mut self, on: bool) {
         self.corner_contact = on;
+    }
+
+    /// Whether the strip touches itself (default false: two layers may pass through each
+    /// other within a step, and a step that ends with them crossed fails). With it, every node
+    /// keeps a thickness `t` from every segment more than π t away from it along the strip, by
+    /// frictionless linear constraints the solver holds exactly, and a step whose layers end
+    /// closer than `t − 1 nm` is retried smaller.
+    pub fn set_self_contact(&mut self, on: bool) {
+        self.self_contact = on;
     }
 
     /// Adds a pad; returns its index.
@@ -842,7 +871,8 @@ impl World {
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
             let changes = check.changes
                 + self.share_press(&mut start, &contacts, &g, next)
-                + self.check_corners(&mut contacts, &q, next, start.tol);
+                + self.check_corners(&mut contacts, &q, next, start.tol)
+                + self.check_self(&q, start.tol);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
             if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
@@ -850,7 +880,11 @@ impl World {
             }
             first_exact = false;
             if changes == 0 {
-                let depth_m = self.penetration_m(&q, next);
+                // With self-contact, the strip overlapping itself is a penetration too.
+                let mut depth_m = self.penetration_m(&q, next);
+                if self.self_contact {
+                    depth_m = depth_m.max(self.self_overlap_m(&q));
+                }
                 if depth_m > PENETRATION_TOL_M {
                     return Err(StepError::Penetrated { depth_m });
                 }
@@ -859,6 +893,7 @@ impl World {
                 self.residual = self.residual_of(&contacts, &start);
                 self.residual.penetration_m = depth_m;
                 self.add_corner_forces();
+                self.add_self_forces();
                 self.residual.self_overlap_m = self.self_overlap_m(&q);
                 break;
             }
@@ -1273,7 +1308,12 @@ impl World {
                 pb.set_constraint_active(j, true);
             }
             let held = |k: usize| contacts[k].pad == Some(cc.pad) && !contacts[k].floor;
-            pb.set_merged_z(j, [held(cc.segment), held(cc.segment + 1)]);
+            pb.set_merged_z(j, [held(cc.segment), held(cc.segment + 1), false]);
+        }
+        for j in self.corners.len()..pb.constraints().len() {
+            if pb.constraints()[j].value(q) < 0.0 {
+                pb.set_constraint_active(j, true);
+            }
         }
     }
 
@@ -1666,9 +1706,11 @@ impl World {
                 (2 * k + 1, w[0] * n[1]),
                 (2 * k + 2, w[1] * n[0]),
                 (2 * k + 3, w[1] * n[1]),
+                (0, 0.0),
+                (0, 0.0),
             ],
             rhs_m: n[0] * to[0] + n[1] * to[1] + 0.5 * self.thickness_m,
-            merged_z: [false; 2],
+            merged_z: [false; 3],
         })
     }
 
@@ -1727,9 +1769,162 @@ impl World {
                 }
             }
         }
+        // Self-contacts after the corners, those that pushed in the last step active.
+        let offset = self.corners.len();
+        let pushed_self: Vec<SelfContact> = (self.self_contacts.iter().enumerate())
+            .filter(|&(j, _)| {
+                self.problem.constraints_active()[offset + j]
+                    && self.problem.multipliers()[offset + j] > 0.0
+            })
+            .map(|(_, c)| *c)
+            .collect();
+        let (selfs, self_constraints) =
+            if self.self_contact { self.self_candidates(q0) } else { (Vec::new(), Vec::new()) };
+        active.extend(selfs.iter().map(|c| pushed_self.contains(c)));
+        constraints.extend(self_constraints);
+        self.self_contacts = selfs;
         self.corners = corners;
         self.corners_in_play = in_play;
         self.problem.set_constraints(constraints, active);
+    }
+
+    /// Adds the self-contacts' forces (the last solve's multipliers) to the node forces, and
+    /// their pull to the residual.
+    fn add_self_forces(&mut self) {
+        let offset = self.corners.len();
+        let (active, lambda) = (self.problem.constraints_active(), self.problem.multipliers());
+        for j in offset..active.len() {
+            if !active[j] {
+                continue;
+            }
+            let l = lambda[j];
+            self.residual.pull_n = self.residual.pull_n.max(-l);
+            for &(i, a) in &self.problem.constraints()[j].terms {
+                self.node_forces[i / 2].self_n[i % 2] += l * a;
+            }
+        }
+    }
+
+    /// Arc length from the strip's start to each node \[m\].
+    fn arc_lengths_m(&self) -> Vec<f64> {
+        std::iter::once(0.0)
+            .chain(self.rod.rest_lengths_m().iter().scan(0.0, |s, l| {
+                *s += l;
+                Some(*s)
+            }))
+            .collect()
+    }
+
+    /// The self-contacts of a step and their constraints: every node within `t` plus a
+    /// segment length of a segment more than π t away from it along the strip (the tightest
+    /// fold whose faces touch, as for [`ContactResidual::self_overlap_m`]), linearised at the
+    /// step's start ([`World::self_constraint`]). A node's closest point that is a node counts
+    /// once (see the loop).
+    fn self_candidates(&self, q: &[f64]) -> (Vec<SelfContact>, Vec<LinearConstraint>) {
+        let t = self.thickness_m;
+        let arc = self.arc_lengths_m();
+        let longest = self.rod.rest_lengths_m().iter().fold(0.0_f64, |m, &l| m.max(l));
+        let reach = t + longest;
+        let nn = self.rod.nodes();
+        let (mut contacts, mut constraints) = (Vec::new(), Vec::new());
+        for node in 0..nn {
+            let p = [q[2 * node], q[2 * node + 1]];
+            for segment in 0..nn - 1 {
+                let apart = if node < segment {
+                    arc[segment] - arc[node]
+                } else if node > segment + 1 {
+                    arc[node] - arc[segment + 1]
+                } else {
+                    continue;
+                };
+                if apart <= std::f64::consts::PI * t {
+                    continue;
+                }
+                let (a, b) =
+                    (&q[2 * segment..2 * segment + 2], &q[2 * segment + 2..2 * segment + 4]);
+                if (p[0] - a[0]).abs().min((p[0] - b[0]).abs()) > reach + longest
+                    || (p[1] - a[1]).abs().min((p[1] - b[1]).abs()) > reach + longest
+                {
+                    continue;
+                }
+                let Some(c) = self.self_constraint(q, node, segment) else { continue };
+                let (dist, s, _) = closest_on_segment(p, [a[0], a[1]], [b[0], b[1]]);
+                // A node's closest point at a node `m` of the polyline: once, from the segment
+                // that starts at `m` (the last node: the one that ends there), and from the
+                // lower-numbered node of the pair.
+                let end = if s == 0.0 {
+                    Some(segment)
+                } else if s == 1.0 {
+                    (segment + 2 == nn).then_some(segment + 1).or(Some(usize::MAX))
+                } else {
+                    None
+                };
+                if dist > reach || end.is_some_and(|m| m == usize::MAX || m < node) {
+                    continue;
+                }
+                contacts.push(SelfContact { node, segment });
+                constraints.push(c);
+            }
+        }
+        (contacts, constraints)
+    }
+
+    /// The constraint that keeps node `node` at `q` a thickness from segment `segment` (its
+    /// closest point, parameter `s`, direction `n` to the node): `n · (x_node − (1 − s) x_k −
+    /// s x_{k+1}) ≥ t`, linearised with `s` and `n` held. `None` where the node is on the
+    /// segment's line within round-off.
+    fn self_constraint(&self, q: &[f64], node: usize, segment: usize) -> Option<LinearConstraint> {
+        let k = segment;
+        let p = [q[2 * node], q[2 * node + 1]];
+        let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
+        let (dist, s, point) = closest_on_segment(p, a, b);
+        if dist <= 1e-15 {
+            return None;
+        }
+        let n = [(p[0] - point[0]) / dist, (p[1] - point[1]) / dist];
+        Some(LinearConstraint {
+            terms: [
+                (2 * k, -(1.0 - s) * n[0]),
+                (2 * k + 1, -(1.0 - s) * n[1]),
+                (2 * k + 2, -s * n[0]),
+                (2 * k + 3, -s * n[1]),
+                (2 * node, n[0]),
+                (2 * node + 1, n[1]),
+            ],
+            rhs_m: self.thickness_m,
+            merged_z: [false; 3],
+        })
+    }
+
+    /// Checks the self-contacts against an exact pass's solution `q` as
+    /// [`World::check_corners`] checks the corners (without faces to let go). Returns the
+    /// number of changes.
+    fn check_self(&mut self, q: &[f64], tol: f64) -> usize {
+        let (t, offset) = (self.thickness_m, self.corners.len());
+        let mut changes = 0;
+        for (i, sc) in self.self_contacts.iter().enumerate() {
+            let j = offset + i;
+            let k = sc.segment;
+            let p = [q[2 * sc.node], q[2 * sc.node + 1]];
+            let dist =
+                closest_on_segment(p, [q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]).0;
+            let on = self.problem.constraints_active()[j];
+            if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
+                self.problem.set_constraint_active(j, false);
+                changes += 1;
+                continue;
+            }
+            let off = if on { (dist - t).abs() } else { t - dist };
+            if off > PENETRATION_TOL_M
+                && let Some(c) = self.self_constraint(q, sc.node, k)
+                && !(c == self.problem.constraints()[j] && on)
+            {
+                self.problem.replace_constraint(j, c);
+                self.problem.set_constraint_active(j, true);
+                changes += 1;
+            }
+        }
+        changes
     }
 
     /// Checks the corner contacts against an exact pass's solution `q`: one that pulls
@@ -1805,7 +2000,7 @@ impl World {
             let total = &mut self.pad_forces[cc.pad];
             total.in_contact = true;
             for (t, &(i, a)) in c.terms.iter().enumerate() {
-                if i % 2 == 1 && c.merged_z[t / 2] {
+                if a == 0.0 || i % 2 == 1 && c.merged_z[t / 2] {
                     // Already in the node's pad normal force.
                     continue;
                 }

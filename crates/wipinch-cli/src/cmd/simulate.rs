@@ -232,8 +232,10 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         r.pull_n,
         r.penetration_m,
         r.self_overlap_m,
-        if r.self_overlap_m > 0.0 {
-            " (two layers of the strip came closer than its thickness: no self-contact in the model)"
+        if sc.strip.self_contact {
+            " (self-contact on: layers touching within round-off)"
+        } else if r.self_overlap_m > 0.0 {
+            " (two layers of the strip came closer than its thickness: self-contact is off)"
         } else {
             ""
         }

@@ -144,7 +144,7 @@ fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f
 /// The least distance between the centrelines of two segments (of length `ds`) of the strip at
 /// `nodes` that are more than `arc_m` apart along it \[m\] (the strip's faces overlap where it
 /// is below `t`).
-fn least_self_distance_m(nodes: &[[f64; 2]], arc_m: f64, ds: f64) -> f64 {
+pub(crate) fn least_self_distance_m(nodes: &[[f64; 2]], arc_m: f64, ds: f64) -> f64 {
     // Segments i and j have j − i − 1 segments between them.
     let gap = (arc_m / ds).floor() as usize + 2;
     let mut least = f64::INFINITY;

@@ -10,6 +10,7 @@ mod extremes;
 mod friction;
 mod hysteresis;
 mod run_file;
+mod self_contact;
 mod statics;
 mod trial;
 
