@@ -14,7 +14,7 @@
 //! accepted step has its nodes outside the floor and the pads to 1 nm. With
 //! [`World::set_corner_contact`] the pads' corners also meet the strip's segments, each through
 //! a linear constraint on the segment's two nodes that the solver holds exactly (see
-//! `World::set_corner_constraints`). The rest of this text is about the floor and the bottom
+//! `World::set_contact_constraints`). The rest of this text is about the floor and the bottom
 //! faces, which carry friction. Friction is exact Coulomb friction: a node in stick has its `x` fixed at its
 //! start-of-step value plus the motion of the surface it sticks to (so it cannot creep), and
 //! stays in stick while the force that holds it is inside the friction cone `|r_t| ≤ μ_s λ_n`;
@@ -374,7 +374,7 @@ pub struct StepSettings {
 
 /// A corner of a pad that may touch a segment of the strip within a step: the step's
 /// [`LinearConstraint`] of the same index keeps the segment's centreline `t/2` from it (see
-/// [`World::corner_candidates`]).
+/// [`World::set_contact_constraints`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct CornerContact {
     pad: usize,
@@ -469,7 +469,7 @@ pub struct World {
     /// The corners of the current (last) step, one per linear constraint of `problem`.
     corners: Vec<CornerContact>,
     /// The corners `(pad, corner)` in contact play in the current (last) step (see
-    /// [`World::set_corner_constraints`]).
+    /// [`World::set_contact_constraints`]).
     corners_in_play: Vec<(usize, usize)>,
     /// Whether the pads' corners touch the strip's segments ([`World::set_corner_contact`]).
     corner_contact: bool,
@@ -822,7 +822,7 @@ impl World {
             tol: settings.force_tol_n,
         };
         self.set_bounds(&start, next);
-        self.set_corner_constraints(&start.q0, next);
+        self.set_contact_constraints(&start.q0, next);
         let pred: Vec<f64> = match h_s {
             Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
             None => vec![0.0; 2 * nn],
@@ -1715,12 +1715,13 @@ impl World {
     }
 
     /// The corner contacts of a step and their constraints: every segment that comes within
-    /// `t/2` plus a segment length plus the pad's motion of a corner at the step's start,
-    /// linearised there ([`World::corner_constraint`]). A contact that pushed in the last step
+    /// `1.5 t` plus a segment length plus the pad's motion of a corner at the step's start,
+    /// linearised there ([`World::corner_constraint`]); then, with self-contact on, the
+    /// self-contacts ([`World::self_candidates`]). A contact that pushed in the last step
     /// starts active. A corner comes into play once the strip is clear of it (`t/2` from every
     /// segment) at a step's start: a pad that stops pressing may have the cloth's centreline
     /// within `t/2` of its edge (see [`World::corner_points`]), and lifting frees it.
-    fn set_corner_constraints(&mut self, q0: &[f64], next: &[PadPose]) {
+    fn set_contact_constraints(&mut self, q0: &[f64], next: &[PadPose]) {
         let pushed: Vec<CornerContact> = (self.corners.iter().enumerate())
             .filter(|&(j, _)| {
                 self.problem.constraints_active()[j] && self.problem.multipliers()[j] > 0.0
