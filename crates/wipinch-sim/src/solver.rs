@@ -1308,6 +1308,45 @@ mod tests {
     use super::*;
 
     #[test]
+    fn dense_solve_solves_and_leaves_a_dependent_unknown_at_zero() {
+        // x = (1, −2, 3) for a non-symmetric system that needs pivoting.
+        let mut a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 2.0];
+        let mut b = vec![-1.0, -1.0, 9.0];
+        dense_solve(&mut a, 3, &mut b);
+        for (x, want) in b.iter().zip([1.0, -2.0, 3.0]) {
+            assert!((x - want).abs() < 1e-14, "{b:?}");
+        }
+        // Two equal rows (one contact twice): one unknown carries the force, the other 0.
+        let mut a = vec![2.0, 2.0, 2.0, 2.0];
+        let mut b = vec![4.0, 4.0];
+        dense_solve(&mut a, 2, &mut b);
+        assert!((b[0] + b[1] - 2.0).abs() < 1e-14 && b.iter().any(|&x| x == 0.0), "{b:?}");
+    }
+
+    #[test]
+    fn projection_is_the_least_move_onto_the_boundary() {
+        let c = LinearConstraint {
+            terms: [(0, 0.6), (1, 0.8), (2, -0.3), (3, -0.4), (0, 0.0), (0, 0.0)],
+            rhs_m: 0.5,
+            merged_z: [false; 3],
+        };
+        let q0 = [0.1, 0.2, 0.3, 0.4];
+        let mut q = q0;
+        assert!(project_onto(&c, &mut q, |_| true));
+        assert!(c.value(&q).abs() < 1e-15, "on the boundary: {}", c.value(&q));
+        // The move is along the constraint's coefficients (least norm) ...
+        let d: Vec<f64> = q.iter().zip(&q0).map(|(a, b)| a - b).collect();
+        let k = d[0] / 0.6;
+        for (di, a) in d.iter().zip([0.6, 0.8, -0.3, -0.4]) {
+            assert!((di - k * a).abs() < 1e-15, "{d:?}");
+        }
+        // ... and only along the movable degrees of freedom.
+        let mut q = q0;
+        project_onto(&c, &mut q, |i| i < 2);
+        assert!(c.value(&q).abs() < 1e-15 && q[2] == q0[2] && q[3] == q0[3]);
+    }
+
+    #[test]
     fn max_abs_at_finds_the_largest_magnitude_and_propagates_nan() {
         let v: [f64; 7] = [0.5, -3.0, 2.0, 1.0, -0.25, 7.5, -8.0];
         for n in 0..=v.len() {
