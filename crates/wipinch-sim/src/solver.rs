@@ -1320,7 +1320,7 @@ mod tests {
         let mut a = vec![2.0, 2.0, 2.0, 2.0];
         let mut b = vec![4.0, 4.0];
         dense_solve(&mut a, 2, &mut b);
-        assert!((b[0] + b[1] - 2.0).abs() < 1e-14 && b.iter().any(|&x| x == 0.0), "{b:?}");
+        assert!((b[0] + b[1] - 2.0).abs() < 1e-14 && b.contains(&0.0), "{b:?}");
     }
 
     #[test]
