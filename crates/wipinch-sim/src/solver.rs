@@ -20,7 +20,7 @@
 //! descend).
 //!
 //! Linear inequalities on a few degrees of freedom ([`LinearConstraint`]: a pad's corner
-//! against a segment of the strip) are enforced by the range-space method: an active one holds
+//! against a segment of the strip, the strip against itself) are enforced by the range-space method: an active one holds
 //! as an equality in the Newton system, bordered by its multiplier (the direction is the
 //! unconstrained one plus the factorised system's solutions for the constraint rows, weighted
 //! by the multipliers of a small dense system); the line search projects trial points onto the
@@ -80,7 +80,7 @@ pub(crate) struct LinearConstraint {
     pub(crate) terms: [(usize, f64); 6],
     /// The right-hand side \[m\].
     pub(crate) rhs_m: f64,
-    /// Per node (first, second): whether the z part of the constraint's force joins the force
+    /// Per node (first, second, third): whether the z part of the constraint's force joins the force
     /// of the bound that holds the node's z (the same body's face): it is then part of that
     /// reaction in [`Problem::solution_gradient`], and a friction force that follows that
     /// reaction follows it too.
