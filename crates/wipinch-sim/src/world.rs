@@ -1722,11 +1722,15 @@ impl World {
     /// segment) at a step's start: a pad that stops pressing may have the cloth's centreline
     /// within `t/2` of its edge (see [`World::corner_points`]), and lifting frees it.
     fn set_contact_constraints(&mut self, q0: &[f64], next: &[PadPose]) {
-        let pushed: Vec<CornerContact> = (self.corners.iter().enumerate())
-            .filter(|&(j, _)| {
-                self.problem.constraints_active()[j] && self.problem.multipliers()[j] > 0.0
-            })
-            .map(|(_, c)| *c)
+        // Whether the last step's constraint `j` pushed at its end.
+        let pb = &self.problem;
+        let pushed_at = |j: usize| pb.constraints_active()[j] && pb.multipliers()[j] > 0.0;
+        let offset = self.corners.len();
+        let pushed: Vec<CornerContact> =
+            (0..offset).filter(|&j| pushed_at(j)).map(|j| self.corners[j]).collect();
+        let pushed_self: Vec<SelfContact> = (0..self.self_contacts.len())
+            .filter(|&j| pushed_at(offset + j))
+            .map(|j| self.self_contacts[j])
             .collect();
         let longest = self.rod.rest_lengths_m().iter().fold(0.0_f64, |m, &l| m.max(l));
         let (mut corners, mut constraints, mut active) = (Vec::new(), Vec::new(), Vec::new());
@@ -1740,10 +1744,14 @@ impl World {
                 // A corner that appears in the step (the pad stops pressing) starts where it ends.
                 let f = &from.iter().find(|c| c.0 == corner).map_or(t, |c| c.1);
                 let t = &t;
-                let clear = (0..self.rod.nodes() - 1).all(|k| {
-                    let (a, b) = ([q0[2 * k], q0[2 * k + 1]], [q0[2 * k + 2], q0[2 * k + 3]]);
-                    closest_on_segment(*f, a, b).0 >= 0.5 * self.thickness_m - PENETRATION_TOL_M
-                });
+                // Each segment's distance from the corner at the step's start.
+                let dists: Vec<f64> = (0..self.rod.nodes() - 1)
+                    .map(|k| {
+                        let (a, b) = ([q0[2 * k], q0[2 * k + 1]], [q0[2 * k + 2], q0[2 * k + 3]]);
+                        closest_on_segment(*f, a, b).0
+                    })
+                    .collect();
+                let clear = dists.iter().all(|&d| d >= 0.5 * self.thickness_m - PENETRATION_TOL_M);
                 if !(clear || self.corners_in_play.contains(&(p, corner))) {
                     continue;
                 }
@@ -1752,12 +1760,8 @@ impl World {
                     + longest
                     + (t[0] - f[0]).hypot(t[1] - f[1])
                     + self.thickness_m;
-                for segment in 0..self.rod.nodes() - 1 {
-                    let (a, b) = (
-                        [q0[2 * segment], q0[2 * segment + 1]],
-                        [q0[2 * segment + 2], q0[2 * segment + 3]],
-                    );
-                    if closest_on_segment(*f, a, b).0 > reach {
+                for (segment, &d) in dists.iter().enumerate() {
+                    if d > reach {
                         continue;
                     }
                     let Some(c) = self.corner_constraint(p, q0, segment, *f, *t, &pad.pose) else {
@@ -1770,15 +1774,7 @@ impl World {
                 }
             }
         }
-        // Self-contacts after the corners, those that pushed in the last step active.
-        let offset = self.corners.len();
-        let pushed_self: Vec<SelfContact> = (self.self_contacts.iter().enumerate())
-            .filter(|&(j, _)| {
-                self.problem.constraints_active()[offset + j]
-                    && self.problem.multipliers()[offset + j] > 0.0
-            })
-            .map(|(_, c)| *c)
-            .collect();
+        // Self-contacts after the corners.
         let (selfs, self_constraints) =
             if self.self_contact { self.self_candidates(q0) } else { (Vec::new(), Vec::new()) };
         active.extend(selfs.iter().map(|c| pushed_self.contains(c)));
@@ -1848,8 +1844,7 @@ impl World {
                 {
                     continue;
                 }
-                let Some(c) = self.self_constraint(q, node, segment) else { continue };
-                let (dist, s, _) = closest_on_segment(p, [a[0], a[1]], [b[0], b[1]]);
+                let Some((c, dist, s)) = self.self_constraint(q, node, segment) else { continue };
                 // A node's closest point at a node `m` of the polyline: once, from the segment
                 // that starts at `m` (the last node: the one that ends there), and from the
                 // lower-numbered node of the pair.
@@ -1873,8 +1868,13 @@ impl World {
     /// The constraint that keeps node `node` at `q` a thickness from segment `segment` (its
     /// closest point, parameter `s`, direction `n` to the node): `n · (x_node − (1 − s) x_k −
     /// s x_{k+1}) ≥ t`, linearised with `s` and `n` held. `None` where the node is on the
-    /// segment's line within round-off.
-    fn self_constraint(&self, q: &[f64], node: usize, segment: usize) -> Option<LinearConstraint> {
+    /// segment's line within round-off. With it, the distance \[m\] and `s` it was linearised at.
+    fn self_constraint(
+        &self,
+        q: &[f64],
+        node: usize,
+        segment: usize,
+    ) -> Option<(LinearConstraint, f64, f64)> {
         let k = segment;
         let p = [q[2 * node], q[2 * node + 1]];
         let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
@@ -1883,7 +1883,7 @@ impl World {
             return None;
         }
         let n = [(p[0] - point[0]) / dist, (p[1] - point[1]) / dist];
-        Some(LinearConstraint {
+        let c = LinearConstraint {
             terms: [
                 (2 * k, -(1.0 - s) * n[0]),
                 (2 * k + 1, -(1.0 - s) * n[1]),
@@ -1894,7 +1894,8 @@ impl World {
             ],
             rhs_m: self.thickness_m,
             merged_z: [false; 3],
-        })
+        };
+        Some((c, dist, s))
     }
 
     /// Checks the self-contacts against an exact pass's solution `q` as
@@ -1917,7 +1918,7 @@ impl World {
             }
             let off = if on { (dist - t).abs() } else { t - dist };
             if off > PENETRATION_TOL_M
-                && let Some(c) = self.self_constraint(q, sc.node, k)
+                && let Some((c, _, _)) = self.self_constraint(q, sc.node, k)
                 && !(c == self.problem.constraints()[j] && on)
             {
                 self.problem.replace_constraint(j, c);
@@ -2022,12 +2023,7 @@ impl World {
         let t = self.thickness_m;
         let rest = self.rod.rest_lengths_m();
         // Arc length from the strip's start to the start of each segment.
-        let arc_at: Vec<f64> = std::iter::once(0.0)
-            .chain(rest.iter().scan(0.0, |s, l| {
-                *s += l;
-                Some(*s)
-            }))
-            .collect();
+        let arc_at = self.arc_lengths_m();
         let node = |k: usize| [q[2 * k], q[2 * k + 1]];
         let x_range = |i: usize| (q[2 * i].min(q[2 * i + 2]), q[2 * i].max(q[2 * i + 2]));
         let mut order: Vec<usize> = (0..rest.len()).collect();
