@@ -31,8 +31,10 @@ pub struct EnergyBudget {
     pub pad_work_j: f64,
     /// Work of the floor on the strip: its friction on sliding nodes and landings (≤ 0).
     pub floor_work_j: f64,
-    /// Work of the strip's self-contact forces on it (internal and frictionless: zero but
-    /// for the linearisation of the contacts within a step).
+    /// Work of the strip's self-contact forces on it (internal and frictionless: zero while
+    /// the layers stay in touch; a step that closes a gap between them ends in touch with
+    /// the force of the whole step, which dissipates that force times the gap, ≤ 0, as a
+    /// landing on the floor does).
     pub self_contact_work_j: f64,
     /// Kinetic energy at the end (the strip starts at rest).
     pub kinetic_j: f64,

@@ -20,12 +20,14 @@
 //! descend).
 //!
 //! Linear inequalities on a few degrees of freedom ([`LinearConstraint`]: a pad's corner
-//! against a segment of the strip, the strip against itself) are enforced by the range-space method: an active one holds
-//! as an equality in the Newton system, bordered by its multiplier (the direction is the
-//! unconstrained one plus the factorised system's solutions for the constraint rows, weighted
-//! by the multipliers of a small dense system); the line search projects trial points onto the
-//! inactive ones they violate and activates them; the residual is the gradient minus the
-//! constraint forces that fit it best (least squares). With no constraints every path is the
+//! against a segment of the strip, the strip against itself) enter each Newton step as the
+//! linearised problem's constraints: the step is the unconstrained one plus the factorised
+//! system's solutions for the constraint rows, weighted by constraint forces λ ≥ 0 that solve
+//! a small dense linear complementarity problem (the range-space form of the step's QP), so
+//! that a constraint either pushes and holds as an equality or is free and holds as an
+//! inequality; one contact seen twice (two nearly dependent rows) is carried by one of them.
+//! The line search projects trial points onto the constraints they violate; the residual is
+//! the gradient less the last step's constraint forces. With no constraints every path is the
 //! one without them.
 
 use crate::linalg::{BandLu, Banded};
@@ -111,11 +113,9 @@ const DENSE_PIVOT_TOL: f64 = 1e-6;
 /// force. In that solve it is neither enforced nor given a force.
 const MIN_FREE_FRACTION: f64 = 0.1;
 
-/// A linear constraint whose multiplier pulls by more than this multiple of the force
-/// tolerance at a solution is released and the solve goes on ...
-const RELEASE_TOL: f64 = 10.0;
-/// ... at most this many times per solve (the caller's pass sees what is left).
-const MAX_RELEASES: usize = 8;
+/// Rounds of the constraint step ([`Problem::constraint_direction`]): each adds the
+/// constraints the last round's step violates to its working set.
+const MAX_CONSTRAINT_ROUNDS: usize = 4;
 
 /// Newton settings (a subset of [`crate::SimParams`]).
 #[derive(Debug, Clone, Copy)]
@@ -486,35 +486,18 @@ impl Problem {
         settings: NewtonSettings,
     ) -> Result<usize, NewtonFailure> {
         self.multipliers.fill(0.0);
-        for (c, &on) in self.constraints.iter().zip(&self.constraint_active) {
-            if on && self.enforceable(c) {
-                project_onto(c, q, |i| self.movable(i));
-            }
-        }
-        let mut iterations = self.minimize_bounded(rod, q, settings)?;
-        // A constraint that pulls at the solution lets go, and the solve goes on from there
-        // (the active-set method for the linear constraints; bounds are released by the
-        // caller's passes).
-        for _ in 0..MAX_RELEASES {
-            if !self.constrained() {
-                break;
-            }
-            self.following_residual();
-            let mut released = false;
-            for (on, &l) in self.constraint_active.iter_mut().zip(&self.multipliers) {
-                if *on && l < -RELEASE_TOL * settings.force_tol_n {
-                    *on = false;
-                    released = true;
+        // Onto the constraints the start violates, twice, as they may share nodes (the Newton
+        // steps take what is left).
+        for _ in 0..2 {
+            for c in &self.constraints {
+                if c.value(q) < -ON_CONSTRAINT_M && self.enforceable(c) {
+                    project_onto(c, q, |i| self.movable(i));
                 }
             }
-            if !released {
-                break;
-            }
-            iterations += self.minimize_bounded(rod, q, settings)?;
         }
+        let iterations = self.minimize_bounded(rod, q, settings)?;
         if self.constrained() {
-            // The multipliers that fit the final residual, and the gradient without their forces.
-            self.following_residual();
+            // The gradient without the constraint forces of the last step.
             for (c, &l) in self.constraints.iter().zip(&self.multipliers) {
                 for (t, &(i, a)) in c.terms.iter().enumerate() {
                     if !(t % 2 == 1 && c.merged_z[t / 2]) {
@@ -526,7 +509,7 @@ impl Problem {
         Ok(iterations)
     }
 
-    /// Whether any linear constraint is active.
+    /// Whether any linear constraint is active (pushes).
     fn constrained(&self) -> bool {
         self.constraint_active.iter().any(|&a| a)
     }
@@ -610,11 +593,8 @@ impl Problem {
                 self.factor_with_shift(false)?;
                 self.rhs.clear();
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
-                if self.constrained() {
-                    self.fit_multipliers();
-                }
                 self.sys.solve_factored(&mut self.rhs);
-                self.border_direction(q, false);
+                self.constraint_direction(q, false);
                 // A round-off correction: the residual cannot improve.
                 if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
@@ -710,16 +690,6 @@ impl Problem {
             } else if d > 0.0 && v >= self.upper_m[i] {
                 self.active[i] = Bound::Upper;
                 any = true;
-            }
-        }
-        for j in 0..self.constraints.len() {
-            let c = &self.constraints[j];
-            if !self.constraint_active[j] && c.value(q) <= ON_CONSTRAINT_M && self.enforceable(c) {
-                let slope: f64 = c.terms.iter().map(|&(i, a)| a * self.dir[i]).sum();
-                if slope < 0.0 {
-                    self.constraint_active[j] = true;
-                    any = true;
-                }
             }
         }
         any
@@ -868,9 +838,10 @@ impl Problem {
         }
     }
 
-    /// The residual of the free degrees of freedom into `rhs` (negated, as a Newton right-hand
-    /// side): the gradient, plus `c ∂Φ/∂z` on the x of nodes whose friction follows their
-    /// normal force. Returns `½ |residual|²` and the largest magnitude.
+    /// The residual of the free degrees of freedom without the constraint forces into `rhs`
+    /// (negated, as a Newton right-hand side): the gradient, plus `c ∂Φ/∂z` on the x of nodes
+    /// whose friction follows their normal force. Returns `½ |residual|²` and the largest
+    /// magnitude of the residual with the pushing constraints' forces taken out.
     fn following_residual(&mut self) -> (f64, f64) {
         self.rhs.clear();
         let (mut merit, mut largest) = (0.0, 0.0_f64);
@@ -884,16 +855,16 @@ impl Problem {
             self.rhs.push(-r);
         }
         if self.constrained() {
-            self.fit_multipliers();
-            merit = 0.5 * self.rhs.iter().map(|r| r * r).sum::<f64>();
-            largest = max_abs(&self.rhs);
+            let mut r = self.rhs.clone();
+            self.add_constraint_forces(&mut r);
+            merit = 0.5 * r.iter().map(|r| r * r).sum::<f64>();
+            largest = max_abs(&r);
         }
         (merit, largest)
     }
 
     /// The largest residual force of the free degrees of freedom \[N\]: the gradient's, less
-    /// the constraint forces that fit it best where linear constraints are active (then `rhs`
-    /// holds the negated residual).
+    /// the forces of the pushing constraints (the multipliers of the last step).
     fn free_residual(&mut self) -> f64 {
         if self.constrained() {
             self.following_residual().1
@@ -902,98 +873,137 @@ impl Problem {
         }
     }
 
-    /// The rows of the active linear constraints on the free degrees of freedom, by position in
-    /// `free`: `a` (the constraint itself) and `b` (its force on the residual: `a`, plus on the
-    /// x of a node whose friction follows its normal force, `c` times its z entry). Constraints
-    /// with no free degree of freedom are left out.
-    fn active_rows(&self) -> Vec<(usize, SparseRow, SparseRow)> {
-        let mut rows = Vec::new();
-        for (j, c) in self.constraints.iter().enumerate() {
-            if !self.constraint_active[j] || !self.enforceable(c) {
+    /// The row of constraint `j` on the free degrees of freedom, by position in `free`: `a`
+    /// (the constraint itself) and `b` (its force on the residual: `a`, plus on the x of a
+    /// node whose friction follows its normal force, `c` times its z entry). `None` for a
+    /// constraint with no free degree of freedom.
+    fn constraint_row(&self, j: usize) -> Option<(SparseRow, SparseRow)> {
+        let c = &self.constraints[j];
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for (t, &(i, coef)) in c.terms.iter().enumerate() {
+            if coef == 0.0 {
                 continue;
             }
-            let (mut a, mut b) = (Vec::new(), Vec::new());
-            for (t, &(i, coef)) in c.terms.iter().enumerate() {
-                if coef == 0.0 {
-                    continue;
-                }
-                let pos = self.free_pos[i];
-                if pos != usize::MAX {
-                    a.push((pos, coef));
-                    b.push((pos, coef));
-                }
-                let k = i / 2;
-                if i % 2 == 1
-                    && !c.merged_z[t / 2]
-                    && self.following[k] != 0.0
-                    && self.free_pos[2 * k] != usize::MAX
-                {
-                    b.push((self.free_pos[2 * k], self.following[k] * coef));
-                }
+            let pos = self.free_pos[i];
+            if pos != usize::MAX {
+                a.push((pos, coef));
+                b.push((pos, coef));
             }
-            if !b.is_empty() {
-                rows.push((j, a, b));
+            let k = i / 2;
+            if i % 2 == 1
+                && !c.merged_z[t / 2]
+                && self.following[k] != 0.0
+                && self.free_pos[2 * k] != usize::MAX
+            {
+                b.push((self.free_pos[2 * k], self.following[k] * coef));
             }
         }
-        rows
+        (!b.is_empty()).then_some((a, b))
     }
 
-    /// Fits the multipliers of the active constraints to the negated residual in `rhs`
-    /// (least squares, `B Bᵀ λ = B r`) and takes their forces out of it: `rhs = −(r − Bᵀ λ)`.
-    fn fit_multipliers(&mut self) {
-        let rows = self.active_rows();
-        let m = rows.len();
-        let dot = |x: &[(usize, f64)], y: &[(usize, f64)]| -> f64 {
-            x.iter()
-                .map(|&(p, u)| y.iter().filter(|e| e.0 == p).map(|e| u * e.1).sum::<f64>())
-                .sum()
-        };
-        let mut mat: Vec<f64> = (0..m * m).map(|e| dot(&rows[e / m].2, &rows[e % m].2)).collect();
-        let mut lam: Vec<f64> = rows
-            .iter()
-            .map(|(_, _, b)| -b.iter().map(|&(p, v)| v * self.rhs[p]).sum::<f64>())
-            .collect();
-        dense_solve(&mut mat, m, &mut lam);
-        self.multipliers.fill(0.0);
-        for ((j, _, b), l) in rows.iter().zip(&lam) {
-            self.multipliers[*j] = *l;
-            for &(p, v) in b {
-                self.rhs[p] += l * v;
+    /// Takes the forces of the pushing constraints (`Σ λ_j b_j`, see
+    /// [`Problem::constraint_row`]) out of the negated residual in `r` (by position in `free`).
+    fn add_constraint_forces(&self, r: &mut [f64]) {
+        for (j, &l) in self.multipliers.iter().enumerate() {
+            if l == 0.0 {
+                continue;
+            }
+            if let Some((_, b)) = self.constraint_row(j) {
+                for (p, v) in b {
+                    r[p] += l * v;
+                }
             }
         }
     }
 
-    /// Borders the Newton correction in `rhs` (the factorised system's solution, `sys` or with
-    /// `lu` the LU of `jac`) with the active linear constraints: adds `W μ`, `W = K⁻¹ Bᵀ`, with
-    /// the multiplier increments μ that make the corrected step satisfy them as equalities,
-    /// `A (q + d) = rhs` (`A W μ = −value(q) − A d₀`).
-    fn border_direction(&mut self, q: &[f64], lu: bool) {
-        if !self.constrained() {
+    /// Turns the unconstrained Newton correction in `rhs` (the factorised system's solution,
+    /// `sys` or with `lu` the LU of `jac`, for the negated residual without constraint forces)
+    /// into the step of the linearised problem with the constraints: `d = d₀ + W λ`,
+    /// `W = K⁻¹ Bᵀ`, with the constraint forces λ ≥ 0 that solve the small linear
+    /// complementarity problem `w = value(q) + A d ≥ 0`, `λ ≥ 0`, `λ · w = 0`
+    /// ([`solve_lcp`]) over a working set: the constraints on their boundary, those the last
+    /// step pushed on, and those the step violates (added in rounds). Two nearly dependent
+    /// constraints — one contact seen from both of its sides — cannot both push: their
+    /// forces would be ill-determined, so one of them carries the contact. The constraints
+    /// with λ > 0 become the active ones, and λ their multipliers.
+    fn constraint_direction(&mut self, q: &[f64], lu: bool) {
+        if self.constraints.is_empty() {
             return;
         }
-        let rows = self.active_rows();
-        let m = rows.len();
-        let mut w = vec![vec![0.0; self.free.len()]; m];
-        for (col, (_, _, b)) in w.iter_mut().zip(&rows) {
-            for &(p, v) in b {
-                col[p] += v;
-            }
-            if lu { self.jac.solve_factored(col) } else { self.sys.solve_factored(col) }
-        }
         let apply = |a: &[(usize, f64)], x: &[f64]| a.iter().map(|&(p, v)| v * x[p]).sum::<f64>();
-        let mut mat = vec![0.0; m * m];
-        let mut mu = vec![0.0; m];
-        for (r, (j, a, _)) in rows.iter().enumerate() {
-            for (c, col) in w.iter().enumerate() {
-                mat[r * m + c] = apply(a, col);
+        let rows: Vec<Option<(SparseRow, SparseRow)>> =
+            (0..self.constraints.len())
+                .map(|j| {
+                    if self.enforceable(&self.constraints[j]) {
+                        self.constraint_row(j)
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+        let d0 = self.rhs.clone();
+        let mut set: Vec<usize> = (0..self.constraints.len())
+            .filter(|&j| {
+                rows[j].as_ref().is_some_and(|(a, _)| {
+                    let v = self.constraints[j].value(q);
+                    self.constraint_active[j]
+                        || v <= ON_CONSTRAINT_M
+                        || v + apply(a, &d0) < -ON_CONSTRAINT_M
+                })
+            })
+            .collect();
+        let mut cols: Vec<Vec<f64>> = Vec::new();
+        let mut lam = Vec::new();
+        for _ in 0..MAX_CONSTRAINT_ROUNDS {
+            for &j in &set[cols.len()..] {
+                let mut col = vec![0.0; self.free.len()];
+                for &(p, v) in &rows[j].as_ref().expect("in the set").1 {
+                    col[p] += v;
+                }
+                if lu {
+                    self.jac.solve_factored(&mut col)
+                } else {
+                    self.sys.solve_factored(&mut col)
+                }
+                cols.push(col);
             }
-            mu[r] = -self.constraints[*j].value(q) - apply(a, &self.rhs);
+            let m = set.len();
+            let mut mat = vec![0.0; m * m];
+            let mut w0 = vec![0.0; m];
+            for (r, &j) in set.iter().enumerate() {
+                let a = &rows[j].as_ref().expect("in the set").0;
+                for (c, col) in cols.iter().enumerate() {
+                    mat[r * m + c] = apply(a, col);
+                }
+                w0[r] = self.constraints[j].value(q) + apply(a, &d0);
+            }
+            lam = solve_lcp(&mat, m, &w0);
+            self.rhs.copy_from_slice(&d0);
+            for (col, &l) in cols.iter().zip(&lam) {
+                if l != 0.0 {
+                    for (d, c) in self.rhs.iter_mut().zip(col) {
+                        *d += l * c;
+                    }
+                }
+            }
+            let violated: Vec<usize> = (0..self.constraints.len())
+                .filter(|j| !set.contains(j))
+                .filter(|&j| {
+                    rows[j].as_ref().is_some_and(|(a, _)| {
+                        self.constraints[j].value(q) + apply(a, &self.rhs) < -ON_CONSTRAINT_M
+                    })
+                })
+                .collect();
+            if violated.is_empty() {
+                break;
+            }
+            set.extend(violated);
         }
-        dense_solve(&mut mat, m, &mut mu);
-        for (col, u) in w.iter().zip(&mu) {
-            for (d, c) in self.rhs.iter_mut().zip(col) {
-                *d += u * c;
-            }
+        self.multipliers.fill(0.0);
+        self.constraint_active.fill(false);
+        for (&j, &l) in set.iter().zip(&lam) {
+            self.multipliers[j] = l;
+            self.constraint_active[j] = l > 0.0;
         }
     }
 
@@ -1093,7 +1103,7 @@ impl Problem {
                 }
                 self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve_factored(&mut self.rhs);
-                self.border_direction(q, true);
+                self.constraint_direction(q, true);
                 if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
                 {
                     return Ok(it);
@@ -1109,7 +1119,7 @@ impl Problem {
             let slope: f64 =
                 (self.free.iter().zip(&self.slope_grad)).map(|(&i, g)| g * self.dir[i]).sum();
             let by_energy = slope < 0.0;
-            let residual_merit_q = 0.5 * self.slope_grad.iter().map(|g| g * g).sum::<f64>();
+            let residual_merit_q = self.following_residual().0;
             let mut alpha = 1.0;
             let mut accepted = false;
             expect_converged = false;
@@ -1286,6 +1296,66 @@ fn dense_solve(mat: &mut [f64], m: usize, b: &mut [f64]) {
     }
 }
 
+/// Solves the small linear complementarity problem `w = w0 + mat λ ≥ 0`, `λ ≥ 0`,
+/// `λ_j w_j = 0` (`m × m`, row-major) for λ by the active-set method of Lawson and Hanson's
+/// NNLS: the most violated constraint joins the pushing set, whose forces are solved as
+/// equalities; a force that would turn negative stops the move there and leaves the set. For
+/// the symmetric positive semi-definite `mat` of an energy minimisation every exchange lowers
+/// the dual objective `½ λᵀ mat λ + λ · w0`, so the method terminates; with friction that
+/// follows the normal force `mat` is not symmetric and the iterations are capped. A
+/// constraint that cannot push when it joins — dependent on the pushing ones, whose forces
+/// already hold it to within what the others allow — is left out.
+fn solve_lcp(mat: &[f64], m: usize, w0: &[f64]) -> Vec<f64> {
+    let mut lam = vec![0.0; m];
+    let (mut pushing, mut left_out) = (vec![false; m], vec![false; m]);
+    for _ in 0..3 * m + 3 {
+        let w: Vec<f64> =
+            (0..m).map(|r| w0[r] + (0..m).map(|c| mat[r * m + c] * lam[c]).sum::<f64>()).collect();
+        let Some(j) = (0..m)
+            .filter(|&j| !pushing[j] && !left_out[j] && w[j] < -ON_CONSTRAINT_M)
+            .min_by(|&a, &b| w[a].total_cmp(&w[b]))
+        else {
+            break;
+        };
+        pushing[j] = true;
+        for inner in 0..=m {
+            let set: Vec<usize> = (0..m).filter(|&i| pushing[i]).collect();
+            let k = set.len();
+            let mut sub: Vec<f64> =
+                set.iter().flat_map(|&r| set.iter().map(move |&c| mat[r * m + c])).collect();
+            let mut z: Vec<f64> = set.iter().map(|&r| -w0[r]).collect();
+            dense_solve(&mut sub, k, &mut z);
+            let zj = set.iter().position(|&i| i == j).map_or(0.0, |p| z[p]);
+            if inner == 0 && zj <= 0.0 {
+                pushing[j] = false;
+                left_out[j] = true;
+                break;
+            }
+            if z.iter().all(|&v| v > 0.0) {
+                for (&i, &v) in set.iter().zip(&z) {
+                    lam[i] = v;
+                }
+                break;
+            }
+            // Move towards z until the first force reaches 0; it leaves the set.
+            let alpha = set
+                .iter()
+                .zip(&z)
+                .filter(|&(_, &v)| v <= 0.0)
+                .map(|(&i, &v)| lam[i] / (lam[i] - v))
+                .fold(1.0_f64, f64::min);
+            for (&i, &v) in set.iter().zip(&z) {
+                lam[i] += alpha * (v - lam[i]);
+                if lam[i] <= 0.0 || v <= 0.0 && lam[i] <= f64::EPSILON * v.abs() {
+                    lam[i] = 0.0;
+                    pushing[i] = false;
+                }
+            }
+        }
+    }
+    lam
+}
+
 /// The largest `|v_i|` (NaN if one of them is NaN).
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |m, x| if x.abs() > m || x.is_nan() { x.abs() } else { m })
@@ -1306,6 +1376,77 @@ fn max_abs_at(v: &[f64], idx: &[usize]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `w = w0 + mat λ` and whether (λ, w) is complementary within `tol`.
+    fn complementary(mat: &[f64], m: usize, w0: &[f64], lam: &[f64], tol: f64) -> bool {
+        (0..m).all(|r| {
+            let w = w0[r] + (0..m).map(|c| mat[r * m + c] * lam[c]).sum::<f64>();
+            lam[r] >= 0.0 && w >= -tol && (lam[r] * w).abs() <= tol
+        })
+    }
+
+    #[test]
+    fn lcp_matches_the_enumerated_solution_of_random_problems() {
+        // Reference: the LCP of a positive definite matrix has one solution; it is found by
+        // trying every set of pushing constraints.
+        let mut seed = 7_u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for m in 1..=5 {
+            for _ in 0..40 {
+                let g: Vec<f64> = (0..m * m).map(|_| next()).collect();
+                // mat = G Gᵀ + 0.1 I
+                let mat: Vec<f64> = (0..m * m)
+                    .map(|e| {
+                        let (r, c) = (e / m, e % m);
+                        (0..m).map(|k| g[r * m + k] * g[c * m + k]).sum::<f64>()
+                            + if r == c { 0.1 } else { 0.0 }
+                    })
+                    .collect();
+                let w0: Vec<f64> = (0..m).map(|_| next()).collect();
+                let (mat, w0) = (&mat[..], &w0[..]);
+                let reference = (0..1usize << m)
+                    .find_map(|set| {
+                        let idx: Vec<usize> = (0..m).filter(|i| set >> i & 1 == 1).collect();
+                        let k = idx.len();
+                        let mut sub: Vec<f64> = idx
+                            .iter()
+                            .flat_map(|&r| idx.iter().map(move |&c| mat[r * m + c]))
+                            .collect();
+                        let mut z: Vec<f64> = idx.iter().map(|&r| -w0[r]).collect();
+                        dense_solve(&mut sub, k, &mut z);
+                        let mut lam = vec![0.0; m];
+                        for (&i, &v) in idx.iter().zip(&z) {
+                            lam[i] = v;
+                        }
+                        complementary(mat, m, w0, &lam, 1e-12).then_some(lam)
+                    })
+                    .expect("a positive definite LCP has a solution");
+                let lam = solve_lcp(mat, m, w0);
+                for (a, b) in lam.iter().zip(&reference) {
+                    assert!((a - b).abs() <= 1e-9, "{lam:?} against {reference:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lcp_lets_one_of_two_views_of_a_contact_push() {
+        // Two nearly dependent constraints, both violated by the free step: one pushes, the
+        // other is held by it (w ≥ 0 for both), no force pulls, none is ill-determined.
+        let (a, b) = ([1.0, 0.0], [1.0, 1e-4]);
+        let dot = |x: [f64; 2], y: [f64; 2]| x[0] * y[0] + x[1] * y[1];
+        let mat = [dot(a, a), dot(a, b), dot(b, a), dot(b, b)];
+        let w0 = [-1e-6, -1e-6 - 1e-12];
+        let lam = solve_lcp(&mat, 2, &w0);
+        assert!(lam.iter().all(|&l| l >= 0.0) && lam.iter().filter(|&&l| l > 0.0).count() == 1);
+        assert!(complementary(&mat, 2, &w0, &lam, 1e-13), "{lam:?}");
+        assert!(lam.iter().sum::<f64>() <= 1.1e-6, "{lam:?}");
+    }
 
     #[test]
     fn dense_solve_solves_and_leaves_a_dependent_unknown_at_zero() {

@@ -44,5 +44,6 @@ fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
     assert!(res.pull_n <= 1e-9 && res.self_overlap_m <= 1e-9, "{res:?}");
     let b = energy_budget(&r).unwrap();
     assert!(b.imbalance_j.abs() <= 1e-6 * b.scale_j, "energy balance: {b:?}");
-    assert!(b.self_contact_work_j.abs() <= 1e-6 * b.scale_j, "internal work ≈ 0: {b:?}");
+    // Frictionless contact creates no energy: it can only dissipate where a step closes a gap.
+    assert!(b.self_contact_work_j <= 1e-9 * b.scale_j, "self-contact work ≤ 0: {b:?}");
 }
