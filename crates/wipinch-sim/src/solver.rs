@@ -595,9 +595,12 @@ impl Problem {
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
                 self.sys.solve_factored(&mut self.rhs);
                 self.constraint_direction(q, false);
+                let round_off = self.scatter_direction();
+                if self.constrained_again(&mut residual, settings) {
+                    return self.converged(rod, q, it);
+                }
                 // A round-off correction: the residual cannot improve.
-                if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
-                {
+                if round_off && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n {
                     return self.converged(rod, q, it);
                 }
                 if !self.activate_blocking_bounds(q, nodes.clone()) {
@@ -1104,8 +1107,11 @@ impl Problem {
                 self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve_factored(&mut self.rhs);
                 self.constraint_direction(q, true);
-                if self.scatter_direction() && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n
-                {
+                let round_off = self.scatter_direction();
+                if self.constrained_again(&mut residual, settings) {
+                    return Ok(it);
+                }
+                if round_off && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n {
                     return Ok(it);
                 }
                 // Bounds the direction pushes into are activated and the direction solved again.
@@ -1183,6 +1189,18 @@ impl Problem {
             }
         }
         Err(NewtonFailure::NotConverged { residual_n: residual })
+    }
+
+    /// With constraints, the residual at `q` again with the forces of the step just solved
+    /// (those of the last step were measured against another point): whether it has
+    /// converged. A small residual with them means a small step, and `q` on the constraints
+    /// that push. Overwrites `rhs` (call it once the step is in `dir`).
+    fn constrained_again(&mut self, residual: &mut f64, settings: NewtonSettings) -> bool {
+        if self.constraints.is_empty() {
+            return false;
+        }
+        *residual = self.free_residual();
+        *residual <= settings.force_tol_n
     }
 
     /// The Newton correction of the free degrees of freedom (in `rhs`) into `dir`, zero

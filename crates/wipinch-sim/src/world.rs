@@ -871,8 +871,8 @@ impl World {
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
             let changes = check.changes
                 + self.share_press(&mut start, &contacts, &g, next)
-                + self.check_corners(&mut contacts, &q, next, start.tol)
-                + self.check_self(&q, start.tol);
+                + self.check_corners(&q, next)
+                + self.check_self(&q);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
             if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
@@ -1899,9 +1899,8 @@ impl World {
     }
 
     /// Checks the self-contacts against an exact pass's solution `q` as
-    /// [`World::check_corners`] checks the corners (without faces to let go). Returns the
-    /// number of changes.
-    fn check_self(&mut self, q: &[f64], tol: f64) -> usize {
+    /// [`World::check_corners`] checks the corners. Returns the number of changes.
+    fn check_self(&mut self, q: &[f64]) -> usize {
         let (t, offset) = (self.thickness_m, self.corners.len());
         let mut changes = 0;
         for (i, sc) in self.self_contacts.iter().enumerate() {
@@ -1911,11 +1910,6 @@ impl World {
             let dist =
                 closest_on_segment(p, [q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]).0;
             let on = self.problem.constraints_active()[j];
-            if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
-                self.problem.set_constraint_active(j, false);
-                changes += 1;
-                continue;
-            }
             let off = if on { (dist - t).abs() } else { t - dist };
             if off > PENETRATION_TOL_M
                 && let Some((c, _, _)) = self.self_constraint(q, sc.node, k)
@@ -1929,19 +1923,12 @@ impl World {
         changes
     }
 
-    /// Checks the corner contacts against an exact pass's solution `q`: one that pulls
-    /// separates, unless the nearer node of its segment is held by the same pad's bottom face:
-    /// then the two contacts nearly coincide, their split of the reaction is ill-determined,
-    /// and the face lets go of the node instead. One whose linearisation is off by more than the penetration tolerance (an
-    /// active one whose segment is not `t/2` from its corner, an inactive one whose segment
-    /// is closer) is linearised again at `q` and held. Returns the number of changes.
-    fn check_corners(
-        &mut self,
-        contacts: &mut [NodeContact],
-        q: &[f64],
-        next: &[PadPose],
-        tol: f64,
-    ) -> usize {
+    /// Checks the corner contacts against an exact pass's solution `q` (the solve's forces
+    /// only push, see [`crate::solver`]): one whose linearisation is off by more than the
+    /// penetration tolerance (an active one whose segment is not `t/2` from its corner, an
+    /// inactive one whose segment is closer) is linearised again at `q` and held. Returns the
+    /// number of changes.
+    fn check_corners(&mut self, q: &[f64], next: &[PadPose]) -> usize {
         let half = 0.5 * self.thickness_m;
         let mut changes = 0;
         for (j, cc) in self.corners.iter().enumerate() {
@@ -1951,23 +1938,6 @@ impl World {
             let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
             let dist = closest_on_segment(corner, a, b).0;
             let on = self.problem.constraints_active()[j];
-            if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
-                // A corner that pulls next to a node its pad's bottom face holds: the two
-                // contacts nearly coincide, and it is the face that lets go.
-                let t = &self.problem.constraints()[j].terms;
-                let near = if t[0].1.hypot(t[1].1) >= t[2].1.hypot(t[3].1) { k } else { k + 1 };
-                if contacts[near].pad == Some(cc.pad) && next[cc.pad].press_force_n().is_none() {
-                    contacts[near].pad = None;
-                    contacts[near].pad_n = 0.0;
-                    if contacts[near].stuck == Some(Surface::Pad) {
-                        contacts[near].stuck = None;
-                    }
-                } else {
-                    self.problem.set_constraint_active(j, false);
-                }
-                changes += 1;
-                continue;
-            }
             let off = if on { (dist - half).abs() } else { half - dist };
             if off > PENETRATION_TOL_M {
                 let pose = &next[cc.pad];
