@@ -927,23 +927,21 @@ impl Problem {
     /// ([`solve_lcp`]) over a working set: the constraints on their boundary, those the last
     /// step pushed on, and those the step violates (added in rounds). Two nearly dependent
     /// constraints — one contact seen from both of its sides — cannot both push: their
-    /// forces would be ill-determined, so one of them carries the contact. The constraints
-    /// with λ > 0 become the active ones, and λ their multipliers.
+    /// forces would be ill-determined, so one of them carries the contact. A corner beside a
+    /// node its pad's face holds ([`LinearConstraint::merged_z`]) is part of that face's
+    /// contact: once it joins, its force may take either sign, and the caller decides which
+    /// of the two lets go when it pulls. The constraints with λ ≠ 0 become the active ones,
+    /// and λ their multipliers.
     fn constraint_direction(&mut self, q: &[f64], lu: bool) {
         if self.constraints.is_empty() {
             return;
         }
         let apply = |a: &[(usize, f64)], x: &[f64]| a.iter().map(|&(p, v)| v * x[p]).sum::<f64>();
-        let rows: Vec<Option<(SparseRow, SparseRow)>> =
-            (0..self.constraints.len())
-                .map(|j| {
-                    if self.enforceable(&self.constraints[j]) {
-                        self.constraint_row(j)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
+        let rows: Vec<Option<(SparseRow, SparseRow)>> = (0..self.constraints.len())
+            .map(|j| {
+                self.enforceable(&self.constraints[j]).then(|| self.constraint_row(j)).flatten()
+            })
+            .collect();
         let d0 = self.rhs.clone();
         let mut set: Vec<usize> = (0..self.constraints.len())
             .filter(|&j| {
@@ -980,7 +978,9 @@ impl Problem {
                 }
                 w0[r] = self.constraints[j].value(q) + apply(a, &d0);
             }
-            lam = solve_lcp(&mat, m, &w0);
+            let either: Vec<bool> =
+                set.iter().map(|&j| self.constraints[j].merged_z.contains(&true)).collect();
+            lam = solve_lcp(&mat, m, &w0, &either);
             self.rhs.copy_from_slice(&d0);
             for (col, &l) in cols.iter().zip(&lam) {
                 if l != 0.0 {
@@ -1006,7 +1006,7 @@ impl Problem {
         self.constraint_active.fill(false);
         for (&j, &l) in set.iter().zip(&lam) {
             self.multipliers[j] = l;
-            self.constraint_active[j] = l > 0.0;
+            self.constraint_active[j] = l != 0.0;
         }
     }
 
@@ -1322,8 +1322,9 @@ fn dense_solve(mat: &mut [f64], m: usize, b: &mut [f64]) {
 /// the dual objective `½ λᵀ mat λ + λ · w0`, so the method terminates; with friction that
 /// follows the normal force `mat` is not symmetric and the iterations are capped. A
 /// constraint that cannot push when it joins — dependent on the pushing ones, whose forces
-/// already hold it to within what the others allow — is left out.
-fn solve_lcp(mat: &[f64], m: usize, w0: &[f64]) -> Vec<f64> {
+/// already hold it to within what the others allow — is left out. A constraint marked in
+/// `either` holds as an equality once it joins, with a force of either sign.
+fn solve_lcp(mat: &[f64], m: usize, w0: &[f64], either: &[bool]) -> Vec<f64> {
     let mut lam = vec![0.0; m];
     let (mut pushing, mut left_out) = (vec![false; m], vec![false; m]);
     for _ in 0..3 * m + 3 {
@@ -1344,12 +1345,12 @@ fn solve_lcp(mat: &[f64], m: usize, w0: &[f64]) -> Vec<f64> {
             let mut z: Vec<f64> = set.iter().map(|&r| -w0[r]).collect();
             dense_solve(&mut sub, k, &mut z);
             let zj = set.iter().position(|&i| i == j).map_or(0.0, |p| z[p]);
-            if inner == 0 && zj <= 0.0 {
+            if inner == 0 && zj <= 0.0 && !either[j] {
                 pushing[j] = false;
                 left_out[j] = true;
                 break;
             }
-            if z.iter().all(|&v| v > 0.0) {
+            if set.iter().zip(&z).all(|(&i, &v)| v > 0.0 || either[i]) {
                 for (&i, &v) in set.iter().zip(&z) {
                     lam[i] = v;
                 }
@@ -1359,12 +1360,12 @@ fn solve_lcp(mat: &[f64], m: usize, w0: &[f64]) -> Vec<f64> {
             let alpha = set
                 .iter()
                 .zip(&z)
-                .filter(|&(_, &v)| v <= 0.0)
+                .filter(|&(&i, &v)| v <= 0.0 && !either[i])
                 .map(|(&i, &v)| lam[i] / (lam[i] - v))
                 .fold(1.0_f64, f64::min);
             for (&i, &v) in set.iter().zip(&z) {
                 lam[i] += alpha * (v - lam[i]);
-                if lam[i] <= 0.0 || v <= 0.0 && lam[i] <= f64::EPSILON * v.abs() {
+                if !either[i] && (lam[i] <= 0.0 || v <= 0.0 && lam[i] <= f64::EPSILON * v.abs()) {
                     lam[i] = 0.0;
                     pushing[i] = false;
                 }
@@ -1444,7 +1445,7 @@ mod tests {
                         complementary(mat, m, w0, &lam, 1e-12).then_some(lam)
                     })
                     .expect("a positive definite LCP has a solution");
-                let lam = solve_lcp(mat, m, w0);
+                let lam = solve_lcp(mat, m, w0, &vec![false; m]);
                 for (a, b) in lam.iter().zip(&reference) {
                     assert!((a - b).abs() <= 1e-9, "{lam:?} against {reference:?}");
                 }
@@ -1460,7 +1461,7 @@ mod tests {
         let dot = |x: [f64; 2], y: [f64; 2]| x[0] * y[0] + x[1] * y[1];
         let mat = [dot(a, a), dot(a, b), dot(b, a), dot(b, b)];
         let w0 = [-1e-6, -1e-6 - 1e-12];
-        let lam = solve_lcp(&mat, 2, &w0);
+        let lam = solve_lcp(&mat, 2, &w0, &[false; 2]);
         assert!(lam.iter().all(|&l| l >= 0.0) && lam.iter().filter(|&&l| l > 0.0).count() == 1);
         assert!(complementary(&mat, 2, &w0, &lam, 1e-13), "{lam:?}");
         assert!(lam.iter().sum::<f64>() <= 1.1e-6, "{lam:?}");

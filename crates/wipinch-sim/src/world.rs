@@ -871,7 +871,7 @@ impl World {
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
             let changes = check.changes
                 + self.share_press(&mut start, &contacts, &g, next)
-                + self.check_corners(&q, next)
+                + self.check_corners(&mut contacts, &q, next, start.tol)
                 + self.check_self(&q);
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
@@ -1923,12 +1923,20 @@ impl World {
         changes
     }
 
-    /// Checks the corner contacts against an exact pass's solution `q` (the solve's forces
-    /// only push, see [`crate::solver`]): one whose linearisation is off by more than the
-    /// penetration tolerance (an active one whose segment is not `t/2` from its corner, an
-    /// inactive one whose segment is closer) is linearised again at `q` and held. Returns the
-    /// number of changes.
-    fn check_corners(&mut self, q: &[f64], next: &[PadPose]) -> usize {
+    /// Checks the corner contacts against an exact pass's solution `q`. The solve's forces
+    /// only push, but for a corner beside a node its pad's bottom face holds: the two
+    /// contacts nearly coincide, their split of the reaction is ill-determined, and when the
+    /// corner pulls it is the face that lets go of the node (a corner that pulls elsewhere
+    /// separates). One whose linearisation is off by more than the penetration tolerance (an
+    /// active one whose segment is not `t/2` from its corner, an inactive one whose segment is
+    /// closer) is linearised again at `q` and held. Returns the number of changes.
+    fn check_corners(
+        &mut self,
+        contacts: &mut [NodeContact],
+        q: &[f64],
+        next: &[PadPose],
+        tol: f64,
+    ) -> usize {
         let half = 0.5 * self.thickness_m;
         let mut changes = 0;
         for (j, cc) in self.corners.iter().enumerate() {
@@ -1938,6 +1946,21 @@ impl World {
             let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
             let dist = closest_on_segment(corner, a, b).0;
             let on = self.problem.constraints_active()[j];
+            if on && self.problem.multipliers()[j] < -SEPARATION_TOL * tol {
+                let t = &self.problem.constraints()[j].terms;
+                let near = if t[0].1.hypot(t[1].1) >= t[2].1.hypot(t[3].1) { k } else { k + 1 };
+                if contacts[near].pad == Some(cc.pad) && next[cc.pad].press_force_n().is_none() {
+                    contacts[near].pad = None;
+                    contacts[near].pad_n = 0.0;
+                    if contacts[near].stuck == Some(Surface::Pad) {
+                        contacts[near].stuck = None;
+                    }
+                } else {
+                    self.problem.set_constraint_active(j, false);
+                }
+                changes += 1;
+                continue;
+            }
             let off = if on { (dist - half).abs() } else { half - dist };
             if off > PENETRATION_TOL_M {
                 let pose = &next[cc.pad];

@@ -47,3 +47,37 @@ fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
     // Frictionless contact creates no energy: it can only dissipate where a step closes a gap.
     assert!(b.self_contact_work_j <= 1e-9 * b.scale_j, "self-contact work ≤ 0: {b:?}");
 }
+
+/// The layers of a run, recomputed from its steps: the least distance between segments more
+/// than π t apart along the strip \[m\], and the largest pull of a self-contact \[N\].
+fn least_distance_m(r: &wipinch_sim::RunFile) -> f64 {
+    let t = r.scenario.thickness().m();
+    r.steps()
+        .map(|s| {
+            let ds = r.scenario.strip.length.m() / (s.nodes_m.len() - 1) as f64;
+            least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_limp_strip_that_folds_in_the_wipe_keeps_its_layers_apart() {
+    // K′ × 0.01: the wiped cloth folds over onto itself between the pads.
+    let mut sc = Scenario::default();
+    sc.fabric.fabric.bending_rigidity.0 *= 0.01;
+    let params = SimParams::default();
+    match run(&sc, &params) {
+        Err(wipinch_sim::Error::StepFailed { reason: StepError::SelfCrossed, .. }) => {}
+        other => {
+            panic!("without self-contact the strip crosses itself: {:?}", other.map(|r| r.outcome))
+        }
+    }
+    sc.strip.self_contact = true;
+    let r = run(&sc, &params).unwrap();
+    let t = r.scenario.thickness().m();
+    let least = least_distance_m(&r);
+    assert!(least >= t - 1e-9, "layers a thickness apart to 1 nm: least {least:e} m, t {t:e} m");
+    assert!(r.steps().filter(|s| !s.self_forces_n.is_empty()).count() > 10, "the layers touched");
+    let res = r.outcome.max_contact_residual;
+    assert!(res.pull_n <= 1e-9 && res.self_overlap_m <= 1e-9, "{res:?}");
+}
