@@ -11,6 +11,7 @@ mod friction;
 mod hysteresis;
 mod run_file;
 mod self_contact;
+mod settle;
 mod statics;
 mod trial;
 
