@@ -471,6 +471,9 @@ pub struct World {
     /// The corners `(pad, corner)` in contact play in the current (last) step (see
     /// [`World::set_contact_constraints`]).
     corners_in_play: Vec<(usize, usize)>,
+    /// Those of the last accepted step: a step tried and refused (a larger one, whose pads
+    /// end farther from the strip) must not bring a corner into play for its retry.
+    accepted_in_play: Vec<(usize, usize)>,
     /// Whether the pads' corners touch the strip's segments ([`World::set_corner_contact`]).
     corner_contact: bool,
     /// The self-contacts of the current (last) step, whose constraints follow the corners'.
@@ -576,6 +579,7 @@ impl World {
             bending_dissipated_j: 0.0,
             corners: Vec::new(),
             corners_in_play: Vec::new(),
+            accepted_in_play: Vec::new(),
             corner_contact: false,
             self_contacts: Vec::new(),
             self_contact: false,
@@ -928,6 +932,7 @@ impl World {
         self.bending_dissipated_j += self.rod.accept_hinge_state(&q);
         self.q = q;
         self.contacts = contacts;
+        self.accepted_in_play.clone_from(&self.corners_in_play);
         for (pad, pose) in self.pads.iter_mut().zip(next) {
             pad.pose = *pose;
         }
@@ -1752,7 +1757,7 @@ impl World {
                     })
                     .collect();
                 let clear = dists.iter().all(|&d| d >= 0.5 * self.thickness_m - PENETRATION_TOL_M);
-                if !(clear || self.corners_in_play.contains(&(p, corner))) {
+                if !(clear || self.accepted_in_play.contains(&(p, corner))) {
                     continue;
                 }
                 in_play.push((p, corner));
