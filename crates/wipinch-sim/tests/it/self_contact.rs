@@ -16,6 +16,18 @@ fn long_wipe(self_contact: bool) -> Scenario {
     sc
 }
 
+/// The least distance between the layers of a run, recomputed from its steps: between
+/// segments more than π t apart along the strip \[m\].
+fn least_distance_m(r: &wipinch_sim::RunFile) -> f64 {
+    let t = r.scenario.thickness().m();
+    r.steps()
+        .map(|s| {
+            let ds = r.scenario.strip.length.m() / (s.nodes_m.len() - 1) as f64;
+            least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[test]
 fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
     let params = SimParams::default();
@@ -25,10 +37,8 @@ fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
     }
     let r = run(&long_wipe(true), &params).unwrap();
     let t = r.scenario.thickness().m();
-    let (mut least, mut touching) = (f64::INFINITY, 0);
+    let mut touching = 0;
     for s in r.steps() {
-        let ds = r.scenario.strip.length.m() / (s.nodes_m.len() - 1) as f64;
-        least = least.min(least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds));
         if s.self_forces_n.is_empty() {
             continue;
         }
@@ -39,6 +49,7 @@ fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
         assert!(sum[0].hypot(sum[1]) <= 1e-9 * scale + 1e-15, "at {} s: {sum:?}", s.t_s);
     }
     assert!(touching > 10, "the legs touched in {touching} steps");
+    let least = least_distance_m(&r);
     assert!(least >= t - 1e-9, "layers a thickness apart to 1 nm: least {least:e} m, t {t:e} m");
     let res = r.outcome.max_contact_residual;
     assert!(res.pull_n <= 1e-9 && res.self_overlap_m <= 1e-9, "{res:?}");
@@ -46,18 +57,6 @@ fn a_wipe_that_pushes_the_legs_together_keeps_them_a_thickness_apart() {
     assert!(b.imbalance_j.abs() <= 1e-6 * b.scale_j, "energy balance: {b:?}");
     // Frictionless contact creates no energy: it can only dissipate where a step closes a gap.
     assert!(b.self_contact_work_j <= 1e-9 * b.scale_j, "self-contact work ≤ 0: {b:?}");
-}
-
-/// The layers of a run, recomputed from its steps: the least distance between segments more
-/// than π t apart along the strip \[m\], and the largest pull of a self-contact \[N\].
-fn least_distance_m(r: &wipinch_sim::RunFile) -> f64 {
-    let t = r.scenario.thickness().m();
-    r.steps()
-        .map(|s| {
-            let ds = r.scenario.strip.length.m() / (s.nodes_m.len() - 1) as f64;
-            least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 #[test]
