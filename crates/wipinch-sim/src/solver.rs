@@ -1064,7 +1064,14 @@ impl Problem {
     ) -> Result<usize, NewtonFailure> {
         let (n, nn) = (q.len(), rod.nodes());
         self.collect_free(n);
-        // Φ at `q` when `grad` and `hess` hold the derivatives there.
+        // The node range that holds the free degrees of freedom at the start (bounds only get
+        // activated here, so it holds them throughout): the terms assembled and the part of
+        // Φ compared, as in `minimize_bounded`.
+        let nodes = match (self.free.first(), self.free.last()) {
+            (Some(&lo), Some(&hi)) => lo / 2..hi / 2 + 1,
+            _ => 0..0,
+        };
+        // Φ over `nodes` at `q` when `grad` and `hess` hold the derivatives there.
         let mut fresh: Option<f64> = None;
         let mut expect_converged = false;
         let mut residual = f64::INFINITY;
@@ -1077,13 +1084,15 @@ impl Problem {
             }
             let phi_q = match fresh.take() {
                 Some(phi) => phi,
-                None => self.derivatives(rod, q, 0..nn, true),
+                None => self.derivatives(rod, q, nodes.clone(), true),
             };
-            // The following friction forces with their normal forces held at `q`.
+            // The following friction forces with their normal forces held at `q` (outside
+            // `nodes` nothing moves).
             let held: Vec<f64> =
-                (0..nn).map(|k| self.following[k] * self.grad[2 * k + 1]).collect();
+                nodes.clone().map(|k| self.following[k] * self.grad[2 * k + 1]).collect();
+            let dofs = 2 * nodes.start..2 * nodes.end;
             let work = |x: &[f64]| -> f64 {
-                held.iter().zip(x.chunks_exact(2)).map(|(f, p)| f * p[0]).sum()
+                held.iter().zip(x[dofs.clone()].chunks_exact(2)).map(|(f, p)| f * p[0]).sum()
             };
             let merit_q = phi_q + work(q);
             loop {
@@ -1092,7 +1101,7 @@ impl Problem {
                     return Err(NewtonFailure::NonFinite);
                 }
                 if residual <= settings.force_tol_n {
-                    return Ok(it);
+                    return self.converged(rod, q, it);
                 }
                 self.slope_grad.clear();
                 self.slope_grad.extend(self.rhs.iter().map(|r| -r));
@@ -1109,13 +1118,13 @@ impl Problem {
                 self.constraint_direction(q, true);
                 let round_off = self.scatter_direction();
                 if self.constrained_again(&mut residual, settings) {
-                    return Ok(it);
+                    return self.converged(rod, q, it);
                 }
                 if round_off && residual <= ROUND_OFF_RESIDUAL * settings.force_tol_n {
-                    return Ok(it);
+                    return self.converged(rod, q, it);
                 }
                 // Bounds the direction pushes into are activated and the direction solved again.
-                if !self.activate_blocking_bounds(q, 0..nn) {
+                if !self.activate_blocking_bounds(q, nodes.clone()) {
                     break;
                 }
                 self.collect_free(n);
@@ -1134,9 +1143,9 @@ impl Problem {
                     *t = qi + alpha * d;
                 }
                 if attempt == 0 && !self.smoothing {
-                    self.restore_lengths(rod, q, 0..nn);
+                    self.restore_lengths(rod, q, nodes.clone());
                 }
-                let clipped = self.clip_trial(0..nn);
+                let clipped = self.clip_trial(nodes.clone());
                 if attempt == 0 && !clipped && residual <= QUADRATIC_REGIME * settings.force_tol_n {
                     accepted = true;
                     expect_converged = true;
@@ -1149,9 +1158,9 @@ impl Problem {
                         .sum::<f64>()
                         .min(0.0);
                     let phi = if attempt == 0 {
-                        self.derivatives(rod, &trial, 0..nn, true)
+                        self.derivatives(rod, &trial, nodes.clone(), true)
                     } else {
-                        self.potential(rod, &trial, 0..nn)
+                        self.potential(rod, &trial, nodes.clone())
                     };
                     let merit = phi + work(&trial);
                     if attempt == 0 {
@@ -1161,7 +1170,7 @@ impl Problem {
                         merit <= merit_q + ARMIJO * decrease + POTENTIAL_ROUND_OFF * merit_q.abs(),
                     )
                 } else {
-                    let phi = self.derivatives(rod, &trial, 0..nn, attempt == 0);
+                    let phi = self.derivatives(rod, &trial, nodes.clone(), attempt == 0);
                     fresh = (attempt == 0).then_some(phi);
                     let merit = self.following_residual().0;
                     merit
@@ -1184,7 +1193,7 @@ impl Problem {
                 return Err(NewtonFailure::NotConverged { residual_n: residual });
             }
             q.copy_from_slice(&self.trial);
-            if self.activate_blocking_bounds(q, 0..nn) {
+            if self.activate_blocking_bounds(q, nodes.clone()) {
                 self.collect_free(n);
             }
         }
