@@ -170,23 +170,33 @@ impl BandLu {
         let (n, kl, w) = (self.n, self.kl, self.width());
         debug_assert_eq!(self.piv.len(), n, "factor before solving");
         for i in 0..n {
-            b.swap(i, self.piv[i]);
+            if self.piv[i] != i {
+                b.swap(i, self.piv[i]);
+            }
             let bi = b[i];
-            for r in i + 1..=(i + kl).min(n.saturating_sub(1)) {
-                b[r] -= self.data[r * w + i + kl - r] * bi;
+            // Row r holds the multiplier of column i at offset i + kl − r.
+            let below = &mut b[i + 1..(i + kl + 1).min(n)];
+            for (a, x) in below.iter_mut().enumerate() {
+                *x -= self.data[(i + 1 + a) * w + kl - 1 - a] * bi;
             }
         }
         for i in (0..n).rev() {
             let cols = self.reach[i] - i;
             let row = &self.data[i * w + kl..i * w + kl + cols];
-            let s: f64 = row[1..].iter().zip(&b[i + 1..i + cols]).map(|(a, x)| a * x).sum();
+            let after = &b[i + 1..i + cols];
+            let s: f64 = if let (Ok(r), Ok(x)) =
+                (<&[f64; ROD_KU]>::try_from(&row[1..]), <&[f64; ROD_KU]>::try_from(after))
+            {
+                // The usual reach of the rod's band, at a fixed length.
+                r.iter().zip(x).map(|(a, x)| a * x).sum()
+            } else {
+                row[1..].iter().zip(after).map(|(a, x)| a * x).sum()
+            };
             b[i] = (b[i] - s) / row[0];
         }
     }
 }
 
-/// The band of the friction Jacobian of the step solver: the rod's half-bandwidth below, one
-/// more above.
 /// The least ratio of a pivot to the largest entry of its column that [`BandLu::factor`]
 /// accepts without an interchange. 0.1 is the threshold sparse LU codes use by default
 /// (UMFPACK's `UMFPACK_PIVOT_TOLERANCE`, MA48's `u`): the growth of the entries stays bounded
@@ -194,6 +204,8 @@ impl BandLu {
 /// friction that follows the normal force) needed interchanges in 65 % of the rows with a
 /// threshold of 1 and need them in 2 % with 0.1.
 pub const PIVOT_THRESHOLD: f64 = 0.1;
+/// The band of the friction Jacobian of the step solver: the rod's half-bandwidth below, one
+/// more above.
 const ROD_KL: usize = crate::rod::BANDWIDTH;
 const ROD_KU: usize = crate::rod::BANDWIDTH + 1;
 
