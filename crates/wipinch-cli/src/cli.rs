@@ -422,6 +422,10 @@ pub(crate) struct SimulateArgs {
     /// Write the run's HTML report (as `wipinch view`) to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) view: Option<PathBuf>,
+    /// Run the trial again with half the segment length and with half the time step and
+    /// release lift per step, and say whether the verdict holds (about 4× the time).
+    #[arg(long)]
+    pub(crate) check_convergence: bool,
 }
 
 #[derive(Debug, Args)]

@@ -7,7 +7,9 @@
 //! - The strip is a discrete elastic rod ([`rod`]): nearly inextensible, bending from the
 //!   turning angle at each interior node, gravity, lumped masses.
 //! - Each time step is a backward-Euler energy minimisation (`solver`) solved by Newton with
-//!   a line search on a hand-written banded LDLᵀ ([`linalg::banded`]).
+//!   a line search on a hand-written banded LDLᵀ ([`linalg::banded`]); where kinetic friction
+//!   follows the solution's own normal force, on the non-symmetric Jacobian by a banded LU
+//!   ([`linalg::band_lu`]).
 //! - Contact is hard (bounds on single degrees of freedom) and friction is exact Coulomb
 //!   friction by an active-set stick/slip/separation loop per node ([`world`]): a node in stick
 //!   does not move relative to its surface at all.
@@ -18,13 +20,17 @@
 //!   type.
 //! - [`sweep`] runs Monte Carlo sweeps of trials with scattered parameters (seeded per trial,
 //!   parallel, in a deterministic order) and tables their success rates.
+//! - [`convergence`] runs a trial again at half its segment length and at half its step
+//!   limits and says whether the verdict holds.
 //!
-//! Known limitations: no self-contact of the strip (a step that would fold it back onto itself
-//! is refused and retried smaller) and no finger bodies (only the flat pad faces); bending is
-//! elastic (no KES hysteresis); within a step the friction cone is checked against the normal
-//! forces of the step's first pass, and a node leaves a surface at most once per step
-//! ([`world`]). Each step reports how far its forces are from Coulomb's law and pushing-only
-//! surfaces ([`ContactResidual`], also in the outcome and the run file).
+//! The fingertips are rigid rectangles (a frictional bottom face, frictionless sides and top;
+//! they do not rotate). Each step reports how far its forces are from Coulomb's law, from
+//! pushing-only surfaces and from non-penetration ([`ContactResidual`], also in the outcome and
+//! the run file). Known limitations: self-contact of the strip and contact with the
+//! fingertips' corners are experimental options, off by default (without self-contact a step
+//! whose solution passes the strip through itself is refused, and a run whose motion forces it
+//! stops with a named error); the verdict of a trial near its μ2 threshold can change with the
+//! resolution (the README's convergence tables; [`convergence`] checks a given trial).
 //!
 //! ```no_run
 //! use wipinch_mech::units::Mm;
@@ -39,6 +45,7 @@
 // Numeric kernels index several arrays by the same degree of freedom; index loops read clearer.
 #![allow(clippy::needless_range_loop)]
 
+pub mod convergence;
 pub mod energy;
 mod error;
 pub mod experiments;

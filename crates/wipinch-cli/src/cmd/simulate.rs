@@ -9,6 +9,7 @@ use serde_json::json;
 use std::io::Write;
 use std::path::Path;
 use wipinch_mech::units::Cm;
+use wipinch_sim::convergence::{ConvergenceCheck, check_convergence};
 use wipinch_sim::energy::{EnergyBooks, EnergyBudget, energy_budget};
 use wipinch_sim::{
     Outcome, Record, RunFile, RunFileWriter, RunHeader, RunObserver, Scenario, SimParams,
@@ -165,6 +166,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         }
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let check = args.check_convergence.then(|| check_convergence(&sc, &params, &o));
     if let Some(view) = &args.view {
         let run = match (run, &args.out) {
             (Some(run), _) => run,
@@ -182,6 +184,9 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         outcome["wall_time_ms"] = json!(wall_ms);
         if let Some(b) = budget {
             outcome["energy_budget"] = serde_json::to_value(b)?;
+        }
+        if let Some(check) = &check {
+            outcome["convergence"] = serde_json::to_value(check)?;
         }
         return super::print_json(&outcome);
     }
@@ -258,6 +263,9 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             mj(b.imbalance_j)
         )?;
     }
+    if let Some(check) = &check {
+        write_check(&mut out, check)?;
+    }
     if let (Some(path), Some(frames)) = (&args.out, frames) {
         writeln!(
             out,
@@ -274,6 +282,45 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             out,
             "the plan's steps (b) press, (c) wipe, (d) open and (e) lift ran; (f)–(g), the jaw \
              and the pinch, are not simulated yet"
+        )?;
+    }
+    Ok(())
+}
+
+/// The summary lines of a convergence check.
+fn write_check(out: &mut impl Write, check: &ConvergenceCheck) -> Result<()> {
+    writeln!(
+        out,
+        "convergence check: {}",
+        if check.converged {
+            "the verdict holds with half the segments and with half the steps"
+        } else {
+            "NOT converged: the verdict changes with resolution (or a refined run failed); \
+             neither verdict is to be trusted"
+        }
+    )?;
+    for r in &check.runs {
+        let verdict = match (&r.verdict, &r.error) {
+            (Some(v), _) => format!(
+                "{}, peak {:.2} mm after settling{}",
+                match (v.formed, v.stands) {
+                    (false, _) => "no wrinkle",
+                    (true, true) => "stands",
+                    (true, false) => "collapses",
+                },
+                v.peak_height_after.0,
+                v.collapse_phase.map(|p| format!(" (collapse in the {p})")).unwrap_or_default()
+            ),
+            (None, Some(e)) => format!("failed: {e}"),
+            (None, None) => "no verdict".into(),
+        };
+        writeln!(
+            out,
+            "  {:<13} {} mm segments, steps ≤ {} ms, release lift ≤ {} mm/step: {verdict}",
+            r.refinement.to_string(),
+            r.segment_length.0,
+            r.max_step.0 * 1e3,
+            r.release_lift_per_step.0
         )?;
     }
     Ok(())

@@ -290,3 +290,30 @@ fn a_run_beyond_the_work_bound_is_refused_up_front() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("segment_length_mm") && err.contains("node-steps"), "{err}");
 }
+
+/// `--check-convergence` adds the check to the JSON outcome: the trial as given, then half the
+/// segments and half the steps, each with its resolution and verdict; the default trial's
+/// verdict holds.
+#[test]
+fn the_convergence_check_reports_three_runs() {
+    let out = wipinch()
+        .arg("simulate")
+        .args(FAST)
+        .args(["--json", "--check-convergence"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let check = &v["convergence"];
+    assert_eq!(check["converged"], true, "{check}");
+    let runs = check["runs"].as_array().unwrap();
+    let kinds: Vec<&str> = runs.iter().map(|r| r["refinement"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["as-given", "half-segments", "half-steps"]);
+    let segments: Vec<f64> =
+        runs.iter().map(|r| r["segment_length_mm"].as_f64().unwrap()).collect();
+    assert_eq!(segments, [2.0, 1.0, 2.0]);
+    let steps: Vec<f64> = runs.iter().map(|r| r["max_step_s"].as_f64().unwrap()).collect();
+    assert_eq!(steps, [0.1, 0.1, 0.05]);
+    assert_eq!(runs[0]["verdict"]["stands"], v["stands"]);
+    assert!(runs.iter().all(|r| r["verdict"]["stands"] == true && r["error"].is_null()));
+}

@@ -5,6 +5,7 @@ mod adhesion;
 mod arch;
 mod buckling;
 mod contact;
+mod convergence;
 mod corners;
 mod extremes;
 mod friction;
