@@ -1,10 +1,11 @@
 //! Times one default-scenario trial per segment length given on the command line (mm) and
 //! prints its step and Newton counts: `cargo run --release -p wipinch-sim --example probe 1 2`.
 //! `--repeat N` times N runs in this process (min and median); other flags override the
-//! scenario or the solver tunables (see the source; `--travel-cm`, `--corner-contact`).
+//! scenario or the solver tunables (see the source; `--travel-cm`, `--corner-contact`,
+//! `--settle-s`).
 
 use std::time::Instant;
-use wipinch_mech::units::{Cm, Mm, Mu};
+use wipinch_mech::units::{Cm, Mm, Mu, Seconds};
 use wipinch_sim::{Scenario, SimParams, run_outcome};
 
 fn main() {
@@ -12,7 +13,7 @@ fn main() {
     let mut mms = Vec::new();
     let mut repeat = 1usize;
     let (mut strip_cm, mut mu2, mut seed_mm, mut pad_height_mm) = (None, None, None, None);
-    let (mut travel_cm, mut corner_contact) = (None, false);
+    let (mut travel_cm, mut corner_contact, mut settle_s) = (None, false, None);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |unit: &str| -> f64 {
@@ -30,6 +31,7 @@ fn main() {
             "--mu2" => mu2 = Some(value("(no unit)")),
             "--seed-mm" => seed_mm = Some(value("mm")),
             "--pad-height-mm" => pad_height_mm = Some(value("mm")),
+            "--settle-s" => settle_s = Some(value("s")),
             "--repeat" => repeat = value("runs") as usize,
             _ => mms.push(a.parse().unwrap_or_else(|_| panic!("not a segment length in mm: {a}"))),
         }
@@ -49,6 +51,9 @@ fn main() {
         }
         if let Some(mu2) = mu2 {
             scenario.fabric.mu2_floor = Mu(mu2);
+        }
+        if let Some(s) = settle_s {
+            scenario.motion.settle = Seconds(s);
         }
         if let Some(mm) = pad_height_mm {
             scenario.fingers.pad_height = Mm(mm);
