@@ -68,6 +68,8 @@ pub struct Verdict {
     pub peak_height_after: Mm,
     /// [`Outcome::collapse_phase`].
     pub collapse_phase: Option<Phase>,
+    /// [`Outcome::floor_mu_needed`]: a continuous measure beside the yes/no verdict.
+    pub floor_mu_needed: Option<f64>,
 }
 
 impl From<&Outcome> for Verdict {
@@ -77,6 +79,7 @@ impl From<&Outcome> for Verdict {
             stands: o.stands,
             peak_height_after: o.peak_height_after,
             collapse_phase: o.collapse_phase,
+            floor_mu_needed: o.floor_mu_needed,
         }
     }
 }
@@ -167,6 +170,7 @@ mod tests {
                 stands,
                 peak_height_after: Mm(10.0),
                 collapse_phase: None,
+                floor_mu_needed: None,
             }),
             error: verdict.is_none().then(|| "failed".into()),
         }

@@ -16,7 +16,8 @@ use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
 use crate::sweep::SplitMix64;
 use crate::world::{
-    ContactResidual, Floor, Pad, PadControl, PadPose, StepSettings, StepStats, World,
+    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepSettings,
+    StepStats, World,
 };
 use serde::{Deserialize, Serialize};
 use wipinch_mech::Phase;
@@ -136,6 +137,13 @@ pub struct Outcome {
     pub rejected_steps: usize,
     /// Newton iterations over all accepted steps.
     pub newton_iterations: usize,
+    /// The least static floor friction coefficient at which the feet of the final state's
+    /// arch hold: the larger over its two feet of `|ΣT| / ΣN` of their nodes' floor forces
+    /// (each foot is the strip on the floor beyond the arch; nearly inextensible, it slides as
+    /// one piece). Compared with μ2 it is the margin of a standing wrinkle. `None` when nothing
+    /// stands up at the end (the highest node lies on the floor) or a foot has no floor load.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_mu_needed: Option<f64>,
     /// Energy the strip's bending hysteresis dissipated over the trial \[mJ\] (absent, 0, for
     /// an elastic strip).
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -646,8 +654,30 @@ impl Trial<'_> {
             rejected_steps: self.rejected,
             newton_iterations: self.newton,
             bending_dissipated_mj: self.world.bending_dissipated_j() * 1e3,
+            floor_mu_needed: floor_mu_needed(&self.world),
         }
     }
+}
+
+/// [`Outcome::floor_mu_needed`] of the world's last step.
+fn floor_mu_needed(w: &World) -> Option<f64> {
+    let states = w.contact_states();
+    let on_floor =
+        |k: usize| matches!(states[k], ContactState::FloorStick | ContactState::FloorSlip);
+    let z = w.positions().iter().skip(1).step_by(2);
+    let peak = z.enumerate().max_by(|a, b| a.1.total_cmp(b.1))?.0;
+    if on_floor(peak) {
+        return None;
+    }
+    let left = (0..peak).rev().find(|&k| on_floor(k))?;
+    let right = (peak + 1..states.len()).find(|&k| on_floor(k))?;
+    let forces = w.node_forces();
+    let needed = |feet: &[NodeForces]| {
+        let t: f64 = feet.iter().map(|f| f.floor_tangential_n).sum();
+        let n: f64 = feet.iter().map(|f| f.floor_normal_n).sum();
+        (n > 0.0).then(|| t.abs() / n)
+    };
+    Some(needed(&forces[..=left])?.max(needed(&forces[right..])?))
 }
 
 /// The most work a trial may take, in node-steps: nodes × the fewest steps the step control can

@@ -216,6 +216,13 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     if let (Some(p), Some(t)) = (o.collapse_phase, o.collapse_time_s) {
         writeln!(out, "collapse began: {p} phase, t = {t:.3} s")?;
     }
+    if let Some(m) = o.floor_mu_needed {
+        writeln!(
+            out,
+            "floor friction the final arch needs: μ2 ≥ {m:.3} (its lighter foot's |ΣT|/ΣN; the floor has {:.3})",
+            sc.fabric.mu2_floor.0
+        )?;
+    }
     if let Some(two_hb) = sc.bending_hysteresis() {
         writeln!(
             out,
@@ -302,13 +309,16 @@ fn write_check(out: &mut impl Write, check: &ConvergenceCheck) -> Result<()> {
     for r in &check.runs {
         let verdict = match (&r.verdict, &r.error) {
             (Some(v), _) => format!(
-                "{}, peak {:.2} mm after settling{}",
+                "{}, peak {:.2} mm after settling{}{}",
                 match (v.formed, v.stands) {
                     (false, _) => "no wrinkle",
                     (true, true) => "stands",
                     (true, false) => "collapses",
                 },
                 v.peak_height_after.0,
+                v.floor_mu_needed
+                    .map(|m| format!(", its feet need μ2 ≥ {m:.3}"))
+                    .unwrap_or_default(),
                 v.collapse_phase.map(|p| format!(" (collapse in the {p})")).unwrap_or_default()
             ),
             (None, Some(e)) => format!("failed: {e}"),

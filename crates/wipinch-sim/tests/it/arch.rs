@@ -424,3 +424,23 @@ fn ten_cm_wrinkle_stands_exactly_above_the_static_friction_threshold() {
     assert!(below.formed && !below.stands, "μ2 = {:.3}: {below:?}", threshold - 0.02);
     assert!(above.formed && above.stands, "μ2 = {:.3}: {above:?}", threshold + 0.02);
 }
+
+/// The friction the settled arch needs, as the trial reports it (`floor_mu_needed`, the lighter
+/// foot's `|ΣT| / ΣN`), is the reference's static threshold μ* = 2H/(q L_e) of the same arch:
+/// to 0.5 % at 2 mm segments and to 0.2 % at 1 mm, on a floor that holds it easily (μ2 = 1.5).
+#[test]
+fn the_settled_arch_needs_the_reference_floor_friction() {
+    let l_e = 0.10;
+    let reference = 2.0 * arch_with_excess(0.030).thrust / (Q * l_e);
+    for (mm, tol) in [(2.0, 5e-3), (1.0, 2e-3)] {
+        let mut sc = Scenario::default();
+        sc.fingers.pad_height = Mm(0.0);
+        sc.strip.segment_length = Mm(mm);
+        sc.strip.length = Cm::from_m(l_e);
+        sc.fabric.mu2_floor = Mu(1.5);
+        let o = run_outcome(&sc, &SimParams::default()).unwrap();
+        let needed = o.floor_mu_needed.expect("a standing arch");
+        eprintln!("{mm} mm: the settled arch needs μ2 = {needed:.4} (reference {reference:.4})");
+        assert!((needed / reference - 1.0).abs() <= tol, "{mm} mm: {needed} vs {reference}");
+    }
+}

@@ -234,3 +234,44 @@ fn records_stream_out_as_the_trial_runs() {
     assert!(e.to_string().contains("disk full"), "{e}");
     assert!(sink.last_t_s < 1.0, "stopped at {} s of a 5.2 s trial", sink.last_t_s);
 }
+
+/// The outcome's `floor_mu_needed` is what the run file's last step says, recomputed here from
+/// its positions, contact states and floor forces: the arch is the stretch around the highest
+/// node that is off the floor, each foot the strip beyond it, and each foot needs `|ΣT| / ΣN`.
+#[test]
+fn the_floor_friction_needed_is_that_of_the_last_step_of_the_run() {
+    let mut sc = short_scenario();
+    sc.fabric.mu2_floor = wipinch_mech::units::Mu(1.5);
+    let run = run(&sc, &SimParams::default()).unwrap();
+    let last = run
+        .records
+        .iter()
+        .rev()
+        .find_map(|r| if let Record::Step(s) = r { Some(s) } else { None })
+        .unwrap();
+    let on_floor =
+        |k: usize| matches!(last.contacts[k], ContactState::FloorStick | ContactState::FloorSlip);
+    let mut peak = 0;
+    for (k, p) in last.nodes_m.iter().enumerate() {
+        if p[1] > last.nodes_m[peak][1] {
+            peak = k;
+        }
+    }
+    assert!(!on_floor(peak));
+    let left = (0..peak).rev().find(|&k| on_floor(k)).unwrap();
+    let right = (peak..last.contacts.len()).find(|&k| on_floor(k)).unwrap();
+    let needed = |feet: &[[f64; 2]]| {
+        let (n, t) = feet.iter().fold((0.0, 0.0), |(n, t), f| (n + f[0], t + f[1]));
+        f64::abs(t) / n
+    };
+    let feet = &last.floor_forces_n;
+    let expected = needed(&feet[..=left]).max(needed(&feet[right..]));
+    let got = run.outcome.floor_mu_needed.unwrap();
+    assert!((got - expected).abs() <= 1e-12 * expected, "{got} vs {expected}");
+    // A standing arch needs less than the floor has; the thrusts on its feet balance (to what
+    // the arch's last motion in the settle still takes: 4e-4 of them here).
+    assert!(run.outcome.stands && got < 1.5, "{got}");
+    let thrust = |r: &[[f64; 2]]| r.iter().map(|f| f[1]).sum::<f64>();
+    let (tl, tr) = (thrust(&feet[..=left]), thrust(&feet[right..]));
+    assert!((tl + tr).abs() <= 1e-3 * tl.abs(), "{tl} {tr}");
+}
