@@ -296,14 +296,18 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
 
 /// The summary lines of a convergence check.
 fn write_check(out: &mut impl Write, check: &ConvergenceCheck) -> Result<()> {
+    let failed = check.runs.iter().any(|r| r.verdict.is_none());
     writeln!(
         out,
         "convergence check: {}",
-        if check.converged {
-            "the verdict holds with half the segments and with half the steps"
-        } else {
-            "NOT converged: the verdict changes with resolution (or a refined run failed); \
-             neither verdict is to be trusted"
+        match (check.converged, failed) {
+            (true, _) => "the verdict holds with half the segments and with half the steps",
+            (false, true) =>
+                "incomplete: a refined run failed (below), so the verdict is unchecked",
+            (false, false) => {
+                "NOT converged: the verdict changes with resolution; neither verdict is to be \
+                 trusted"
+            }
         }
     )?;
     for r in &check.runs {

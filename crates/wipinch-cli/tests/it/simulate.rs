@@ -317,3 +317,19 @@ fn the_convergence_check_reports_three_runs() {
     assert_eq!(runs[0]["verdict"]["stands"], v["stands"]);
     assert!(runs.iter().all(|r| r["verdict"]["stands"] == true && r["error"].is_null()));
 }
+
+/// A refined run that cannot run leaves the check incomplete, with the simulator's message: a
+/// 590 s settle at 1 mm is within the work bound, the same at half the segments or half the
+/// steps is not.
+#[test]
+fn a_refined_run_that_fails_leaves_the_check_incomplete() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("long.toml");
+    std::fs::write(&scenario, "[motion]\nsettle_s = 590.0\n").unwrap();
+    let out = wipinch().arg("simulate").arg(&scenario).arg("--check-convergence").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("convergence check: incomplete: a refined run failed"), "{text}");
+    assert_eq!(text.matches("failed: scenario field").count(), 2, "{text}");
+    assert!(text.contains("at most 2e6 node-steps"), "{text}");
+}
