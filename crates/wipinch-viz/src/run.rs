@@ -308,7 +308,7 @@ impl RunView {
         Ok(Self {
             title,
             setup,
-            reason: reason(&run.outcome, &sc.criteria),
+            reason: reason(&run.outcome, &sc.criteria, sc.fabric.mu2_floor.0),
             outcome: run.outcome.clone(),
             stages: stages(&steps),
             frames: thin(frames.len(), limits.max_frames)
@@ -383,8 +383,9 @@ fn series(run: &RunFile, first: &Frame, steps: &[&StepState]) -> Series {
 }
 
 /// Why the verdict (formed, stands) is what it is: the criteria each measured number met or
-/// missed.
-fn reason(o: &Outcome, c: &wipinch_sim::scenario::Criteria) -> String {
+/// missed, and for a standing wrinkle the floor friction its feet need against the floor's
+/// `mu2`.
+fn reason(o: &Outcome, c: &wipinch_sim::scenario::Criteria, mu2: f64) -> String {
     let before = o.peak_height_before.0;
     if !o.formed {
         return format!(
@@ -405,7 +406,12 @@ fn reason(o: &Outcome, c: &wipinch_sim::scenario::Criteria) -> String {
         c.max_end_slip.0
     );
     if o.stands {
-        return facts;
+        return match o.floor_mu_needed {
+            Some(m) => format!(
+                "{facts}; its feet need a floor friction of {m:.3} of the {mu2:.3} there is"
+            ),
+            None => facts,
+        };
     }
     let mut why = Vec::new();
     if kept < c.min_height_kept {

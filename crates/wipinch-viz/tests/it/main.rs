@@ -131,6 +131,8 @@ fn verdict_reasons_name_the_criterion_that_decided() {
         "{}",
         stands.reason
     );
+    let needed = format!("need a floor friction of {:.3}", stands.outcome.floor_mu_needed.unwrap());
+    assert!(stands.reason.contains(&needed), "{}", stands.reason);
     // A 10 cm strip on a slippery floor: it forms, then collapses.
     let mut sc = coarse();
     sc.strip.length = wipinch_mech::units::Cm(10.0);
