@@ -150,7 +150,11 @@ pub fn check_convergence(
     let (segments, steps) = std::thread::scope(|s| {
         let segments = s.spawn(|| refine(Refinement::HalfSegments));
         let steps = refine(Refinement::HalfSteps);
-        (segments.join().expect("the refined run does not panic"), steps)
+        // A panic in the other thread (a bug) is that run's failure, not the caller's.
+        let segments = segments.join().unwrap_or_else(|_| {
+            run(Refinement::HalfSegments, Err("the refined run panicked".into()))
+        });
+        (segments, steps)
     });
     ConvergenceCheck::of(vec![run(Refinement::AsGiven, Ok(Verdict::from(given))), segments, steps])
 }
