@@ -198,12 +198,12 @@ impl BandLu {
 }
 
 /// The least ratio of a pivot to the largest entry of its column that [`BandLu::factor`]
-/// accepts without an interchange. 0.1 is the threshold sparse LU codes use by default
-/// (UMFPACK's `UMFPACK_PIVOT_TOLERANCE`, MA48's `u`): the growth of the entries stays bounded
-/// by `(1 + 1/0.1)` per elimination step. The step solver's Jacobians (a Hessian and the
+/// accepts without an interchange. 0.1 is UMFPACK's default (`UMFPACK_PIVOT_TOLERANCE`): the
+/// growth of the entries stays bounded by `1 + 1/0.1` per elimination step. The step solver's Jacobians (a Hessian and the
 /// friction that follows the normal force) needed interchanges in 65 % of the rows with a
 /// threshold of 1 and need them in 2 % with 0.1.
 pub const PIVOT_THRESHOLD: f64 = 0.1;
+
 /// The band of the friction Jacobian of the step solver: the rod's half-bandwidth below, one
 /// more above.
 const ROD_KL: usize = crate::rod::BANDWIDTH;
