@@ -292,6 +292,24 @@ mod tests {
         assert_eq!(a.factor(1e-14).unwrap_err().row, 1);
     }
 
+    /// The diagonal stays the pivot while it is at least a tenth of its column's largest
+    /// entry, and only then: [[d, 1], [1, 0]] keeps row 0 for d = 0.5 and interchanges for
+    /// d = 0.05; both solve `A x = [1, 2]` (x = [2, 1 − 2d]).
+    #[test]
+    fn threshold_pivoting_keeps_a_diagonal_within_a_tenth_of_its_column() {
+        for (d, interchanged) in [(0.5, false), (0.05, true)] {
+            let mut a = BandLu::zeros(2, 1, 1);
+            a.add(0, 0, d);
+            a.add(0, 1, 1.0);
+            a.add(1, 0, 1.0);
+            a.factor(1e-14).unwrap();
+            assert_eq!(a.piv[0] != 0, interchanged, "d = {d}");
+            let mut b = [1.0, 2.0];
+            a.solve_factored(&mut b);
+            assert!((b[0] - 2.0).abs() < 1e-15 && (b[1] - (1.0 - 2.0 * d)).abs() < 1e-15, "{b:?}");
+        }
+    }
+
     #[test]
     fn a_permutation_needs_its_interchanges() {
         // [[0, 1], [1, 0]] x = [2, 3] ⇒ x = [3, 2]: no pivot without an interchange.
