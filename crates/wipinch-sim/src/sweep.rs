@@ -139,6 +139,13 @@ pub struct TrialRecord {
     /// Peak height after settling (0 for a failed run).
     #[serde(rename = "peak_height_after_mm")]
     pub peak_height_after: Mm,
+    /// The trial's own (scattered) floor friction μ2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu2: Option<f64>,
+    /// [`Outcome::floor_mu_needed`]: what the final arch's feet need; beside `mu2`, the
+    /// trial's margin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_mu_needed: Option<f64>,
 }
 
 /// SplitMix64: a counter-based generator (one 64-bit state, each output a bijective mix of the
@@ -261,16 +268,16 @@ impl SweepSpec {
         let sc = self.trial_scenario(cell, trial);
         let params = SimParams { frame_interval_s: None, ..self.params.clone() };
         let result: Result<Outcome, crate::Error> = simulate(&sc, &params, &mut Discard);
-        let (end, before, after) = match result {
+        let (end, before, after, needed) = match result {
             Ok(o) => {
                 let end = match (o.formed, o.stands) {
                     (_, true) => TrialEnd::Stands,
                     (true, false) => TrialEnd::Collapses,
                     (false, false) => TrialEnd::NoWrinkle,
                 };
-                (end, o.peak_height_before, o.peak_height_after)
+                (end, o.peak_height_before, o.peak_height_after, o.floor_mu_needed)
             }
-            Err(e) => (TrialEnd::Failed(failure_kind(&e)), Mm(0.0), Mm(0.0)),
+            Err(e) => (TrialEnd::Failed(failure_kind(&e)), Mm(0.0), Mm(0.0), None),
         };
         TrialRecord {
             index,
@@ -279,6 +286,8 @@ impl SweepSpec {
             end,
             peak_height_before: before,
             peak_height_after: after,
+            mu2: Some(sc.fabric.mu2_floor.0),
+            floor_mu_needed: needed,
         }
     }
 }
@@ -489,6 +498,8 @@ mod tests {
             end: TrialEnd::Stands,
             peak_height_before: Mm(20.0),
             peak_height_after: Mm(20.0),
+            mu2: None,
+            floor_mu_needed: None,
         };
         let rows = table(&spec, &[record(0, 0), record(1, 5)]);
         assert_eq!((rows[0].cells[0].trials, rows[0].cells[0].successes), (2, 2));

@@ -54,6 +54,18 @@ fn same_seed_gives_the_same_file_whatever_the_jobs() {
             assert!(lo <= rate && rate <= hi, "{c}");
         }
     }
+    // Every record carries its trial's scattered μ2; a standing wrinkle's feet need less.
+    let records: Vec<Value> =
+        lines(&a)[1..].iter().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(records.len(), 12);
+    for r in &records {
+        let mu2 = r["mu2"].as_f64().unwrap();
+        if r["end"] == "stands" {
+            let needed = r["floor_mu_needed"].as_f64().unwrap();
+            assert!(0.0 < needed && needed <= mu2, "{r}");
+        }
+    }
+    assert!(records.iter().any(|r| r["end"] == "stands"));
     // Another seed draws other parameters.
     let c = dir.path().join("c.jsonl");
     ok(&sweep(&["--seed", "2", "--json", "--out", c.to_str().unwrap()]));
