@@ -131,32 +131,32 @@ pub fn check_convergence(
     params: &SimParams,
     given: &Outcome,
 ) -> ConvergenceCheck {
-    let run = |refinement: Refinement, result: Result<Verdict, String>| {
-        let (sc, p) = refined(scenario, params, refinement);
-        CheckRun {
+    let record =
+        |refinement, sc: &Scenario, p: &SimParams, result: Result<Verdict, String>| CheckRun {
             refinement,
             segment_length: sc.strip.segment_length,
             max_step: Seconds(p.max_step_s),
             release_lift_per_step: p.release_lift_per_step,
             verdict: result.as_ref().ok().copied(),
             error: result.err(),
-        }
-    };
-    let refine = |refinement: Refinement| {
+        };
+    let refine = |refinement| {
         let (sc, p) = refined(scenario, params, refinement);
         let result = run_outcome(&sc, &p).map(|o| Verdict::from(&o)).map_err(|e| e.to_string());
-        run(refinement, result)
+        record(refinement, &sc, &p, result)
     };
     let (segments, steps) = std::thread::scope(|s| {
         let segments = s.spawn(|| refine(Refinement::HalfSegments));
         let steps = refine(Refinement::HalfSteps);
         // A panic in the other thread (a bug) is that run's failure, not the caller's.
         let segments = segments.join().unwrap_or_else(|_| {
-            run(Refinement::HalfSegments, Err("the refined run panicked".into()))
+            let (sc, p) = refined(scenario, params, Refinement::HalfSegments);
+            record(Refinement::HalfSegments, &sc, &p, Err("the refined run panicked".into()))
         });
         (segments, steps)
     });
-    ConvergenceCheck::of(vec![run(Refinement::AsGiven, Ok(Verdict::from(given))), segments, steps])
+    let as_given = record(Refinement::AsGiven, scenario, params, Ok(Verdict::from(given)));
+    ConvergenceCheck::of(vec![as_given, segments, steps])
 }
 
 #[cfg(test)]
