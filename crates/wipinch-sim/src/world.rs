@@ -1442,11 +1442,11 @@ impl World {
                     }
                 }
                 None => {
-                    if c.floor && dx * c.floor_dir <= 0.0 {
+                    if c.floor && dx * c.floor_dir < 0.0 {
                         c.stuck = Some(Surface::Floor);
                         changes += 1;
                     } else if let Some(p) = c.pad
-                        && (dx - start.shifts[p]) * c.pad_dir <= 0.0
+                        && (dx - start.shifts[p]) * c.pad_dir < 0.0
                     {
                         c.stuck = Some(Surface::Pad);
                         changes += 1;
