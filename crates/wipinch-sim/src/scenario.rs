@@ -51,7 +51,7 @@
 //!
 //! [bending]                        # hysteresis: on when the fabric has a 2HB or a ratio is set
 //! # hysteresis_over_rigidity_per_cm = 1.0  # 2HB/B for a fabric without a 2HB, (0, 10]
-//! yield_curvature_per_cm = 0.1     # κ_y, elastic range of each hinge's friction element
+//! yield_curvature_per_cm = 0.2     # κ_y, elastic range of each hinge's friction element
 //!
 //! [motion]
 //! approach_height_mm = 0.0         # pads start this high above the cloth, ≥ 0
@@ -270,16 +270,19 @@ pub struct BendingSpec {
     #[serde(rename = "hysteresis_over_rigidity_per_cm", skip_serializing_if = "Option::is_none")]
     pub hysteresis_ratio: Option<PerCm>,
     /// κ_y, the curvature change a hinge's friction element takes elastically before it slips:
-    /// after a reversal the loop crosses from one branch to the other within 2κ_y. Default
-    /// 0.1 /cm: KES-FB2 loops cross within about 0.2 /cm of a reversal (Kawabata's curves), a
-    /// tenth of the ±2.5 /cm they span.
+    /// after a reversal the loop crosses from one branch to the other within 2κ_y. KES-FB2
+    /// reads B and 2HB on branches it takes to be straight from 1.5 /cm after a reversal at
+    /// 2.5 /cm, so 2κ_y ≤ 1 /cm: κ_y ≤ 0.5 /cm. Default 0.2 /cm, not fitted: the smallest value
+    /// on a 0.1 /cm grid at which the calibrated model's verdicts converge as the release's
+    /// lift per step shrinks (0.1 /cm, the rounding we recalled of Kawabata's curves, does
+    /// not: README, `experiments`).
     #[serde(rename = "yield_curvature_per_cm")]
     pub yield_curvature: PerCm,
 }
 
 impl Default for BendingSpec {
     fn default() -> Self {
-        Self { hysteresis_ratio: None, yield_curvature: PerCm(0.1) }
+        Self { hysteresis_ratio: None, yield_curvature: PerCm(0.2) }
     }
 }
 
@@ -742,7 +745,7 @@ mod tests {
         let law = sc.bending_friction().unwrap();
         let want = 0.5 * 0.5 * 0.043 * 9.80665e-3 * 0.03;
         assert!((law.moment_nm - want).abs() < 1e-15, "{} vs {want}", law.moment_nm);
-        assert!((law.yield_curvature_per_m - 10.0).abs() < 1e-12);
+        assert!((law.yield_curvature_per_m - 20.0).abs() < 1e-12, "0.2 /cm");
         sc.fabric.fabric.bending_hysteresis = Some(GfCmPerCm(0.01));
         assert_eq!(sc.bending_hysteresis(), Some(GfCmPerCm(0.01)), "a measured 2HB wins");
         for (toml, field) in [

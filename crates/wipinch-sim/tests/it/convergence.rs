@@ -54,7 +54,7 @@ fn a_marginal_verdict_that_moves_with_the_segments_is_not_converged() {
     assert!(!check.converged);
 }
 
-/// The hysteretic model as first calibrated (μk/μs = 0.74, 2HB/B = 0.75 /cm) on a 15 cm strip
+/// The hysteretic model as first calibrated (μk/μs = 0.74, 2HB/B = 0.75 /cm, κ_y = 0.1 /cm) on a 15 cm strip
 /// with l = 3 cm at μ2 = 0.99, once with a sharp drop from μs to μk and once through a
 /// Stribeck law (v_s = 1 mm/s). The sharp drop stands at 1 mm and collapses with half the
 /// segments and with half the steps (its thresholds, bisected with the probe: 0.951–0.964 at
@@ -68,6 +68,7 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
     sc.fabric.mu2_floor = Mu(0.99);
     sc.friction.kinetic_over_static = Some(0.74);
     sc.bending.hysteresis_ratio = Some(PerCm(0.75));
+    sc.bending.yield_curvature = PerCm(0.1);
     let (_, check) = checked(&sc);
     assert_eq!(stands(&check), [true, false, false], "{check:?}");
     assert!(!check.converged);
@@ -78,9 +79,9 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
     assert!(given.slip_left.0.max(given.slip_right.0) < 0.05, "{given:?}");
 }
 
-/// The calibrated model (`experiments`) at its 0.5 mm on a 15 cm strip with l = 3 cm at
-/// μ2 = 0.975, above its threshold (0.943–0.954 at 0.5 and 0.25 mm and with half the steps,
-/// README): every run stands. Its 0.25 mm run used to stop with the contact states cycling: a
+/// The calibrated model of the last session (`experiments`, κ_y = 0.1 /cm) at its 0.5 mm on a
+/// 15 cm strip with l = 3 cm at μ2 = 0.975, above its threshold (0.943–0.954 at 0.5 and
+/// 0.25 mm and with half the steps): every run stands. Its 0.25 mm run used to stop with the contact states cycling: a
 /// floor node 3.9e-9 N over its cone was released, slid by exactly 0 (less than round-off), and
 /// was stuck again as if it had reversed.
 #[test]
@@ -92,6 +93,7 @@ fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
     sc.friction.kinetic_over_static = Some(experiments::HYSTERETIC_KINETIC_OVER_STATIC);
     sc.friction.stribeck_velocity = Some(MmPerS(experiments::STRIBECK_VELOCITY_MM_S));
     sc.bending.hysteresis_ratio = Some(PerCm(experiments::HYSTERESIS_OVER_RIGIDITY_PER_CM));
+    sc.bending.yield_curvature = PerCm(0.1);
     let (_, check) = checked(&sc);
     assert!(check.runs.iter().all(|r| r.error.is_none()), "{check:?}");
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
