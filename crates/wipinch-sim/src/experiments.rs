@@ -92,10 +92,12 @@ pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
 
 /// The hysteretic model's μk/μs and 2HB/B \[1/cm\], fitted together to Table 2 by
 /// [`calibrate`] (`wipinch experiments --calibrate`: 10 trials per cell, seed 1, 0.5 mm
-/// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`]; 12.2 points).
-pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.72;
+/// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm; 8.9 points, 3 of
+/// 3 thresholds in bracket). 2HB/B is at the top of the cotton range, and Table 2 hardly
+/// constrains μk/μs (8.9 points from 0.70 to 0.88): the tie goes to the ratio nearest 1.
+pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.88;
 /// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
-pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.25;
+pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 
 /// The segment length of the calibration and of the benchmark by default \[mm\]: there the
 /// hysteretic model's thresholds agree with those at 0.25 mm and with half the steps in five of

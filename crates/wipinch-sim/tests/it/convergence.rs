@@ -3,7 +3,7 @@
 
 use wipinch_mech::units::{Cm, Mm, MmPerS, Mu, PerCm};
 use wipinch_sim::convergence::{ConvergenceCheck, Refinement, check_convergence};
-use wipinch_sim::{Outcome, Scenario, SimParams, experiments, run_outcome};
+use wipinch_sim::{Outcome, Scenario, SimParams, run_outcome};
 
 /// The default trial on a 10 cm strip at 2 mm stands by a wide margin (μ2 = 1.07 against a
 /// threshold near 0.9): every run stands, and each refined run's verdict is that of the same
@@ -79,8 +79,8 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
     assert!(given.slip_left.0.max(given.slip_right.0) < 0.05, "{given:?}");
 }
 
-/// The calibrated model of the last session (`experiments`, κ_y = 0.1 /cm) at its 0.5 mm on a
-/// 15 cm strip with l = 3 cm at μ2 = 0.975, above its threshold (0.943–0.954 at 0.5 and
+/// The second calibration's model (μk/μs = 0.72, 2HB/B = 1.25 /cm, κ_y = 0.1 /cm, v_s =
+/// 1 mm/s) at its 0.5 mm on a 15 cm strip with l = 3 cm at μ2 = 0.975, above its threshold (0.943–0.954 at 0.5 and
 /// 0.25 mm and with half the steps): every run stands. Its 0.25 mm run used to stop with the contact states cycling: a
 /// floor node 3.9e-9 N over its cone was released, slid by exactly 0 (less than round-off), and
 /// was stuck again as if it had reversed.
@@ -88,11 +88,11 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
 fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
     let mut sc = Scenario::default();
     sc.strip.length = Cm(15.0);
-    sc.strip.segment_length = Mm(experiments::CALIBRATED_SEGMENT_LENGTH_MM);
+    sc.strip.segment_length = Mm(0.5);
     sc.fabric.mu2_floor = Mu(0.975);
-    sc.friction.kinetic_over_static = Some(experiments::HYSTERETIC_KINETIC_OVER_STATIC);
-    sc.friction.stribeck_velocity = Some(MmPerS(experiments::STRIBECK_VELOCITY_MM_S));
-    sc.bending.hysteresis_ratio = Some(PerCm(experiments::HYSTERESIS_OVER_RIGIDITY_PER_CM));
+    sc.friction.kinetic_over_static = Some(0.72);
+    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
+    sc.bending.hysteresis_ratio = Some(PerCm(1.25));
     sc.bending.yield_curvature = PerCm(0.1);
     let (_, check) = checked(&sc);
     assert!(check.runs.iter().all(|r| r.error.is_none()), "{check:?}");
