@@ -159,6 +159,11 @@ pub(crate) struct ExperimentsArgs {
     /// hysteretic model's fitted value, elastic bending in the other models. Any model.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<PerCm>)]
     pub(crate) hysteresis: Option<PerCm>,
+    /// κ_y of every hinge's friction element (1/cm | 1/m): the curvature change it takes
+    /// elastically before it slips, so the loop crosses between its branches within 2κ_y;
+    /// default 0.2 /cm, as calibrated (KES-FB2's reading of B and 2HB implies ≤ 0.5 /cm).
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<PerCm>)]
+    pub(crate) yield_curvature: Option<PerCm>,
     /// Non-uniform strips: K′ and ρ vary along every strip with this coefficient of variation,
     /// in [0, 1) (lognormal, correlated over 2 cm, each trial its own profile); default 0.
     #[arg(long, allow_hyphen_values = true)]

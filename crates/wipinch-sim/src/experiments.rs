@@ -100,8 +100,10 @@ pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.88;
 pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 
 /// The segment length of the calibration and of the benchmark by default \[mm\]: there the
-/// hysteretic model's thresholds agree with those at 0.25 mm and with half the steps in five of
-/// the nine handkerchief cases (README); 1 mm is cheaper but fits a different model.
+/// hysteretic model's thresholds agree with those at 0.25 mm and with half the steps within
+/// 0.02 in four of the nine handkerchief cases (the short wipes do not converge), and its nine
+/// nominal verdicts at the paper's μ2 are those at 1 and 0.25 mm, with half the steps and with
+/// a quarter and an eighth of the lift per release step (README).
 pub const CALIBRATED_SEGMENT_LENGTH_MM: f64 = 0.5;
 
 /// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature
@@ -139,6 +141,10 @@ pub struct ExperimentsSpec {
     /// see [`crate::scenario::BendingSpec`]. Default: the model's fitted value (none, elastic
     /// bending, for the ideal and kinetic models); any model takes one.
     pub hysteresis_ratio: Option<PerCm>,
+    /// κ_y of every hinge's friction element where there is hysteresis (see
+    /// [`crate::scenario::BendingSpec::yield_curvature`]). Default: the scenario's, 0.2 /cm, as
+    /// calibrated.
+    pub yield_curvature: PerCm,
     /// Coefficient of variation of K′ and ρ along every strip (each trial its own profile; see
     /// [`crate::scenario::VariationSpec`]). Default 0, uniform strips, as calibrated.
     pub variation_cv: f64,
@@ -151,6 +157,10 @@ pub struct ExperimentsSpec {
 /// `shared/notes/real-cloth-physics.md`, not checked against the sources); polyester filament
 /// is lower, 0.2–0.5 /cm.
 pub const HYSTERESIS_RANGE_COTTON_PER_CM: [f64; 2] = [0.5, 1.5];
+
+/// The range of κ_y \[1/cm\] consistent with KES-FB2's reading of B and 2HB on straight
+/// branches from 1.5 /cm after a reversal at 2.5 /cm: 2κ_y ≤ 1 /cm.
+pub const YIELD_CURVATURE_RANGE_PER_CM: [f64; 2] = [0.0, 0.5];
 
 impl ExperimentsSpec {
     /// The benchmark as `model` runs it with its fitted parameters.
@@ -181,6 +191,7 @@ impl Default for ExperimentsSpec {
             stribeck_velocity: model.stribeck_velocity(),
             open_distance: Mm(0.0),
             hysteresis_ratio,
+            yield_curvature: crate::scenario::BendingSpec::default().yield_curvature,
             variation_cv: 0.0,
             pad_adhesion: Pascal(0.0),
         }
@@ -278,6 +289,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
     base.bending.hysteresis_ratio = spec.hysteresis_ratio;
+    base.bending.yield_curvature = spec.yield_curvature;
     base.variation.bending_rigidity_cv = spec.variation_cv;
     base.variation.areal_weight_cv = spec.variation_cv;
     base.fingers.pad_adhesion = spec.pad_adhesion;
@@ -454,6 +466,24 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                      shared/notes/real-cloth-physics.md (polyester filament 0.2–0.5 /cm); the \
                      paper measured no 2HB; every fabric gets the same ratio"
                 ),
+            },
+        );
+        let default =
+            spec.yield_curvature == crate::scenario::BendingSpec::default().yield_curvature;
+        out.insert(
+            "bending_yield_curvature_per_cm".into(),
+            Parameter {
+                value: spec.yield_curvature.0,
+                fitted: false,
+                literature_range: Some(YIELD_CURVATURE_RANGE_PER_CM),
+                source: if default {
+                    "not fitted: the smallest κ_y on a 0.1 /cm grid at which the verdicts \
+                     converge as the release's lift per step shrinks, inside the bound KES-FB2's \
+                     reading of B and 2HB implies (README)"
+                } else {
+                    "chosen by the user (--yield-curvature), not fitted"
+                }
+                .into(),
             },
         );
     }

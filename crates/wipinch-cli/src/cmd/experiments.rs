@@ -30,6 +30,11 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
             "--kinetic-over-static: the ideal model has kinetic = static friction; use --model kinetic",
         ));
     }
+    if args.yield_curvature.is_some() && args.hysteresis.is_none() && model != Model::Hysteretic {
+        return Err(crate::bad_input(
+            "--yield-curvature: this model has no bending hysteresis; give --hysteresis too",
+        ));
+    }
     if args.calibrate && model == Model::Ideal {
         return Err(crate::bad_input(
             "--calibrate: the ideal model has nothing to fit; use --model kinetic or hysteretic",
@@ -39,6 +44,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         model,
         kinetic_over_static: ratio,
         hysteresis_ratio: args.hysteresis.or(fitted.hysteresis_ratio),
+        yield_curvature: args.yield_curvature.unwrap_or(fitted.yield_curvature),
         trials: args.trials as usize,
         seed: args.seed,
         segment_length: args.segment_length,
@@ -57,6 +63,8 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     check.validate().map_err(|e| crate::bad_input(format!("--open-distance: {e}")))?;
     check.bending.hysteresis_ratio = spec.hysteresis_ratio;
     check.validate().map_err(|e| crate::bad_input(format!("--hysteresis: {e}")))?;
+    check.bending.yield_curvature = spec.yield_curvature;
+    check.validate().map_err(|e| crate::bad_input(format!("--yield-curvature: {e}")))?;
     check.variation.bending_rigidity_cv = spec.variation_cv;
     check.validate().map_err(|e| crate::bad_input(format!("--variation: {e}")))?;
     check.fingers.pad_adhesion = spec.pad_adhesion;

@@ -136,6 +136,25 @@ fn a_stribeck_velocity_is_reported_as_chosen_not_fitted() {
     let p = &v["parameters"]["bending_hysteresis_over_rigidity_per_cm"];
     assert_eq!(p["value"], 1.0);
     assert_eq!(p["fitted"], false);
+    // κ_y is never fitted: its default sits inside the bound KES-FB2 implies, and the user's
+    // own value is reported as chosen.
+    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
+    let p = &v["parameters"]["bending_yield_curvature_per_cm"];
+    assert_eq!((p["value"].as_f64(), p["fitted"].as_bool()), (Some(0.2), Some(false)));
+    assert_eq!(p["literature_range"], serde_json::json!([0.0, 0.5]));
+    let v = json(&[
+        "experiments",
+        "--yield-curvature",
+        "0.1/cm",
+        "--trials",
+        "1",
+        "--segment-length",
+        "5mm",
+        "--json",
+    ]);
+    let p = &v["parameters"]["bending_yield_curvature_per_cm"];
+    assert_eq!(p["value"], 0.1);
+    assert!(p["source"].as_str().unwrap().contains("--yield-curvature"));
 }
 
 #[test]
@@ -154,5 +173,9 @@ fn experiments_refuse_bad_flags_by_name() {
     for bad in ["0/cm", "11/cm", "1", "-1/cm", "nan/cm"] {
         let e = bad_input(&["experiments", "--hysteresis", bad]);
         assert!(e.contains("--hysteresis"), "{bad}: {e}");
+        let e = bad_input(&["experiments", "--yield-curvature", bad]);
+        assert!(e.contains("--yield-curvature"), "{bad}: {e}");
     }
+    let e = bad_input(&["experiments", "--model", "kinetic", "--yield-curvature", "0.3/cm"]);
+    assert!(e.contains("--yield-curvature") && e.contains("hysteresis"), "{e}");
 }
