@@ -1442,6 +1442,9 @@ impl World {
                     }
                 }
                 None => {
+                    // Only a real reversal sticks a sliding node. One that did not move at all
+                    // (its slide below round-off, as at the cone's edge) keeps sliding, at
+                    // μ(0) = μs, which Coulomb allows; sticking it again would cycle.
                     if c.floor && dx * c.floor_dir < 0.0 {
                         c.stuck = Some(Surface::Floor);
                         changes += 1;
