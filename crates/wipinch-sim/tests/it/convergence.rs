@@ -54,8 +54,8 @@ fn a_marginal_verdict_that_moves_with_the_segments_is_not_converged() {
     assert!(!check.converged);
 }
 
-/// The hysteretic model as first calibrated (μk/μs = 0.74, 2HB/B = 0.75 /cm, κ_y = 0.1 /cm) on a 15 cm strip
-/// with l = 3 cm at μ2 = 0.99, once with a sharp drop from μs to μk and once through a
+/// The hysteretic model as first calibrated (μk/μs = 0.74, 2HB/B = 0.75 /cm, κ_y = 0.1 /cm) on
+/// a 15 cm strip with l = 3 cm at μ2 = 0.99, once with a sharp drop from μs to μk and once through a
 /// Stribeck law (v_s = 1 mm/s). The sharp drop stands at 1 mm and collapses with half the
 /// segments and with half the steps (its thresholds, bisected with the probe: 0.951–0.964 at
 /// 1 mm, 1.017–1.030 at 0.5 mm): a node that slips by any amount in one step gets the whole
@@ -80,10 +80,11 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
 }
 
 /// The second calibration's model (μk/μs = 0.72, 2HB/B = 1.25 /cm, κ_y = 0.1 /cm, v_s =
-/// 1 mm/s) at its 0.5 mm on a 15 cm strip with l = 3 cm at μ2 = 0.975, above its threshold (0.943–0.954 at 0.5 and
-/// 0.25 mm and with half the steps): every run stands. Its 0.25 mm run used to stop with the contact states cycling: a
-/// floor node 3.9e-9 N over its cone was released, slid by exactly 0 (less than round-off), and
-/// was stuck again as if it had reversed.
+/// 1 mm/s) at its 0.5 mm on a 15 cm strip with l = 3 cm at μ2 = 0.975, above its threshold
+/// (0.943–0.954 at 0.5 and 0.25 mm and with half the steps): every run stands. Its 0.25 mm run
+/// used to stop with the contact states cycling: a floor node 3.9e-9 N over its cone was
+/// released, slid by exactly 0 (less than round-off), and was stuck again as if it had
+/// reversed.
 #[test]
 fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
     let mut sc = Scenario::default();
