@@ -8,7 +8,7 @@ use crate::params::PlanRequest;
 use crate::plan::Choices;
 use serde::{Deserialize, Serialize};
 use wipinch_mech::units::{Cm, Mm, Mu};
-use wipinch_sim::experiments::Model;
+use wipinch_sim::experiments::{ExperimentsSpec, Model};
 use wipinch_sim::sweep::{SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
 use wipinch_sim::{Control, Scenario, SimParams};
 
@@ -72,10 +72,7 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     f.control = Control::Force;
     f.press_force = c.press_force;
     f.hold_force = c.hold_force;
-    let (kinetic_over_static, hysteresis) = PLAN_MODEL.fitted();
-    sc.friction.kinetic_over_static = Some(kinetic_over_static);
-    sc.friction.stribeck_velocity = PLAN_MODEL.stribeck_velocity();
-    sc.bending.hysteresis_ratio = hysteresis;
+    ExperimentsSpec::for_model(PLAN_MODEL).apply_physics(&mut sc);
     let m = &mut sc.motion;
     m.approach_height = Mm(0.0);
     m.press_speed = p.press_speed.to_cm_per_s();
@@ -91,11 +88,12 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
 /// Runs the plan's trials on `jobs` threads.
 pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerdict {
     let p = &req.params;
+    let model = ExperimentsSpec::for_model(PLAN_MODEL);
     let mut v = SimVerdict {
         model: PLAN_MODEL.name().into(),
-        kinetic_over_static: PLAN_MODEL.fitted().0,
-        hysteresis_over_rigidity_per_cm: PLAN_MODEL.fitted().1.map(|h| h.0),
-        stribeck_velocity_mm_s: PLAN_MODEL.stribeck_velocity().map(|v| v.0),
+        kinetic_over_static: model.kinetic_over_static,
+        hysteresis_over_rigidity_per_cm: model.hysteresis_ratio.map(|h| h.0),
+        stribeck_velocity_mm_s: model.stribeck_velocity.map(|v| v.0),
         trials: p.sim_trials,
         stands: 0,
         collapses: 0,

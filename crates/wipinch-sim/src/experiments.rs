@@ -163,23 +163,9 @@ pub const HYSTERESIS_RANGE_COTTON_PER_CM: [f64; 2] = [0.5, 1.5];
 pub const YIELD_CURVATURE_RANGE_PER_CM: [f64; 2] = [0.0, 0.5];
 
 impl ExperimentsSpec {
-    /// The benchmark as `model` runs it with its fitted parameters.
+    /// The benchmark as `model` runs it with its fitted parameters: 10 trials per cell, seed 1,
+    /// 0.5 mm, no opening, uniform strips, no adhesion.
     pub fn for_model(model: Model) -> Self {
-        let (kinetic_over_static, hysteresis_ratio) = model.fitted();
-        Self {
-            model,
-            kinetic_over_static,
-            hysteresis_ratio,
-            stribeck_velocity: model.stribeck_velocity(),
-            ..Self::default()
-        }
-    }
-}
-
-impl Default for ExperimentsSpec {
-    /// The hysteretic model with its fitted parameters, 10 trials per cell, seed 1, 0.5 mm.
-    fn default() -> Self {
-        let model = Model::Hysteretic;
         let (kinetic_over_static, hysteresis_ratio) = model.fitted();
         Self {
             model,
@@ -195,6 +181,24 @@ impl Default for ExperimentsSpec {
             variation_cv: 0.0,
             pad_adhesion: Pascal(0.0),
         }
+    }
+
+    /// Sets the model's physics in `sc`: its friction (kinetic ratio and Stribeck velocity,
+    /// where the model has kinetic friction) and its bending hysteresis.
+    pub fn apply_physics(&self, sc: &mut Scenario) {
+        sc.bending.hysteresis_ratio = self.hysteresis_ratio;
+        sc.bending.yield_curvature = self.yield_curvature;
+        if self.model != Model::Ideal {
+            sc.friction.kinetic_over_static = Some(self.kinetic_over_static);
+            sc.friction.stribeck_velocity = self.stribeck_velocity;
+        }
+    }
+}
+
+impl Default for ExperimentsSpec {
+    /// The hysteretic model with its fitted parameters ([`ExperimentsSpec::for_model`]).
+    fn default() -> Self {
+        Self::for_model(Model::Hysteretic)
     }
 }
 
@@ -288,15 +292,10 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     let mut base = Scenario::default();
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
-    base.bending.hysteresis_ratio = spec.hysteresis_ratio;
-    base.bending.yield_curvature = spec.yield_curvature;
+    spec.apply_physics(&mut base);
     base.variation.bending_rigidity_cv = spec.variation_cv;
     base.variation.areal_weight_cv = spec.variation_cv;
     base.fingers.pad_adhesion = spec.pad_adhesion;
-    if spec.model != Model::Ideal {
-        base.friction.kinetic_over_static = Some(spec.kinetic_over_static);
-        base.friction.stribeck_velocity = spec.stribeck_velocity;
-    }
     let sweep = |fabrics: Vec<&str>, gaps: Vec<f64>, lengths: Vec<f64>| SweepSpec {
         base: base.clone(),
         params: SimParams::default(),
