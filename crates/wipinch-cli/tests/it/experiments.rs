@@ -85,74 +85,38 @@ fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predi
     }
 }
 
+/// The parameters `experiments` reports for one trial a cell at 5 mm with the `extra` flags.
+fn parameters(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["experiments", "--trials", "1", "--segment-length", "5mm", "--json"];
+    args.extend_from_slice(extra);
+    json(&args)["parameters"].clone()
+}
+
 /// The Stribeck velocity is a parameter of the model that is not fitted, with its literature
 /// range; another one and an opening distance are the user's choices, not fitted either.
 #[test]
 fn a_stribeck_velocity_is_reported_as_chosen_not_fitted() {
-    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
-    let p = &v["parameters"]["stribeck_velocity_mm_s"];
+    let default = parameters(&[]);
+    let p = &default["stribeck_velocity_mm_s"];
     assert_eq!((p["value"].as_f64(), p["fitted"].as_bool()), (Some(1.0), Some(false)));
     let range = p["literature_range"].as_array().unwrap();
     assert!(range[0].as_f64().unwrap() <= 1.0 && 1.0 <= range[1].as_f64().unwrap());
-    let v = json(&[
-        "experiments",
-        "--stribeck-velocity",
-        "2mm/s",
-        "--trials",
-        "1",
-        "--segment-length",
-        "5mm",
-        "--json",
-    ]);
-    let p = &v["parameters"]["stribeck_velocity_mm_s"];
+    let p = &parameters(&["--stribeck-velocity", "2mm/s"])["stribeck_velocity_mm_s"];
     assert_eq!(p["value"], 2.0);
     assert_eq!(p["fitted"], false);
-    let v = json(&[
-        "experiments",
-        "--model",
-        "ideal",
-        "--open-distance",
-        "1mm",
-        "--trials",
-        "1",
-        "--segment-length",
-        "5mm",
-        "--json",
-    ]);
-    let p = &v["parameters"]["open_distance_mm"];
+    let p = &parameters(&["--model", "ideal", "--open-distance", "1mm"])["open_distance_mm"];
     assert_eq!(p["value"], 1.0);
     assert_eq!(p["fitted"], false);
     // Hysteresis given by hand is the user's choice in any model.
-    let v = json(&[
-        "experiments",
-        "--hysteresis",
-        "1/cm",
-        "--trials",
-        "1",
-        "--segment-length",
-        "5mm",
-        "--json",
-    ]);
-    let p = &v["parameters"]["bending_hysteresis_over_rigidity_per_cm"];
+    let p = &parameters(&["--hysteresis", "1/cm"])["bending_hysteresis_over_rigidity_per_cm"];
     assert_eq!(p["value"], 1.0);
     assert_eq!(p["fitted"], false);
     // κ_y is never fitted: its default sits inside the bound KES-FB2 implies, and the user's
     // own value is reported as chosen.
-    let v = json(&["experiments", "--trials", "1", "--segment-length", "5mm", "--json"]);
-    let p = &v["parameters"]["bending_yield_curvature_per_cm"];
+    let p = &default["bending_yield_curvature_per_cm"];
     assert_eq!((p["value"].as_f64(), p["fitted"].as_bool()), (Some(0.2), Some(false)));
     assert_eq!(p["literature_range"], serde_json::json!([0.0, 0.5]));
-    let v = json(&[
-        "experiments",
-        "--yield-curvature",
-        "0.1/cm",
-        "--trials",
-        "1",
-        "--segment-length",
-        "5mm",
-        "--json",
-    ]);
-    let p = &v["parameters"]["bending_yield_curvature_per_cm"];
+    let p = &parameters(&["--yield-curvature", "0.1/cm"])["bending_yield_curvature_per_cm"];
     assert_eq!(p["value"], 0.1);
     assert!(p["source"].as_str().unwrap().contains("--yield-curvature"));
 }
