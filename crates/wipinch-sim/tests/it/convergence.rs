@@ -55,8 +55,8 @@ fn a_marginal_verdict_that_moves_with_the_segments_is_not_converged() {
 }
 
 /// The hysteretic model as first calibrated (μk/μs = 0.74, 2HB/B = 0.75 /cm, κ_y = 0.1 /cm) on
-/// a 15 cm strip with l = 3 cm at μ2 = 0.99, once with a sharp drop from μs to μk and once through a
-/// Stribeck law (v_s = 1 mm/s). The sharp drop stands at 1 mm and collapses with half the
+/// a 15 cm strip with l = 3 cm at μ2 = 0.99, once with a sharp drop from μs to μk and once
+/// through a Stribeck law (v_s = 1 mm/s). The sharp drop stands at 1 mm and collapses with half the
 /// segments and with half the steps (its thresholds, bisected with the probe: 0.951–0.964 at
 /// 1 mm, 1.017–1.030 at 0.5 mm): a node that slips by any amount in one step gets the whole
 /// drop in the next. Through the Stribeck law every run stands (its threshold is 0.778–0.791
