@@ -26,6 +26,7 @@ fn main() {
             "--release-lift-mm" => params.release_lift_per_step = Mm(value("mm")),
             "--ea-n" => params.axial_stiffness_n = value("N"),
             "--tol-n" => params.force_tol_n = value("N"),
+            "--max-newton" => params.max_newton_iterations = value("") as usize,
             "--strip-cm" => strip_cm = Some(value("cm")),
             "--travel-cm" => travel_cm = Some(value("cm")),
             "--corner-contact" => corner_contact = true,

@@ -34,6 +34,12 @@ const EASY_PASSES: usize = 6;
 const HARD_PASSES: usize = 10;
 /// Growth factor of the step size after an easy step.
 const STEP_GROWTH: f64 = 1.5;
+/// Growth factor after [`STUCK_STEPS`] steps in a row between easy and hard: the passes a
+/// step needs need not fall as it shrinks (a long region under a pressing pad re-shares the
+/// press in every step), and the size must not stay where a retry once left it.
+const SLOW_GROWTH: f64 = 1.1;
+/// See [`SLOW_GROWTH`].
+const STUCK_STEPS: usize = 5;
 
 /// One stage of a pad trajectory: the trial phase it belongs to and when it ends.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -477,6 +483,8 @@ struct Trial<'a> {
     next_frame: usize,
     steps: usize,
     rejected: usize,
+    /// Steps in a row that took more than [`EASY_PASSES`] and fewer than [`HARD_PASSES`].
+    middle_steps: usize,
     newton: usize,
     min_gap: f64,
     strain: f64,
@@ -534,15 +542,19 @@ impl Trial<'_> {
             self.newton += stats.newton_iterations;
             // Large steps while the contact states settle in one or two passes, smaller ones
             // while they keep changing (slip onset, lift-off).
-            self.h = if stats.passes <= EASY_PASSES {
-                let max_step = if phase == Phase::Release && self.touching() {
-                    release_step
-                } else {
-                    self.params.max_step_s
-                };
-                (h_try.max(self.h) * STEP_GROWTH).min(max_step)
-            } else if stats.passes >= HARD_PASSES {
+            let max_step = if phase == Phase::Release && self.touching() {
+                release_step
+            } else {
+                self.params.max_step_s
+            };
+            let middle = stats.passes > EASY_PASSES && stats.passes < HARD_PASSES;
+            self.middle_steps = if middle { self.middle_steps + 1 } else { 0 };
+            self.h = if stats.passes >= HARD_PASSES {
                 (0.5 * h_try).max(self.params.min_step_s)
+            } else if !middle {
+                (h_try.max(self.h) * STEP_GROWTH).min(max_step)
+            } else if self.middle_steps >= STUCK_STEPS {
+                (h_try.max(self.h) * SLOW_GROWTH).min(max_step)
             } else {
                 h_try.max(self.h)
             };
@@ -765,6 +777,7 @@ pub fn simulate_with(
         next_frame: 0,
         steps: 0,
         rejected: 0,
+        middle_steps: 0,
         newton: 0,
         before: 0.0,
         ends_wipe: [0.0; 2],

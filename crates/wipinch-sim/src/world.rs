@@ -873,13 +873,17 @@ impl World {
                 continue;
             }
             let check = self.check_states(&mut contacts, &start, &q, &g, &active);
-            let changes = check.changes
-                + self.share_press(&mut start, &contacts, &g, next)
+            // A pad's press shared out anew is a change of normal forces, not of contact states:
+            // it needs another exact pass, never a smoothed one (which would take the stick/slip
+            // states of every node under the pad from a rounded law).
+            let shares = self.share_press(&mut start, &contacts, &g, next);
+            let contact_changes = check.changes
                 + self.check_corners(&mut contacts, &q, next, start.tol)
                 + self.check_self(&q);
+            let changes = contact_changes + shares;
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
-            if changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
+            if contact_changes > SMOOTH_AFTER_CHANGES && start.friction && first_exact {
                 smooth = true;
             }
             first_exact = false;

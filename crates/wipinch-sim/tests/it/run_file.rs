@@ -268,10 +268,33 @@ fn the_floor_friction_needed_is_that_of_the_last_step_of_the_run() {
     let expected = needed(&feet[..=left]).max(needed(&feet[right..]));
     let got = run.outcome.floor_mu_needed.unwrap();
     assert!((got - expected).abs() <= 1e-12 * expected, "{got} vs {expected}");
-    // A standing arch needs less than the floor has; the thrusts on its feet balance (to what
-    // the arch's last motion in the settle still takes: 4e-4 of them here).
+    // A standing arch needs less than the floor has; the thrusts on its feet balance up to
+    // what the strip's own motion in the last step takes: Σ m·aₓ, with the backward-Euler
+    // acceleration of the last three states (lumped masses: half a segment at each end).
     assert!(run.outcome.stands && got < 1.5, "{got}");
     let thrust = |r: &[[f64; 2]]| r.iter().map(|f| f[1]).sum::<f64>();
     let (tl, tr) = (thrust(&feet[..=left]), thrust(&feet[right..]));
-    assert!((tl + tr).abs() <= 1e-3 * tl.abs(), "{tl} {tr}");
+    let steps: Vec<_> = run
+        .records
+        .iter()
+        .filter_map(|r| if let Record::Step(s) = r { Some(s) } else { None })
+        .collect();
+    let [s0, s1, s2] = [steps.len() - 3, steps.len() - 2, steps.len() - 1].map(|i| steps[i]);
+    assert!(s2.pads.iter().all(|p| !p.in_contact), "the pads are off the cloth");
+    let f = &sc.fabric.fabric;
+    let per_length_kg_m = f.areal_weight.kg_per_m2() * f.width.m();
+    let n = s2.nodes_m.len();
+    let ds = sc.strip.length.m() / (n - 1) as f64;
+    let inertia: f64 = (0..n)
+        .map(|k| {
+            let m = per_length_kg_m * ds * if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
+            let v1 = (s1.nodes_m[k][0] - s0.nodes_m[k][0]) / s1.step_s;
+            let v2 = (s2.nodes_m[k][0] - s1.nodes_m[k][0]) / s2.step_s;
+            m * (v2 - v1) / s2.step_s
+        })
+        .sum();
+    let all: f64 = feet.iter().map(|f| f[1]).sum();
+    assert!((tl + tr - all).abs() <= 1e-12, "the floor pushes only at the feet");
+    let tol = n as f64 * SimParams::default().force_tol_n;
+    assert!((all - inertia).abs() <= tol, "Σ floor {all:e} N vs Σ m·a {inertia:e} N");
 }
