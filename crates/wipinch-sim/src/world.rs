@@ -95,6 +95,10 @@ const PENETRATION_TOL_M: f64 = 1e-9;
 /// smaller ones are the solver's residual.
 const SEPARATION_TOL: f64 = 10.0;
 
+/// A pressing pad's split of its force is settled when no share is off the split
+/// [`World::share_press`] asks for by more than this fraction of the force.
+const SHARE_TOL: f64 = 1e-6;
+
 /// A stuck node breaks loose when its holding force exceeds its capacity by this relative
 /// slack plus one force tolerance (round-off of μλ and the solver's residual).
 const CONE_SLACK: f64 = 1e-9;
@@ -480,6 +484,9 @@ pub struct World {
     self_contacts: Vec<SelfContact>,
     /// Whether the strip touches itself ([`World::set_self_contact`]).
     self_contact: bool,
+    /// Each node's pressing pad and its share of the pad's force in the last accepted step
+    /// \[N\]: the next step starts from them where its pad presses the same nodes.
+    press_shares: Vec<Option<(usize, f64)>>,
     problem: Problem,
 }
 
@@ -580,6 +587,7 @@ impl World {
             corners: Vec::new(),
             corners_in_play: Vec::new(),
             accepted_in_play: Vec::new(),
+            press_shares: vec![None; n],
             corner_contact: false,
             self_contacts: Vec::new(),
             self_contact: false,
@@ -936,6 +944,11 @@ impl World {
         self.bending_dissipated_j += self.rod.accept_hinge_state(&q);
         self.q = q;
         self.contacts = contacts;
+        self.press_shares = (start.under.iter().zip(&start.press))
+            .map(|(&u, &share)| {
+                u.filter(|&p| next[p].press_force_n().is_some()).map(|p| (p, share))
+            })
+            .collect();
         self.accepted_in_play.clone_from(&self.corners_in_play);
         for (pad, pose) in self.pads.iter_mut().zip(next) {
             pad.pose = *pose;
@@ -966,9 +979,22 @@ impl World {
                 }
             }
             if let Some(force) = next[p].press_force_n() {
-                let total: f64 = members.iter().map(|&k| self.rod.voronoi_length_m(k)).sum();
+                // The last step's shares where the pad presses the same nodes (scaled to this
+                // step's force), else shares by length; `share_press` corrects either.
+                let before = |k: usize| match self.press_shares[k] {
+                    Some((pad, share)) if pad == p => Some(share),
+                    _ => None,
+                };
+                let warm = members.iter().all(|&k| before(k).is_some())
+                    && (0..nn).filter(|&k| before(k).is_some()).count() == members.len()
+                    && members.iter().filter_map(|&k| before(k)).sum::<f64>() > 0.0;
+                let weight = |k: usize| match before(k) {
+                    Some(share) if warm => share,
+                    _ => self.rod.voronoi_length_m(k),
+                };
+                let total: f64 = members.iter().map(|&k| weight(k)).sum();
                 for &k in &members {
-                    press[k] = force * self.rod.voronoi_length_m(k) / total;
+                    press[k] = force * weight(k) / total;
                 }
             }
             for k in members {
@@ -999,9 +1025,6 @@ impl World {
             let members: Vec<usize> = (0..contacts.len())
                 .filter(|&k| start.press[k] > 0.0 && contacts[k].pad == Some(p))
                 .collect();
-            if !members.iter().any(|&k| g[2 * k + 1] < -start.tol) {
-                continue;
-            }
             // Lifting force of each node without its share; nodes that need more than the
             // uniform share get what they need, the others share what is left by length.
             let lift: Vec<f64> = members.iter().map(|&k| start.press[k] - g[2 * k + 1]).collect();
@@ -1025,13 +1048,22 @@ impl World {
                 if more && held.iter().any(|h| !h) {
                     continue;
                 }
-                for (i, &k) in members.iter().enumerate() {
-                    let share =
-                        if held[i] { lift[i] } else { per_m * self.rod.voronoi_length_m(k) };
-                    if share != start.press[k] {
+                let shares: Vec<f64> = (members.iter().zip(&lift).zip(&held))
+                    .map(|((&k, &l), &h)| if h { l } else { per_m * self.rod.voronoi_length_m(k) })
+                    .collect();
+                // Another pass where a floor pulls, or where the split is off the rule by
+                // more than round-off of the pad's force (a step starts from the last one's).
+                let pulls = members.iter().any(|&k| g[2 * k + 1] < -start.tol);
+                let off = |(&k, &share): (&usize, &f64)| {
+                    let by = (share - start.press[k]).abs();
+                    if pulls { by > 0.0 } else { by > SHARE_TOL * force }
+                };
+                let moved = members.iter().zip(&shares).filter(|m| off(*m)).count();
+                if moved > 0 {
+                    for (&k, &share) in members.iter().zip(&shares) {
                         start.press[k] = share;
-                        changed += 1;
                     }
+                    changed += moved;
                 }
                 break;
             }

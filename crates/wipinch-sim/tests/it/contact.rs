@@ -285,16 +285,17 @@ fn grid() -> Vec<Scenario> {
 fn every_accepted_step_obeys_coulomb_and_no_surface_pulls() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
     for sc in grid() {
-        let r = run(&sc, &params).unwrap();
-        let t = sc.thickness().m();
         let case = format!(
-            "{} {} cm, travel {} cm, μ2 {}, K′ {}",
+            "{} {} cm, travel {} cm, μ2 {}, K′ {}, μk/μs {:?}",
             sc.fabric.fabric.name,
             sc.strip.length.0,
             sc.fingers.travel.0,
             sc.fabric.mu2_floor.0,
-            sc.fabric.fabric.bending_rigidity.0
+            sc.fabric.fabric.bending_rigidity.0,
+            sc.friction.kinetic_over_static
         );
+        let r = run(&sc, &params).unwrap_or_else(|e| panic!("{case}: {e}"));
+        let t = sc.thickness().m();
         for (s, got) in r.steps().zip(recompute(&r)) {
             let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
             let self_distance = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * t, ds);
