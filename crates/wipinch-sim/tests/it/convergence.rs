@@ -100,6 +100,28 @@ fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
 }
 
+/// The third calibration's model (μk/μs = 0.88, 2HB/B = 1.5 /cm, κ_y = 0.2 /cm, v_s = 1 mm/s)
+/// on a 20 cm strip with l = 3 cm at a high floor friction, μ2 = 1.8 (its threshold is
+/// 0.73–0.75 at 1, 0.5 and 0.25 mm): every run stands. Its 0.25 mm run used to stop with
+/// `WorkExceeded` in the wipe: each step's first pass shared the dragging pad's press out anew
+/// from a uniform split, which called the smoothed stick/slip pass, whose states for the nodes
+/// under the pad took six more passes to undo, and the steps never grew back.
+#[test]
+fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
+    let mut sc = Scenario::default();
+    sc.strip.length = Cm(20.0);
+    sc.strip.segment_length = Mm(0.5);
+    sc.fingers.travel = Cm(3.0);
+    sc.fabric.mu2_floor = Mu(1.8);
+    sc.friction.kinetic_over_static = Some(0.88);
+    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
+    sc.bending.hysteresis_ratio = Some(PerCm(1.5));
+    sc.bending.yield_curvature = PerCm(0.2);
+    let (_, check) = checked(&sc);
+    assert!(check.runs.iter().all(|r| r.error.is_none()), "{check:?}");
+    assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
+}
+
 /// The trial at the default solver settings and its convergence check.
 fn checked(sc: &Scenario) -> (Outcome, ConvergenceCheck) {
     let params = SimParams::default();
