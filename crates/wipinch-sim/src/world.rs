@@ -1004,14 +1004,14 @@ impl World {
         Membership { under, beside, over, press }
     }
 
-    /// Shares each pressing pad's force among its nodes again where the uniform pressure of
-    /// [`World::pad_membership`] leaves the floor pulling on a node (the strip's bending lifts
-    /// it harder than its share presses it): such a node gets exactly the share that holds it
-    /// down, `−∂Φ/∂z` without the pressing force, and the rest of the force stays uniform over
-    /// the pad's other nodes. A rigid flat pad on a rigid floor with an incompressible strip
-    /// between leaves the split statically indeterminate; this is the one closest to uniform
-    /// pressure in which neither surface pulls. Returns the number of nodes whose share changed
-    /// (0 when no floor pulled).
+    /// Shares each pressing pad's force among its nodes again: a node that uniform pressure
+    /// would leave with the floor pulling on it (the strip's bending lifts it harder than its
+    /// share presses it) gets exactly the share that holds it down, `−∂Φ/∂z` without the
+    /// pressing force, and the rest of the force is uniform over the pad's other nodes. A
+    /// rigid flat pad on a rigid floor with an incompressible strip between leaves the split
+    /// statically indeterminate; this is the one closest to uniform pressure in which neither
+    /// surface pulls. Returns the number of nodes whose share changed (0 when the split the
+    /// pass used is that one, to [`SHARE_TOL`], and no floor pulled).
     fn share_press(
         &self,
         start: &mut StepStart,
@@ -1022,8 +1022,10 @@ impl World {
         let mut changed = 0;
         for (p, pose) in next.iter().enumerate() {
             let Some(force) = pose.press_force_n() else { continue };
+            // Every node under the pad, a share of 0 included (the last step's split may have
+            // left it none).
             let members: Vec<usize> = (0..contacts.len())
-                .filter(|&k| start.press[k] > 0.0 && contacts[k].pad == Some(p))
+                .filter(|&k| start.under[k] == Some(p) && contacts[k].pad == Some(p))
                 .collect();
             // Lifting force of each node without its share; nodes that need more than the
             // uniform share get what they need, the others share what is left by length.
