@@ -87,14 +87,8 @@ fn a_sharp_drop_to_kinetic_friction_does_not_converge_and_a_stribeck_law_does() 
 /// reversed.
 #[test]
 fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
-    let mut sc = Scenario::default();
-    sc.strip.length = Cm(15.0);
-    sc.strip.segment_length = Mm(0.5);
-    sc.fabric.mu2_floor = Mu(0.975);
-    sc.friction.kinetic_over_static = Some(0.72);
-    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
-    sc.bending.hysteresis_ratio = Some(PerCm(1.25));
-    sc.bending.yield_curvature = PerCm(0.1);
+    let sc =
+        hysteretic_at_half_mm(15.0, Scenario::default().fingers.travel.0, 0.975, [0.72, 1.25, 0.1]);
     let (_, check) = checked(&sc);
     assert!(check.runs.iter().all(|r| r.error.is_none()), "{check:?}");
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
@@ -108,18 +102,25 @@ fn a_node_released_at_its_cones_edge_that_does_not_move_keeps_sliding() {
 /// under the pad took six more passes to undo, and the steps never grew back.
 #[test]
 fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
-    let mut sc = Scenario::default();
-    sc.strip.length = Cm(20.0);
-    sc.strip.segment_length = Mm(0.5);
-    sc.fingers.travel = Cm(3.0);
-    sc.fabric.mu2_floor = Mu(1.8);
-    sc.friction.kinetic_over_static = Some(0.88);
-    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
-    sc.bending.hysteresis_ratio = Some(PerCm(1.5));
-    sc.bending.yield_curvature = PerCm(0.2);
+    let sc = hysteretic_at_half_mm(20.0, 3.0, 1.8, [0.88, 1.5, 0.2]);
     let (_, check) = checked(&sc);
     assert!(check.runs.iter().all(|r| r.error.is_none()), "{check:?}");
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
+}
+
+/// The handkerchief strip of `strip_cm` at 0.5 mm with travel `travel_cm` on a floor of `mu2`,
+/// in the hysteretic model `[μk/μs, 2HB/B /cm, κ_y /cm]` with v_s = 1 mm/s.
+fn hysteretic_at_half_mm(strip_cm: f64, travel_cm: f64, mu2: f64, model: [f64; 3]) -> Scenario {
+    let mut sc = Scenario::default();
+    sc.strip.length = Cm(strip_cm);
+    sc.strip.segment_length = Mm(0.5);
+    sc.fingers.travel = Cm(travel_cm);
+    sc.fabric.mu2_floor = Mu(mu2);
+    sc.friction.kinetic_over_static = Some(model[0]);
+    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
+    sc.bending.hysteresis_ratio = Some(PerCm(model[1]));
+    sc.bending.yield_curvature = PerCm(model[2]);
+    sc
 }
 
 /// The trial at the default solver settings and its convergence check.
