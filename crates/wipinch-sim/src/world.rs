@@ -981,17 +981,13 @@ impl World {
             if let Some(force) = next[p].press_force_n() {
                 // The last step's shares where the pad presses the same nodes (scaled to this
                 // step's force), else shares by length; `share_press` corrects either.
-                let before = |k: usize| match self.press_shares[k] {
-                    Some((pad, share)) if pad == p => Some(share),
-                    _ => None,
-                };
-                let warm = members.iter().all(|&k| before(k).is_some())
-                    && (0..nn).filter(|&k| before(k).is_some()).count() == members.len()
-                    && members.iter().filter_map(|&k| before(k)).sum::<f64>() > 0.0;
-                let weight = |k: usize| match before(k) {
-                    Some(share) if warm => share,
-                    _ => self.rod.voronoi_length_m(k),
-                };
+                let pressed_before: Vec<usize> = (0..nn)
+                    .filter(|&k| self.press_shares[k].is_some_and(|(pad, _)| pad == p))
+                    .collect();
+                let share = |k: usize| self.press_shares[k].map_or(0.0, |(_, share)| share);
+                let warm = pressed_before == members
+                    && members.iter().map(|&k| share(k)).sum::<f64>() > 0.0;
+                let weight = |k: usize| if warm { share(k) } else { self.rod.voronoi_length_m(k) };
                 let total: f64 = members.iter().map(|&k| weight(k)).sum();
                 for &k in &members {
                     press[k] = force * weight(k) / total;
