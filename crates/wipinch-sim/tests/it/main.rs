@@ -10,6 +10,7 @@ mod corners;
 mod extremes;
 mod friction;
 mod hysteresis;
+mod press;
 mod run_file;
 mod self_contact;
 mod settle;
