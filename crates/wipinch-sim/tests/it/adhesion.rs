@@ -1,8 +1,8 @@
 //! Pad–cloth adhesion: a lifting pad carries the cloth under it while the pull per area stays
 //! below the adhesive stress, and lets go of it beyond.
 
-use crate::{G, settings, straight};
-use wipinch_sim::{Floor, Pad, PadControl, PadPose};
+use crate::{G, face_pad, settings, straight};
+use wipinch_sim::{Floor, PadControl, PadPose};
 
 /// An 8 mm strip of areal weight ρ lying wholly under a 10 mm pad face that touches it, lifted
 /// 2 mm at 1 mm/s (its inertia then adds 1 % to its weight), with adhesion `stress` \[Pa\] over
@@ -15,15 +15,7 @@ fn lifted(stress_pa: f64) -> (f64, wipinch_sim::World) {
     w.set_floor(Some(Floor { mu_static: 1.07, mu_kinetic: 1.07, stribeck_m_s: 0.0 }));
     let pose =
         |z: f64| PadPose { center_x_m: 0.5 * len, bottom_z_m: z, control: PadControl::Position };
-    w.add_pad(Pad {
-        length_m: 0.010,
-        height_m: 0.0,
-        mu_static: 2.07,
-        mu_kinetic: 2.07,
-        stribeck_m_s: 0.0,
-        adhesion_n_per_m: stress_pa * width,
-        pose: pose(t),
-    });
+    w.add_pad(face_pad(0.010, stress_pa * width, pose(t)));
     for i in 1..=200 {
         w.step(0.01, &[pose(t + 1e-5 * i as f64)], &settings(60)).expect("the lift converges");
     }

@@ -1,7 +1,7 @@
 //! The split of a force-controlled pad's press among the nodes under it.
 
-use crate::{Q, settings, straight};
-use wipinch_sim::{Floor, Pad, PadControl, PadPose, World};
+use crate::{Q, face_pad, settings, straight};
+use wipinch_sim::{Floor, PadControl, PadPose, World};
 
 /// The nodes under the pad below: its 10 mm face centred at 10 mm over 1 mm segments.
 const UNDER: std::ops::RangeInclusive<usize> = 5..=15;
@@ -16,15 +16,7 @@ fn pressed() -> World {
     let (segments, len, t) = (40, 0.040, 3e-4);
     let mut w = straight(segments, len, Q, 0.5 * t);
     w.set_floor(Some(Floor { mu_static: 1.07, mu_kinetic: 1.07, stribeck_m_s: 0.0 }));
-    w.add_pad(Pad {
-        length_m: 0.010,
-        height_m: 0.0,
-        mu_static: 2.07,
-        mu_kinetic: 2.07,
-        stribeck_m_s: 0.0,
-        adhesion_n_per_m: 0.0,
-        pose: pose(0.0),
-    });
+    w.add_pad(face_pad(0.010, 0.0, pose(0.0)));
     w.set_load(2 * segments + 1, 1e-3);
     w
 }
