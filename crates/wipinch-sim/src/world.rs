@@ -291,6 +291,14 @@ pub struct ContactResidual {
     /// than 1 nm.
     #[serde(default)]
     pub self_overlap_m: f64,
+    /// How much harder than its force a pad in force control pushes on the strip \[N\], ≥ 0.
+    /// A pressing pad rests on the cloth, and its press is shared so that no floor pulls:
+    /// where the strip lifts the nodes under the pad harder than the whole force (a stiff strip
+    /// at the pad's edge), those nodes get what holds them down and the pad pushes with more
+    /// than its force. A real pad would rise; the model keeps it on the cloth and reports the
+    /// excess here (beyond the split's tolerance, 1e-6 of the force; 0 within it).
+    #[serde(default)]
+    pub overpress_n: f64,
 }
 
 impl ContactResidual {
@@ -302,6 +310,7 @@ impl ContactResidual {
             pull_n: self.pull_n.max(o.pull_n),
             penetration_m: self.penetration_m.max(o.penetration_m),
             self_overlap_m: self.self_overlap_m.max(o.self_overlap_m),
+            overpress_n: self.overpress_n.max(o.overpress_n),
         }
     }
 }
@@ -908,6 +917,13 @@ impl World {
                 self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
                 self.residual.penetration_m = depth_m;
+                self.residual.overpress_n = (next.iter().zip(&self.pad_forces))
+                    .filter_map(|(pose, f)| {
+                        let press = pose.press_force_n()?;
+                        let excess = f.normal_n - press;
+                        (excess > SHARE_TOL * press).then_some(excess)
+                    })
+                    .fold(0.0, f64::max);
                 self.add_corner_forces();
                 self.add_self_forces();
                 self.residual.self_overlap_m = self.self_overlap_m(&q);

@@ -349,7 +349,7 @@ function runView(run, section) {
     for (const c of st.contacts) counts[c] = (counts[c] || 0) + 1;
     const parts = Object.entries(counts).map(([c, k]) => `${k} ${(CONTACT[c] || [c])[0]}`);
     const rr = st.residual;
-    inspect.textContent = `${cur.kind === "step" ? "solver step" : "frame " + cur.i + "; its solver step"} ends t = ${st.t_s.toFixed(4)} s, Δt = ${st.step_s.toExponential(2)} s, ${st.newton_iterations} Newton iterations, ${st.passes} passes; nodes: ${parts.join(", ")}; residual: Coulomb ${rr.coulomb_n.toExponential(1)} N, pull ${rr.pull_n.toExponential(1)} N, penetration ${rr.penetration_m.toExponential(1)} m, self-overlap ${rr.self_overlap_m.toExponential(1)} m`;
+    inspect.textContent = `${cur.kind === "step" ? "solver step" : "frame " + cur.i + "; its solver step"} ends t = ${st.t_s.toFixed(4)} s, Δt = ${st.step_s.toExponential(2)} s, ${st.newton_iterations} Newton iterations, ${st.passes} passes; nodes: ${parts.join(", ")}; residual: Coulomb ${rr.coulomb_n.toExponential(1)} N, pull ${rr.pull_n.toExponential(1)} N, penetration ${rr.penetration_m.toExponential(1)} m, self-overlap ${rr.self_overlap_m.toExponential(1)} m, pad over-press ${(rr.overpress_n ?? 0).toExponential(1)} N`;
     for (const p of plots) p.setCursor(s.t_s);
     section.dataset.time = String(s.t_s);
     section.dataset.phase = s.phase;

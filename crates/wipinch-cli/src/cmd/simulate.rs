@@ -238,7 +238,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let r = o.max_contact_residual;
     writeln!(
         out,
-        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m, self-overlap {:.1e} m{}",
+        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m, self-overlap {:.1e} m{}, pad over-press {:.1e} N{}",
         r.coulomb_n,
         r.coulomb_rel,
         r.pull_n,
@@ -248,6 +248,13 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             " (self-contact on: layers touching within round-off)"
         } else if r.self_overlap_m > 0.0 {
             " (two layers of the strip came closer than its thickness: self-contact is off)"
+        } else {
+            ""
+        },
+        r.overpress_n,
+        if r.overpress_n > 0.0 {
+            " (a pressing fingertip pushed harder than its force: the strip lifts its edge \
+             harder than that; a real fingertip would rise, the model keeps it on the cloth)"
         } else {
             ""
         }

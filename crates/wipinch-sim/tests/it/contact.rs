@@ -113,6 +113,17 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
         let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
         let least = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * 2.0 * half_t, ds);
         r.self_overlap_m = (2.0 * half_t - least).max(0.0);
+        // A pressing pad's push: the pushing pad forces of the nodes under its face.
+        for pad in &s.pads {
+            let PadControl::Force { press_n } = pad.control else { continue };
+            let push: f64 = (s.nodes_m.iter().zip(&s.pad_forces_n))
+                .filter(|(node, _)| (node[0] - pad.center_m[0]).abs() <= half_pad + half_t + 1e-12)
+                .map(|(_, f)| f[0].max(0.0))
+                .sum();
+            if push - press_n > 1e-6 * press_n {
+                r.overpress_n = r.overpress_n.max(push - press_n);
+            }
+        }
         out.push(Recomputed { residual: r, beyond_tolerance_n: beyond });
     }
     out
@@ -180,14 +191,18 @@ fn scenario(fabric: &str, strip_cm: f64, travel_cm: f64, mu2: Option<f64>) -> Sc
 
 /// The residual every step reports is the one its recorded forces have, and the outcome's is the
 /// largest of them — so a user (and the contact issue's tests) can read from a run file whether
-/// the physics held.
+/// the physics held. The stiff strip (K′ × 100) lifts the holding fingertip's edge harder than
+/// the fingertip's weight in the wipe: its over-press must be reported (and is, recomputed).
 #[test]
 fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
-    for sc in [
-        scenario("handkerchief", 10.0, 3.0, None),
-        scenario("handkerchief", 15.0, 2.0, Some(0.5)),
-        scenario("polyester", 20.0, 1.0, None),
+    let mut stiff = scenario("handkerchief", 15.0, 2.0, None);
+    stiff.fabric.fabric.bending_rigidity.0 *= 100.0;
+    for (sc, lifts) in [
+        (scenario("handkerchief", 10.0, 3.0, None), false),
+        (scenario("handkerchief", 15.0, 2.0, Some(0.5)), false),
+        (scenario("polyester", 20.0, 1.0, None), false),
+        (stiff, true),
     ] {
         let r = run(&sc, &params).unwrap();
         let recomputed = recompute(&r);
@@ -200,7 +215,8 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
                     && close(got.coulomb_rel, want.coulomb_rel)
                     && close(got.pull_n, want.pull_n)
                     && (got.penetration_m - want.penetration_m).abs() <= 1e-15
-                    && (got.self_overlap_m - want.self_overlap_m).abs() <= 1e-15,
+                    && (got.self_overlap_m - want.self_overlap_m).abs() <= 1e-15
+                    && (got.overpress_n - want.overpress_n).abs() <= 1e-12,
                 "{} at t = {} s: reported {got:?}, recomputed {want:?}",
                 sc.fabric.fabric.name,
                 s.t_s
@@ -208,6 +224,14 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
             largest = largest.max(got);
         }
         assert_eq!(r.outcome.max_contact_residual, largest);
+        let press = sc.fingers.mass.0 * 1e-3 * wipinch_mech::units::G_STANDARD;
+        assert_eq!(
+            largest.overpress_n > 0.1 * press,
+            lifts,
+            "{}: over-press {} N",
+            sc.fabric.fabric.name,
+            largest.overpress_n
+        );
     }
 }
 

@@ -35,6 +35,12 @@ fn a_node_left_without_a_share_of_the_press_gets_one_back_when_the_press_grows()
     }
     let unpressed = UNDER.filter(|&k| w.node_forces()[k].pad_normal_n == 0.0).count();
     assert!(unpressed >= 8, "the light press left only {unpressed} nodes without a share");
+    // The nodes left with a share then hold the strip down with more than the pad's force:
+    // reported as the over-press.
+    let pushed: f64 = UNDER.map(|k| w.node_forces()[k].pad_normal_n).sum();
+    let over = w.contact_residual().overpress_n;
+    assert!(pushed > 2.0 * 1e-4, "the light pad pushed {pushed} N");
+    assert!((over - (pushed - 1e-4)).abs() <= 1e-12, "over-press {over} N, pushed {pushed} N");
     let force = 0.1;
     w.step(0.01, &[pose(force)], &settings(60)).expect("the strong press converges");
     let nf = w.node_forces();
@@ -55,4 +61,5 @@ fn a_node_left_without_a_share_of_the_press_gets_one_back_when_the_press_grows()
     let total: f64 = UNDER.map(|k| nf[k].pad_normal_n).sum();
     assert!((total - force).abs() <= 1e-6 * force, "the shares sum to {total} N, not {force} N");
     assert_eq!(w.contact_residual().pull_n, 0.0);
+    assert_eq!(w.contact_residual().overpress_n, 0.0);
 }
