@@ -45,10 +45,15 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
         let moved = |p: usize| i > 0 && steps[i - 1].pads[p].center_m[0] != s.pads[p].center_m[0];
         let mut r = ContactResidual::default();
         let mut beyond = f64::NEG_INFINITY;
+        // Each pad's push: the pushing pad forces of the nodes under its face.
+        let mut push = vec![0.0; s.pads.len()];
         for (k, state) in s.contacts.iter().enumerate() {
             let x = s.nodes_m[k][0];
             let near = |p: usize| (x - s.pads[p].center_m[0]).abs();
             let pad = (0..s.pads.len()).find(|&p| near(p) <= half_pad + half_t + 1e-12);
+            if let Some(p) = pad {
+                push[p] += s.pad_forces_n[k][0].max(0.0);
+            }
             let [fx, fz] = s.face_forces_n[k];
             if fx != 0.0 {
                 let p = (0..s.pads.len()).min_by(|&a, &b| near(a).total_cmp(&near(b))).unwrap();
@@ -113,13 +118,9 @@ fn recompute(run: &RunFile) -> Vec<Recomputed> {
         let ds = sc.strip.length.m() / (s.nodes_m.len() - 1) as f64;
         let least = least_self_distance_m(&s.nodes_m, std::f64::consts::PI * 2.0 * half_t, ds);
         r.self_overlap_m = (2.0 * half_t - least).max(0.0);
-        // A pressing pad's push: the pushing pad forces of the nodes under its face.
-        for pad in &s.pads {
+        // A pressing pad's push beyond its force (and the split's tolerance, 1e-6 of it).
+        for (pad, &push) in s.pads.iter().zip(&push) {
             let PadControl::Force { press_n } = pad.control else { continue };
-            let push: f64 = (s.nodes_m.iter().zip(&s.pad_forces_n))
-                .filter(|(node, _)| (node[0] - pad.center_m[0]).abs() <= half_pad + half_t + 1e-12)
-                .map(|(_, f)| f[0].max(0.0))
-                .sum();
             if push - press_n > 1e-6 * press_n {
                 r.overpress_n = r.overpress_n.max(push - press_n);
             }

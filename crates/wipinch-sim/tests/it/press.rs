@@ -3,6 +3,9 @@
 use crate::{Q, face_pad, settings, straight};
 use wipinch_sim::{Floor, PadControl, PadPose, World};
 
+/// The light press \[N\].
+const LIGHT_N: f64 = 1e-4;
+
 /// The nodes under the pad below: its 10 mm face centred at 10 mm over 1 mm segments.
 const UNDER: std::ops::RangeInclusive<usize> = 5..=15;
 
@@ -31,7 +34,7 @@ fn pressed() -> World {
 fn a_node_left_without_a_share_of_the_press_gets_one_back_when_the_press_grows() {
     let mut w = pressed();
     for _ in 0..10 {
-        w.step(0.01, &[pose(1e-4)], &settings(60)).expect("the light press converges");
+        w.step(0.01, &[pose(LIGHT_N)], &settings(60)).expect("the light press converges");
     }
     let unpressed = UNDER.filter(|&k| w.node_forces()[k].pad_normal_n == 0.0).count();
     assert!(unpressed >= 8, "the light press left only {unpressed} nodes without a share");
@@ -39,8 +42,8 @@ fn a_node_left_without_a_share_of_the_press_gets_one_back_when_the_press_grows()
     // reported as the over-press.
     let pushed: f64 = UNDER.map(|k| w.node_forces()[k].pad_normal_n).sum();
     let over = w.contact_residual().overpress_n;
-    assert!(pushed > 2.0 * 1e-4, "the light pad pushed {pushed} N");
-    assert!((over - (pushed - 1e-4)).abs() <= 1e-12, "over-press {over} N, pushed {pushed} N");
+    assert!(pushed > 2.0 * LIGHT_N, "the light pad pushed {pushed} N");
+    assert!((over - (pushed - LIGHT_N)).abs() <= 1e-12, "over-press {over} N, pushed {pushed} N");
     let force = 0.1;
     w.step(0.01, &[pose(force)], &settings(60)).expect("the strong press converges");
     let nf = w.node_forces();
