@@ -30,7 +30,7 @@
 //! the gradient less the last step's constraint forces. With no constraints every path is the
 //! one without them.
 
-use crate::linalg::{BandLu, Banded};
+use crate::linalg::{Banded, RowUpdate};
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
 use std::ops::Range;
 
@@ -159,8 +159,9 @@ pub(crate) struct Problem {
     /// Per node: the coefficient `c` of a friction force that follows the node's normal
     /// force, `−c ∂Φ/∂z` along x (see [`Problem::set_normal_following`]); 0 for none.
     following: Vec<f64>,
-    /// The Jacobian of the residual when friction follows the normal force, then its LU.
-    jac: BandLu,
+    /// The rows the friction that follows the normal force adds to the reduced Hessian (the
+    /// residual's Jacobian is `sys` plus these), then their Woodbury factors.
+    jac: RowUpdate,
     hess: Banded,
     /// The Hessian restricted to the free degrees of freedom, then its factorisation.
     sys: Banded,
@@ -205,7 +206,7 @@ impl Problem {
             smoothed: vec![Vec::new(); nodes],
             smoothing: false,
             following: vec![0.0; nodes],
-            jac: BandLu::default(),
+            jac: RowUpdate::default(),
             hess: Banded::zeros(n, BANDWIDTH),
             sys: Banded::zeros(n, BANDWIDTH),
             grad: vec![0.0; n],
@@ -920,7 +921,8 @@ impl Problem {
     }
 
     /// Turns the unconstrained Newton correction in `rhs` (the factorised system's solution,
-    /// `sys` or with `lu` the LU of `jac`, for the negated residual without constraint forces)
+    /// `sys`, with `following` plus the rows of `jac`, for the negated residual without
+    /// constraint forces)
     /// into the step of the linearised problem with the constraints: `d = d₀ + W λ`,
     /// `W = K⁻¹ Bᵀ`, with the constraint forces λ ≥ 0 that solve the small linear
     /// complementarity problem `w = value(q) + A d ≥ 0`, `λ ≥ 0`, `λ · w = 0`
@@ -932,7 +934,7 @@ impl Problem {
     /// contact: once it joins, its force may take either sign, and the caller decides which
     /// of the two lets go when it pulls. The constraints with λ ≠ 0 become the active ones,
     /// and λ their multipliers.
-    fn constraint_direction(&mut self, q: &[f64], lu: bool) {
+    fn constraint_direction(&mut self, q: &[f64], following: bool) {
         if self.constraints.is_empty() {
             return;
         }
@@ -961,8 +963,8 @@ impl Problem {
                 for &(p, v) in &rows[j].as_ref().expect("in the set").1 {
                     col[p] += v;
                 }
-                if lu {
-                    self.jac.solve_factored(&mut col)
+                if following {
+                    self.jac.solve(&self.sys, &mut col)
                 } else {
                     self.sys.solve_factored(&mut col)
                 }
@@ -1010,41 +1012,25 @@ impl Problem {
         }
     }
 
-    /// The Jacobian of [`Problem::following_residual`] on the free degrees of freedom into
-    /// `jac`, from the reduced Hessian in `sys` (before it is factorised): row `x_k` adds `c`
-    /// times row `z_k` of the Hessian, whose band reaches one column further right, so `jac` has
-    /// 5 columns below and 6 above the diagonal.
-    fn assemble_following_jacobian(&mut self) {
+    /// The rows the friction that follows the normal force adds to the reduced Hessian in
+    /// `sys` to make the Jacobian of [`Problem::following_residual`] on the free degrees of
+    /// freedom: row `x_k` adds `c` times row `z_k` of the Hessian (its band reaches one column
+    /// further right). Where the strip lies flat around node `k` that row is zero on the free
+    /// degrees of freedom and adds nothing.
+    fn assemble_following_rows(&mut self) {
         let (p, m) = (BANDWIDTH, self.free.len());
-        self.jac.reset(m, p, p + 1);
-        // Row a of jac holds column b at offset b + p − a.
-        for a in 0..m {
-            let lower = self.sys.band_row(a);
-            for (o, &v) in lower.iter().enumerate() {
-                if v == 0.0 || a + o < p {
-                    continue;
-                }
-                let b = a + o - p;
-                self.jac.row_mut(a)[o] += v;
-                if b != a {
-                    // Entry (b, a) of the upper triangle: offset a + p − b of row b.
-                    self.jac.row_mut(b)[a + p - b] += v;
-                }
-            }
-        }
+        self.jac.clear(m);
         for (a, &i) in self.free.iter().enumerate() {
             let c = if i % 2 == 0 { self.following[i / 2] } else { 0.0 };
             if c == 0.0 {
                 continue;
             }
             let z = i + 1;
-            for b in a.saturating_sub(p)..(a + p + 2).min(m) {
-                let j = self.free[b];
-                if z.abs_diff(j) <= p {
-                    let v = c * self.hess.get(z, j);
-                    self.jac.row_mut(a)[b + p - a] += v;
-                }
-            }
+            let (free, hess) = (&self.free, &self.hess);
+            let cols = (a.saturating_sub(p)..(a + p + 2).min(m))
+                .filter(|&b| z.abs_diff(free[b]) <= p)
+                .map(|b| (b, c * hess.get(z, free[b])));
+            self.jac.add_row(a, cols);
         }
     }
 
@@ -1105,16 +1091,10 @@ impl Problem {
                 }
                 self.slope_grad.clear();
                 self.slope_grad.extend(self.rhs.iter().map(|r| -r));
-                self.sys.set_principal_submatrix(&self.hess, &self.free);
-                self.assemble_following_jacobian();
-                let shift = self.factor_with_shift(true)?;
-                if shift > 0.0 {
-                    for a in 0..self.free.len() {
-                        self.jac.row_mut(a)[BANDWIDTH] += shift;
-                    }
-                }
-                self.jac.factor(PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
-                self.jac.solve_factored(&mut self.rhs);
+                self.factor_with_shift(false)?;
+                self.assemble_following_rows();
+                self.jac.factor(&self.sys, PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
+                self.jac.solve(&self.sys, &mut self.rhs);
                 self.constraint_direction(q, true);
                 let round_off = self.scatter_direction();
                 if self.constrained_again(&mut residual, settings) {
