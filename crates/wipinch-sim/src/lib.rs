@@ -8,8 +8,8 @@
 //!   turning angle at each interior node, gravity, lumped masses.
 //! - Each time step is a backward-Euler energy minimisation (`solver`) solved by Newton with
 //!   a line search on a hand-written banded LDLᵀ ([`linalg::banded`]); where kinetic friction
-//!   follows the solution's own normal force, on the non-symmetric Jacobian by a banded LU
-//!   ([`linalg::band_lu`]).
+//!   follows the solution's own normal force, on the non-symmetric Jacobian: that LDLᵀ plus
+//!   the few rows the friction adds ([`linalg::row_update`]).
 //! - Contact is hard (bounds on single degrees of freedom) and friction is exact Coulomb
 //!   friction by an active-set stick/slip/separation loop per node ([`world`]): a node in stick
 //!   does not move relative to its surface at all.

@@ -14,7 +14,8 @@
 //!
 //! A sliding friction force that follows the normal force of the solution
 //! ([`Problem::set_normal_following`]) has no potential: with one, the solve is Newton's method
-//! on the residual with its exact non-symmetric Jacobian (banded LU with partial pivoting),
+//! on the residual with its exact non-symmetric Jacobian (the Hessian plus a row for each
+//! sliding node where the strip is inclined, solved by Woodbury on the Hessian's LDLᵀ),
 //! the same bounds and length correction, and a line search on Φ plus the friction's work at
 //! the iteration's normal forces (falling back on `½ |residual|²` where that merit does not
 //! descend).
@@ -1036,9 +1037,9 @@ impl Problem {
 
     /// [`Problem::minimize`] when some friction force follows the normal force of the solution
     /// ([`Problem::set_normal_following`]): Newton's method on the residual with its exact
-    /// Jacobian (LU with partial pivoting), with the same bounds, length correction and
-    /// diagonal shift (where the Hessian is not positive definite, so that the step still leans
-    /// towards lower energy) as the minimisation. The line search compares the potential plus
+    /// Jacobian ([`RowUpdate`] on the reduced Hessian's LDLᵀ), with the same bounds, length
+    /// correction and diagonal shift (where the Hessian is not positive definite, so that the
+    /// step still leans towards lower energy) as the minimisation. The line search compares the potential plus
     /// the work of the following friction forces with their normal forces held at the
     /// iteration's start (a merit whose gradient there is the residual), and in the quadratic
     /// regime takes a full step that meets no bound without evaluating it.

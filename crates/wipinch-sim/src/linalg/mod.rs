@@ -1,14 +1,11 @@
 //! Linear algebra for the step solver: a symmetric banded matrix with its LDLᵀ factorisation,
-//! a few rows added to it (solved by Sherman–Morrison–Woodbury), and a general banded matrix
-//! with LU and partial pivoting.
+//! and the same with a few rows added to it (solved by Sherman–Morrison–Woodbury).
 
-pub mod band_lu;
 pub mod banded;
 pub mod row_update;
 
-pub use band_lu::{BandLu, Singular};
 pub use banded::{Banded, NotPositiveDefinite};
-pub use row_update::RowUpdate;
+pub use row_update::{RowUpdate, Singular};
 
 /// Dense Gaussian elimination with partial pivoting: the independent reference the banded
 /// solvers are tested against.
