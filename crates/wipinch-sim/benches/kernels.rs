@@ -1,9 +1,11 @@
 //! The kernels of one Newton iteration on a 201-node strip (the default scenario at 1 mm):
-//! elastic energy, gradient, gradient + Hessian, banded LDLᵀ factorisation and solve.
+//! elastic energy, gradient, gradient + Hessian, banded LDLᵀ factorisation and solve, and the
+//! Woodbury factorisation and solve of the friction Jacobian with four added rows (the
+//! default trial adds 0–6, mostly 2–4).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wipinch_sim::linalg::Banded;
+use wipinch_sim::linalg::{Banded, RowUpdate};
 use wipinch_sim::rod::{BANDWIDTH, Rod};
 
 fn kernels(c: &mut Criterion) {
@@ -42,6 +44,23 @@ fn kernels(c: &mut Criterion) {
         b.iter(|| {
             x.copy_from_slice(&grad);
             factored.solve_factored(black_box(&mut x))
+        })
+    });
+    // Friction following the normal force at four sliding nodes, two at each foot of an arch:
+    // row x_k gains μ times row z_k of the Hessian.
+    let mut rows = RowUpdate::default();
+    group.bench_function("woodbury_4_rows", |b| {
+        b.iter(|| {
+            rows.clear(n);
+            for k in [40, 41, 160, 161] {
+                let z = 2 * k + 1;
+                let cols = (z - BANDWIDTH..=(z + BANDWIDTH).min(n - 1))
+                    .map(|j| (j, 1.07 * assembled.get(z, j)));
+                rows.add_row(2 * k, cols);
+            }
+            rows.factor(&factored, 1e-14).expect("nonsingular");
+            x.copy_from_slice(&grad);
+            rows.solve(&factored, black_box(&mut x))
         })
     });
     group.finish();
