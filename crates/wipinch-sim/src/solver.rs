@@ -592,7 +592,7 @@ impl Problem {
                 if residual <= settings.force_tol_n {
                     return self.converged(rod, q, it);
                 }
-                self.factor_with_shift(false)?;
+                self.factor_with_shift()?;
                 self.rhs.clear();
                 self.rhs.extend(self.free.iter().map(|&i| -self.grad[i]));
                 self.sys.solve_factored(&mut self.rhs);
@@ -921,10 +921,9 @@ impl Problem {
         }
     }
 
-    /// Turns the unconstrained Newton correction in `rhs` (the factorised system's solution,
+    /// Turns the unconstrained Newton correction in `rhs` (the factorised system's solution:
     /// `sys`, with `following` plus the rows of `jac`, for the negated residual without
-    /// constraint forces)
-    /// into the step of the linearised problem with the constraints: `d = d₀ + W λ`,
+    /// constraint forces) into the step of the linearised problem with the constraints: `d = d₀ + W λ`,
     /// `W = K⁻¹ Bᵀ`, with the constraint forces λ ≥ 0 that solve the small linear
     /// complementarity problem `w = value(q) + A d ≥ 0`, `λ ≥ 0`, `λ · w = 0`
     /// ([`solve_lcp`]) over a working set: the constraints on their boundary, those the last
@@ -1039,10 +1038,10 @@ impl Problem {
     /// ([`Problem::set_normal_following`]): Newton's method on the residual with its exact
     /// Jacobian ([`RowUpdate`] on the reduced Hessian's LDLᵀ), with the same bounds, length
     /// correction and diagonal shift (where the Hessian is not positive definite, so that the
-    /// step still leans towards lower energy) as the minimisation. The line search compares the potential plus
-    /// the work of the following friction forces with their normal forces held at the
-    /// iteration's start (a merit whose gradient there is the residual), and in the quadratic
-    /// regime takes a full step that meets no bound without evaluating it.
+    /// step still leans towards lower energy) as the minimisation. The line search compares the
+    /// potential plus the work of the following friction forces with their normal forces held
+    /// at the iteration's start (a merit whose gradient there is the residual), and in the
+    /// quadratic regime takes a full step that meets no bound without evaluating it.
     fn solve_following(
         &mut self,
         rod: &Rod,
@@ -1092,7 +1091,7 @@ impl Problem {
                 }
                 self.slope_grad.clear();
                 self.slope_grad.extend(self.rhs.iter().map(|r| -r));
-                self.factor_with_shift(false)?;
+                self.factor_with_shift()?;
                 self.assemble_following_rows();
                 self.jac.factor(&self.sys, PIVOT_TOL).map_err(|_| NewtonFailure::NonFinite)?;
                 self.jac.solve(&self.sys, &mut self.rhs);
@@ -1226,14 +1225,10 @@ impl Problem {
 
     /// Factorises the Hessian of the free degrees of freedom into `sys`; if it is not positive
     /// definite, adds a growing diagonal shift (Levenberg–Marquardt) until it is.
-    /// Returns the shift added (0 when none was needed). With `assembled`, `sys` already holds
-    /// the reduced Hessian.
-    fn factor_with_shift(&mut self, assembled: bool) -> Result<f64, NewtonFailure> {
-        if !assembled {
-            self.sys.set_principal_submatrix(&self.hess, &self.free);
-        }
+    fn factor_with_shift(&mut self) -> Result<(), NewtonFailure> {
+        self.sys.set_principal_submatrix(&self.hess, &self.free);
         if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
-            return Ok(0.0);
+            return Ok(());
         }
         let m = self.sys.n();
         let scale = self.free.iter().fold(0.0_f64, |s, &i| s.max(self.hess.get(i, i).abs()));
@@ -1244,7 +1239,7 @@ impl Problem {
                 self.sys.add_lower(a, a, shift);
             }
             if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
-                return Ok(shift);
+                return Ok(());
             }
             shift *= 10.0;
         }
