@@ -84,7 +84,8 @@ impl RowUpdate {
         debug_assert_eq!(a.n(), n, "A and J have the same size");
         self.z.clear();
         self.z.resize(r * n, 0.0);
-        for (j, col) in self.z.chunks_exact_mut(n.max(1)).enumerate().take(r) {
+        // `z` holds exactly `r` columns (n = 0 only without rows: chunks of 1 of nothing).
+        for (j, col) in self.z.chunks_exact_mut(n.max(1)).enumerate() {
             col[self.rows[j]] = 1.0;
             a.solve_factored(col);
         }
@@ -133,10 +134,9 @@ impl RowUpdate {
         if r == 0 {
             return;
         }
-        // u = S⁻¹ Wᵀ y, in the pivoted order.
-        let wy: Vec<f64> =
-            (0..r).map(|i| self.row(i).iter().map(|&(c, v)| v * b[c]).sum()).collect();
-        let mut u: Vec<f64> = self.perm.iter().map(|&p| wy[p]).collect();
+        // u = S⁻¹ Wᵀ y, starting from Wᵀ y in the pivoted row order.
+        let mut u: Vec<f64> =
+            self.perm.iter().map(|&p| self.row(p).iter().map(|&(c, v)| v * b[c]).sum()).collect();
         for i in 0..r {
             let s: f64 = (0..i).map(|k| self.s[i * r + k] * u[k]).sum();
             u[i] -= s;
