@@ -166,6 +166,12 @@ pub(crate) struct Problem {
     hess: Banded,
     /// The Hessian restricted to the free degrees of freedom, then its factorisation.
     sys: Banded,
+    /// Where the Hessian is not positive definite: the reduced Hessian (`base`), the shifted
+    /// copy being factorised (`spare`), and the number of tenfold growths of the last shift
+    /// that made it positive definite (where the next search starts).
+    base: Banded,
+    spare: Banded,
+    last_rung: usize,
     grad: Vec<f64>,
     dir: Vec<f64>,
     trial: Vec<f64>,
@@ -210,6 +216,9 @@ impl Problem {
             jac: RowUpdate::default(),
             hess: Banded::zeros(n, BANDWIDTH),
             sys: Banded::zeros(n, BANDWIDTH),
+            base: Banded::zeros(0, BANDWIDTH),
+            spare: Banded::zeros(0, BANDWIDTH),
+            last_rung: 0,
             grad: vec![0.0; n],
             dir: vec![0.0; n],
             trial: vec![0.0; n],
@@ -1224,26 +1233,53 @@ impl Problem {
     }
 
     /// Factorises the Hessian of the free degrees of freedom into `sys`; if it is not positive
-    /// definite, adds a growing diagonal shift (Levenberg–Marquardt) until it is.
+    /// definite, adds the smallest diagonal shift (Levenberg–Marquardt) of the ladder
+    /// `FIRST_SHIFT · 10^k ·` its largest diagonal entry, `k < MAX_SHIFTS`, that makes it so.
+    /// A larger shift only raises every pivot, so the search starts at the last solve's rung
+    /// and walks down while the shifted matrix stays positive definite, or up until it is:
+    /// the same rung as trying every one from the first, in fewer factorisations.
     fn factor_with_shift(&mut self) -> Result<(), NewtonFailure> {
         self.sys.set_principal_submatrix(&self.hess, &self.free);
         if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
             return Ok(());
         }
-        let m = self.sys.n();
+        self.base.set_principal_submatrix(&self.hess, &self.free);
         let scale = self.free.iter().fold(0.0_f64, |s, &i| s.max(self.hess.get(i, i).abs()));
-        let mut shift = FIRST_SHIFT * scale.max(f64::MIN_POSITIVE);
-        for _ in 0..MAX_SHIFTS {
-            self.sys.set_principal_submatrix(&self.hess, &self.free);
-            for a in 0..m {
-                self.sys.add_lower(a, a, shift);
+        let first = FIRST_SHIFT * scale.max(f64::MIN_POSITIVE);
+        // Rung k's shift as the ladder reaches it (k tenfold growths, rounded as they come).
+        let shift_at = |k: usize| (0..k).fold(first, |s, _| s * 10.0);
+        // Whether rung k's shifted matrix is positive definite; if so its factorisation is
+        // moved into `sys`.
+        let try_rung = |pb: &mut Self, k: usize| {
+            pb.spare.copy_from(&pb.base);
+            let shift = shift_at(k);
+            for a in 0..pb.spare.n() {
+                pb.spare.add_lower(a, a, shift);
             }
-            if self.sys.factor_ldlt(PIVOT_TOL).is_ok() {
-                return Ok(());
+            let ok = pb.spare.factor_ldlt(PIVOT_TOL).is_ok();
+            if ok {
+                std::mem::swap(&mut pb.sys, &mut pb.spare);
             }
-            shift *= 10.0;
+            ok
+        };
+        let mut k = self.last_rung.min(MAX_SHIFTS - 1);
+        if try_rung(self, k) {
+            while k > 0 && try_rung(self, k - 1) {
+                k -= 1;
+            }
+        } else {
+            loop {
+                k += 1;
+                if k == MAX_SHIFTS {
+                    return Err(NewtonFailure::NonFinite);
+                }
+                if try_rung(self, k) {
+                    break;
+                }
+            }
         }
-        Err(NewtonFailure::NonFinite)
+        self.last_rung = k;
+        Ok(())
     }
 }
 

@@ -98,6 +98,14 @@ impl Banded {
         y
     }
 
+    /// Makes `self` a copy of `src`, reusing `self`'s storage.
+    pub fn copy_from(&mut self, src: &Banded) {
+        self.n = src.n;
+        self.p = src.p;
+        self.data.clear();
+        self.data.extend_from_slice(&src.data);
+    }
+
     /// Makes `self` the principal submatrix of `src` on the strictly increasing indices `rows`
     /// (same half-bandwidth: dropping rows and columns of a band matrix keeps it in the band),
     /// reusing `self`'s storage.
