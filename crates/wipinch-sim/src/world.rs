@@ -475,8 +475,6 @@ pub struct World {
     node_forces: Vec<NodeForces>,
     pad_forces: Vec<PadForce>,
     residual: ContactResidual,
-    /// Node accelerations over the last step [m/s²] (for the next step's initial guess).
-    accel: Vec<f64>,
     /// Energy the strip's bending hysteresis dissipated so far \[J\].
     bending_dissipated_j: f64,
     /// The corners of the current (last) step, one per linear constraint of `problem`.
@@ -591,7 +589,6 @@ impl World {
             node_forces: vec![NodeForces::default(); n],
             pad_forces: Vec::new(),
             residual: ContactResidual::default(),
-            accel: vec![0.0; 2 * n],
             bending_dissipated_j: 0.0,
             corners: Vec::new(),
             corners_in_play: Vec::new(),
@@ -940,9 +937,7 @@ impl World {
         if let Some(h) = h_s {
             let inv_h = 1.0 / h;
             for i in 0..2 * nn {
-                let v = (q[i] - start.q0[i]) * inv_h;
-                self.accel[i] = (v - self.v[i]) * inv_h;
-                self.v[i] = v;
+                self.v[i] = (q[i] - start.q0[i]) * inv_h;
             }
             // Slip speeds for the next step's kinetic coefficients (0 where the node is stuck to
             // or off the surface).
@@ -1230,20 +1225,22 @@ impl World {
     }
 
     /// The inertial target of the step (in the solver) and the initial guess: the trajectory
-    /// extrapolated to second order.
+    /// extrapolated at the last step's velocity, `q₀ + h v` (the target itself). Extrapolating
+    /// to second order as well (`+ ½h²a` with backward Euler's last acceleration) cost 9 % more
+    /// Newton iterations on the default trial and 7.5 % at 2 mm: a node's velocity jumps at each
+    /// landing and stick/slip change, and the acceleration extrapolates the jump.
     fn initial_guess(&mut self, h_s: Option<f64>, q0: &[f64], pred: &[f64]) -> Vec<f64> {
-        let nn = self.rod.nodes();
-        let mut q = q0.to_vec();
-        match h_s {
+        let q = match h_s {
             Some(h) => {
-                let target: Vec<f64> = (0..2 * nn).map(|i| q0[i] + pred[i]).collect();
-                for i in 0..2 * nn {
-                    q[i] = target[i] + 0.5 * h * h * self.accel[i];
-                }
-                self.problem.set_inertia(Some((1.0 / (h * h), target)));
+                let target: Vec<f64> = q0.iter().zip(pred).map(|(q, p)| q + p).collect();
+                self.problem.set_inertia(Some((1.0 / (h * h), target.clone())));
+                target
             }
-            None => self.problem.set_inertia(None),
-        }
+            None => {
+                self.problem.set_inertia(None);
+                q0.to_vec()
+            }
+        };
         self.problem.set_gravity(self.gravity_m_s2);
         q
     }
