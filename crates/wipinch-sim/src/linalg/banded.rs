@@ -154,9 +154,17 @@ impl Banded {
 
     /// Solves `A x = b` in place with a matrix already factorised by [`Banded::factor_ldlt`].
     pub fn solve_factored(&self, b: &mut [f64]) {
+        self.solve_factored_from(b, 0);
+    }
+
+    /// [`Banded::solve_factored`] for a `b` that is zero before entry `first` (a column of the
+    /// identity, a sparse row): the forward substitution starts there, as the rows before it
+    /// solve to exact zeros. The same result, bit for bit.
+    pub fn solve_factored_from(&self, b: &mut [f64], first: usize) {
+        debug_assert!(b[..first.min(b.len())].iter().all(|&v| v == 0.0));
         match self.p {
-            crate::rod::BANDWIDTH => solve_fixed::<{ crate::rod::BANDWIDTH }>(&self.data, b),
-            p => solve_rows(&self.data, p, b),
+            crate::rod::BANDWIDTH => solve_fixed::<{ crate::rod::BANDWIDTH }>(&self.data, b, first),
+            p => solve_rows(&self.data, p, b, first),
         }
     }
 }
@@ -241,10 +249,10 @@ fn factor_fixed<const P: usize>(data: &mut [f64], rel_tol: f64) -> Result<(), No
 }
 
 /// `L D Lᵀ x = b` in place for rows factorised by [`factor_rows`].
-fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
+fn solve_rows(data: &[f64], p: usize, b: &mut [f64], first: usize) {
     let w = p + 1;
     let n = data.len() / w;
-    for i in 0..n {
+    for i in first.min(n)..n {
         let a0 = p.saturating_sub(i);
         let row = &data[i * w..(i + 1) * w];
         let mut s = b[i];
@@ -271,26 +279,30 @@ fn solve_rows(data: &[f64], p: usize, b: &mut [f64]) {
 /// over the `P` values solved last, kept in a window of locals (no store is read back), and
 /// sum the products that do not wait for the value solved just before first; the scaling by
 /// `D⁻¹` is folded into the forward pass.
-fn solve_fixed<const P: usize>(data: &[f64], b: &mut [f64]) {
+fn solve_fixed<const P: usize>(data: &[f64], b: &mut [f64], first: usize) {
     let w = P + 1;
     let n = data.len() / w;
     if n <= 2 * P {
-        return solve_rows(data, P, b);
+        return solve_rows(data, P, b, first);
     }
-    // L y = b. `win[a]` holds y of row i − P + a.
-    for i in 0..P {
-        let row = &data[i * w..(i + 1) * w];
-        let mut s = b[i];
-        for a in P - i..P {
-            s -= row[a] * b[i + a - P];
+    // L y = b. `win[a]` holds y of row i − P + a. From a `first` beyond the first P rows the
+    // window starts with the zeros before it.
+    let mut win = [0.0; P];
+    if first < P {
+        for i in 0..P {
+            let row = &data[i * w..(i + 1) * w];
+            let mut s = b[i];
+            for a in P - i..P {
+                s -= row[a] * b[i + a - P];
+            }
+            b[i] = s;
         }
-        b[i] = s;
+        win = b[..P].try_into().expect("n > P");
+        for i in 0..P {
+            b[i] *= data[i * w + P];
+        }
     }
-    let mut win: [f64; P] = b[..P].try_into().expect("n > P");
-    for i in 0..P {
-        b[i] *= data[i * w + P];
-    }
-    for (i, row) in data.chunks_exact(w).enumerate().skip(P) {
+    for (i, row) in data.chunks_exact(w).enumerate().skip(first.max(P)) {
         let mut far = 0.0;
         for a in 0..P - 1 {
             far += row[a] * win[a];
@@ -361,6 +373,31 @@ mod tests {
             a.solve_factored(&mut x);
             for i in 0..n {
                 prop_assert!((x[i] - reference[i]).abs() < 1e-12, "{} vs {}", x[i], reference[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_solve_from_the_first_nonzero_is_the_full_solve_bit_for_bit() {
+        // p = 2 takes the general path; p = 5 (the rod's) the fixed one, whose window of the
+        // first P rows is skipped too once `first` is past them.
+        for (n, p) in [(12, 2), (40, 5)] {
+            let mut a = Banded::zeros(n, p);
+            for i in 0..n {
+                for j in i.saturating_sub(p)..i {
+                    a.add(i, j, ((7 * i + 3 * j) % 11) as f64 / 11.0 - 0.5);
+                }
+                a.add(i, i, 3.0 + p as f64);
+            }
+            a.factor_ldlt(1e-14).unwrap();
+            for first in 0..n {
+                let mut b: Vec<f64> =
+                    (0..n).map(|i| if i < first { 0.0 } else { 1.0 / (1 + i) as f64 }).collect();
+                let mut full = b.clone();
+                a.solve_factored(&mut full);
+                a.solve_factored_from(&mut b, first);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&b), bits(&full), "n {n}, p {p}, first {first}");
             }
         }
     }

@@ -87,7 +87,7 @@ impl RowUpdate {
         // `z` holds exactly `r` columns (n = 0 only without rows: chunks of 1 of nothing).
         for (j, col) in self.z.chunks_exact_mut(n.max(1)).enumerate() {
             col[self.rows[j]] = 1.0;
-            a.solve_factored(col);
+            a.solve_factored_from(col, self.rows[j]);
         }
         self.s.clear();
         self.s.resize(r * r, 0.0);
