@@ -80,10 +80,10 @@ pub const STRIBECK_RANGE_MM_S: [f64; 2] = [0.1, 10.0];
 
 /// The kinetic model's μk/μs, fitted to Table 2 by [`calibrate`] (`wipinch experiments
 /// --model kinetic --calibrate`: 10 trials per cell, seed 1, 0.5 mm segments, the grid
-/// [`KINETIC_GRID`]). Table 2's error is that of the ideal model over the whole grid: with a
-/// Stribeck velocity the feet of a released elastic wrinkle creep too slowly for friction to
-/// leave μs.
-pub const KINETIC_OVER_STATIC: f64 = 0.78;
+/// [`KINETIC_GRID`]; 38.9 points at 0.76, 0.80 and 0.82, the tie to the ratio nearest 1).
+/// Table 2's error is that of the ideal model over the whole grid: with a Stribeck velocity the
+/// feet of a released elastic wrinkle creep too slowly for friction to leave μs.
+pub const KINETIC_OVER_STATIC: f64 = 0.82;
 
 /// The literature range of μk/μs for fabric on solids: 0.7–0.9 (Textile Research Journal 1997,
 /// doi 10.1177/004051759706701103; Das, Kothari & Vandana, AUTEX Research Journal 2005; the
@@ -94,8 +94,9 @@ pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
 /// [`calibrate`] (`wipinch experiments --calibrate`: 10 trials per cell, seed 1, 0.5 mm
 /// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm; 8.9 points, 3 of
 /// 3 thresholds in bracket). 2HB/B is at the top of the cotton range, and Table 2 hardly
-/// constrains μk/μs (8.9 points from 0.70 to 0.88): the tie goes to the ratio nearest 1.
-pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.88;
+/// constrains μk/μs (8.9 points at 0.70–0.78 and 0.84, 10.0 at the others, one trial apart):
+/// the tie goes to the ratio nearest 1.
+pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.84;
 /// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
 pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 
