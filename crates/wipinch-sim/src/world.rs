@@ -180,8 +180,9 @@ impl PadPose {
     }
 }
 
-/// A rigid pad, driven kinematically: a rectangle whose bottom face is the pad proper (with
-/// friction) and whose side faces and top are frictionless.
+/// A rigid pad, driven kinematically: an upright rectangle (it translates, it does not
+/// rotate) whose bottom face is the pad proper (with friction) and whose side faces and top are
+/// frictionless.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pad {
     /// Length of the flat face along x \[m\].
