@@ -108,6 +108,40 @@ fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
 }
 
+/// The calibrated model (`experiments`' μk/μs and 2HB/B, κ_y = 0.2 /cm) on the benchmark's
+/// tightest cell, 15 cm with l = 4 cm. Its 2 mm-slip verdict falls where the feet's end slip
+/// scatters around 2 mm, but whether the feet hold at all has an edge at μ2 = 1.07 at 1, 0.5
+/// and 0.25 mm and with half the steps (0.01 grids, README): 0.03 above it no end slides
+/// (below 0.1 mm, and the wrinkle stands) at any of the four, 0.04 below it every one slides
+/// by more than 0.5 mm.
+#[test]
+fn whether_the_calibrated_models_feet_hold_is_the_same_at_every_resolution() {
+    use wipinch_sim::experiments::{
+        HYSTERESIS_OVER_RIGIDITY_PER_CM, HYSTERETIC_KINETIC_OVER_STATIC,
+    };
+    let model = [HYSTERETIC_KINETIC_OVER_STATIC, HYSTERESIS_OVER_RIGIDITY_PER_CM, 0.2];
+    let fine = SimParams::default();
+    let half_steps = SimParams {
+        max_step_s: fine.max_step_s / 2.0,
+        release_lift_per_step: Mm(fine.release_lift_per_step.0 / 2.0),
+        ..fine.clone()
+    };
+    for (mu2, held) in [(1.10, true), (1.03, false)] {
+        for (mm, params) in [(1.0, &fine), (0.5, &fine), (0.25, &fine), (0.5, &half_steps)] {
+            let mut sc = hysteretic_at_half_mm(15.0, 2.0, mu2, model);
+            sc.strip.segment_length = Mm(mm);
+            let o = run_outcome(&sc, params).unwrap();
+            let slip_mm = o.slip_left.0.max(o.slip_right.0);
+            let at = format!("μ2 {mu2} at {mm} mm ({} ms steps): {o:?}", params.max_step_s * 1e3);
+            if held {
+                assert!(slip_mm < 0.1 && o.stands, "{at}");
+            } else {
+                assert!(slip_mm > 0.5, "{at}");
+            }
+        }
+    }
+}
+
 /// The handkerchief strip of `strip_cm` at 0.5 mm with travel `travel_cm` on a floor of `mu2`,
 /// in the hysteretic model `[μk/μs, 2HB/B /cm, κ_y /cm]` with v_s = 1 mm/s.
 fn hysteretic_at_half_mm(strip_cm: f64, travel_cm: f64, mu2: f64, model: [f64; 3]) -> Scenario {
