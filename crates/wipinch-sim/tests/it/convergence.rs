@@ -2,7 +2,7 @@
 //! the step limits, recomputed here from scenarios built by hand.
 
 use wipinch_mech::units::{Cm, Mm, MmPerS, Mu, PerCm};
-use wipinch_sim::convergence::{ConvergenceCheck, Refinement, check_convergence};
+use wipinch_sim::convergence::{ConvergenceCheck, Refinement, check_convergence, refined};
 use wipinch_sim::{Outcome, Scenario, SimParams, run_outcome};
 
 /// The default trial on a 10 cm strip at 2 mm stands by a wide margin (μ2 = 1.07 against a
@@ -120,17 +120,18 @@ fn whether_the_calibrated_models_feet_hold_is_the_same_at_every_resolution() {
         HYSTERESIS_OVER_RIGIDITY_PER_CM, HYSTERETIC_KINETIC_OVER_STATIC,
     };
     let model = [HYSTERETIC_KINETIC_OVER_STATIC, HYSTERESIS_OVER_RIGIDITY_PER_CM, 0.2];
-    let fine = SimParams::default();
-    let half_steps = SimParams {
-        max_step_s: fine.max_step_s / 2.0,
-        release_lift_per_step: Mm(fine.release_lift_per_step.0 / 2.0),
-        ..fine.clone()
-    };
+    let runs = [
+        (1.0, Refinement::AsGiven),
+        (0.5, Refinement::AsGiven),
+        (0.25, Refinement::AsGiven),
+        (0.5, Refinement::HalfSteps),
+    ];
     for (mu2, held) in [(1.10, true), (1.03, false)] {
-        for (mm, params) in [(1.0, &fine), (0.5, &fine), (0.25, &fine), (0.5, &half_steps)] {
+        for (mm, refinement) in runs {
             let mut sc = hysteretic_at_half_mm(15.0, 2.0, mu2, model);
             sc.strip.segment_length = Mm(mm);
-            let o = run_outcome(&sc, params).unwrap();
+            let (sc, params) = refined(&sc, &SimParams::default(), refinement);
+            let o = run_outcome(&sc, &params).unwrap();
             let slip_mm = o.slip_left.0.max(o.slip_right.0);
             let at = format!("μ2 {mu2} at {mm} mm ({} ms steps): {o:?}", params.max_step_s * 1e3);
             if held {
