@@ -172,6 +172,11 @@ pub(crate) struct ExperimentsArgs {
     /// cloth under it while the pull per area stays below it; default 0, as calibrated.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Pascal>)]
     pub(crate) pad_adhesion: Option<Pascal>,
+    /// The stand criterion: a released wrinkle collapses once an end of the strip slides
+    /// farther than this (mm | cm | m); default: the model's, 0.1 mm for `hysteretic` (its
+    /// feet hold, the verdict that converges) and 2 mm for the elastic models.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Mm>)]
+    pub(crate) max_end_slip: Option<Mm>,
     /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
     /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]

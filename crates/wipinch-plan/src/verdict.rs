@@ -30,6 +30,10 @@ pub struct SimVerdict {
     /// plans made before it had one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stribeck_velocity_mm_s: Option<f64>,
+    /// The stand criterion: the largest end slip after release of a wrinkle that stands \[mm\]
+    /// (none: a plan made before the model had its own, judged by the scenario's 2 mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_end_slip_mm: Option<f64>,
     /// Trials run.
     pub trials: usize,
     /// The wrinkle formed and stands.
@@ -72,7 +76,7 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     f.control = Control::Force;
     f.press_force = c.press_force;
     f.hold_force = c.hold_force;
-    ExperimentsSpec::for_model(PLAN_MODEL).apply_physics(&mut sc);
+    ExperimentsSpec::for_model(PLAN_MODEL).apply_model(&mut sc);
     let m = &mut sc.motion;
     m.approach_height = Mm(0.0);
     m.press_speed = p.press_speed.to_cm_per_s();
@@ -94,6 +98,7 @@ pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerd
         kinetic_over_static: model.kinetic_over_static,
         hysteresis_over_rigidity_per_cm: model.hysteresis_ratio.map(|h| h.0),
         stribeck_velocity_mm_s: model.stribeck_velocity.map(|v| v.0),
+        max_end_slip_mm: Some(model.max_end_slip.0),
         trials: p.sim_trials,
         stands: 0,
         collapses: 0,
@@ -146,7 +151,7 @@ pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
         false,
         format!(
             "the wrinkle stands in {} of {} simulated trials ({} collapse, {} without a \
-             wrinkle, {} failed; {} model, μk/μs = {}{}{})",
+             wrinkle, {} failed; {} model, μk/μs = {}{}{}{})",
             v.stands,
             v.trials,
             v.collapses,
@@ -156,7 +161,9 @@ pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
             v.kinetic_over_static,
             v.hysteresis_over_rigidity_per_cm
                 .map_or(String::new(), |h| format!(", 2HB/B = {h} /cm")),
-            v.stribeck_velocity_mm_s.map_or(String::new(), |v| format!(", v_s = {v} mm/s"))
+            v.stribeck_velocity_mm_s.map_or(String::new(), |v| format!(", v_s = {v} mm/s")),
+            v.max_end_slip_mm
+                .map_or(String::new(), |s| format!(", stands if no end slides {s} mm"))
         ),
     )
     .fix("a longer strip, or a smaller gap l (in the paper's Table 2, l = 3 cm stood best)")

@@ -62,7 +62,28 @@ impl Model {
             Self::Kinetic | Self::Hysteretic => Some(MmPerS(STRIBECK_VELOCITY_MM_S)),
         }
     }
+
+    /// The end slip after release beyond which the model's wrinkle counts as collapsed
+    /// (`[criteria] max_end_slip_mm`): [`FEET_HOLD_SLIP_MM`] for the hysteretic model, the
+    /// scenario's default 2 mm for the elastic ones.
+    pub fn max_end_slip(self) -> Mm {
+        match self {
+            Self::Ideal | Self::Kinetic => crate::scenario::Criteria::default().max_end_slip,
+            Self::Hysteretic => Mm(FEET_HOLD_SLIP_MM),
+        }
+    }
 }
+
+/// The hysteretic model's stand criterion \[mm\]: a released wrinkle stands if no end of the
+/// strip slides more than this, that is, if its feet hold. Below a μ2 the model's end slips
+/// scatter between 0.7 and 3.8 mm from one μ2 to the next (its feet stick and slip in the
+/// release, as kinetic friction below static makes them) and from it on they are 0.0 mm: that
+/// edge is the same within 0.02 at 1, 0.5 and 0.25 mm and with half the steps in all nine
+/// handkerchief cases, while a threshold inside the scatter (the elastic models' 2 mm) moves
+/// by up to 0.14 (README; `tests/it/convergence.rs`). Any value between 0 and 0.7 mm gives the
+/// same verdicts. The elastic models keep 2 mm: their standing wrinkles' feet slide up to
+/// 0.8 mm in the release and their collapses at least 5 mm.
+pub const FEET_HOLD_SLIP_MM: f64 = 0.1;
 
 /// The Stribeck velocity v_s of the kinetic and hysteretic models \[mm/s\], not fitted: LuGre's
 /// nominal value (Canudas de Wit, Olsson, Åström & Lischinsky, IEEE TAC 40(3), 1995), inside
@@ -92,11 +113,11 @@ pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
 
 /// The hysteretic model's μk/μs and 2HB/B \[1/cm\], fitted together to Table 2 by
 /// [`calibrate`] (`wipinch experiments --calibrate`: 10 trials per cell, seed 1, 0.5 mm
-/// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm; 8.9 points, 3 of
-/// 3 thresholds in bracket). 2HB/B is at the top of the cotton range, and Table 2 hardly
-/// constrains μk/μs (8.9 points at 0.70–0.78 and 0.84, 10.0 at the others, one trial apart):
-/// the tie goes to the ratio nearest 1.
-pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.84;
+/// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm, the feet-hold
+/// criterion [`FEET_HOLD_SLIP_MM`]; 10.0 points, 3 of 3 thresholds in bracket). 2HB/B is at
+/// the top of the cotton range, and Table 2 does not constrain μk/μs at all (10.0 points for
+/// every ratio of the grid at that 2HB/B): the tie goes to the ratio nearest 1.
+pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.90;
 /// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
 pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 
@@ -152,6 +173,9 @@ pub struct ExperimentsSpec {
     /// Adhesion of the pads to the cloth (see [`crate::scenario::FingerSpec::pad_adhesion`]).
     /// Default 0, as calibrated.
     pub pad_adhesion: Pascal,
+    /// The stand criterion's largest end slip after release. Default: the model's
+    /// ([`Model::max_end_slip`]).
+    pub max_end_slip: Mm,
 }
 
 /// The literature range of 2HB/B \[1/cm\] for cotton (KES-FB2; as recalled in
@@ -181,12 +205,14 @@ impl ExperimentsSpec {
             yield_curvature: crate::scenario::BendingSpec::default().yield_curvature,
             variation_cv: 0.0,
             pad_adhesion: Pascal(0.0),
+            max_end_slip: model.max_end_slip(),
         }
     }
 
-    /// Sets the model's physics in `sc`: its friction (kinetic ratio and Stribeck velocity,
-    /// where the model has kinetic friction) and its bending hysteresis.
-    pub fn apply_physics(&self, sc: &mut Scenario) {
+    /// Sets the model in `sc`: its friction (kinetic ratio and Stribeck velocity, where the
+    /// model has kinetic friction), its bending hysteresis and its stand criterion.
+    pub fn apply_model(&self, sc: &mut Scenario) {
+        sc.criteria.max_end_slip = self.max_end_slip;
         sc.bending.hysteresis_ratio = self.hysteresis_ratio;
         sc.bending.yield_curvature = self.yield_curvature;
         if self.model != Model::Ideal {
@@ -293,7 +319,7 @@ pub fn sweeps(spec: &ExperimentsSpec) -> Vec<(&'static str, SweepSpec)> {
     let mut base = Scenario::default();
     base.strip.segment_length = spec.segment_length;
     base.motion.open_distance = spec.open_distance;
-    spec.apply_physics(&mut base);
+    spec.apply_model(&mut base);
     base.variation.bending_rigidity_cv = spec.variation_cv;
     base.variation.areal_weight_cv = spec.variation_cv;
     base.fingers.pad_adhesion = spec.pad_adhesion;
@@ -383,8 +409,18 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                 .into(),
         },
     };
+    let criterion = if spec.max_end_slip != spec.model.max_end_slip() {
+        "chosen by the user (--max-end-slip): the stand criterion's largest end slip after release"
+    } else if spec.model == Model::Hysteretic {
+        "the stand criterion, not fitted: the feet hold (no end slides), the verdict of this \
+         model that converges with segments and steps (README)"
+    } else {
+        "the stand criterion, not fitted: the scenario default, between the elastic strip's \
+         standing feet (up to 0.8 mm of slip) and its collapses (5 mm or more)"
+    };
     let mut out = BTreeMap::from([
         ("mu_kinetic_over_static".into(), ratio),
+        ("max_end_slip_mm".into(), unfitted(spec.max_end_slip.0, criterion)),
         (
             "cv_mu2".into(),
             unfitted(u.cv_mu2, "sweep default: the paper's 1.07 vs 1.00 on a second board"),

@@ -55,6 +55,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         open_distance: args.open_distance.unwrap_or(wipinch_mech::units::Mm(0.0)),
         variation_cv: args.variation.unwrap_or(0.0),
         pad_adhesion: args.pad_adhesion.unwrap_or(wipinch_mech::units::Pascal(0.0)),
+        max_end_slip: args.max_end_slip.unwrap_or(fitted.max_end_slip),
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
@@ -69,6 +70,8 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     check.validate().map_err(|e| crate::bad_input(format!("--variation: {e}")))?;
     check.fingers.pad_adhesion = spec.pad_adhesion;
     check.validate().map_err(|e| crate::bad_input(format!("--pad-adhesion: {e}")))?;
+    check.criteria.max_end_slip = spec.max_end_slip;
+    check.validate().map_err(|e| crate::bad_input(format!("--max-end-slip: {e}")))?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
         |j| j as usize,
@@ -152,8 +155,10 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
     };
     writeln!(
         o,
-        "model {}: {what}; {} trials per cell, seed {}, {} mm segments",
+        "model {}: {what}; it stands if no strip end slides more than {} mm after release; {} \
+         trials per cell, seed {}, {} mm segments",
         e.model.name(),
+        e.parameters["max_end_slip_mm"].value,
         e.trials,
         e.seed,
         e.segment_length_mm

@@ -121,6 +121,20 @@ fn a_stribeck_velocity_is_reported_as_chosen_not_fitted() {
     assert!(p["source"].as_str().unwrap().contains("--yield-curvature"));
 }
 
+/// The stand criterion is reported with the model's parameters: the hysteretic model's feet
+/// hold (0.1 mm of end slip), the elastic models keep the scenario's 2 mm, and a user's value is
+/// reported as chosen.
+#[test]
+fn the_stand_criterion_is_the_models_or_the_users() {
+    let slip = |extra: &[&str]| parameters(extra)["max_end_slip_mm"].clone();
+    assert_eq!(slip(&[])["value"], 0.1);
+    assert!(slip(&[])["source"].as_str().unwrap().contains("feet hold"));
+    assert_eq!(slip(&["--model", "kinetic"])["value"], 2.0);
+    let chosen = slip(&["--max-end-slip", "2mm"]);
+    assert_eq!((chosen["value"].as_f64(), chosen["fitted"].as_bool()), (Some(2.0), Some(false)));
+    assert!(chosen["source"].as_str().unwrap().contains("--max-end-slip"));
+}
+
 #[test]
 fn experiments_refuse_bad_flags_by_name() {
     assert!(bad_input(&["experiments", "--trials", "0"]).contains("--trials"));
@@ -139,6 +153,10 @@ fn experiments_refuse_bad_flags_by_name() {
         assert!(e.contains("--hysteresis"), "{bad}: {e}");
         let e = bad_input(&["experiments", "--yield-curvature", bad]);
         assert!(e.contains("--yield-curvature"), "{bad}: {e}");
+    }
+    for bad in ["-1mm", "1", "nan mm"] {
+        let e = bad_input(&["experiments", "--max-end-slip", bad]);
+        assert!(e.contains("--max-end-slip"), "{bad}: {e}");
     }
     let e = bad_input(&["experiments", "--model", "kinetic", "--yield-curvature", "0.3/cm"]);
     assert!(e.contains("--yield-curvature") && e.contains("hysteresis"), "{e}");

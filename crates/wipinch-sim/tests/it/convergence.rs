@@ -3,6 +3,7 @@
 
 use wipinch_mech::units::{Cm, Mm, MmPerS, Mu, PerCm};
 use wipinch_sim::convergence::{ConvergenceCheck, Refinement, check_convergence, refined};
+use wipinch_sim::experiments::{ExperimentsSpec, FEET_HOLD_SLIP_MM, Model};
 use wipinch_sim::{Outcome, Scenario, SimParams, run_outcome};
 
 /// The default trial on a 10 cm strip at 2 mm stands by a wide margin (μ2 = 1.07 against a
@@ -108,18 +109,15 @@ fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
     assert!(check.converged && stands(&check).iter().all(|&s| s), "{check:?}");
 }
 
-/// The calibrated model (`experiments`' μk/μs and 2HB/B, κ_y = 0.2 /cm) on the benchmark's
-/// tightest cell, 15 cm with l = 4 cm. Its 2 mm-slip verdict falls where the feet's end slip
-/// scatters around 2 mm, but whether the feet hold at all has an edge at μ2 = 1.07 at 1, 0.5
-/// and 0.25 mm and with half the steps (0.01 grids, README): 0.03 above it no end slides
-/// (below 0.1 mm, and the wrinkle stands) at any of the four, 0.04 below it every one slides
-/// by more than 0.5 mm.
+/// The calibrated model as `experiments` and the planner run it (μk/μs, 2HB/B, κ_y and its
+/// stand criterion, the feet hold) on the benchmark's tightest cell, 15 cm with l = 4 cm. The
+/// feet hold from μ2 = 1.07 on at 1, 0.5 and 0.25 mm and with half the steps (0.01 grids,
+/// README): 0.03 above that edge no end slides and the wrinkle stands at every one of the four;
+/// 0.04 below it every one slides by more than 0.5 mm and collapses. (The 2 mm slip the elastic
+/// models judge by falls where these slips scatter, and moves with the resolution.)
 #[test]
-fn whether_the_calibrated_models_feet_hold_is_the_same_at_every_resolution() {
-    use wipinch_sim::experiments::{
-        HYSTERESIS_OVER_RIGIDITY_PER_CM, HYSTERETIC_KINETIC_OVER_STATIC,
-    };
-    let model = [HYSTERETIC_KINETIC_OVER_STATIC, HYSTERESIS_OVER_RIGIDITY_PER_CM, 0.2];
+fn the_calibrated_models_verdict_is_the_same_at_every_resolution() {
+    let model = ExperimentsSpec::for_model(Model::Hysteretic);
     let runs = [
         (1.0, Refinement::AsGiven),
         (0.5, Refinement::AsGiven),
@@ -128,14 +126,18 @@ fn whether_the_calibrated_models_feet_hold_is_the_same_at_every_resolution() {
     ];
     for (mu2, held) in [(1.10, true), (1.03, false)] {
         for (mm, refinement) in runs {
-            let mut sc = hysteretic_at_half_mm(15.0, 2.0, mu2, model);
+            let mut sc = Scenario::default();
+            (sc.strip.length, sc.fingers.travel, sc.fabric.mu2_floor) =
+                (Cm(15.0), Cm(2.0), Mu(mu2));
+            model.apply_model(&mut sc);
             sc.strip.segment_length = Mm(mm);
             let (sc, params) = refined(&sc, &SimParams::default(), refinement);
             let o = run_outcome(&sc, &params).unwrap();
             let slip_mm = o.slip_left.0.max(o.slip_right.0);
             let at = format!("μ2 {mu2} at {mm} mm ({} ms steps): {o:?}", params.max_step_s * 1e3);
+            assert!(o.formed && o.stands == held, "{at}");
             if held {
-                assert!(slip_mm < 0.1 && o.stands, "{at}");
+                assert!(slip_mm < FEET_HOLD_SLIP_MM, "{at}");
             } else {
                 assert!(slip_mm > 0.5, "{at}");
             }
