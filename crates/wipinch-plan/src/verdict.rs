@@ -163,7 +163,7 @@ pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
                 .map_or(String::new(), |h| format!(", 2HB/B = {h} /cm")),
             v.stribeck_velocity_mm_s.map_or(String::new(), |v| format!(", v_s = {v} mm/s")),
             v.max_end_slip_mm
-                .map_or(String::new(), |s| format!(", stands if no end slides {s} mm"))
+                .map_or(String::new(), |s| format!(", stands if no end slides more than {s} mm"))
         ),
     )
     .fix("a longer strip, or a smaller gap l (in the paper's Table 2, l = 3 cm stood best)")

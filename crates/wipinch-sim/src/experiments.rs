@@ -121,11 +121,11 @@ pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.90;
 /// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
 pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 
-/// The segment length of the calibration and of the benchmark by default \[mm\]: there the
-/// hysteretic model's thresholds agree with those at 0.25 mm and with half the steps within
-/// 0.02 in four of the nine handkerchief cases (the short wipes do not converge), and its nine
-/// nominal verdicts at the paper's μ2 are those at 1 and 0.25 mm, with half the steps and with
-/// a quarter and an eighth of the lift per release step (README).
+/// The segment length of the calibration and of the benchmark by default \[mm\]: with its
+/// feet-hold criterion the hysteretic model's stand/collapse thresholds in μ2 at 1, 0.5 and
+/// 0.25 mm, with half the steps and with a quarter of the lift per release step agree within
+/// 0.021 in all nine handkerchief cases, while at 2 mm four of them fall 0.03–0.08 lower
+/// (README).
 pub const CALIBRATED_SEGMENT_LENGTH_MM: f64 = 0.5;
 
 /// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature

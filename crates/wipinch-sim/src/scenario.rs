@@ -353,7 +353,10 @@ pub struct Criteria {
     pub min_wrinkle_height: Mm,
     /// It stands if it keeps at least this fraction of that height after settling… Default 0.5.
     pub min_height_kept: f64,
-    /// …and neither strip end slid more than this after release. Default 2 mm.
+    /// …and neither strip end slid more than this after release. Default 2 mm, for the elastic
+    /// strip (its standing feet slide up to 0.8 mm, its collapses 5 mm and more); the model
+    /// with bending hysteresis judges by whether its feet hold
+    /// ([`crate::experiments::FEET_HOLD_SLIP_MM`]).
     #[serde(rename = "max_end_slip_mm")]
     pub max_end_slip: Mm,
 }
