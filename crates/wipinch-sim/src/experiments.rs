@@ -77,9 +77,9 @@ impl Model {
 /// The hysteretic model's stand criterion \[mm\]: a released wrinkle stands if no end of the
 /// strip slides more than this, that is, if its feet hold. Below a μ2 the model's end slips
 /// scatter between 0.7 and 3.8 mm from one μ2 to the next (its feet stick and slip in the
-/// release, as kinetic friction below static makes them) and from it on they are 0.0 mm: that
-/// edge is the same within 0.02 at 1, 0.5 and 0.25 mm and with half the steps in all nine
-/// handkerchief cases, while a threshold inside the scatter (the elastic models' 2 mm) moves
+/// release, as kinetic friction below static makes them) and from it on they are a few µm:
+/// that edge is the same within 0.021 (two bisection brackets) at 1, 0.5 and 0.25 mm and with
+/// half the steps in all nine handkerchief cases, while a threshold inside the scatter (the elastic models' 2 mm) moves
 /// by up to 0.14 (README; `tests/it/convergence.rs`). Any value between 0 and 0.7 mm gives the
 /// same verdicts. The elastic models keep 2 mm: their standing wrinkles' feet slide up to
 /// 0.8 mm in the release and their collapses at least 5 mm.
