@@ -115,8 +115,8 @@ pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
 /// [`calibrate`] (`wipinch experiments --calibrate`: 10 trials per cell, seed 1, 0.5 mm
 /// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm, the feet-hold
 /// criterion [`FEET_HOLD_SLIP_MM`]; 10.0 points, 3 of 3 thresholds in bracket). 2HB/B is at
-/// the top of the cotton range, and Table 2 does not constrain μk/μs at all (10.0 points for
-/// every ratio of the grid at that 2HB/B): the tie goes to the ratio nearest 1.
+/// the top of the cotton range, and Table 2 does not constrain μk/μs (every ratio of the grid
+/// scores 10.0 at that 2HB/B): the tie goes to the ratio nearest 1.
 pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.90;
 /// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
 pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
@@ -124,8 +124,8 @@ pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 /// The segment length of the calibration and of the benchmark by default \[mm\]: with its
 /// feet-hold criterion the hysteretic model's stand/collapse thresholds in μ2 at 1, 0.5 and
 /// 0.25 mm, with half the steps and with a quarter of the lift per release step agree within
-/// 0.021 in all nine handkerchief cases, while at 2 mm four of them fall 0.03–0.08 lower
-/// (README).
+/// 0.021 in all nine handkerchief cases, while at 2 mm four of them fall lower, by up to
+/// 0.08 (README).
 pub const CALIBRATED_SEGMENT_LENGTH_MM: f64 = 0.5;
 
 /// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature
