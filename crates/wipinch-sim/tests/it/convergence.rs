@@ -114,7 +114,9 @@ fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
 /// feet hold from μ2 = 1.07 on at 1, 0.5 and 0.25 mm and with half the steps (0.01 grids,
 /// README): 0.03 above that edge no end slides and the wrinkle stands at every one of the four;
 /// 0.04 below it every one slides by more than 0.5 mm and collapses. (The 2 mm slip the elastic
-/// models judge by falls where these slips scatter, and moves with the resolution.)
+/// models judge by falls where these slips scatter, and moves with the resolution.) The slips
+/// are recomputed from the run's recorded steps: the strip's end nodes against where they were
+/// when the release began, at every step of the release and the settle.
 #[test]
 fn the_calibrated_models_verdict_is_the_same_at_every_resolution() {
     let model = ExperimentsSpec::for_model(Model::Hysteretic);
@@ -131,15 +133,30 @@ fn the_calibrated_models_verdict_is_the_same_at_every_resolution() {
                 (Cm(15.0), Cm(2.0), Mu(mu2));
             model.apply_model(&mut sc);
             sc.strip.segment_length = Mm(mm);
-            let (sc, params) = refined(&sc, &SimParams::default(), refinement);
-            let o = run_outcome(&sc, &params).unwrap();
-            let slip_mm = o.slip_left.0.max(o.slip_right.0);
+            let no_frames = SimParams { frame_interval_s: None, ..SimParams::default() };
+            let (sc, params) = refined(&sc, &no_frames, refinement);
+            let r = wipinch_sim::run(&sc, &params).unwrap();
+            let o = &r.outcome;
             let at = format!("μ2 {mu2} at {mm} mm ({} ms steps): {o:?}", params.max_step_s * 1e3);
             assert!(o.formed && o.stands == held, "{at}");
+            let ends = |s: &wipinch_sim::StepState| [s.nodes_m[0][0], s.nodes_m.last().unwrap()[0]];
+            let released = |s: &&wipinch_sim::StepState| s.phase >= wipinch_sim::Phase::Release;
+            let start = ends(r.steps().take_while(|s| !released(s)).last().unwrap());
+            let slips: Vec<f64> = r
+                .steps()
+                .filter(released)
+                .map(|s| {
+                    let e = ends(s);
+                    1e3 * (e[0] - start[0]).abs().max((e[1] - start[1]).abs())
+                })
+                .collect();
+            let last = *slips.last().unwrap();
+            assert!((last - o.slip_left.0.max(o.slip_right.0)).abs() < 1e-9, "{last} mm: {at}");
+            let largest = slips.iter().copied().fold(0.0, f64::max);
             if held {
-                assert!(slip_mm < FEET_HOLD_SLIP_MM, "{at}");
+                assert!(largest < FEET_HOLD_SLIP_MM, "{largest} mm: {at}");
             } else {
-                assert!(slip_mm > 0.5, "{at}");
+                assert!(last > 0.5, "{at}");
             }
         }
     }
