@@ -98,7 +98,7 @@ pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerd
         kinetic_over_static: model.kinetic_over_static,
         hysteresis_over_rigidity_per_cm: model.hysteresis_ratio.map(|h| h.0),
         stribeck_velocity_mm_s: model.stribeck_velocity.map(|v| v.0),
-        max_end_slip_mm: Some(model.max_end_slip.0),
+        max_end_slip_mm: Some(sc.criteria.max_end_slip.0),
         trials: p.sim_trials,
         stands: 0,
         collapses: 0,

@@ -126,6 +126,9 @@ fn the_calibrated_models_verdict_is_the_same_at_every_resolution() {
         (0.25, Refinement::AsGiven),
         (0.5, Refinement::HalfSteps),
     ];
+    let no_frames = SimParams { frame_interval_s: None, ..SimParams::default() };
+    let ends = |s: &wipinch_sim::StepState| [s.nodes_m[0][0], s.nodes_m.last().unwrap()[0]];
+    let released = |s: &&wipinch_sim::StepState| s.phase >= wipinch_sim::Phase::Release;
     for (mu2, held) in [(1.10, true), (1.03, false)] {
         for (mm, refinement) in runs {
             let mut sc = Scenario::default();
@@ -133,14 +136,11 @@ fn the_calibrated_models_verdict_is_the_same_at_every_resolution() {
                 (Cm(15.0), Cm(2.0), Mu(mu2));
             model.apply_model(&mut sc);
             sc.strip.segment_length = Mm(mm);
-            let no_frames = SimParams { frame_interval_s: None, ..SimParams::default() };
             let (sc, params) = refined(&sc, &no_frames, refinement);
             let r = wipinch_sim::run(&sc, &params).unwrap();
             let o = &r.outcome;
             let at = format!("μ2 {mu2} at {mm} mm ({} ms steps): {o:?}", params.max_step_s * 1e3);
             assert!(o.formed && o.stands == held, "{at}");
-            let ends = |s: &wipinch_sim::StepState| [s.nodes_m[0][0], s.nodes_m.last().unwrap()[0]];
-            let released = |s: &&wipinch_sim::StepState| s.phase >= wipinch_sim::Phase::Release;
             let start = ends(r.steps().take_while(|s| !released(s)).last().unwrap());
             let slips: Vec<f64> = r
                 .steps()
