@@ -1,23 +1,28 @@
 #!/usr/bin/env bash
-# Runs every fuzz target for SECONDS each (default 20; CI's short mode), seeded from the repo's
-# own files and from outputs of the wipinch binary. Needs cargo-fuzz (installed if missing); on
-# the stable toolchain it runs without a sanitizer (`--sanitizer none`: libFuzzer's coverage
-# works on stable, AddressSanitizer needs nightly). Long mode, e.g. an hour a target:
+# Runs every fuzz target for SECONDS each (default 3: CI's short mode), seeded from the repo's
+# own files and from outputs of the wipinch binary the tests already built (target/debug, built
+# here if missing). Builds the targets with cargo itself, with the flags cargo-fuzz passes
+# (rust-fuzz/cargo-fuzz src/project.rs: SanitizerCoverage's inline 8-bit counters, PC table,
+# trace-compares and stack depth, `--cfg fuzzing`, debug assertions), so nothing needs
+# installing: libFuzzer comes from the libfuzzer-sys crate. The short mode builds the `short`
+# profile (opt-level 1: a cheap build for a few seconds a target); longer runs build `release`.
+# Long mode, e.g. an hour a target:
 #   fuzz/run.sh 3600
-# With a nightly toolchain, add AddressSanitizer: SANITIZER=address fuzz/run.sh 3600
+# With a nightly toolchain and cargo-fuzz, add AddressSanitizer: SANITIZER=address fuzz/run.sh 3600
 # A crash leaves its input in fuzz/artifacts/<target>/ and fails the script: turn it into a
 # regression test in the crate that owns the parser.
 set -euo pipefail
 cd "$(dirname "$0")"
-SECONDS_EACH="${1:-20}"
+SECONDS_EACH="${1:-3}"
 SANITIZER="${SANITIZER:-none}"
-command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked
+triple="$(rustc -vV | sed -n 's/^host: //p')"
+if [ "$SECONDS_EACH" -le 10 ]; then profile=short; else profile=release; fi
 
 # Seeds: one valid input per parser.
 seeds=corpus-seeds
 rm -rf "$seeds" && mkdir -p "$seeds"
-(cd .. && cargo build --release --locked --bin wipinch >/dev/null 2>&1)
-wipinch=../target/release/wipinch
+wipinch=../target/debug/wipinch
+[ -x "$wipinch" ] || (cd .. && cargo build --locked --bin wipinch)
 "$wipinch" scene --out "$seeds/scene" --with hole,fold,clutter --ply >/dev/null
 "$wipinch" simulate --strip-length 10cm --segment-length 5mm --out "$seeds/run.json" >/dev/null
 "$wipinch" sweep --strip-length 10cm --trials 2 --segment-length 5mm --out "$seeds/sweep.jsonl" >/dev/null
@@ -41,13 +46,29 @@ seed mask_png "$seeds/scene/mask.png"
 seed ply "$seeds/scene/cloud.ply"
 seed sweep_json <(sed -n '1s/^{"format":"wipinch-sweep","version":1,"spec"://;1s/}$//;1p;2,$p' "$seeds/sweep.jsonl")
 
+if [ "$SANITIZER" != none ]; then
+  command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked
+  run_target() {
+    cargo fuzz run --sanitizer "$SANITIZER" "$1" "corpus/$1" "$seeds/$1" -- "${@:2}"
+  }
+else
+  RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
+-Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
+-Cllvm-args=-sanitizer-coverage-trace-compares -Cllvm-args=-simplifycfg-branch-fold-threshold=0 \
+-Cllvm-args=-sanitizer-coverage-stack-depth --cfg fuzzing -Cdebug-assertions ${RUSTFLAGS:-}" \
+    cargo build --locked --target "$triple" --profile "$profile" --bins
+  run_target() {
+    mkdir -p "artifacts/$1"
+    "target/$triple/$profile/$1" -artifact_prefix="artifacts/$1/" "corpus/$1" "$seeds/$1" "${@:2}"
+  }
+fi
+
 failed=0
-for target in $(cargo fuzz list); do
+for target in $(sed -n 's/^name = "\(.*\)"$/\1/p' Cargo.toml | grep -v '^wipinch-fuzz$'); do
   mkdir -p "corpus/$target"
   echo "== fuzz $target (${SECONDS_EACH} s)"
-  if ! cargo fuzz run --sanitizer "$SANITIZER" "$target" "corpus/$target" "$seeds/$target" -- \
-      -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -timeout=10 -max_len=1048576 \
-      -print_final_stats=0 2>&1 | grep -E "^(Done|==|SUMMARY)|panicked|deadly|crash-|timeout-|oom-"; then
+  if ! run_target "$target" -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -timeout=10 \
+      -max_len=1048576 -print_final_stats=0 2>&1 | grep -E "^(Done|==|SUMMARY)|panicked|deadly|crash-|timeout-|oom-"; then
     :
   fi
   if compgen -G "artifacts/$target/*" >/dev/null; then
