@@ -172,10 +172,16 @@ fn browser_setup() -> Result<PathBuf, String> {
 
 #[test]
 fn reports_work_in_a_real_browser() {
+    // CI sets WIPINCH_BROWSER_TESTS=1 in its browser stage, where a missing browser fails the
+    // test, and 0 in the stages before it, while the browser is still being installed.
+    let required = std::env::var_os("WIPINCH_BROWSER_TESTS");
+    if required.as_deref() == Some("0".as_ref()) {
+        eprintln!("skipped: WIPINCH_BROWSER_TESTS=0");
+        return;
+    }
     let dir = match browser_setup() {
         Ok(d) => d,
-        // CI sets WIPINCH_BROWSER_TESTS=1: there a missing browser fails the test.
-        Err(why) if std::env::var_os("WIPINCH_BROWSER_TESTS").is_none() => {
+        Err(why) if required.is_none() => {
             eprintln!("skipped: {why}; set WIPINCH_BROWSER_TESTS=1 to require it");
             return;
         }
