@@ -14,6 +14,8 @@ const CONTACT = {
   F: ["pad side/top", "#8250df"],
 };
 const SERIES_COLOURS = ["#0969da", "#cf222e", "#1a7f37", "#bf8700", "#8250df", "#57606a"];
+// The plots' label font, as `svg text` in viewer.css sets it.
+const LABEL_FONT = "11px system-ui, sans-serif";
 
 function el(tag, attrs, ...children) {
   const e = document.createElement(tag);
@@ -58,13 +60,67 @@ function showTip(ev, text) {
 }
 function hideTip() { tooltip.hidden = true; }
 
+// A text's width in CSS pixels in `font` (the plots' labels: `svg text` in viewer.css), measured
+// on a canvas: an SVG text has no box while its tab is hidden.
+const measure = document.createElement("canvas").getContext("2d");
+function textWidth(text, font) {
+  measure.font = font;
+  return measure.measureText(text).width;
+}
+
+// Rows for labels that must not overlap: each span [x0, x1] (pixels) goes to the lowest row in
+// which it keeps `gap` pixels from every span already there. Returns the rows in input order.
+function labelRows(spans, gap) {
+  const rows = [];
+  const out = new Array(spans.length);
+  const order = spans.map((_, i) => i).sort((a, b) => spans[a][0] - spans[b][0]);
+  for (const i of order) {
+    const [a, b] = spans[i];
+    let r = 0;
+    while (rows[r] && rows[r].some(([c, d]) => a < d + gap && c < b + gap)) r++;
+    (rows[r] = rows[r] || []).push(spans[i]);
+    out[i] = r;
+  }
+  return out;
+}
+
+// The model panel: the physics a run, a plan's trial or a sweep ran with and every parameter,
+// grouped, as wipinch-viz model.rs reads them from the scenario.
+function modelPanel(m, heading) {
+  const panel = el("details", { class: "model", open: "" },
+    el("summary", {}, el("strong", { text: `${heading}: ${m.kind}` }), el("span", { class: "model-summary", text: " — " + m.summary })));
+  const groups = el("div", { class: "model-groups" });
+  for (const g of m.groups) {
+    const t = el("table", { class: "params" }, el("caption", { text: g.title }));
+    for (const r of g.rows) {
+      t.append(el("tr", {}, el("th", { text: r.name }), el("td", { class: "value", text: r.unit ? `${r.value} ${r.unit}` : r.value }), el("td", { class: "key", text: r.key })));
+    }
+    groups.append(t);
+  }
+  panel.append(groups);
+  return panel;
+}
+
 // A line plot in SVG: one <path class="series"> per series, stage bands, a movable cursor.
 function linePlot(opts) {
-  const W = 520, H = 220, L = 58, R = 12, T = 24, B = 34;
-  const svg = svgEl("svg", { class: "plot", viewBox: `0 0 ${W} ${H}`, role: "img", "data-series": String(opts.series.length), "data-name": opts.name });
-  svg.append(Object.assign(svgEl("title"), { textContent: opts.title }));
+  const W = 520, L = 58, R = 12, B = 34;
   const xs = opts.x;
   const x0 = opts.xRange ? opts.xRange[0] : Math.min(...xs), x1 = opts.xRange ? opts.xRange[1] : Math.max(...xs);
+  const px = (x) => L + ((x - x0) / (x1 - x0 || 1)) * (W - L - R);
+  // Vertical marks (Eq. 15, the 50 % length) are labelled in a band above the plot, clear of
+  // the data, right of their line (left where that would leave the plot); labels closer than
+  // their widths stack upwards, one 14 px row each, so that no two overlap.
+  const marks = opts.marks || [];
+  const spans = marks.map((mark) => {
+    const w = textWidth(mark.label, LABEL_FONT);
+    const x = px(mark.x) + 3 + w <= W - R ? px(mark.x) + 3 : px(mark.x) - 3 - w;
+    return [x, x + w];
+  });
+  const rows = labelRows(spans, 4);
+  const levels = marks.length ? Math.max(...rows) + 1 : 0;
+  const T = 24 + 14 * levels, H = 220 + 14 * levels;
+  const svg = svgEl("svg", { class: "plot", viewBox: `0 0 ${W} ${H}`, role: "img", "data-series": String(opts.series.length), "data-name": opts.name });
+  svg.append(Object.assign(svgEl("title"), { textContent: opts.title }));
   let y0 = Infinity, y1 = -Infinity;
   for (const s of opts.series) for (const v of s.values) { if (Number.isFinite(v)) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); } }
   if (opts.yRange) { y0 = opts.yRange[0]; y1 = opts.yRange[1]; }
@@ -72,7 +128,6 @@ function linePlot(opts) {
   if (y1 - y0 < 1e-12) { const c = y0; y0 = c - (Math.abs(c) || 1) * 0.1; y1 = c + (Math.abs(c) || 1) * 0.1; }
   const pad = opts.yRange ? 0 : 0.05 * (y1 - y0);
   y0 -= pad; y1 += pad;
-  const px = (x) => L + ((x - x0) / (x1 - x0 || 1)) * (W - L - R);
   const py = (y) => T + (1 - (y - y0) / (y1 - y0)) * (H - T - B);
   for (const st of opts.stages || []) {
     const a = px(Math.max(st.start_s, x0)), b = px(Math.min(st.end_s, x1));
@@ -133,12 +188,12 @@ function linePlot(opts) {
       });
     }
   }
-  for (const mark of opts.marks || []) {
+  marks.forEach((mark, k) => {
     svg.append(svgEl("line", { class: "mark", x1: px(mark.x), x2: px(mark.x), y1: T, y2: H - B, stroke: mark.colour, "stroke-dasharray": "5 3" }));
-    const t = svgEl("text", { x: px(mark.x) + 3, y: H - B - 4 });
+    const t = svgEl("text", { class: "mark-label", x: spans[k][0], y: T - 3 - 14 * rows[k] });
     t.textContent = mark.label;
     svg.append(t);
-  }
+  });
   const cursor = svgEl("line", { class: "cursor", x1: L, x2: L, y1: T, y2: H - B, visibility: "hidden" });
   svg.append(cursor);
   if (opts.onSeek) {
@@ -175,6 +230,20 @@ function prepareCanvas(canvas, ctx, fallbackHeight) {
 }
 
 // ---------------------------------------------------------------- run view
+// The frame a run opens on: the last of the wipe, where the wrinkle the fingers made stands at
+// its full height with both pads still on the cloth — the picture the run is about (t = 0 is a
+// flat strip with nothing to see, and the end of a collapsed run is flat again). A run without
+// a wipe opens on the frame whose highest node is highest.
+function openingFrame(run) {
+  let last = -1, best = 0, top = -Infinity;
+  run.frames.forEach((f, k) => {
+    if (f.phase === "wipe") last = k;
+    const z = Math.max(...f.z_um);
+    if (z > top) { top = z; best = k; }
+  });
+  return last >= 0 ? last : best;
+}
+
 function runView(run, section) {
   const o = run.outcome;
   const verdict = o.stands ? ["stands", "Stands"] : o.formed ? ["collapsed", "Collapsed"] : ["no-wrinkle", "No wrinkle"];
@@ -224,7 +293,7 @@ function runView(run, section) {
   const stageList = run.stages.map((s, i) => Object.assign({ index: i }, s));
 
   const ctx = canvas.getContext("2d");
-  let cur = { kind: "frame", i: 0 };
+  let cur = { kind: "frame", i: openingFrame(run) };
   const stepAt = (t) => {
     // The step that contains time t (the first whose end is at or after it).
     let lo = 0, hi = run.steps.length - 1;
@@ -354,7 +423,16 @@ function runView(run, section) {
     section.dataset.time = String(s.t_s);
     section.dataset.phase = s.phase;
     draw();
+    if (section.onTime) section.onTime();
   }
+  // For links (the page's `#tab=…&t=…`): the time shown, and a seek to the frame nearest t.
+  section.currentTime = stateTime;
+  section.seek = (t) => {
+    let i = frameAt(t);
+    if (i + 1 < run.frames.length && Math.abs(run.frames[i + 1].t_s - t) < Math.abs(run.frames[i].t_s - t)) i++;
+    cur = { kind: "frame", i };
+    update();
+  };
 
   slider.addEventListener("input", () => { cur = { kind: "frame", i: +slider.value }; update(); });
   forces.addEventListener("change", draw);
@@ -401,6 +479,7 @@ function runView(run, section) {
     update();
   };
   window.addEventListener("resize", draw);
+  section.append(modelPanel(run.model, "model"));
   update();
 }
 
@@ -479,6 +558,7 @@ function sweepView(sw, section) {
     table.append(el("tr", {}, ...[r.fabric, r.pinch_length_cm, r.l_cm, fmt(r.eq15_strip_length_cm, 1), th].concat(cells).map((v) => el("td", { text: String(v) }))));
   }
   section.append(table);
+  section.append(modelPanel(sw.model, "model of every trial"));
 }
 
 // ---------------------------------------------------------------- plan view
@@ -498,7 +578,10 @@ function planView(p, section) {
     const time = el("span", { class: "time" });
     const stage = el("span", { class: "stage" });
     section.append(el("div", { class: "controls" }, play, slider, time, stage));
-    section.append(el("p", { class: "note", text: "the hand seen from the side, along the pinch direction from the fabric's edge (s = 0): gripper i's fingertip with its jaw, gripper j's fingertip, the cloth drawn flat until (f), then as the simulated trial of steps (b)–(e) left it (the trial's own view shows it move); keys: space play/pause, ←/→ one point, Home/End" }));
+    // The canvas's cloth label, as text (for screen readers and tests; shown on the canvas).
+    const clothLine = el("p", { class: "cloth-note visually-hidden", "aria-live": "polite" });
+    section.append(clothLine);
+    section.append(el("p", { class: "note", text: "the hand seen from the side, along the pinch direction from the fabric's edge (s = 0): gripper i's fingertip with its jaw, gripper j's fingertip, and the cloth — solid while it lies as pressed, dashed where the picture is not a simulation: drawn flat in (c)–(e) (the trial's own view shows it move), then as the simulated trial of steps (b)–(e) left it; keys: space play/pause, ←/→ one point, Home/End" }));
     // Bounds over the work [mm], from (b) on: the fabric and the fingertips' reach (in (a) the
     // hand comes in from home, out of the picture).
     let s0 = -10, s1 = side.available_length_mm + 10, zTop = side.fingertip_height_mm + 5;
@@ -510,41 +593,76 @@ function planView(p, section) {
       zTop = Math.max(zTop, q[1] + side.fingertip_height_mm + 8, q[3] + side.fingertip_height_mm + 8);
     }
     const ctx = canvas.getContext("2d");
-    let i = 0;
-    const stageAt = (t) => (p.stages.find((s) => t <= s.end_s + 1e-9) || p.stages[p.stages.length - 1]);
+    // A point on the boundary of two stages belongs to the one it starts.
+    const stageAt = (t) => p.stages.filter((s) => s.start_s <= t + 1e-9).pop() || p.stages[0];
+    const stageOf = (letter) => p.stages.find((s) => s.phase.startsWith(`(${letter})`));
+    const [wipe, insert] = [stageOf("c"), stageOf("f")];
+    // The point the plan opens on: the start of (c), the wipe, where both fingertips press the
+    // cloth L apart — the first moment the picture holds the hand, its pads and the cloth (in
+    // (a) the hand is still on its way from home, outside the picture, and the cloth is all
+    // there is to see). Without a (c), the start of (b); else the first point.
+    const firstAt = (st) => (st ? Math.max(0, p.t_s.findIndex((t) => t >= st.start_s - 1e-9)) : -1);
+    let i = [firstAt(wipe), firstAt(p.stages[1])].find((k) => k > 0) || 0;
+    // What the cloth drawn at time t is. Only the trial of (b)–(e) is simulated, and its own
+    // tab shows the cloth move; this view draws it flat up to the start of (c) (as it lies when
+    // pressed) and then, dashed and faded, drawn flat through (c)–(e) and, from (f) on, as the
+    // trial left it at the end of (e). Nothing simulates (f)–(h), so the jaw and the pads do not
+    // push that cloth: they are drawn over it, and the label says so.
+    const trialName = "the trial's tab (run)";
+    function clothAt(t) {
+      if (insert && t >= insert.start_s - 1e-9) {
+        return side.wrinkle.length
+          ? ["not-simulated", "dashed cloth: as the simulated trial left it at the end of (e) — (f)–(h) are not simulated yet, so the jaw and the pads are drawn over it, not against it"]
+          : ["not-simulated", "dashed cloth: drawn flat — (f)–(h) are not simulated"];
+      }
+      if (wipe && t > wipe.start_s + 1e-9) {
+        return side.wrinkle.length
+          ? ["drawn-flat", `dashed cloth: drawn flat — ${trialName} shows how the simulated trial moves it in (b)–(e)`]
+          : ["drawn-flat", "dashed cloth: drawn flat — this plan has no simulated trial"];
+      }
+      return ["flat", ""];
+    }
     function draw() {
       const [cw, ch, floorY] = prepareCanvas(canvas, ctx, 300);
       const margin = 24;
       const scale = Math.min((cw - 2 * margin) / (s1 - s0), (floorY - margin) / zTop);
       const X = (s) => margin + (s - s0) * scale;
       const Z = (z) => floorY - z * scale;
+      const [cloth, clothNote] = clothAt(p.t_s[i]);
+      ctx.save();
       ctx.strokeStyle = "#8c959f";
       ctx.lineWidth = Math.max(2, side.cloth_mm * scale);
+      if (cloth !== "flat") { ctx.globalAlpha = 0.45; ctx.setLineDash([6, 4]); }
       ctx.beginPath();
-      // From (f) on, the wrinkle as the simulated trial left it; before, the cloth drawn flat.
-      const insert = p.stages.find((s) => s.phase.startsWith("(f)"));
-      if (side.wrinkle.length && insert && p.t_s[i] >= insert.start_s - 1e-9) {
+      if (cloth === "not-simulated" && side.wrinkle.length) {
         side.wrinkle.forEach((w, k) => (k ? ctx.lineTo(X(w[0]), Z(w[1])) : ctx.moveTo(X(w[0]), Z(w[1]))));
       } else {
         ctx.moveTo(X(0), Z(side.cloth_mm / 2)); ctx.lineTo(X(side.available_length_mm), Z(side.cloth_mm / 2));
       }
       ctx.stroke();
+      ctx.restore();
       ctx.fillStyle = "#1f2328";
       ctx.font = "11px system-ui, sans-serif";
       ctx.fillRect(margin, ch - 16, 10 * scale, 3);
       ctx.fillText("1 cm", margin + 10 * scale + 6, ch - 12);
       ctx.fillText("edge", X(0) - 10, floorY + 14);
+      // The fingertips and the jaw above the cloth's layer, opaque: where they overlap the
+      // cloth drawn from (f) on they hide it rather than seem to cut a simulated cloth.
       const q = side.points[i];
+      const rects = [];
       const finger = (sc, z, label) => {
         const h = Math.max(side.fingertip_height_mm * scale, 3);
+        const r = [X(sc - side.pad_length_mm / 2), Z(z) - h, side.pad_length_mm * scale, h];
         ctx.fillStyle = "#afb8c1"; ctx.strokeStyle = "#424a53"; ctx.lineWidth = 1;
-        ctx.fillRect(X(sc - side.pad_length_mm / 2), Z(z) - h, side.pad_length_mm * scale, h);
-        ctx.strokeRect(X(sc - side.pad_length_mm / 2), Z(z) - h, side.pad_length_mm * scale, h);
+        ctx.fillRect(...r);
+        ctx.strokeRect(...r);
         ctx.fillStyle = "#1f2328";
         ctx.fillText(label, X(sc) - 3, Z(z) - h - 4);
+        rects.push(r.map((v) => +v.toFixed(1)));
       };
       finger(q[0], q[1], "i");
       finger(q[2], q[3], "j");
+      canvas.dataset.pads = JSON.stringify(rects);
       // Gripper i's jaw, ahead of its pad, flush with its face.
       const jt = Math.max(side.jaw_thickness_mm * scale, 2);
       ctx.fillStyle = "#cf222e";
@@ -553,6 +671,13 @@ function planView(p, section) {
       ctx.font = "13px system-ui, sans-serif";
       const st = stageAt(p.t_s[i]);
       ctx.fillText(`t = ${p.t_s[i].toFixed(2)} s  ${st ? st.phase : ""}`, margin, 18);
+      if (clothNote) {
+        ctx.fillStyle = "#57606a";
+        ctx.font = "12px system-ui, sans-serif";
+        ctx.fillText(clothNote, margin, 36);
+      }
+      section.dataset.cloth = cloth;
+      clothLine.textContent = clothNote;
     }
     const seek = (t) => { let k = 0; while (k + 1 < n && p.t_s[k + 1] <= t + 1e-9) k++; i = k; update(); };
     const groups = [
@@ -574,7 +699,16 @@ function planView(p, section) {
       section.dataset.time = String(t);
       section.dataset.stage = st ? st.phase : "";
       draw();
+      if (section.onTime) section.onTime();
     }
+    // For links (the page's `#tab=…&t=…`): the time shown, and a seek to the point nearest t.
+    section.currentTime = () => p.t_s[i];
+    section.seek = (t) => {
+      let k = 0;
+      for (let j = 1; j < n; j++) if (Math.abs(p.t_s[j] - t) < Math.abs(p.t_s[k] - t)) k = j;
+      i = k;
+      update();
+    };
     slider.addEventListener("input", () => { i = +slider.value; update(); });
     let playing = false, simT = 0, last = 0;
     function tick(now) {
@@ -620,22 +754,31 @@ function planView(p, section) {
     checks.append(el("tr", { "data-ok": String(c.ok) }, ...[c.id, c.source, fmt(c.value, 3), fmt(c.bound, 3), fmt(c.margin, 3), c.unit, c.ok ? "ok" : "FAILS", words].map((v) => el("td", { text: String(v) }))));
   }
   section.append(checks);
+  section.append(modelPanel(p.model, "the simulated trial's model"));
 }
 
 // ---------------------------------------------------------------- page
 const tabs = document.getElementById("tabs");
 const views = document.getElementById("views");
 const sections = [];
+// Tab names, for links: a view's kind (`run`, `plan`, `sweep`, `detection`), with `-2`, `-3`, …
+// for the second, third, … view of that kind in the page (a plan's report holds `plan` and
+// `run`, its trial). Links rely on these names: keep them stable.
+const names = [];
+const kinds = {};
 DATA.forEach((v, i) => {
-  const section = el("section", { class: "view", id: "view-" + i, "data-kind": v.kind });
+  kinds[v.kind] = (kinds[v.kind] || 0) + 1;
+  const name = kinds[v.kind] === 1 ? v.kind : `${v.kind}-${kinds[v.kind]}`;
+  names.push(name);
+  const section = el("section", { class: "view", id: "view-" + i, "data-kind": v.kind, "data-tab": name });
   views.append(section);
   sections.push(section);
   if (v.kind === "run") runView(v, section);
   else if (v.kind === "detection") detectionView(v, section);
   else if (v.kind === "sweep") sweepView(v, section);
   else if (v.kind === "plan") planView(v, section);
-  const b = el("button", { type: "button", role: "tab", "aria-selected": i === 0 ? "true" : "false", text: `${i + 1}. ${v.kind}` });
-  b.addEventListener("click", () => select(i));
+  const b = el("button", { type: "button", role: "tab", "aria-selected": i === 0 ? "true" : "false", "data-tab": name, text: `${i + 1}. ${name}` });
+  b.addEventListener("click", () => { select(i); writeHash(); });
   tabs.append(b);
 });
 let active = 0;
@@ -644,7 +787,46 @@ function select(i) {
   sections.forEach((s, k) => { s.hidden = k !== i; tabs.children[k].setAttribute("aria-selected", k === i ? "true" : "false"); });
   window.dispatchEvent(new Event("resize"));
 }
-select(0);
+
+// The page's address says what it shows: `#tab=<name>&t=<seconds>` opens that tab (names
+// above) at the frame or trajectory point nearest that time, when the page loads and whenever
+// the hash changes; `t` is ignored by the views without a time (detection, sweep). Changing the
+// tab writes the hash at once, changing the time once it has stayed put for HASH_DELAY_MS (a
+// playback or a slider drag writes it once, when it stops); history.replaceState, so no new
+// history entry and no hashchange.
+const HASH_DELAY_MS = 300;
+let hashTimer = 0, fromHash = false;
+function writeHash() {
+  clearTimeout(hashTimer);
+  const s = sections[active];
+  if (!s) return;
+  let h = "#tab=" + encodeURIComponent(names[active]);
+  if (s.currentTime) h += "&t=" + String(+s.currentTime().toFixed(3));
+  if (location.hash !== h) history.replaceState(null, "", h);
+}
+sections.forEach((s, k) => {
+  s.onTime = () => {
+    if (fromHash || k !== active) return;
+    clearTimeout(hashTimer);
+    hashTimer = setTimeout(writeHash, HASH_DELAY_MS);
+  };
+});
+function applyHash() {
+  const h = new URLSearchParams(location.hash.replace(/^#/, ""));
+  const k = names.indexOf(h.get("tab"));
+  if (k < 0) return false;
+  const t = h.has("t") ? Number(h.get("t")) : NaN;
+  fromHash = true;
+  try {
+    select(k);
+    if (Number.isFinite(t) && sections[k].seek) sections[k].seek(t);
+  } finally {
+    fromHash = false;
+  }
+  return true;
+}
+window.addEventListener("hashchange", applyHash);
+if (!applyHash()) select(0);
 document.addEventListener("keydown", (ev) => {
   const t = ev.target;
   if (t instanceof HTMLInputElement && t.type !== "range" && t.type !== "checkbox") return;

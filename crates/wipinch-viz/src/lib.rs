@@ -28,6 +28,7 @@
 mod detection;
 mod encode;
 mod html;
+mod model;
 mod plan;
 pub mod plot;
 mod run;
@@ -35,6 +36,7 @@ mod sweep;
 
 pub use detection::{CandidateView, DetectionView};
 pub use html::report_html;
+pub use model::{ModelKind, ModelView, Param, ParamGroup};
 pub use plan::{CheckRow, JointSeries, PlanStage, PlanView, SideView};
 pub use run::{Configuration, RunView, Series, StageSpan, StateView, StepView, ViewLimits};
 pub use sweep::{PaperCell, SweepRowView, SweepView};

@@ -84,6 +84,10 @@ pub struct PlanView {
     pub joints: Vec<JointSeries>,
     /// The hand from the side at those times.
     pub side: SideView,
+    /// The physics and every parameter of the plan's simulated trial: the trial's run file's,
+    /// else the plan's scenario with the solver's default tunables (as `simulate --plan` runs
+    /// it).
+    pub model: crate::ModelView,
 }
 
 impl PlanView {
@@ -173,6 +177,10 @@ impl PlanView {
             let mid = (c.near_flat_length + c.pinch_length * 0.5).mm();
             side.wrinkle = last.nodes_m.iter().map(|n| [n[0] * 1e3 + mid, n[1] * 1e3]).collect();
         }
-        Self { title, feasible: plan.feasible, verdict, checks, stages, t_s, joints, side }
+        let model = match trial {
+            Some(t) => crate::ModelView::of_trial(&t.scenario, &t.params),
+            None => crate::ModelView::of_trial(&plan.scenario, &wipinch_sim::SimParams::default()),
+        };
+        Self { title, feasible: plan.feasible, verdict, checks, stages, t_s, joints, side, model }
     }
 }

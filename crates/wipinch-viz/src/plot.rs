@@ -103,10 +103,22 @@ where
     Ok(rest.split_evenly((panels.max(1), 1)))
 }
 
-/// One panel: its caption, axes over `x` × `y` and the mesh with `x_desc`.
+/// A panel's area below its caption.
+fn captioned<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+) -> Result<DrawingArea<DB, Shift>, Error>
+where
+    DB::ErrorType: 'static,
+{
+    area.margin(8, 0, 0, 0).titled(caption, (FAMILY, 14)).map_err(plot_error)
+}
+
+/// One panel on its [`captioned`] area: `band` pixels between the caption and the plot (for
+/// labels), axes over `x` × `y` and the mesh with `x_desc`.
 fn panel<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
-    caption: &str,
+    band: u32,
     x: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
     x_desc: &str,
@@ -115,8 +127,8 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FAMILY, 14))
         .margin(8)
+        .margin_top(band)
         .x_label_area_size(28)
         .y_label_area_size(64)
         .build_cartesian_2d(x, y)
@@ -158,7 +170,8 @@ where
     let t_end = v.series.t_s.last().copied().unwrap_or(1.0);
     for (p, area) in panels.iter().zip(&areas) {
         let (y0, y1) = range(p.series.iter().flat_map(|(_, s)| s.iter().copied()));
-        let mut chart = panel(area, &p.title, 0.0..t_end, y0..y1, "t [s]")?;
+        let area = captioned(area, &p.title)?;
+        let mut chart = panel(&area, 0, 0.0..t_end, y0..y1, "t [s]")?;
         for st in &v.stages {
             let line = [(st.start_s, y0), (st.start_s, y1)];
             chart.draw_series(LineSeries::new(line, COLOURS[5].mix(0.4))).map_err(plot_error)?;
@@ -203,7 +216,10 @@ where
         let (x0, x1) = range(lens);
         let caption =
             format!("{}, L = {} cm, l = {} cm: success [%]", r.fabric, r.pinch_length_cm, r.l_cm);
-        let mut chart = panel(area, &caption, x0..x1, 0.0..100.0, "strip length L_e [cm]")?;
+        let marks = sweep_marks(r);
+        let band = MARK_ROW_PX * marks.len() as u32;
+        let area = captioned(area, &caption)?;
+        let mut chart = panel(&area, band, x0..x1, 0.0..100.0, "strip length L_e [cm]")?;
         let ran: Vec<_> = r
             .cells
             .iter()
@@ -240,20 +256,98 @@ where
                     Rectangle::new([(x + 4, y - 4), (x + 12, y + 4)], COLOURS[1].filled())
                 });
         }
-        let eq15 = r.eq15_strip_length_cm;
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(eq15, 0.0), (eq15, 100.0)],
-                6,
-                4,
-                COLOURS[5].into(),
-            ))
-            .map_err(plot_error)?
-            .label("Eq. 15")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], COLOURS[5]));
+        for m in &marks {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(m.x_cm, 0.0), (m.x_cm, 100.0)],
+                    6,
+                    4,
+                    m.colour.into(),
+                ))
+                .map_err(plot_error)?;
+        }
+        draw_mark_labels(&area, &chart, &marks)?;
         legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     }
     root.present().map_err(plot_error)
+}
+
+/// Height of one row of mark labels above a sweep panel \[px\]: the label font's 11 px and a
+/// gap.
+const MARK_ROW_PX: u32 = 14;
+/// Least horizontal gap between two labels in one row \[px\].
+const MARK_GAP_PX: i32 = 4;
+/// The mark labels' font size \[px\].
+const MARK_FONT_PX: u32 = 11;
+
+/// A vertical line across a sweep panel at a strip length, with its label.
+struct Mark {
+    x_cm: f64,
+    label: &'static str,
+    colour: RGBColor,
+}
+
+/// A sweep row's marks: the Eq. 15 length and, where the range brackets it, the simulated 50 %
+/// length.
+fn sweep_marks(r: &crate::SweepRowView) -> Vec<Mark> {
+    let mut marks =
+        vec![Mark { x_cm: r.eq15_strip_length_cm, label: "Eq. 15", colour: COLOURS[5] }];
+    if let Some(x) = r.threshold_strip_length_cm {
+        marks.push(Mark { x_cm: x, label: "50 %", colour: COLOURS[0] });
+    }
+    marks
+}
+
+/// Rows for labels that must not overlap: each span `[x0, x1]` (pixels) goes to the lowest row
+/// in which it keeps `gap` pixels from every span already there, in order of `x0`. Returns the
+/// rows in input order.
+fn label_rows(spans: &[[i32; 2]], gap: i32) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..spans.len()).collect();
+    order.sort_by_key(|&k| spans[k][0]);
+    let mut rows: Vec<Vec<[i32; 2]>> = Vec::new();
+    let mut out = vec![0; spans.len()];
+    for k in order {
+        let [a, b] = spans[k];
+        let clear = |row: &Vec<[i32; 2]>| row.iter().all(|&[c, d]| a >= d + gap || c >= b + gap);
+        let r = rows.iter().position(clear).unwrap_or(rows.len());
+        if r == rows.len() {
+            rows.push(Vec::new());
+        }
+        rows[r].push(spans[k]);
+        out[k] = r;
+    }
+    out
+}
+
+/// The marks' labels in the band above the plot, right of their line (left where that would
+/// leave the plot), stacked upwards where two would overlap: widths measured in the shipped
+/// font, positions in the panel's pixels.
+fn draw_mark_labels<'a, DB: DrawingBackend + 'a>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Panel2d<'a, DB>,
+    marks: &[Mark],
+) -> Result<(), Error>
+where
+    DB::ErrorType: 'static,
+{
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let base = area.get_base_pixel();
+    let mut spans = Vec::with_capacity(marks.len());
+    for m in marks {
+        let font = (FAMILY, MARK_FONT_PX).into_font().color(&m.colour);
+        let (w, _) = area.estimate_text_size(m.label, &font).map_err(plot_error)?;
+        let (w, line) = (w as i32, chart.backend_coord(&(m.x_cm, 100.0)).0 - base.0);
+        let right = line + 3;
+        let x = if right + w <= xs.end - base.0 { right } else { line - 3 - w };
+        spans.push([x, x + w]);
+    }
+    let top = ys.start - base.1;
+    for ((m, span), row) in marks.iter().zip(&spans).zip(label_rows(&spans, MARK_GAP_PX)) {
+        let y = top - (MARK_ROW_PX * (row as u32 + 1)) as i32;
+        let style = (FAMILY, MARK_FONT_PX).into_font().color(&m.colour);
+        area.draw_text(m.label, &style, (span[0], y)).map_err(plot_error)?;
+    }
+    Ok(())
 }
 
 /// The figure size for `panels` stacked panels \[px\].
@@ -305,4 +399,22 @@ pub fn sweep_svg(v: &SweepView) -> Result<String, Error> {
 /// The sweep's success-rate panels as a PNG.
 pub fn sweep_png(v: &SweepView) -> Result<Vec<u8>, Error> {
     png(size(v.rows.len()), |root| draw_sweep(root, v))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::label_rows;
+
+    #[test]
+    fn labels_closer_than_their_widths_stack_and_others_share_a_row() {
+        // Eq. 15 and 50 % at the same x, then 3 px apart: never in one row.
+        assert_eq!(label_rows(&[[100, 140], [100, 130]], 4), vec![0, 1]);
+        assert_eq!(label_rows(&[[103, 143], [100, 130]], 4), vec![1, 0]);
+        // Far apart, or exactly the gap apart: one row.
+        assert_eq!(label_rows(&[[100, 140], [300, 330]], 4), vec![0, 0]);
+        assert_eq!(label_rows(&[[100, 140], [144, 170]], 4), vec![0, 0]);
+        assert_eq!(label_rows(&[[100, 140], [143, 170]], 4), vec![0, 1]);
+        // A third label goes to the lowest row it clears.
+        assert_eq!(label_rows(&[[0, 40], [10, 50], [60, 90]], 4), vec![0, 1, 0]);
+    }
 }

@@ -233,6 +233,8 @@ pub struct RunView {
     pub title: String,
     /// The scenario's main numbers.
     pub setup: Setup,
+    /// The physics and every parameter of the run's scenario.
+    pub model: crate::ModelView,
     /// The simulator's outcome, as the run file holds it.
     pub outcome: Outcome,
     /// Why the verdict is what it is, against the scenario's criteria.
@@ -308,6 +310,7 @@ impl RunView {
         Ok(Self {
             title,
             setup,
+            model: crate::ModelView::of_trial(sc, &run.params),
             reason: reason(&run.outcome, &sc.criteria, sc.fabric.mu2_floor.0),
             outcome: run.outcome.clone(),
             stages: stages(&steps),

@@ -46,6 +46,8 @@ pub struct SweepView {
     pub title: String,
     /// The rows.
     pub rows: Vec<SweepRowView>,
+    /// The physics of its trials and the parameters they share.
+    pub model: crate::ModelView,
 }
 
 impl SweepView {
@@ -75,6 +77,7 @@ impl SweepView {
                 spec.trials, spec.seed
             ),
             rows,
+            model: crate::ModelView::of_sweep(spec),
         })
     }
 }
