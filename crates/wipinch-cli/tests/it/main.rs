@@ -2,6 +2,7 @@
 
 mod analyze;
 mod classify;
+mod docs;
 mod experiments;
 mod hostile;
 mod percept;
