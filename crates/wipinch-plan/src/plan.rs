@@ -962,28 +962,38 @@ fn reach(req: &PlanRequest, flange: &FlangePose) -> (Check, Elbow) {
     let arm = &req.hand.arm;
     let r = flange.x_m.hypot(flange.y_m);
     let (a1, a2) = (arm.link1.m(), arm.link2.m());
-    let slack = (r - (a1 - a2).abs()).min(a1 + a2 - r) * 1e3;
-    let (ok, detail, elbow) = match arm_poses(req, flange) {
-        Ok((_, elbow)) => (
-            true,
-            format!(
+    let slack_mm = (r - (a1 - a2).abs()).min(a1 + a2 - r) * 1e3;
+    let check = |value: f64, unit: &str, detail: String| {
+        Check::new(CheckId::Reach, "hand", (value, 0.0), unit, false, detail)
+    };
+    let (mut c, elbow) = match arm_poses(req, flange) {
+        Ok((_, elbow)) => {
+            let detail = format!(
                 "flange at ({:.1}, {:.1}, {:.1}) mm, {:.1}°, {:.1} mm inside the arm's reach",
                 flange.x_m * 1e3,
                 flange.y_m * 1e3,
                 flange.z_m * 1e3,
                 flange.yaw_rad.to_degrees(),
-                slack
-            ),
-            elbow,
-        ),
-        Err(e) => (false, e.to_string(), req.params.elbow),
+                slack_mm
+            );
+            (check(slack_mm, "mm", detail), elbow)
+        }
+        // Inside the annulus but past a joint's limit: the margin is the joint's overshoot in
+        // its unit, so that a failing row never shows a positive margin.
+        Err(e @ Error::Hand(wipinch_hand::Error::JointLimit { value, lower, upper, unit, .. })) => {
+            let past = if value < lower { lower - value } else { value - upper };
+            let mut c = check(-past, unit, e.to_string());
+            c.ok = false;
+            (c, req.params.elbow)
+        }
+        Err(e) => {
+            let mut c = check(slack_mm.min(0.0), "mm", e.to_string());
+            c.ok = false;
+            (c, req.params.elbow)
+        }
     };
-    let mut c = Check::new(CheckId::Reach, "hand", (slack, 0.0), "mm", false, detail);
-    c.ok = ok;
-    (
-        c.fix("move the fabric or the robot so that the pinch pose lies within the arm's reach"),
-        elbow,
-    )
+    c = c.fix("move the fabric or the robot so that the pinch pose lies within the arm's reach");
+    (c, elbow)
 }
 
 /// The moves of the sequence and the stage of each.

@@ -183,6 +183,20 @@ fn a_pose_out_of_reach_gives_no_trajectory_even_forced() {
     assert!(p.stages.is_empty() && p.trajectory.is_none());
 }
 
+/// Issue 35: a pose within the arm's annulus but behind the base (the shoulder past its ±130°)
+/// printed a positive margin beside FAILS. Its margin is now the shoulder's overshoot.
+#[test]
+fn issue_35_a_joint_limit_failure_of_the_reach_has_a_negative_margin() {
+    let mut req = request();
+    req.pose = wipinch_plan::PinchPose { edge_m: [-0.25, 0.0, 0.0], yaw_rad: std::f64::consts::PI };
+    let p = plan(&req, 1).unwrap();
+    let reach = p.check(CheckId::Reach).unwrap();
+    assert!(!reach.ok && reach.detail.contains("arm_shoulder_joint"), "{reach:?}");
+    // The shoulder points near 180°: its overshoot is at most 180° − 130°, plus the few degrees
+    // the flange's offset from the edge point turns it.
+    assert!(reach.unit == "deg" && reach.margin < 0.0 && reach.margin > -60.0, "{reach:?}");
+}
+
 #[test]
 fn the_plan_file_reads_back_and_the_plan_is_deterministic() {
     let mut req = request();
