@@ -14,11 +14,27 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-/// The four reports the browser test opens: the default run, a detection of the default
-/// synthetic scene, a small sweep (with its figure), the default plan with its trial.
-fn reports(dir: &Path) -> [PathBuf; 4] {
-    let run = dir.join("run.html");
-    run_ok(&["simulate", "--view", s(&run)]);
+/// What the browser test opens.
+struct Reports {
+    /// The default run's page and its run file.
+    run: [PathBuf; 2],
+    /// A detection of the default synthetic scene.
+    detection: PathBuf,
+    /// A small sweep's page.
+    sweep: PathBuf,
+    /// The default plan's page (with its trial) and its plan file.
+    plan: [PathBuf; 2],
+    /// Sweep pages and figures whose mark labels must not overlap: the small sweep's figure,
+    /// and a page and a figure whose 50 % lengths fall on Eq. 15's.
+    labels: Vec<PathBuf>,
+}
+
+/// The reports the browser test opens: the default run, a detection of the default synthetic
+/// scene, a small sweep (with its figure), the default plan with its trial, and the labels'
+/// worst case.
+fn reports(dir: &Path) -> Reports {
+    let run = [dir.join("run.html"), dir.join("run.json")];
+    run_ok(&["simulate", "--view", s(&run[0]), "--out", s(&run[1])]);
     let scene = dir.join("scene");
     run_ok(&["scene", "--out", s(&scene)]);
     let detection = dir.join("detection.html");
@@ -33,6 +49,7 @@ fn reports(dir: &Path) -> [PathBuf; 4] {
         s(&detection),
     ]);
     let sweep = dir.join("sweep.html");
+    let figure = dir.join("sweep.svg");
     run_ok(&[
         "sweep",
         "--strip-length",
@@ -46,11 +63,56 @@ fn reports(dir: &Path) -> [PathBuf; 4] {
         "--view",
         s(&sweep),
         "--plot",
-        s(&dir.join("sweep.svg")),
+        s(&figure),
     ]);
-    let plan = dir.join("plan.html");
-    run_ok(&["plan", "--trials", "3", "--segment-length", "2mm", "--view", s(&plan)]);
-    [run, detection, sweep, plan]
+    let plan = [dir.join("plan.html"), dir.join("plan.json")];
+    run_ok(&[
+        "plan",
+        "--trials",
+        "3",
+        "--segment-length",
+        "2mm",
+        "--view",
+        s(&plan[0]),
+        "--out",
+        s(&plan[1]),
+    ]);
+    let mut labels = vec![figure];
+    labels.extend(coincident_sweep(dir));
+    Reports { run, detection, sweep, plan, labels }
+}
+
+/// A sweep's page and figure whose 50 % lengths fall on Eq. 15's, and 2 mm beside it: where
+/// the two marks' labels would overlap if they were not stacked. The sweep is run here with
+/// the library (one trial per cell, 4 mm segments), its thresholds then moved.
+fn coincident_sweep(dir: &Path) -> [PathBuf; 2] {
+    use wipinch_mech::units::{Cm, Mm};
+    use wipinch_sim::sweep::{SweepSpec, Uncertainty, table};
+    let mut base = wipinch_sim::Scenario::default();
+    base.strip.segment_length = Mm(4.0);
+    let spec = SweepSpec {
+        fabrics: vec![base.fabric.clone()],
+        base,
+        params: wipinch_sim::SimParams::default(),
+        pinch_lengths: vec![Cm(6.0)],
+        finger_gaps: vec![Cm(3.0), Cm(4.0)],
+        strip_lengths: vec![Cm(10.0), Cm(15.0), Cm(20.0)],
+        trials: 1,
+        seed: 1,
+        uncertainty: Uncertainty::none(),
+    };
+    let records: Vec<_> = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    let mut v = wipinch_viz::SweepView::new(&spec, &table(&spec, &records)).unwrap();
+    for (k, r) in v.rows.iter_mut().enumerate() {
+        r.threshold_strip_length_cm = Some(r.eq15_strip_length_cm + 0.2 * k as f64);
+        r.threshold = "interpolated";
+    }
+    let page = dir.join("labels.html");
+    let figure = dir.join("labels.svg");
+    let view = wipinch_viz::View::Sweep(Box::new(v.clone()));
+    std::fs::write(&page, wipinch_viz::report_html(&[view])).unwrap();
+    std::fs::write(&figure, wipinch_viz::plot::sweep_svg(&v).unwrap()).unwrap();
+    [page, figure]
 }
 
 #[test]
@@ -190,12 +252,24 @@ fn reports_work_in_a_real_browser() {
     // Screenshots stay in the test's output folder as artifacts.
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer");
     std::fs::create_dir_all(&out).unwrap();
-    let [run, detection, sweep, plan] = reports(&out);
-    let result = std::process::Command::new("node")
-        .arg(dir.join("check.mjs"))
-        .args([&run, &detection, &sweep, &plan, &out])
-        .output()
-        .unwrap();
+    let r = reports(&out);
+    let mut node = std::process::Command::new("node");
+    node.arg(dir.join("check.mjs"));
+    for (flag, path) in [
+        ("--run", &r.run[0]),
+        ("--run-file", &r.run[1]),
+        ("--detection", &r.detection),
+        ("--sweep", &r.sweep),
+        ("--plan", &r.plan[0]),
+        ("--plan-file", &r.plan[1]),
+        ("--out", &out),
+    ] {
+        node.arg(flag).arg(path);
+    }
+    for path in &r.labels {
+        node.arg("--labels").arg(path);
+    }
+    let result = node.output().unwrap();
     let log = format!(
         "{}{}",
         String::from_utf8_lossy(&result.stdout),

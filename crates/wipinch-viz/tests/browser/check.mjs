@@ -1,19 +1,35 @@
 // Drives wipinch reports in Debian's headless Chromium (playwright-core) and validates their
 // HTML with the Nu Html Checker (vnu). Usage:
-//   node check.mjs RUN.html DETECTION.html SWEEP.html PLAN.html OUT_DIR
+//   node check.mjs --run RUN.html --run-file RUN.json --detection DETECTION.html
+//     --sweep SWEEP.html --plan PLAN.html --plan-file PLAN.json --out OUT_DIR
+//     [--labels SWEEP.html|FIGURE.svg …]
+// The run and plan files are what the pages were written from: the model panels are checked
+// against their scenarios. Each --labels file is a sweep page or a sweep figure whose mark
+// labels (Eq. 15, 50 %) must not overlap each other or any other text.
 // Exits non-zero with one line per failed check; writes screenshots into OUT_DIR.
 import { chromium } from "playwright-core";
 import { spawnSync } from "node:child_process";
-import { mkdtempSync, rmSync } from "node:fs";
+import { mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve, dirname } from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
+import { parseArgs } from "node:util";
 
-const [runHtml, detectHtml, sweepHtml, planHtml, outDir] = process.argv.slice(2);
-if (!outDir) {
-  console.error("usage: node check.mjs RUN.html DETECTION.html SWEEP.html PLAN.html OUT_DIR");
+const usage = "usage: node check.mjs --run RUN.html --run-file RUN.json --detection DETECTION.html --sweep SWEEP.html --plan PLAN.html --plan-file PLAN.json --out OUT_DIR [--labels FILE …]";
+let args;
+try {
+  args = parseArgs({ options: Object.fromEntries(["run", "run-file", "detection", "sweep", "plan", "plan-file", "out"].map((k) => [k, { type: "string" }]).concat([["labels", { type: "string", multiple: true }]])) }).values;
+} catch (e) {
+  console.error(`${e.message}\n${usage}`);
   process.exit(2);
 }
+const { run: runHtml, detection: detectHtml, sweep: sweepHtml, plan: planHtml, out: outDir } = args;
+if (![runHtml, args["run-file"], detectHtml, sweepHtml, planHtml, args["plan-file"], outDir].every(Boolean)) {
+  console.error(usage);
+  process.exit(2);
+}
+const runFile = JSON.parse(readFileSync(args["run-file"], "utf8"));
+const planFile = JSON.parse(readFileSync(args["plan-file"], "utf8"));
 const failures = [];
 const check = (ok, what) => {
   console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
@@ -37,17 +53,116 @@ const browser = await chromium.launchPersistentContext(profile, {
     "--disable-component-update", "--disable-sync"],
 });
 
-async function open(file) {
+async function open(file, hash) {
   const page = await browser.newPage();
   const errors = [];
   const requests = [];
   page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
   page.on("pageerror", (e) => errors.push(String(e)));
   page.on("request", (r) => { if (!r.url().startsWith("file:") && !r.url().startsWith("data:")) requests.push(r.url()); });
-  await page.goto(pathToFileURL(resolve(file)).href);
+  await page.goto(pathToFileURL(resolve(file)).href + (hash || ""));
   await page.waitForSelector("body[data-ready=true]", { timeout: 10000 });
   const loadMs = await page.evaluate(() => performance.getEntriesByType("navigation")[0].loadEventEnd || performance.now());
   return { page, errors, requests, loadMs };
+}
+
+// Pixels of a canvas within `tol` (per channel) of any of `colours` (hex), inside `rect`
+// ([x, y, w, h] in CSS pixels) if given, and how far above the floor band (40 CSS px above the
+// canvas's bottom edge, as viewer.js draws it) the highest of them is, in CSS pixels.
+async function colourPixels(page, canvasSel, colours, tol, rect) {
+  return page.evaluate(({ canvasSel, colours, tol, rect }) => {
+    const c = document.querySelector(canvasSel);
+    const dpr = c.width / c.clientWidth;
+    const rgb = colours.map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
+    const [x0, y0, w, h] = rect ? rect.map((v) => Math.round(v * dpr)) : [0, 0, c.width, c.height];
+    const d = c.getContext("2d").getImageData(x0, y0, w, h).data;
+    let n = 0, top = Infinity;
+    for (let i = 0; i < d.length; i += 4) {
+      if (rgb.some((q) => Math.abs(d[i] - q[0]) <= tol && Math.abs(d[i + 1] - q[1]) <= tol && Math.abs(d[i + 2] - q[2]) <= tol)) {
+        n++;
+        top = Math.min(top, y0 + Math.floor(i / 4 / w));
+      }
+    }
+    return { n, all: w * h, rise: Math.round((c.height - 40 * dpr - top) / dpr) };
+  }, { canvasSel, colours, tol, rect });
+}
+
+// The model panel of a view: its heading and its rows as {name: value}.
+async function modelPanel(page, sel) {
+  return page.evaluate((sel) => {
+    const d = document.querySelector(sel + " details.model");
+    if (!d) return null;
+    const rows = {};
+    for (const r of d.querySelectorAll("tr")) rows[r.children[0].textContent] = r.children[1].textContent;
+    return { open: d.open, head: d.querySelector("summary").textContent, rows };
+  }, sel);
+}
+
+// The model a scenario (as a run or plan file writes it) runs, decided here from the file
+// alone: hysteretic with a 2HB (the fabric's or from 2HB/B), kinetic with a kinetic coefficient
+// below its static one, else elastic.
+function modelOf(sc) {
+  if (sc.fabric.bending_hysteresis_gf_cm_per_cm || (sc.bending && sc.bending.hysteresis_over_rigidity_per_cm)) return "hysteretic";
+  const f = sc.friction || {};
+  const r = f.kinetic_over_static ?? 1;
+  const mu1 = sc.fabric.mu1_pad, mu2 = sc.fabric.mu2_floor;
+  if ((f.mu1_kinetic ?? mu1 * r) < mu1 || (f.mu2_kinetic ?? mu2 * r) < mu2) return "kinetic";
+  return "elastic";
+}
+
+// Whether a panel shows `value` (a number, in the unit the row names) for `name`.
+const shows = (panel, name, value) => panel && name in panel.rows && Math.abs(parseFloat(panel.rows[name]) - value) <= 1e-3 * Math.abs(value) + 1e-12;
+
+// Checks that the model panel of `sel` shows the model of scenario `sc` and its numbers.
+async function checkModel(page, sel, sc, what) {
+  const m = await modelPanel(page, sel);
+  const kind = modelOf(sc);
+  check(m && m.open && m.head.includes(`: ${kind} —`), `${what}: the model panel names the ${kind} model ("${m ? m.head.slice(0, 70) : "no panel"}…")`);
+  const want = [
+    ["max end slip after release (stands)", sc.criteria.max_end_slip_mm],
+    ["segment length", sc.strip.segment_length_mm],
+    ["K′ bending rigidity", sc.fabric.bending_rigidity_gf_cm2_per_cm],
+    ["μ2 static, fabric–floor", sc.fabric.mu2_floor],
+    ["μk/μs", (sc.friction || {}).kinetic_over_static ?? 1],
+  ];
+  if (kind === "hysteretic" && sc.bending.hysteresis_over_rigidity_per_cm) want.push(["2HB/B", sc.bending.hysteresis_over_rigidity_per_cm]);
+  if ((sc.friction || {}).stribeck_velocity_mm_s) want.push(["v_s Stribeck velocity", sc.friction.stribeck_velocity_mm_s]);
+  const wrong = want.filter(([name, v]) => !shows(m, name, v)).map(([name, v]) => `${name} ${v} shown as ${m && m.rows[name]}`);
+  check(wrong.length === 0, `${what}: the model panel shows the scenario's ${want.map(([n]) => n.split(" ")[0]).join(", ")}${wrong.length ? ": " + wrong.join("; ") : ""}`);
+}
+
+// A view's time, stage and visibility.
+const viewState = (page, sel) => page.evaluate((sel) => {
+  const s = document.querySelector(sel);
+  return { t: +s.dataset.time, stage: s.dataset.stage || s.dataset.phase, hidden: s.hidden, shown: (s.querySelector(".time") || {}).textContent };
+}, sel);
+
+// Mark labels (Eq. 15, 50 %) in each SVG of a page or figure, and the texts they overlap.
+async function labelBoxes(file) {
+  const page = await browser.newPage();
+  await page.goto(pathToFileURL(resolve(file)).href);
+  if (file.endsWith(".html")) await page.waitForSelector("body[data-ready=true]", { timeout: 10000 });
+  const r = await page.evaluate(() => {
+    const isMark = (t) => t.classList.contains("mark-label") || ["Eq. 15", "50 %"].includes(t.textContent.trim());
+    const out = { labels: 0, stacked: 0, overlaps: [] };
+    const svgs = document.documentElement.tagName === "svg" ? [document.documentElement] : [...document.querySelectorAll("svg.plot")];
+    for (const svg of svgs) {
+      const texts = [...svg.querySelectorAll("text")].filter((t) => t.textContent.trim()).map((t) => ({ text: t.textContent.trim(), mark: isMark(t), b: t.getBBox() }));
+      const hit = (a, b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+      texts.forEach((a, i) => {
+        if (!a.mark) return;
+        out.labels++;
+        texts.forEach((b, j) => {
+          if (j === i || (b.mark && j < i)) return;
+          if (b.mark && a.b.x < b.b.x + b.b.width && b.b.x < a.b.x + a.b.width) out.stacked++;
+          if (hit(a.b, b.b)) out.overlaps.push(`"${a.text}" × "${b.text}"`);
+        });
+      });
+    }
+    return out;
+  });
+  await page.close();
+  return r;
 }
 
 try {
@@ -55,6 +170,12 @@ try {
   const { page, errors, requests, loadMs } = await open(runHtml);
   console.log(`run report loaded in ${loadMs.toFixed(0)} ms`);
   const run = "section[data-kind=run]";
+  // It opens on the end of the wipe, the wrinkle standing under the pads, not on t = 0.
+  const opening = await viewState(page, run);
+  check(opening.t > 0 && opening.stage === "wipe" && !/^t = 0\.000 /.test(opening.shown), `the run opens at the end of the wipe (${JSON.stringify(opening)})`);
+  const nodes = await colourPixels(page, run + " canvas.anim", ["#0969da", "#1a7f37", "#bf8700", "#116329", "#cf222e", "#8250df"], 10);
+  check(nodes.n > 200 && nodes.rise > 20, `its first frame draws the cloth (${nodes.n} node pixels), its wrinkle ${nodes.rise} px above the floor`);
+  await checkModel(page, run, runFile.scenario, "the run");
   const painted = await page.evaluate((sel) => {
     const c = document.querySelector(sel + " canvas.anim");
     const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
@@ -110,6 +231,24 @@ try {
   check(requests.length === 0, `the run report requests nothing from a network${requests.length ? ": " + requests.join(", ") : ""}`);
   await page.close();
 
+  // ---- a link to the run at a time; the hash follows playback once it stops
+  const linked = await open(runHtml, "#tab=run&t=1.5");
+  const at = await viewState(linked.page, run);
+  check(Math.abs(at.t - 1.5) <= 0.0101 && at.shown === "t = 1.500 s", `#tab=run&t=1.5 opens the run at t = 1.5 s (${at.t} s, "${at.shown}")`);
+  await linked.page.evaluate(() => {
+    window.replaced = 0;
+    const replace = history.replaceState.bind(history);
+    history.replaceState = (...a) => { window.replaced++; return replace(...a); };
+  });
+  await linked.page.click(run + " button.play");
+  await linked.page.waitForTimeout(700);
+  await linked.page.click(run + " button.play");
+  await linked.page.waitForTimeout(600);
+  const after = await linked.page.evaluate((sel) => ({ t: +document.querySelector(sel).dataset.time, hash: location.hash, replaced: window.replaced }), run);
+  check(after.t > 1.5 && after.hash === `#tab=run&t=${+after.t.toFixed(3)}` && after.replaced === 1, `after playing, the hash says where it stopped, written once (${JSON.stringify(after)})`);
+  check(linked.errors.length === 0, `no console errors in the linked run report${linked.errors.length ? ": " + linked.errors.join("; ") : ""}`);
+  await linked.page.close();
+
   // ---- a detection
   const d = await open(detectHtml);
   const cands = await d.page.evaluate(() => document.querySelectorAll("section[data-kind=detection] g.cand").length);
@@ -128,9 +267,19 @@ try {
   const s = await open(sweepHtml);
   const plots = await s.page.evaluate(() => [...document.querySelectorAll("section[data-kind=sweep] svg.plot")].map((p) => p.querySelectorAll("path.series").length));
   check(plots.length > 0 && plots.every((n) => n >= 1), `the sweep shows a success-rate plot per row (${JSON.stringify(plots)} series)`);
+  const sm = await modelPanel(s.page, "section[data-kind=sweep]");
+  check(sm && /: (elastic|kinetic|hysteretic) —/.test(sm.head) && "trials per cell" in sm.rows && "ρ areal weight" in sm.rows, `the sweep's model panel names its model, its fabric's parameters and the grid ("${sm ? sm.head.slice(0, 60) : "no panel"}…")`);
   await s.page.screenshot({ path: join(outDir, "sweep.png"), fullPage: true });
   check(s.errors.length === 0, `no console errors in the sweep report${s.errors.length ? ": " + s.errors.join("; ") : ""}`);
   await s.page.close();
+
+  // ---- the sweeps' mark labels never overlap each other or any other text (the --labels files
+  // put the 50 % length on Eq. 15's, so that some must stack)
+  for (const file of [sweepHtml].concat(args.labels || [])) {
+    const b = await labelBoxes(file);
+    const worst = file !== sweepHtml;
+    check(b.labels > 0 && b.overlaps.length === 0 && (!worst || b.stacked > 0), `${file.split("/").pop()}: ${b.labels} mark labels, ${b.stacked} stacked above another, none overlapping${b.overlaps.length ? ": " + b.overlaps.join(", ") : ""}`);
+  }
 
   // ---- a plan, with its trial
   const p = await open(planHtml);
@@ -143,6 +292,40 @@ try {
     return n;
   }, plan);
   check(planPainted > 2000, `the plan's side view drew ${planPainted} non-background pixels`);
+  // It opens at the start of the wipe: the pads on the cloth, the cloth solid (as pressed).
+  const planOpen = await p.page.evaluate((sel) => { const s = document.querySelector(sel); return { t: +s.dataset.time, stage: s.dataset.stage, cloth: s.dataset.cloth }; }, plan);
+  const padFill = await colourPixels(p.page, plan + " canvas.side", ["#afb8c1"], 3);
+  const solid = await colourPixels(p.page, plan + " canvas.side", ["#8c959f"], 4);
+  check(planOpen.t > 0 && planOpen.stage === "(c) wipe" && planOpen.cloth === "flat" && padFill.n > 500 && solid.n > 200, `the plan opens at the start of (c) with both pads (${padFill.n} px) on the solid cloth (${solid.n} px): ${JSON.stringify(planOpen)}`);
+  await checkModel(p.page, plan, planFile.scenario, "the plan");
+  await checkModel(p.page, "section[data-kind=run]", planFile.scenario, "the plan's trial");
+  // In (g), where pad j comes lowest onto the jaw, the cloth is the trial's end shape, dashed
+  // and faded, labelled as not simulated, and pad j is drawn over it.
+  const g = await p.page.evaluate((sel) => {
+    const P = JSON.parse(document.getElementById("wipinch-data").textContent)[0];
+    const st = P.stages.find((s) => s.phase.startsWith("(g)"));
+    let k = -1;
+    P.t_s.forEach((t, j) => { if (t >= st.start_s - 1e-9 && t < st.end_s - 1e-9 && (k < 0 || P.side.points[j][3] < P.side.points[k][3])) k = j; });
+    const slider = document.querySelector(sel + " input.slider");
+    slider.value = String(k);
+    slider.dispatchEvent(new Event("input"));
+    const s = document.querySelector(sel);
+    return { k, stage: s.dataset.stage, cloth: s.dataset.cloth, note: s.querySelector(".cloth-note").textContent, pads: JSON.parse(s.querySelector("canvas.side").dataset.pads) };
+  }, plan);
+  check(g.stage === "(g) pinch" && g.cloth === "not-simulated" && g.note.includes("(f)–(h) are not simulated"), `in (g) the cloth is labelled as not simulated (${g.stage}, ${g.cloth}: "${g.note}")`);
+  // The cloth's colours: solid (#8c959f) and at the dashed line's 45 % over white (#cbcfd4);
+  // counted below the canvas's labels (their anti-aliased grey passes near the solid colour).
+  const [solidCloth, fadedCloth] = [["#8c959f"], ["#cbcfd4"]];
+  const below = await p.page.evaluate((sel) => { const c = document.querySelector(sel + " canvas.side"); return [0, 44, c.clientWidth, c.clientHeight - 44]; }, plan);
+  const gSolid = await colourPixels(p.page, plan + " canvas.side", solidCloth, 4, below);
+  const gFaded = await colourPixels(p.page, plan + " canvas.side", fadedCloth, 10, below);
+  check(gSolid.n < 20 && gFaded.n > 100, `in (g) the cloth is drawn faded (${gFaded.n} faded px, ${gSolid.n} solid)`);
+  const [jx, jy, jw, jh] = g.pads[1];
+  const inner = [jx + 2, jy + 2, jw - 4, jh - 4];
+  const padPx = await colourPixels(p.page, plan + " canvas.side", ["#afb8c1"], 2, inner);
+  const clothIn = await colourPixels(p.page, plan + " canvas.side", solidCloth.concat(fadedCloth), 10, inner);
+  const clothAt = await colourPixels(p.page, plan + " canvas.side", fadedCloth, 10, [jx - 4, jy - 4, jw + 8, jh + 8]);
+  check(clothIn.n === 0 && padPx.n > 0.8 * padPx.all && clothAt.n > 0, `pad j is drawn over the cloth, which reaches its edge (${clothAt.n} px) and never shows inside it (${clothIn.n} of ${padPx.all} px; ${padPx.n} are the pad's)`);
   const planPlots = await p.page.evaluate((sel) => [...document.querySelectorAll(sel + " svg.plot")].map((q) => q.querySelectorAll("path.series").length), plan);
   check(JSON.stringify(planPlots) === "[3,1,2,2]", `the plan plots the 8 joints in 4 plots (${JSON.stringify(planPlots)} series)`);
   const stageRows = await p.page.evaluate((sel) => document.querySelectorAll(sel + " table.stages tr").length - 1, plan);
@@ -163,6 +346,27 @@ try {
   check(p.errors.length === 0, `no console errors in the plan report${p.errors.length ? ": " + p.errors.join("; ") : ""}`);
   check(p.requests.length === 0, `the plan report requests nothing from a network${p.requests.length ? ": " + p.requests.join(", ") : ""}`);
   await p.page.close();
+
+  // ---- links into the plan's report: a tab and a time on load, on hashchange, and back
+  const l = await open(planHtml, "#tab=run&t=0.5");
+  const trialAt = await viewState(l.page, "section[data-tab=run]");
+  const planHidden = (await viewState(l.page, plan)).hidden;
+  check(!trialAt.hidden && planHidden && Math.abs(trialAt.t - 0.5) <= 0.0101, `#tab=run&t=0.5 opens the trial's tab at t = 0.5 s (${JSON.stringify(trialAt)})`);
+  await l.page.evaluate(() => { location.hash = "#tab=plan&t=16"; });
+  await l.page.waitForTimeout(200);
+  const planAt = await viewState(l.page, plan);
+  const nearest16 = await l.page.evaluate(() => JSON.parse(document.getElementById("wipinch-data").textContent)[0].t_s.reduce((a, b) => (Math.abs(b - 16) < Math.abs(a - 16) ? b : a)));
+  check(!planAt.hidden && planAt.t === nearest16 && /^\(g\)/.test(planAt.stage), `a new hash #tab=plan&t=16 shows the plan at its point nearest 16 s (${planAt.t} s, "${planAt.stage}")`);
+  const depth = await l.page.evaluate(() => history.length);
+  await l.page.keyboard.press("End");
+  await l.page.waitForTimeout(600);
+  const end = await l.page.evaluate((sel) => ({ t: +document.querySelector(sel).dataset.time, hash: location.hash }), plan);
+  check(end.hash === `#tab=plan&t=${+end.t.toFixed(3)}`, `End moves the hash to the plan's end (${end.hash})`);
+  await l.page.click("nav button[data-tab=run]");
+  const back = await l.page.evaluate(() => ({ hash: location.hash, depth: history.length }));
+  check(back.hash.startsWith("#tab=run&t=") && back.depth === depth, `a click on the trial's tab names it in the hash without a new history entry (${JSON.stringify(back)}, ${depth} before)`);
+  check(l.errors.length === 0, `no console errors in the linked plan report${l.errors.length ? ": " + l.errors.join("; ") : ""}`);
+  await l.page.close();
 } finally {
   await browser.close();
   rmSync(profile, { recursive: true, force: true });
