@@ -291,3 +291,107 @@ fn decode_base64(s: &str) -> Vec<u8> {
     }
     out
 }
+
+/// A panel's row named `name`: its value with its unit.
+fn row(m: &wipinch_viz::ModelView, name: &str) -> String {
+    let r = m.groups.iter().flat_map(|g| &g.rows).find(|r| r.name == name);
+    let r = r.unwrap_or_else(|| panic!("no row {name:?} in {m:#?}"));
+    if r.unit.is_empty() { r.value.clone() } else { format!("{} {}", r.value, r.unit) }
+}
+
+#[test]
+fn the_model_panel_shows_the_physics_and_numbers_of_the_run_files_scenario() {
+    use wipinch_mech::units::{GfCmPerCm, MmPerS, PerCm};
+    use wipinch_viz::ModelKind;
+    // The default scenario: elastic bending, kinetic = static friction, 2 mm of end slip.
+    let v = RunView::new(&run_file(&coarse())).unwrap();
+    assert_eq!(v.model.kind, ModelKind::Elastic);
+    assert_eq!(row(&v.model, "bending"), "elastic");
+    assert_eq!(row(&v.model, "μk/μs"), "1");
+    assert_eq!(row(&v.model, "max end slip after release (stands)"), "2 mm");
+    assert_eq!(row(&v.model, "segment length"), "4 mm");
+    assert_eq!(row(&v.model, "K′ bending rigidity"), "0.043 gf·cm²/cm");
+    assert_eq!(row(&v.model, "ρ areal weight"), "0.01 g/cm²");
+    // Kinetic friction below static: the kinetic coefficients are the static ones × 0.8.
+    let mut sc = coarse();
+    sc.friction.kinetic_over_static = Some(0.8);
+    sc.friction.stribeck_velocity = Some(MmPerS(1.0));
+    sc.criteria.max_end_slip = Mm(0.1);
+    let v = RunView::new(&run_file(&sc)).unwrap();
+    assert_eq!(v.model.kind, ModelKind::Kinetic);
+    let mu1 = format!("{}", (2.07f64 * 0.8 * 1e3).round() / 1e3);
+    assert_eq!(row(&v.model, "μ1 kinetic, pad–fabric"), mu1);
+    assert_eq!(row(&v.model, "v_s Stribeck velocity"), "1 mm/s");
+    assert_eq!(row(&v.model, "max end slip after release (stands)"), "0.1 mm");
+    assert!(v.model.summary.contains("kinetic friction below static"), "{}", v.model.summary);
+    // Bending hysteresis from 2HB/B: 2HB = 1.5 /cm × K′; a fabric's measured 2HB wins.
+    sc.bending.hysteresis_ratio = Some(PerCm(1.5));
+    let v = RunView::new(&run_file(&sc)).unwrap();
+    assert_eq!(v.model.kind, ModelKind::Hysteretic);
+    let two_hb = 1.5 * sc.fabric.fabric.bending_rigidity.0;
+    assert_eq!(row(&v.model, "2HB bending hysteresis"), format!("{two_hb} gf·cm/cm"));
+    assert_eq!(row(&v.model, "2HB/B"), "1.5 1/cm");
+    assert_eq!(row(&v.model, "κ_y yield curvature"), "0.2 1/cm");
+    let mut measured = sc.clone();
+    measured.fabric.fabric.bending_hysteresis = Some(GfCmPerCm(0.02));
+    let m = wipinch_viz::ModelView::of_trial(&measured, &SimParams::default());
+    assert_eq!(row(&m, "2HB bending hysteresis"), "0.02 gf·cm/cm");
+    // A Stribeck law with kinetic = static coefficients changes nothing: still elastic.
+    let mut sharp = coarse();
+    sharp.friction.stribeck_velocity = Some(MmPerS(1.0));
+    assert_eq!(wipinch_viz::ModelKind::of(&sharp), ModelKind::Elastic);
+}
+
+/// The `(x, y)` of every `<text>` of an SVG whose content is `label`.
+fn text_positions(svg: &str, label: &str) -> Vec<(f64, f64)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[start..start + tag[start..].find('"').unwrap()].parse().unwrap()
+    };
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let (tag, rest) = t.split_once('>')?;
+            (rest.split("</text>").next()?.trim() == label)
+                .then(|| (attr(tag, "x"), attr(tag, "y")))
+        })
+        .collect()
+}
+
+#[test]
+fn the_sweep_figures_mark_labels_stack_where_their_marks_are_close() {
+    use wipinch_mech::units::Cm;
+    use wipinch_sim::sweep::{SweepSpec, Uncertainty, table};
+    let mut base = Scenario::default();
+    base.strip.segment_length = Mm(4.0);
+    let spec = SweepSpec {
+        fabrics: vec![base.fabric.clone()],
+        base,
+        params: SimParams::default(),
+        pinch_lengths: vec![Cm(6.0)],
+        finger_gaps: vec![Cm(3.0), Cm(4.0)],
+        strip_lengths: vec![Cm(10.0), Cm(20.0)],
+        trials: 1,
+        seed: 1,
+        uncertainty: Uncertainty::none(),
+    };
+    let records: Vec<_> = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    let mut v = wipinch_viz::SweepView::new(&spec, &table(&spec, &records)).unwrap();
+    // The sweep's panel: its grid and its fabric.
+    assert_eq!(row(&v.model, "L_e strip lengths"), "10, 20 cm");
+    assert_eq!(row(&v.model, "trials per cell"), "1");
+    assert!(v.model.groups.iter().any(|g| g.title == "fabric: handkerchief"));
+    // Row 1: the 50 % length on Eq. 15's; row 2: far from it.
+    let eq15 = v.rows[0].eq15_strip_length_cm;
+    v.rows[0].threshold_strip_length_cm = Some(eq15);
+    v.rows[1].threshold_strip_length_cm = Some(19.0);
+    let svg = wipinch_viz::plot::sweep_svg(&v).unwrap();
+    let (eq, half) = (text_positions(&svg, "Eq. 15"), text_positions(&svg, "50 %"));
+    assert_eq!((eq.len(), half.len()), (2, 2), "one label of each per panel");
+    // Coincident marks: the labels start at the same x, one row (14 px) apart.
+    assert_eq!(eq[0].0, half[0].0);
+    assert_eq!((eq[0].1 - half[0].1).abs(), 14.0, "{eq:?} {half:?}");
+    // Far apart: side by side in one row, ordered as their lines.
+    assert_eq!(eq[1].1, half[1].1, "{eq:?} {half:?}");
+    assert!(half[1].0 > eq[1].0 + 50.0, "{eq:?} {half:?}");
+}
