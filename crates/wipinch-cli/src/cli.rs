@@ -44,6 +44,26 @@ pub(crate) enum Command {
     Plan(Box<PlanArgs>),
     /// Write the URDF of the SCARA arm and the hand (joint names as in `plan`'s trajectory).
     Urdf(UrdfArgs),
+    /// The whole pipeline on the embedded defaults: a synthetic scene, its pinch candidates,
+    /// the plan for the best one the arm reaches, the plan's simulated trial, one HTML report.
+    Demo(DemoArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct DemoArgs {
+    /// The folder to write into (created if missing): the scene's depth.png, mask.png and
+    /// camera.toml, detect.json, plan.json, run.json and report.html.
+    #[arg(long, value_name = "DIR", default_value = "demo")]
+    pub(crate) out_dir: PathBuf,
+    /// Simulated trials of the plan's verdict (1 to 10000).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub(crate) trials: u32,
+    /// Seed of the trials' scatter.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Worker threads of the trials; default: the machine's cores. Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub(crate) jobs: Option<u32>,
 }
 
 #[derive(Debug, Args)]

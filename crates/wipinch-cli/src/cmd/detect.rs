@@ -107,7 +107,13 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
     }
 }
 
-fn to_json(name: &str, p: &DetectParams, det: &Detection, max: usize) -> serde_json::Value {
+/// The `--json` output: the detection with its best `max` candidates.
+pub(crate) fn to_json(
+    name: &str,
+    p: &DetectParams,
+    det: &Detection,
+    max: usize,
+) -> serde_json::Value {
     let mut v = serde_json::to_value(det).expect("detection serialises");
     v["candidates"] = json!(det.candidates.iter().take(max).collect::<Vec<_>>());
     v["candidates_total"] = json!(det.candidates.len());

@@ -3,6 +3,7 @@
 
 mod analyze;
 mod classify;
+mod demo;
 mod detect;
 mod experiments;
 mod fabrics;
@@ -24,6 +25,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Fabrics(a) => fabrics::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Classify(a) => classify::run(&a),
+        Command::Demo(a) => demo::run(&a),
         Command::Detect(a) => detect::run(&a),
         Command::Scene(a) => scene::run(&a),
         Command::Simulate(a) => simulate::run(&a),

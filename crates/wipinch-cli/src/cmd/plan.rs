@@ -126,6 +126,20 @@ pub(crate) fn run(a: &PlanArgs) -> Result<()> {
     if plan.feasible { Ok(()) } else { Err(anyhow::anyhow!("no plan: {}", no_plan_reason(&plan))) }
 }
 
+/// The simulator's verdict in one line: model, trials, resolution, success rate and its interval.
+pub(crate) fn simulator_summary(s: &wipinch_plan::SimVerdict) -> String {
+    let ci = s
+        .ci95
+        .map_or(String::new(), |[lo, hi]| format!(" (95 % {:.0}–{:.0} %)", lo * 100.0, hi * 100.0));
+    format!(
+        "simulator ({} model, {} trials at {} mm): stands in {:.0} %{ci}",
+        s.model,
+        s.trials,
+        s.segment_length_mm,
+        s.success_rate * 100.0
+    )
+}
+
 fn no_plan_reason(plan: &Plan) -> String {
     let failed: Vec<String> = plan
         .failures()
@@ -198,17 +212,7 @@ fn print_summary(plan: &Plan, a: &PlanArgs) -> Result<()> {
         c.required_strip_length.0
     )?;
     if let Some(s) = &v.simulator {
-        let ci = s.ci95.map_or(String::new(), |[lo, hi]| {
-            format!(" (95 % {:.0}–{:.0} %)", lo * 100.0, hi * 100.0)
-        });
-        writeln!(
-            o,
-            "simulator ({} model, {} trials at {} mm): stands in {:.0} %{ci}",
-            s.model,
-            s.trials,
-            s.segment_length_mm,
-            s.success_rate * 100.0
-        )?;
+        writeln!(o, "{}", simulator_summary(s))?;
     }
     writeln!(
         o,

@@ -133,11 +133,17 @@ fn run_to_file(
 
 /// Runs the trial with its run file in memory, for `--view` without `--out`.
 pub(crate) fn run_to_memory(sc: &Scenario, params: &SimParams) -> Result<(Outcome, RunFile)> {
+    let (outcome, bytes) = run_to_bytes(sc, params)?;
+    let run = RunFile::from_json(std::str::from_utf8(&bytes)?)?;
+    Ok((outcome, run))
+}
+
+/// Runs a trial into the bytes of its run file.
+pub(crate) fn run_to_bytes(sc: &Scenario, params: &SimParams) -> Result<(Outcome, Vec<u8>)> {
     let mut writer = RunFileWriter::new(Vec::new(), &RunHeader::new(sc, params))?;
     let outcome = wipinch_sim::simulate(sc, params, &mut writer).map_err(run_error)?;
     let bytes = writer.finish(&outcome)?;
-    let run = RunFile::from_json(std::str::from_utf8(&bytes)?)?;
-    Ok((outcome, run))
+    Ok((outcome, bytes))
 }
 
 pub(crate) fn run(args: &SimulateArgs) -> Result<()> {

@@ -20,8 +20,16 @@ pub(crate) fn write_report(flag: &str, path: &Path, views: &[View]) -> Result<()
 pub(crate) fn plan_views(plan: &wipinch_plan::Plan) -> Result<Vec<View>> {
     let params = wipinch_sim::SimParams::default();
     let trial = super::simulate::run_to_memory(&plan.scenario, &params).ok().map(|(_, run)| run);
-    let mut views = vec![View::Plan(Box::new(wipinch_viz::PlanView::new(plan, trial.as_ref())))];
-    if let Some(run) = &trial {
+    plan_report_views(plan, trial.as_ref())
+}
+
+/// The views of a plan and of its simulated trial of steps (b)–(e), if it ran.
+pub(crate) fn plan_report_views(
+    plan: &wipinch_plan::Plan,
+    trial: Option<&RunFile>,
+) -> Result<Vec<View>> {
+    let mut views = vec![View::Plan(Box::new(wipinch_viz::PlanView::new(plan, trial)))];
+    if let Some(run) = trial {
         let mut v = RunView::new(run).map_err(|e| bad_input(format!("the plan's trial: {e}")))?;
         v.title = format!("the plan's trial of steps (b)–(e): {}", v.title);
         views.push(View::Run(Box::new(v)));

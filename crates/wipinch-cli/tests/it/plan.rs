@@ -141,3 +141,42 @@ fn the_tunables_file_sets_the_speeds_and_a_speed_past_a_drive_is_refused() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("--params") && stderr.contains("wipe_speed"), "{stderr}");
 }
+
+/// `wipinch demo`: every file of the pipeline written and read back by its own reader, the plan
+/// made for the detection's candidate it names, and one report holding the three views.
+#[test]
+fn the_demo_runs_the_pipeline_from_a_scene_to_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d");
+    let o = wipinch().args(["demo", "--trials", "2", "--out-dir"]).arg(&out).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.lines().last().unwrap().starts_with("go: pinch at"), "{stdout}");
+    let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+    let detection: serde_json::Value = serde_json::from_str(&read("detect.json")).unwrap();
+    assert_eq!(detection["frame"], "world");
+    let plan = wipinch_plan::Plan::from_json(&read("plan.json")).unwrap();
+    assert!(plan.feasible && plan.trajectory.is_some());
+    let rank: usize = stdout
+        .split("plan: candidate ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.parse().ok())
+        .expect("the plan names its candidate");
+    let c = &detection["candidates"][rank - 1];
+    let point: Vec<f64> = serde_json::from_value(c["point_m"].clone()).unwrap();
+    assert_eq!(plan.request.pose.edge_m.to_vec(), point);
+    assert_eq!(plan.verdicts.simulator.as_ref().map(|s| s.trials), Some(2));
+    let run = wipinch_sim::RunFile::from_json(&read("run.json")).unwrap();
+    assert_eq!(run.scenario, plan.scenario);
+    assert_eq!(run.outcome.stands, stdout.contains("the wrinkle stands"));
+    let report = read("report.html");
+    for tab in ["detection", "plan", "run"] {
+        assert!(report.contains(&format!("\"kind\":\"{tab}\"")), "no {tab} view");
+    }
+    // A file where the folder should be is refused before any work.
+    let file = dir.path().join("f");
+    std::fs::write(&file, "x").unwrap();
+    let e = crate::bad_input(&["demo", "--out-dir", file.to_str().unwrap()]);
+    assert!(e.contains("--out-dir") && e.contains("is a file"), "{e}");
+}
