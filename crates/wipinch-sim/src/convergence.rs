@@ -5,8 +5,8 @@
 //! three runs agree on whether the wrinkle formed and whether it stands.
 //!
 //! This is a check, not a proof: a marginal trial (near its μ2 threshold) can agree at three
-//! resolutions and change at a fourth. The README's convergence tables say where the verdict
-//! is known to move with resolution (the short wipes).
+//! resolutions and change at a fourth (`tests/it/convergence.rs` pins one such short wipe;
+//! `docs/studies/2026-12-18-elastic-threshold-convergence.md` says where else the verdict moves).
 
 use crate::{Outcome, Phase, Scenario, SimParams, run_outcome};
 use serde::{Deserialize, Serialize};

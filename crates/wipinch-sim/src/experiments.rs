@@ -80,8 +80,9 @@ impl Model {
 /// release, as kinetic friction below static makes them) and from it on they are a few µm:
 /// that edge is the same within 0.021 (two bisection brackets) at 1, 0.5 and 0.25 mm and with
 /// half the steps in all nine handkerchief cases, while a threshold inside the scatter (the elastic models' 2 mm) moves
-/// by up to 0.14 (README; `tests/it/convergence.rs`). Any value between 0 and 0.7 mm gives the
-/// same verdicts. The elastic models keep 2 mm: their standing wrinkles' feet slide up to
+/// by up to 0.14 (`tests/it/convergence.rs`;
+/// `docs/studies/2026-12-18-hysteretic-threshold-convergence.md`). Any value between 0 and 0.7 mm
+/// gives the same verdicts. The elastic models keep 2 mm: their standing wrinkles' feet slide up to
 /// 0.8 mm in the release and their collapses at least 5 mm.
 pub const FEET_HOLD_SLIP_MM: f64 = 0.1;
 
@@ -90,8 +91,8 @@ pub const FEET_HOLD_SLIP_MM: f64 = 0.1;
 /// the 0.1–10 mm/s of dry and boundary-lubricated contacts ([`STRIBECK_RANGE_MM_S`]). No
 /// measurement for fabric on PVC or wood is cited here; between 0.3 and 5 mm/s the
 /// handkerchief's stand/collapse thresholds move by at most 0.04 in μ2 but on the shortest wipe
-/// (README). With a sharp drop (v_s → 0) the verdict moves with the segment length and the step
-/// (the README's convergence tables; `tests/it/convergence.rs`).
+/// (`docs/studies/2026-12-17-stribeck-vs-sharp-drop.md`). With a sharp drop (v_s → 0) the verdict
+/// moves with the segment length and the step (`tests/it/convergence.rs`).
 pub const STRIBECK_VELOCITY_MM_S: f64 = 1.0;
 
 /// The range of Stribeck velocities of dry and boundary-lubricated contacts \[mm/s\]
@@ -125,7 +126,7 @@ pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
 /// feet-hold criterion the hysteretic model's stand/collapse thresholds in μ2 at 1, 0.5 and
 /// 0.25 mm, with half the steps and with a quarter of the lift per release step agree within
 /// 0.021 in all nine handkerchief cases, while at 2 mm four of them fall lower, by up to
-/// 0.08 (README).
+/// 0.08 (`docs/studies/2026-12-18-hysteretic-threshold-convergence.md`).
 pub const CALIBRATED_SEGMENT_LENGTH_MM: f64 = 0.5;
 
 /// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature

@@ -30,7 +30,7 @@
 //! fingertips' corners are experimental options, off by default (without self-contact a step
 //! whose solution passes the strip through itself is refused, and a run whose motion forces it
 //! stops with a named error); the verdict of a trial near its μ2 threshold can change with the
-//! resolution (the README's convergence tables; [`convergence`] checks a given trial).
+//! resolution ([`convergence`] checks a given trial; `docs/studies/` has the measured tables).
 //!
 //! ```no_run
 //! use wipinch_mech::units::Mm;

@@ -104,8 +104,8 @@ pub struct StripSpec {
     #[serde(rename = "seed_bump_mm")]
     pub seed_bump: Mm,
     /// Frictionless contact of the strip with itself: its layers keep a thickness apart
-    /// (experimental, see the README). Default false: a step that brings two layers through
-    /// each other fails ("the strip passes through itself").
+    /// (experimental: `tests/it/self_contact.rs`). Default false: a step that brings two layers
+    /// through each other fails ("the strip passes through itself").
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub self_contact: bool,
 }
@@ -172,7 +172,7 @@ pub struct FingerSpec {
     pub pad_adhesion: Pascal,
     /// Contact between the fingertips' corners and the strip's segments (not only its nodes):
     /// a segment's centreline stays `t/2` from every corner of a lifting fingertip, and from
-    /// the top corners of a pressing one (experimental, see the README). Default false: the
+    /// the top corners of a pressing one (experimental: `tests/it/corners.rs`). Default false: the
     /// strip touches the faces at its nodes only, and a segment may cut a corner.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub corner_contact: bool,
@@ -275,7 +275,7 @@ pub struct BendingSpec {
     /// 2.5 /cm, so 2κ_y ≤ 1 /cm: κ_y ≤ 0.5 /cm. Default 0.2 /cm, not fitted: the smallest value
     /// on a 0.1 /cm grid at which the calibrated model's verdicts converge as the release's
     /// lift per step shrinks (0.1 /cm, the rounding we recalled of Kawabata's curves, does
-    /// not: README, `experiments`).
+    /// not: `docs/studies/2026-12-17-yield-curvature.md`).
     #[serde(rename = "yield_curvature_per_cm")]
     pub yield_curvature: PerCm,
 }
@@ -444,7 +444,8 @@ pub struct SimParams {
     pub max_step_s: f64,
     /// Largest pad lift per step during the release while a pad still touches the cloth.
     /// Default 0.2 mm (20 ms at 1 cm/s): the release decides whether the wrinkle stands, and
-    /// finer lift steps leave the μ2 threshold of the 10 cm strip where it is (README).
+    /// finer lift steps leave the μ2 threshold of the 10 cm strip where it is
+    /// (`docs/studies/2026-12-18-solver-tunables.md`).
     #[serde(rename = "release_lift_per_step_mm")]
     pub release_lift_per_step: Mm,
     /// Smallest time step before a run fails \[s\]. Default 1 µs.
