@@ -608,7 +608,6 @@ function planView(p, section) {
     // pressed) and then, dashed and faded, drawn flat through (c)–(e) and, from (f) on, as the
     // trial left it at the end of (e). Nothing simulates (f)–(h), so the jaw and the pads do not
     // push that cloth: they are drawn over it, and the label says so.
-    const trialName = "the trial's tab (run)";
     function clothAt(t) {
       if (insert && t >= insert.start_s - 1e-9) {
         return side.wrinkle.length
@@ -617,7 +616,7 @@ function planView(p, section) {
       }
       if (wipe && t > wipe.start_s + 1e-9) {
         return side.wrinkle.length
-          ? ["drawn-flat", `dashed cloth: drawn flat — ${trialName} shows how the simulated trial moves it in (b)–(e)`]
+          ? ["drawn-flat", "dashed cloth: drawn flat — the trial's tab (run) shows how the simulated trial moves it in (b)–(e)"]
           : ["drawn-flat", "dashed cloth: drawn flat — this plan has no simulated trial"];
       }
       return ["flat", ""];

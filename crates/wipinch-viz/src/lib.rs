@@ -10,6 +10,15 @@
 //! sweep from [`wipinch_sim::sweep::TableRow`]s — and [`report_html`] writes any number of views
 //! into one page.
 //!
+//! In the page, each view is a tab. A run opens on the last frame of its wipe (the wrinkle at
+//! full height under the pads), a plan on the start of its step (c); a run, a plan and a sweep
+//! each end with a [`ModelView`] panel: the physics (elastic, kinetic or hysteretic) and every
+//! parameter, read from the scenario that ran. The address says what is shown:
+//! `report.html#tab=run&t=1.5` opens the tab `run` at t = 1.5 s, and the hash follows the tab
+//! and the time the reader picks. A tab's name is its view's kind (`run`, `plan`, `sweep`,
+//! `detection`), with `-2`, `-3`, … for a second, third, … view of that kind: a plan's report
+//! holds `plan` and `run` (its trial).
+//!
 //! ```
 //! use wipinch_sim::{RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
 //! let mut sc = Scenario::default();

@@ -229,10 +229,11 @@ fn summary(sc: &Scenario) -> String {
     let bending = match sc.bending_hysteresis() {
         None => "elastic bending".to_owned(),
         Some(h) => format!(
-            "bending hysteresis 2HB = {} {} (κ_y = {} /cm)",
+            "bending hysteresis 2HB = {} {} (κ_y = {} {})",
             num(h.0),
             unit_of::<wipinch_mech::units::GfCmPerCm>(),
-            num(sc.bending.yield_curvature.0)
+            num(sc.bending.yield_curvature.0),
+            unit_of::<wipinch_mech::units::PerCm>()
         ),
     };
     let friction = if kinetic_below_static(sc) {
