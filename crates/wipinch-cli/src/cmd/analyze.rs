@@ -52,6 +52,8 @@ fn to_json(name: &str, f: &Feasibility) -> serde_json::Value {
         "sensitivity": {"d_ln_le_d_ln_mu2": f.sensitivity_to_mu2, "d_ln_le_d_ln_bending_rigidity": f.sensitivity_to_bending_rigidity},
         "checks": f.checks,
         "feasible": f.feasible(),
+        // What `feasible` did not check: the strip length without `--strip-length`.
+        "not_checked": if s.strip_length.is_none() { json!(["strip length (15)"]) } else { json!([]) },
     });
     if let Some(avail) = s.strip_length {
         v["strip_length_cm"] = json!(avail.0);
@@ -130,6 +132,15 @@ fn print_table(name: &str, f: &Feasibility) -> Result<()> {
         )?;
     }
     writeln!(o)?;
-    writeln!(o, "feasible: {}", if f.feasible() { "yes" } else { "no" })?;
+    let verdict = if f.feasible() { "yes" } else { "no" };
+    match s.strip_length {
+        Some(_) => writeln!(o, "feasible: {verdict}")?,
+        None => writeln!(
+            o,
+            "feasible: {verdict} by Eqs. 8–12; the strip length was not checked: Eq. 15 needs \
+             {:.2} cm of fabric at L = {:.2} cm (give --strip-length)",
+            f.required_strip_length.0, s.pinch_length.0
+        )?,
+    }
     Ok(())
 }

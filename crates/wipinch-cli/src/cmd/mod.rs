@@ -69,19 +69,30 @@ pub(crate) fn specimen(args: &FabricArgs) -> Result<Specimen> {
 }
 
 /// Applies `--mu1 --mu2 --areal-weight --bending-rigidity --width` (each parsed finite and
-/// positive by its flag's parser).
+/// positive by its flag's parser). A fabric they change is no longer the one its name names:
+/// its name says so (`handkerchief (modified: --mu2 0.8)`) and its source records the flags.
 pub(crate) fn apply_overrides(args: &FabricOverrides, s: &mut Specimen) {
-    fn set<T: Copy>(target: &mut T, v: Option<T>) {
-        if let Some(v) = v {
+    let mut changed = Vec::new();
+    let mut set = |flag: &str, unit: &str, target: &mut f64, v: Option<f64>| {
+        if let Some(v) = v
+            && v != *target
+        {
             *target = v;
+            changed.push(format!("{flag} {v}{unit}"));
         }
-    }
+    };
     let f = &mut s.fabric;
-    set(&mut s.mu1_pad, args.mu1);
-    set(&mut s.mu2_floor, args.mu2);
-    set(&mut f.areal_weight, args.areal_weight);
-    set(&mut f.bending_rigidity, args.bending_rigidity);
-    set(&mut f.width, args.width);
+    set("--mu1", "", &mut s.mu1_pad.0, args.mu1.map(|v| v.0));
+    set("--mu2", "", &mut s.mu2_floor.0, args.mu2.map(|v| v.0));
+    set("--areal-weight", "g/cm2", &mut f.areal_weight.0, args.areal_weight.map(|v| v.0));
+    let k = args.bending_rigidity.map(|v| v.0);
+    set("--bending-rigidity", "gf*cm2/cm", &mut f.bending_rigidity.0, k);
+    set("--width", "cm", &mut f.width.0, args.width.map(|v| v.0));
+    if !changed.is_empty() {
+        let flags = changed.join(", ");
+        f.name = format!("{} (modified: {flags})", f.name);
+        f.source = format!("{}; changed by {flags}", f.source);
+    }
 }
 
 /// The largest configuration file read (fabric, scenario, camera and scene TOML) \[bytes\]: a

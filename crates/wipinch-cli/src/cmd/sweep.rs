@@ -428,9 +428,11 @@ fn print_table(spec: &SweepSpec, rows: &[TableRow], json: bool, note: &str) -> R
         u.finger_placement_sd.0,
         u.strip_cut_sd.0
     )?;
+    // As wide as the longest name (a fabric changed by flags says so in its name).
+    let w = rows.iter().map(|r| r.fabric.chars().count()).max().unwrap_or(0).max(14);
     write!(
         out,
-        "{:<14} {:>6} {:>6} {:>9} {:>10}",
+        "{:<w$} {:>6} {:>6} {:>9} {:>10}",
         "fabric", "L cm", "l cm", "Eq.15 cm", "50 % at"
     )?;
     for l in &spec.strip_lengths {
@@ -446,7 +448,7 @@ fn print_table(spec: &SweepSpec, rows: &[TableRow], json: bool, note: &str) -> R
         };
         write!(
             out,
-            "{:<14} {:>6.1} {:>6.1} {:>9.1} {:>10}",
+            "{:<w$} {:>6.1} {:>6.1} {:>9.1} {:>10}",
             r.fabric, r.pinch_length_cm, r.l_cm, r.eq15_strip_length_cm, threshold
         )?;
         for c in &r.cells {

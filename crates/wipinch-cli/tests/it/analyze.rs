@@ -158,3 +158,42 @@ fn zero_extra_force_is_accepted_as_documented() {
     assert_eq!(v["press_force_gf"], 0.0);
     assert_eq!(v["hold_force_gf"], 0.0);
 }
+
+/// Issue 35: without `--strip-length`, "feasible: yes" read as a verdict on the whole pinch.
+#[test]
+fn issue_35_without_a_strip_length_analyze_says_what_it_did_not_check() {
+    let out = wipinch().arg("analyze").output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.contains("strip length was not checked") && last.contains("--strip-length"));
+    let v = json(&["analyze", "--json"]);
+    assert_eq!(v["not_checked"], serde_json::json!(["strip length (15)"]));
+    let with = json(&["analyze", "--strip-length", "20cm", "--json"]);
+    assert_eq!(with["not_checked"], serde_json::json!([]));
+    let text = String::from_utf8(
+        wipinch().args(["analyze", "--strip-length", "20cm"]).output().unwrap().stdout,
+    )
+    .unwrap();
+    assert_eq!(text.lines().last(), Some("feasible: yes"));
+}
+
+/// Issue 35: a cloth described by flag overrides was still labelled "handkerchief".
+#[test]
+fn issue_35_a_fabric_changed_by_flags_is_named_as_changed() {
+    let v = json(&["analyze", "--mu2", "0.8", "--bending-rigidity", "0.06gf*cm2/cm", "--json"]);
+    assert_eq!(v["fabric"], "handkerchief (modified: --mu2 0.8, --bending-rigidity 0.06gf*cm2/cm)");
+    // A flag that repeats the catalogue's value changes nothing, and the name stays.
+    assert_eq!(json(&["analyze", "--mu2", "1.07", "--json"])["fabric"], "handkerchief");
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("r.json");
+    let o = wipinch()
+        .args(["simulate", "--strip-length", "10cm", "--segment-length", "4mm", "--width"])
+        .args(["2cm", "--out"])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = wipinch_sim::RunFile::from_json(&std::fs::read_to_string(&run).unwrap()).unwrap();
+    assert_eq!(file.scenario.fabric.fabric.name, "handkerchief (modified: --width 2cm)");
+    assert!(file.scenario.fabric.fabric.source.ends_with("changed by --width 2cm"));
+}
