@@ -103,6 +103,10 @@ where
     Ok(rest.split_evenly((panels.max(1), 1)))
 }
 
+/// Height of a panel's x-axis band \[px\]: the tick labels and, below them, the axis's name
+/// (28 px let the name touch the tick labels).
+const X_LABEL_AREA_PX: u32 = 34;
+
 /// A panel's area below its caption.
 fn captioned<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -129,7 +133,7 @@ where
     let mut chart = ChartBuilder::on(area)
         .margin(8)
         .margin_top(band)
-        .x_label_area_size(28)
+        .x_label_area_size(X_LABEL_AREA_PX)
         .y_label_area_size(64)
         .build_cartesian_2d(x, y)
         .map_err(plot_error)?;
@@ -172,15 +176,24 @@ where
         let (y0, y1) = range(p.series.iter().flat_map(|(_, s)| s.iter().copied()));
         let area = captioned(area, &p.title)?;
         let mut chart = panel(&area, 0, 0.0..t_end, y0..y1, "t [s]")?;
+        // Each stage's name at the top of the plot, right of its start; a short stage's name
+        // (an opening) stacks below its neighbour's rather than over it.
+        let font = (FAMILY, STAGE_FONT_PX).into_font().color(&COLOURS[5]);
+        let mut spans = Vec::with_capacity(v.stages.len());
         for st in &v.stages {
+            let (w, _) = area.estimate_text_size(st.phase.name(), &font).map_err(plot_error)?;
+            let x = chart.backend_coord(&(st.start_s, y1)).0;
+            spans.push([x, x + w as i32]);
+        }
+        for (st, row) in v.stages.iter().zip(label_rows(&spans, MARK_GAP_PX)) {
             let line = [(st.start_s, y0), (st.start_s, y1)];
             chart.draw_series(LineSeries::new(line, COLOURS[5].mix(0.4))).map_err(plot_error)?;
+            let below = (STAGE_FONT_PX + 2) as i32 * row as i32;
             chart
-                .draw_series(std::iter::once(Text::new(
-                    st.phase.name(),
-                    (st.start_s, y1),
-                    (FAMILY, 10).into_font().color(&COLOURS[5]),
-                )))
+                .draw_series(std::iter::once(
+                    EmptyElement::at((st.start_s, y1))
+                        + Text::new(st.phase.name(), (0, below), font.clone()),
+                ))
                 .map_err(plot_error)?;
         }
         for (k, (name, s)) in p.series.iter().enumerate() {
@@ -279,6 +292,8 @@ const MARK_ROW_PX: u32 = 14;
 const MARK_GAP_PX: i32 = 4;
 /// The mark labels' font size \[px\].
 const MARK_FONT_PX: u32 = 11;
+/// The run panels' stage names' font size \[px\].
+const STAGE_FONT_PX: u32 = 10;
 
 /// A vertical line across a sweep panel at a strip length, with its label.
 struct Mark {

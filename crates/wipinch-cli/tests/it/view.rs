@@ -27,11 +27,14 @@ struct Reports {
     /// Sweep pages and figures whose mark labels must not overlap: the small sweep's figure,
     /// and a page and a figure whose 50 % lengths fall on Eq. 15's.
     labels: Vec<PathBuf>,
+    /// Run figures whose texts must not overlap: the default run's, and the plan's trial's
+    /// (its opening is a stage too short for its name).
+    figures: Vec<PathBuf>,
 }
 
 /// The reports the browser test opens: the default run, a detection of the default synthetic
-/// scene, a small sweep (with its figure), the default plan with its trial, and the labels'
-/// worst case.
+/// scene, a small sweep (with its figure), the default plan with its trial, the labels' worst
+/// case, and the run figures of the run and the plan's trial.
 fn reports(dir: &Path) -> Reports {
     let run = [dir.join("run.html"), dir.join("run.json")];
     run_ok(&["simulate", "--view", s(&run[0]), "--out", s(&run[1])]);
@@ -79,7 +82,10 @@ fn reports(dir: &Path) -> Reports {
     ]);
     let mut labels = vec![figure];
     labels.extend(coincident_sweep(dir));
-    Reports { run, detection, sweep, plan, labels }
+    let figs = dir.join("figures");
+    run_ok(&["view", s(&run[1]), s(&plan[1]), "-o", s(&dir.join("all.html")), "--svg", s(&figs)]);
+    let figures = vec![figs.join("run.svg"), figs.join("plan-trial.svg")];
+    Reports { run, detection, sweep, plan, labels, figures }
 }
 
 /// A sweep's page and figure whose 50 % lengths fall on Eq. 15's, and 2 mm beside it: where
@@ -268,6 +274,9 @@ fn reports_work_in_a_real_browser() {
     }
     for path in &r.labels {
         node.arg("--labels").arg(path);
+    }
+    for path in &r.figures {
+        node.arg("--figure").arg(path);
     }
     let result = node.output().unwrap();
     let log = format!(

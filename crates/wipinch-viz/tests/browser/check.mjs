@@ -2,10 +2,10 @@
 // HTML with the Nu Html Checker (vnu). Usage:
 //   node check.mjs --run RUN.html --run-file RUN.json --detection DETECTION.html
 //     --sweep SWEEP.html --plan PLAN.html --plan-file PLAN.json --out OUT_DIR
-//     [--labels SWEEP.html|FIGURE.svg …]
+//     [--labels SWEEP.html|SWEEP.svg …] [--figure RUN.svg …]
 // The run and plan files are what the pages were written from: the model panels are checked
-// against their scenarios. Each --labels file is a sweep page or a sweep figure whose mark
-// labels (Eq. 15, 50 %) must not overlap each other or any other text.
+// against their scenarios. Each --labels file is a sweep page or a sweep figure with mark
+// labels (Eq. 15, 50 %), each --figure file a run figure: no two of their texts may overlap.
 // Exits non-zero with one line per failed check; writes screenshots into OUT_DIR.
 import { chromium } from "playwright-core";
 import { spawnSync } from "node:child_process";
@@ -15,10 +15,10 @@ import { join, resolve, dirname } from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
 import { parseArgs } from "node:util";
 
-const usage = "usage: node check.mjs --run RUN.html --run-file RUN.json --detection DETECTION.html --sweep SWEEP.html --plan PLAN.html --plan-file PLAN.json --out OUT_DIR [--labels FILE …]";
+const usage = "usage: node check.mjs --run RUN.html --run-file RUN.json --detection DETECTION.html --sweep SWEEP.html --plan PLAN.html --plan-file PLAN.json --out OUT_DIR [--labels FILE …] [--figure FILE …]";
 let args;
 try {
-  args = parseArgs({ options: Object.fromEntries(["run", "run-file", "detection", "sweep", "plan", "plan-file", "out"].map((k) => [k, { type: "string" }]).concat([["labels", { type: "string", multiple: true }]])) }).values;
+  args = parseArgs({ options: Object.fromEntries(["run", "run-file", "detection", "sweep", "plan", "plan-file", "out"].map((k) => [k, { type: "string" }]).concat(["labels", "figure"].map((k) => [k, { type: "string", multiple: true }]))) }).values;
 } catch (e) {
   console.error(`${e.message}\n${usage}`);
   process.exit(2);
@@ -137,7 +137,8 @@ const viewState = (page, sel) => page.evaluate((sel) => {
   return { t: +s.dataset.time, stage: s.dataset.stage || s.dataset.phase, hidden: s.hidden, shown: (s.querySelector(".time") || {}).textContent };
 }, sel);
 
-// Mark labels (Eq. 15, 50 %) in each SVG of a page or figure, and the texts they overlap.
+// Mark labels (Eq. 15, 50 %) in each SVG of a page or figure, and every pair of its texts that
+// overlap.
 async function labelBoxes(file) {
   const page = await browser.newPage();
   await page.goto(pathToFileURL(resolve(file)).href);
@@ -150,11 +151,10 @@ async function labelBoxes(file) {
       const texts = [...svg.querySelectorAll("text")].filter((t) => t.textContent.trim()).map((t) => ({ text: t.textContent.trim(), mark: isMark(t), b: t.getBBox() }));
       const hit = (a, b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
       texts.forEach((a, i) => {
-        if (!a.mark) return;
-        out.labels++;
+        if (a.mark) out.labels++;
         texts.forEach((b, j) => {
-          if (j === i || (b.mark && j < i)) return;
-          if (b.mark && a.b.x < b.b.x + b.b.width && b.b.x < a.b.x + a.b.width) out.stacked++;
+          if (j <= i) return;
+          if (a.mark && b.mark && a.b.x < b.b.x + b.b.width && b.b.x < a.b.x + a.b.width) out.stacked++;
           if (hit(a.b, b.b)) out.overlaps.push(`"${a.text}" × "${b.text}"`);
         });
       });
@@ -278,7 +278,12 @@ try {
   for (const file of [sweepHtml].concat(args.labels || [])) {
     const b = await labelBoxes(file);
     const worst = file !== sweepHtml;
-    check(b.labels > 0 && b.overlaps.length === 0 && (!worst || b.stacked > 0), `${file.split("/").pop()}: ${b.labels} mark labels, ${b.stacked} stacked above another, none overlapping${b.overlaps.length ? ": " + b.overlaps.join(", ") : ""}`);
+    check(b.labels > 0 && b.overlaps.length === 0 && (!worst || b.stacked > 0), `${file.split("/").pop()}: ${b.labels} mark labels, ${b.stacked} stacked above another, no two texts overlapping${b.overlaps.length ? ": " + b.overlaps.join(", ") : ""}`);
+  }
+  // ---- nor do the run figures' texts (a short stage's name stacks below its neighbour's)
+  for (const file of args.figure || []) {
+    const b = await labelBoxes(file);
+    check(b.overlaps.length === 0, `${file.split("/").pop()}: no two texts overlapping${b.overlaps.length ? ": " + b.overlaps.join(", ") : ""}`);
   }
 
   // ---- a plan, with its trial

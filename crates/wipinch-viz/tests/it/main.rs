@@ -395,3 +395,20 @@ fn the_sweep_figures_mark_labels_stack_where_their_marks_are_close() {
     assert_eq!(eq[1].1, half[1].1, "{eq:?} {half:?}");
     assert!(half[1].0 > eq[1].0 + 50.0, "{eq:?} {half:?}");
 }
+
+#[test]
+fn the_run_figures_stage_names_stack_where_a_stage_is_too_short_for_its_name() {
+    // A 1 mm opening lasts 0.1 s: "release" would start a few pixels right of "open".
+    let mut sc = coarse();
+    sc.motion.open_distance = Mm(1.0);
+    let v = RunView::new(&run_file(&sc)).unwrap();
+    let svg = wipinch_viz::plot::run_svg(&v).unwrap();
+    let (open, release) = (text_positions(&svg, "open"), text_positions(&svg, "release"));
+    let (press, wipe) = (text_positions(&svg, "press"), text_positions(&svg, "wipe"));
+    assert_eq!((open.len(), release.len()), (4, 4), "one name per stage and panel");
+    for k in 0..4 {
+        assert_eq!(release[k].1 - open[k].1, 12.0, "{open:?} {release:?}");
+        // The long stages keep the top row.
+        assert_eq!((press[k].1, wipe[k].1), (open[k].1, open[k].1));
+    }
+}
