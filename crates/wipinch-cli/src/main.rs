@@ -6,6 +6,7 @@
 mod args;
 mod cli;
 mod cmd;
+mod progress;
 
 use std::io::Write;
 use std::process::ExitCode;

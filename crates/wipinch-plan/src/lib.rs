@@ -52,7 +52,7 @@ pub use error::Error;
 pub use params::{PinchPose, PlanParams, PlanRequest};
 pub use plan::{
     Basis, Choices, FORMAT, MAX_CSV_ROWS, MAX_SEQUENCE_S, MAX_TRAJECTORY_POINTS, Plan, Reliance,
-    StageId, StagePlan, VERSION, Verdicts, plan,
+    StageId, StagePlan, VERSION, Verdicts, plan, plan_with_progress,
 };
 pub use trajectory::{Duration, JointTrajectory, TrajectoryPoint};
 pub use verdict::{PLAN_MODEL, SimVerdict};

@@ -329,12 +329,22 @@ impl Plan {
 /// Makes the plan. `jobs` threads run the simulator's trials (the result does not depend on
 /// it).
 pub fn plan(req: &PlanRequest, jobs: usize) -> Result<Plan, Error> {
+    plan_with_progress(req, jobs, &mut ())
+}
+
+/// [`plan`], telling `progress` how far the simulator's trials have got.
+pub fn plan_with_progress(
+    req: &PlanRequest,
+    jobs: usize,
+    progress: &mut dyn wipinch_sim::sweep::Progress,
+) -> Result<Plan, Error> {
     validate(req)?;
     // The trial does not depend on how high gripper j must pass over the wrinkle, which the
     // trials then tell.
     let (first, _) = choose(req, None);
     let scenario = verdict::scenario(req, &first);
-    let simulator = (req.params.sim_trials > 0).then(|| verdict::simulate(req, &scenario, jobs));
+    let simulator =
+        (req.params.sim_trials > 0).then(|| verdict::simulate(req, &scenario, jobs, progress));
     // Only trials that ran tell the height (failed ones record none).
     let peak = simulator.as_ref().filter(|s| s.failed < s.trials).map(|s| Mm(s.max_peak_height_mm));
     let (choices, mut checks) = choose(req, peak);

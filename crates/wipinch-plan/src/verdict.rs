@@ -9,7 +9,7 @@ use crate::plan::Choices;
 use serde::{Deserialize, Serialize};
 use wipinch_mech::units::{Cm, Mm, Mu};
 use wipinch_sim::experiments::{ExperimentsSpec, Model};
-use wipinch_sim::sweep::{SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
+use wipinch_sim::sweep::{Progress, SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
 use wipinch_sim::{Control, Scenario, SimParams};
 
 /// The physics of a plan's trials: the benchmark's best model, bending hysteresis with kinetic
@@ -89,8 +89,13 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     sc
 }
 
-/// Runs the plan's trials on `jobs` threads.
-pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerdict {
+/// Runs the plan's trials on `jobs` threads, telling `progress`.
+pub(crate) fn simulate(
+    req: &PlanRequest,
+    sc: &Scenario,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> SimVerdict {
     let p = &req.params;
     let model = ExperimentsSpec::for_model(PLAN_MODEL);
     let mut v = SimVerdict {
@@ -125,7 +130,9 @@ pub(crate) fn simulate(req: &PlanRequest, sc: &Scenario, jobs: usize) -> SimVerd
         uncertainty: Uncertainty::default(),
     };
     let indices: Vec<usize> = (0..spec.total_trials()).collect();
+    progress.start(indices.len());
     let _ = run_trials(&spec, &indices, jobs, |r| {
+        progress.trial_done();
         let peak = r.peak_height_before.0.max(r.peak_height_after.0);
         v.max_peak_height_mm = v.max_peak_height_mm.max(peak);
         match r.end {

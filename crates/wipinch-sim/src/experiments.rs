@@ -6,7 +6,7 @@
 //! to judge it. Eq. 15's verdict stands beside every cell.
 
 use crate::scenario::{Scenario, SimParams};
-use crate::sweep::{SweepSpec, TableRow, Uncertainty, run_trials, table};
+use crate::sweep::{Progress, SweepSpec, TableRow, Uncertainty, run_trials, table};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use wipinch_mech::Catalogue;
@@ -550,6 +550,7 @@ pub struct CalibrationPoint {
 pub fn calibrate(
     spec: &ExperimentsSpec,
     jobs: usize,
+    progress: &mut dyn Progress,
 ) -> (Vec<CalibrationPoint>, Option<CalibrationPoint>) {
     let paper = Table2::embedded();
     let hysteresis: Vec<Option<PerCm>> = match spec.model {
@@ -557,13 +558,17 @@ pub fn calibrate(
         Model::Kinetic => vec![spec.hysteresis_ratio],
         Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
     };
-    let grid: Vec<CalibrationPoint> = hysteresis
-        .iter()
-        .flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h)))
+    let points: Vec<(f64, Option<PerCm>)> =
+        hysteresis.iter().flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h))).collect();
+    // Every point runs Table 2's trials (their work does not depend on the parameters).
+    let (_, table2) = sweeps(spec).swap_remove(0);
+    progress.start(points.len() * table2.total_trials());
+    let grid: Vec<CalibrationPoint> = points
+        .into_iter()
         .map(|(r, h)| {
             let s = ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() };
             let (_, sweep) = sweeps(&s).swap_remove(0);
-            let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs))
+            let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs, progress))
                 .iter()
                 .map(|row| experiment_table("Table 2", row, &paper))
                 .collect();
@@ -593,10 +598,15 @@ pub fn calibrate(
 }
 
 /// Every trial of `sweep`, on `jobs` threads, in index order.
-fn run_sweep(sweep: &SweepSpec, jobs: usize) -> Vec<crate::sweep::TrialRecord> {
+fn run_sweep(
+    sweep: &SweepSpec,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> Vec<crate::sweep::TrialRecord> {
     let indices: Vec<usize> = (0..sweep.total_trials()).collect();
     let mut records = Vec::with_capacity(indices.len());
     run_trials(sweep, &indices, jobs, |r| {
+        progress.trial_done();
         records.push(r);
         Ok::<(), std::convert::Infallible>(())
     })
@@ -614,12 +624,14 @@ fn mae(tables: &[ExperimentTable], predict: &dyn Fn(&ExperimentCell) -> Option<f
     errors.iter().sum::<f64>() / errors.len().max(1) as f64
 }
 
-/// Runs the benchmark on `jobs` threads (results do not depend on it).
-pub fn run(spec: &ExperimentsSpec, jobs: usize) -> Experiments {
+/// Runs the benchmark on `jobs` threads (results do not depend on it), telling `progress`.
+pub fn run(spec: &ExperimentsSpec, jobs: usize, progress: &mut dyn Progress) -> Experiments {
     let paper = Table2::embedded();
     let mut tables = Vec::new();
-    for (experiment, sweep) in sweeps(spec) {
-        let records = run_sweep(&sweep, jobs);
+    let all = sweeps(spec);
+    progress.start(all.iter().map(|(_, s)| s.total_trials()).sum());
+    for (experiment, sweep) in all {
+        let records = run_sweep(&sweep, jobs, progress);
         tables.extend(
             table(&sweep, &records).iter().map(|row| experiment_table(experiment, row, &paper)),
         );

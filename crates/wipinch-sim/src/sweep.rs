@@ -216,7 +216,6 @@ impl SweepSpec {
         }
     }
 
-    /// Number of trials in the sweep.
     /// Number of trials in the sweep (saturating: a specification read from a file may
     /// claim any sizes).
     pub fn total_trials(&self) -> usize {
@@ -310,6 +309,23 @@ fn failure_kind(e: &crate::Error) -> String {
         E::OutOfRange(_) | E::Fabric(_) => "invalid-trial-parameters".into(),
         _ => "other".into(),
     }
+}
+
+/// How far a study of many trials has got, told to a caller that shows it (the library never
+/// prints). It counts trials: a trial's cost follows its outcome more than its size (a 10 cm
+/// hysteretic strip that collapses takes twice the time of a 30 cm one that stands), so
+/// weighing trials by their node count made the pace no steadier.
+pub trait Progress {
+    /// Once, before the first trial: how many trials the study runs.
+    fn start(&mut self, trials: usize);
+    /// One more trial done.
+    fn trial_done(&mut self);
+}
+
+/// No progress shown.
+impl Progress for () {
+    fn start(&mut self, _: usize) {}
+    fn trial_done(&mut self) {}
 }
 
 /// Runs the trials `indices` on `jobs` threads, handing each record to `done` in index order

@@ -4,6 +4,7 @@
 
 use crate::bad_input;
 use crate::cli::DemoArgs;
+use crate::progress::Bar;
 use anyhow::{Context, Result};
 use std::io::Write;
 use wipinch_percept::synth::Scene;
@@ -78,7 +79,8 @@ pub(crate) fn run(a: &DemoArgs) -> Result<()> {
     // (cheap), then planned on the simulator's trials.
     let (rank, request) = reachable_candidate(&detection_text, &detection, a, &mut o)?;
     o.flush()?;
-    let plan = wipinch_plan::plan(&request, jobs).map_err(|e| bad_input(e.to_string()))?;
+    let plan = wipinch_plan::plan_with_progress(&request, jobs, &mut Bar::new("the plan's trials"))
+        .map_err(|e| bad_input(e.to_string()))?;
     let plan_text = serde_json::to_string_pretty(&plan)? + "\n";
     super::write_atomically("--out-dir", &file("plan.json"), plan_text.as_bytes())?;
     let c = &plan.choices;

@@ -2,6 +2,7 @@
 //! model's predictions for the held-back fabrics of Table 3.
 
 use crate::cli::ExperimentsArgs;
+use crate::progress::Bar;
 use anyhow::Result;
 use std::io::Write;
 use wipinch_sim::experiments::{
@@ -78,7 +79,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     );
     let start = std::time::Instant::now();
     if args.calibrate {
-        let (grid, best) = calibrate(&spec, jobs);
+        let (grid, best) = calibrate(&spec, jobs, &mut Bar::new("calibration"));
         if args.json {
             return super::print_json(&serde_json::json!({ "grid": grid, "best": best }));
         }
@@ -110,7 +111,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let e = run_experiments(&spec, jobs);
+    let e = run_experiments(&spec, jobs, &mut Bar::new("experiments"));
     if args.json {
         return super::print_json(&serde_json::to_value(&e)?);
     }

@@ -2,6 +2,7 @@
 //! trajectory as JSON (ROS 2 `JointTrajectory` layout) and CSV.
 
 use crate::cli::PlanArgs;
+use crate::progress::Bar;
 use crate::{args, bad_input};
 use anyhow::Result;
 use std::io::Write;
@@ -91,7 +92,8 @@ pub(crate) fn run(a: &PlanArgs) -> Result<()> {
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,
     );
-    let plan = wipinch_plan::plan(&req, jobs).map_err(|e| bad_input(e.to_string()))?;
+    let plan = wipinch_plan::plan_with_progress(&req, jobs, &mut Bar::new("plan's trials"))
+        .map_err(|e| bad_input(e.to_string()))?;
     // The CSV first: a refused one leaves no other output written.
     let csv = match &a.csv {
         Some(path) if plan.trajectory.is_none() => {

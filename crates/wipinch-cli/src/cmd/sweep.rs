@@ -4,13 +4,16 @@
 
 use crate::bad_input;
 use crate::cli::{SweepArgs, SweepCommand, SweepReportArgs};
+use crate::progress::Bar;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
 use wipinch_mech::Catalogue;
 use wipinch_mech::units::{Cm, Quantity};
-use wipinch_sim::sweep::{SweepSpec, TableRow, TrialRecord, Uncertainty, run_trials, table};
+use wipinch_sim::sweep::{
+    Progress, SweepSpec, TableRow, TrialRecord, Uncertainty, run_trials, table,
+};
 use wipinch_sim::{Scenario, SimParams};
 
 /// The `"format"` of a sweep file's header line.
@@ -255,7 +258,8 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
     if jobs == 0 {
         return Err(bad_input("--jobs 0: at least one worker thread"));
     }
-    let bar = progress(pending.len());
+    let mut bar = Bar::new("sweep");
+    bar.start(pending.len());
     let start = std::time::Instant::now();
     run_trials(&spec, &pending, jobs, |r| -> Result<()> {
         if let Some(f) = &mut file {
@@ -265,11 +269,11 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
             f.write_all(line.as_bytes())?;
             f.flush()?;
         }
-        bar.inc(1);
+        bar.trial_done();
         records.push(r);
         Ok(())
     })?;
-    bar.finish_and_clear();
+    drop(bar);
     let secs = start.elapsed().as_secs_f64();
     let ours: Vec<TrialRecord> = records.into_iter().filter(|r| r.index % n == k - 1).collect();
     show(args.view.as_deref(), args.plot.as_deref(), &spec, &ours)?;
@@ -352,21 +356,6 @@ fn open_out(
         .append(true)
         .open(path)
         .with_context(|| format!("--out {shown}: cannot open"))
-}
-
-/// A progress bar on a terminal, nothing otherwise.
-fn progress(len: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(len as u64);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{pos}/{len} trials {per_sec} eta {eta} [{bar:30}]")
-    {
-        bar.set_style(style);
-    }
-    bar
 }
 
 /// `wipinch sweep report`: the files' union, checked to be one sweep, complete, without

@@ -161,3 +161,18 @@ fn experiments_refuse_bad_flags_by_name() {
     let e = bad_input(&["experiments", "--model", "kinetic", "--yield-curvature", "0.3/cm"]);
     assert!(e.contains("--yield-curvature") && e.contains("hysteresis"), "{e}");
 }
+
+/// Issue 35: the long commands show a progress bar on a terminal and nothing on anything else
+/// (here stderr is a pipe).
+#[test]
+fn issue_35_no_progress_is_written_to_a_non_terminal() {
+    for args in [
+        &["experiments", "--trials", "1", "--segment-length", "4mm"][..],
+        &["plan", "--trials", "2"],
+        &["sweep", "--strip-length", "10cm", "--trials", "2", "--segment-length", "4mm"],
+    ] {
+        let o = crate::wipinch().args(args).output().unwrap();
+        assert!(o.status.success(), "{args:?}");
+        assert_eq!(String::from_utf8_lossy(&o.stderr), "", "{args:?}");
+    }
+}
