@@ -414,7 +414,8 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
         "chosen by the user (--max-end-slip): the stand criterion's largest end slip after release"
     } else if spec.model == Model::Hysteretic {
         "the stand criterion, not fitted: the feet hold (no end slides), the verdict of this \
-         model that converges with segments and steps (README)"
+         model that converges with segments and steps \
+         (docs/studies/2026-12-18-hysteretic-threshold-convergence.md)"
     } else {
         "the stand criterion, not fitted: the scenario default, between the elastic strip's \
          standing feet (up to 0.8 mm of slip) and its collapses (5 mm or more)"
@@ -516,7 +517,7 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
                 source: if default {
                     "not fitted: the smallest κ_y on a 0.1 /cm grid at which the verdicts \
                      converge as the release's lift per step shrinks, inside the bound KES-FB2's \
-                     reading of B and 2HB implies (README)"
+                     reading of B and 2HB implies (docs/studies/2026-12-17-yield-curvature.md)"
                 } else {
                     "chosen by the user (--yield-curvature), not fitted"
                 }

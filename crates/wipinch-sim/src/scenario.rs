@@ -740,6 +740,19 @@ mod tests {
         assert_eq!(Scenario::from_toml(text).unwrap(), Scenario::default());
     }
 
+    /// scenarios/hysteretic.toml is the calibrated model as `experiments` and `plan` run it:
+    /// a recalibration that leaves the file behind fails here.
+    #[test]
+    fn the_shipped_hysteretic_scenario_is_the_calibrated_model() {
+        use crate::experiments::ExperimentsSpec;
+        let spec = ExperimentsSpec::default();
+        let mut calibrated = Scenario::default();
+        spec.apply_model(&mut calibrated);
+        calibrated.strip.segment_length = spec.segment_length;
+        let text = include_str!("../scenarios/hysteretic.toml");
+        assert_eq!(Scenario::from_toml(text).unwrap(), calibrated);
+    }
+
     #[test]
     fn bending_hysteresis_comes_from_the_fabric_else_from_the_ratio() {
         let mut sc = Scenario::default();

@@ -182,7 +182,9 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     }
     write_report("--out", &args.out, &views)?;
     let mut out = std::io::stdout().lock();
-    writeln!(out, "report written to {} ({} views)", args.out.display(), views.len())?;
+    let n = views.len();
+    let plural = if n == 1 { "view" } else { "views" };
+    writeln!(out, "report written to {} ({n} {plural})", args.out.display())?;
     for (format, dir) in formats {
         std::fs::create_dir_all(dir).with_context(|| {
             format!("--{} {}: cannot create the folder", format.extension(), dir.display())

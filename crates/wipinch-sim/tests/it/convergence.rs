@@ -42,7 +42,7 @@ fn a_clear_verdict_holds_and_each_run_is_the_trial_it_names() {
 }
 
 /// A short wipe on a 10 cm strip near its μ2 threshold: at 1 mm it stands, at 0.5 mm it
-/// collapses (the README's convergence table: thresholds 1.270–1.283 and 1.296–1.309), and the
+/// collapses (docs/studies/2026-12-18-elastic-threshold-convergence.md: thresholds 1.270–1.283 and 1.296–1.309), and the
 /// check says so.
 #[test]
 fn a_marginal_verdict_that_moves_with_the_segments_is_not_converged() {
@@ -112,7 +112,7 @@ fn a_high_floor_friction_wipe_under_a_pressing_pad_does_not_stall_the_steps() {
 /// The calibrated model as `experiments` and the planner run it (μk/μs, 2HB/B, κ_y and its
 /// stand criterion, the feet hold) on the benchmark's tightest cell, 15 cm with l = 4 cm. The
 /// feet hold from μ2 = 1.07 on at 1, 0.5 and 0.25 mm and with half the steps (0.01 grids,
-/// README): 0.03 above that edge no end slides and the wrinkle stands at every one of the four;
+/// docs/studies/2026-12-18-hysteretic-threshold-convergence.md): 0.03 above that edge no end slides and the wrinkle stands at every one of the four;
 /// 0.04 below it every one slides by more than 0.5 mm and collapses. (The 2 mm slip the elastic
 /// models judge by falls where these slips scatter, and moves with the resolution.) The slips
 /// are recomputed from the run's recorded steps: the strip's end nodes against where they were
