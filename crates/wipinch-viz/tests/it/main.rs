@@ -211,21 +211,8 @@ fn figures_render_as_svg_and_png_with_the_shipped_font() {
 #[test]
 fn sweep_view_carries_the_papers_table2_cells_beside_the_simulated_ones() {
     use wipinch_mech::units::Cm;
-    use wipinch_sim::sweep::{SweepSpec, Uncertainty, table};
-    let mut base = Scenario::default();
-    base.strip.segment_length = Mm(4.0);
-    let spec = SweepSpec {
-        fabrics: vec![base.fabric.clone()],
-        base,
-        params: SimParams::default(),
-        pinch_lengths: vec![Cm(6.0)],
-        finger_gaps: vec![Cm(3.0), Cm(3.5)],
-        strip_lengths: vec![Cm(15.0), Cm(20.0)],
-        trials: 1,
-        seed: 1,
-        uncertainty: Uncertainty::none(),
-    };
-    let records: Vec<_> = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    use wipinch_sim::sweep::table;
+    let (spec, records) = small_sweep(&[Cm(3.0), Cm(3.5)], &[Cm(15.0), Cm(20.0)]);
     let v = wipinch_viz::SweepView::new(&spec, &table(&spec, &records)).unwrap();
     assert_eq!(v.rows.len(), 2);
     // l = 3 cm is a row of Table 2 (0 / 80 / 100 % at 10 / 15 / 20 cm); l = 3.5 cm is not.
@@ -361,21 +348,8 @@ fn text_positions(svg: &str, label: &str) -> Vec<(f64, f64)> {
 #[test]
 fn the_sweep_figures_mark_labels_stack_where_their_marks_are_close() {
     use wipinch_mech::units::Cm;
-    use wipinch_sim::sweep::{SweepSpec, Uncertainty, table};
-    let mut base = Scenario::default();
-    base.strip.segment_length = Mm(4.0);
-    let spec = SweepSpec {
-        fabrics: vec![base.fabric.clone()],
-        base,
-        params: SimParams::default(),
-        pinch_lengths: vec![Cm(6.0)],
-        finger_gaps: vec![Cm(3.0), Cm(4.0)],
-        strip_lengths: vec![Cm(10.0), Cm(20.0)],
-        trials: 1,
-        seed: 1,
-        uncertainty: Uncertainty::none(),
-    };
-    let records: Vec<_> = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    use wipinch_sim::sweep::table;
+    let (spec, records) = small_sweep(&[Cm(3.0), Cm(4.0)], &[Cm(10.0), Cm(20.0)]);
     let mut v = wipinch_viz::SweepView::new(&spec, &table(&spec, &records)).unwrap();
     // The sweep's panel: its grid and its fabric.
     assert_eq!(row(&v.model, "L_e strip lengths"), "10, 20 cm");
@@ -411,4 +385,28 @@ fn the_run_figures_stage_names_stack_where_a_stage_is_too_short_for_its_name() {
         // The long stages keep the top row.
         assert_eq!((press[k].1, wipe[k].1), (open[k].1, open[k].1));
     }
+}
+
+/// A one-trial-per-cell sweep of the handkerchief at 4 mm over these gaps and strip lengths,
+/// without scatter, and its records.
+fn small_sweep(
+    gaps: &[wipinch_mech::units::Cm],
+    lengths: &[wipinch_mech::units::Cm],
+) -> (wipinch_sim::sweep::SweepSpec, Vec<wipinch_sim::sweep::TrialRecord>) {
+    use wipinch_sim::sweep::{SweepSpec, Uncertainty};
+    let mut base = Scenario::default();
+    base.strip.segment_length = Mm(4.0);
+    let spec = SweepSpec {
+        fabrics: vec![base.fabric.clone()],
+        base,
+        params: SimParams::default(),
+        pinch_lengths: vec![wipinch_mech::units::Cm(6.0)],
+        finger_gaps: gaps.to_vec(),
+        strip_lengths: lengths.to_vec(),
+        trials: 1,
+        seed: 1,
+        uncertainty: Uncertainty::none(),
+    };
+    let records = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
+    (spec, records)
 }
