@@ -69,3 +69,11 @@ pub(crate) fn signed<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<f64
         None => quantity_or_zero::<Q>(t.strip_prefix('+').unwrap_or(t)).map(|q| q.paper()),
     }
 }
+
+/// A model's name (`--model`).
+pub(crate) fn model(s: &str) -> Result<wipinch_sim::model::Model, String> {
+    wipinch_sim::model::Model::from_name(s).ok_or_else(|| {
+        let known = wipinch_sim::model::Model::ALL.map(|m| m.name()).join(", ");
+        format!("`{s}` is not a model; known: {known}")
+    })
+}

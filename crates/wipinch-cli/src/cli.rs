@@ -112,6 +112,10 @@ pub(crate) struct PlanArgs {
     /// documented in crates/wipinch-plan/src/params.rs, e.g. `wipe_speed_mm_s = 5`).
     #[arg(long, value_name = "PATH")]
     pub(crate) params: Option<PathBuf>,
+    /// The physics of the simulated trials: `hysteretic` (the calibrated model of real cloth,
+    /// the default), `kinetic` or `ideal`.
+    #[arg(long, value_parser = args::model)]
+    pub(crate) model: Option<wipinch_sim::model::Model>,
     /// Simulated trials of the simulator's verdict (0 to 10000); 0 plans on Eq. 15 alone.
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(0..=10000))]
     pub(crate) trials: u32,
@@ -160,8 +164,8 @@ pub(crate) struct ExperimentsArgs {
     /// The physics: `hysteretic` (bending hysteresis 2HB/B and kinetic friction a fraction of
     /// static, both fitted), `kinetic` (the elastic strip with fitted kinetic friction) or
     /// `ideal` (the elastic strip with kinetic = static friction, nothing fitted).
-    #[arg(long, default_value = "hysteretic", value_parser = ["hysteretic", "kinetic", "ideal"])]
-    pub(crate) model: String,
+    #[arg(long, default_value = "hysteretic", value_parser = args::model)]
+    pub(crate) model: wipinch_sim::model::Model,
     /// μk/μs of the kinetic model instead of its fitted value, in (0, 1].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) kinetic_over_static: Option<f64>,
@@ -433,6 +437,11 @@ pub(crate) struct SimulateArgs {
     /// moving finger travels L − l.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
     pub(crate) finger_gap: Option<Cm>,
+    /// The physics: `hysteretic` (the calibrated model of real cloth: bending hysteresis and
+    /// kinetic friction, fitted to the paper's Table 2; the default), `kinetic` or `ideal` (the
+    /// elastic strip of the elastica validations). A scenario file may name it (`model = "…"`).
+    #[arg(long, value_parser = args::model)]
+    pub(crate) model: Option<wipinch_sim::model::Model>,
     /// Override the segment length of the discretisation (mm | cm | m).
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
     pub(crate) segment_length: Option<Mm>,
@@ -440,7 +449,7 @@ pub(crate) struct SimulateArgs {
     #[arg(
         long,
         value_name = "PLAN.json",
-        conflicts_with_all = ["scenario", "fabric", "fabric_file", "mu1", "mu2", "areal_weight", "bending_rigidity", "width", "strip_length", "pinch_length", "finger_travel", "finger_gap", "segment_length"]
+        conflicts_with_all = ["scenario", "fabric", "fabric_file", "mu1", "mu2", "areal_weight", "bending_rigidity", "width", "strip_length", "pinch_length", "finger_travel", "finger_gap", "segment_length", "model"]
     )]
     pub(crate) plan: Option<PathBuf>,
     /// Print one JSON object (the outcome) instead of a summary.
@@ -498,6 +507,11 @@ pub(crate) struct SweepArgs {
     /// Pinch lengths L (rows): a list or a range; default: the scenario's.
     #[arg(long, value_name = "LIST|RANGE", allow_hyphen_values = true)]
     pub(crate) pinch_length: Option<String>,
+    /// The physics: `hysteretic` (the calibrated model of real cloth: bending hysteresis and
+    /// kinetic friction, fitted to the paper's Table 2; the default), `kinetic` or `ideal` (the
+    /// elastic strip of the elastica validations). A scenario file may name it (`model = "…"`).
+    #[arg(long, value_parser = args::model)]
+    pub(crate) model: Option<wipinch_sim::model::Model>,
     /// Segment length of the discretisation (mm | cm | m); default: the scenario's.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
     pub(crate) segment_length: Option<Mm>,

@@ -55,4 +55,4 @@ pub use plan::{
     StageId, StagePlan, VERSION, Verdicts, plan, plan_with_progress,
 };
 pub use trajectory::{Duration, JointTrajectory, TrajectoryPoint};
-pub use verdict::{PLAN_MODEL, SimVerdict};
+pub use verdict::SimVerdict;

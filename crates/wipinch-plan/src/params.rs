@@ -103,6 +103,9 @@ pub struct PlanParams {
     /// Interval of the trajectory's points (plus every stage's end). Default 0.05 s.
     #[serde(rename = "sample_interval_s")]
     pub sample_interval: Seconds,
+    /// The physics of the simulator's trials. Default hysteretic, the calibrated model of
+    /// real cloth (the commands' default).
+    pub sim_model: wipinch_sim::model::Model,
     /// Simulated trials of the simulator's verdict; 0 plans on Eq. 15 alone. Default 20.
     pub sim_trials: usize,
     /// Seed of the trials' scatter. Default 1.
@@ -143,6 +146,7 @@ impl Default for PlanParams {
             home_flange: [250.0, 0.0],
             elbow: Elbow::Left,
             sample_interval: Seconds(0.05),
+            sim_model: wipinch_sim::model::Model::Hysteretic,
             sim_trials: 20,
             sim_seed: 1,
             sim_segment_length: Mm(wipinch_sim::experiments::CALIBRATED_SEGMENT_LENGTH_MM),

@@ -1,20 +1,16 @@
 //! The simulator's verdict on a plan: the trial of steps (b)–(e) with the hand's pads, forces
-//! and speeds, run as Monte Carlo trials with the sweeps' parameter scatter on the best model
-//! the simulator has ([`PLAN_MODEL`] with its parameters fitted to the paper's Table 2,
-//! `wipinch experiments`).
+//! and speeds, run as Monte Carlo trials with the sweeps' parameter scatter on the plan's model
+//! (`sim_model`, by default the hysteretic model with its parameters fitted to the paper's
+//! Table 2, `wipinch experiments`).
 
 use crate::checks::{Check, CheckId};
 use crate::params::PlanRequest;
 use crate::plan::Choices;
 use serde::{Deserialize, Serialize};
 use wipinch_mech::units::{Cm, Mm, Mu};
-use wipinch_sim::experiments::{ExperimentsSpec, Model};
+use wipinch_sim::experiments::ExperimentsSpec;
 use wipinch_sim::sweep::{Progress, SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
 use wipinch_sim::{Control, Scenario, SimParams};
-
-/// The physics of a plan's trials: the benchmark's best model, bending hysteresis with kinetic
-/// friction (Table 2 within 10 points).
-pub const PLAN_MODEL: Model = Model::Hysteretic;
 
 /// How the simulated trials of a plan ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -76,7 +72,7 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     f.control = Control::Force;
     f.press_force = c.press_force;
     f.hold_force = c.hold_force;
-    ExperimentsSpec::for_model(PLAN_MODEL).apply_model(&mut sc);
+    ExperimentsSpec::for_model(p.sim_model).apply_model(&mut sc);
     let m = &mut sc.motion;
     m.approach_height = Mm(0.0);
     m.press_speed = p.press_speed.to_cm_per_s();
@@ -97,9 +93,9 @@ pub(crate) fn simulate(
     progress: &mut dyn Progress,
 ) -> SimVerdict {
     let p = &req.params;
-    let model = ExperimentsSpec::for_model(PLAN_MODEL);
+    let model = ExperimentsSpec::for_model(p.sim_model);
     let mut v = SimVerdict {
-        model: PLAN_MODEL.name().into(),
+        model: p.sim_model.name().into(),
         kinetic_over_static: model.kinetic_over_static,
         hysteresis_over_rigidity_per_cm: model.hysteresis_ratio.map(|h| h.0),
         stribeck_velocity_mm_s: model.stribeck_velocity.map(|v| v.0),

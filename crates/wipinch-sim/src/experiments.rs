@@ -5,6 +5,10 @@
 //! cotton B, polyester: l = 4 cm, a wood floor, 2 cm strips), whose measured rates are held back
 //! to judge it. Eq. 15's verdict stands beside every cell.
 
+pub use crate::model::{
+    CALIBRATED_SEGMENT_LENGTH_MM, FEET_HOLD_SLIP_MM, HYSTERESIS_OVER_RIGIDITY_PER_CM,
+    HYSTERETIC_KINETIC_OVER_STATIC, KINETIC_OVER_STATIC, Model, STRIBECK_VELOCITY_MM_S,
+};
 use crate::scenario::{Scenario, SimParams};
 use crate::sweep::{Progress, SweepSpec, TableRow, Uncertainty, run_trials, table};
 use serde::Serialize;
@@ -13,121 +17,15 @@ use wipinch_mech::Catalogue;
 use wipinch_mech::paper::Table2;
 use wipinch_mech::units::{Cm, Mm, MmPerS, Pascal, PerCm};
 
-/// Which physics predicts the experiments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Model {
-    /// The elastic strip (no bending hysteresis) with exact Coulomb friction, kinetic = static
-    /// coefficients, pads that lift at the scenario's speed; nothing fitted.
-    Ideal,
-    /// The ideal model with kinetic friction below static on the floor and the pads: a
-    /// sliding interface's coefficient falls from μs to μk = r·μs through a Stribeck law of
-    /// velocity [`STRIBECK_VELOCITY_MM_S`], one global ratio r fitted to Table 2 inside its
-    /// literature range.
-    Kinetic,
-    /// The kinetic model with bending hysteresis (KES-FB2's 2HB, which no fabric of the paper
-    /// has measured): every hinge's moment–curvature loop has the fabric's slope B and the width
-    /// 2HB = h·B, with one global h fitted to Table 2 inside the literature range of cotton,
-    /// together with r.
-    Hysteretic,
-}
-
-impl Model {
-    /// The name written in tables and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Ideal => "ideal",
-            Self::Kinetic => "kinetic",
-            Self::Hysteretic => "hysteretic",
-        }
-    }
-
-    /// The model's fitted parameters: μk/μs (1 for the ideal model) and 2HB/B (none for the
-    /// elastic models). Its Stribeck velocity is [`Model::stribeck_velocity`].
-    pub fn fitted(self) -> (f64, Option<PerCm>) {
-        match self {
-            Self::Ideal => (1.0, None),
-            Self::Kinetic => (KINETIC_OVER_STATIC, None),
-            Self::Hysteretic => {
-                (HYSTERETIC_KINETIC_OVER_STATIC, Some(PerCm(HYSTERESIS_OVER_RIGIDITY_PER_CM)))
-            }
-        }
-    }
-
-    /// The Stribeck velocity of the models with kinetic friction ([`STRIBECK_VELOCITY_MM_S`];
-    /// none for the ideal model, whose kinetic coefficients equal the static ones).
-    pub fn stribeck_velocity(self) -> Option<MmPerS> {
-        match self {
-            Self::Ideal => None,
-            Self::Kinetic | Self::Hysteretic => Some(MmPerS(STRIBECK_VELOCITY_MM_S)),
-        }
-    }
-
-    /// The end slip after release beyond which the model's wrinkle counts as collapsed
-    /// (`[criteria] max_end_slip_mm`): [`FEET_HOLD_SLIP_MM`] for the hysteretic model, the
-    /// scenario's default 2 mm for the elastic ones.
-    pub fn max_end_slip(self) -> Mm {
-        match self {
-            Self::Ideal | Self::Kinetic => crate::scenario::Criteria::default().max_end_slip,
-            Self::Hysteretic => Mm(FEET_HOLD_SLIP_MM),
-        }
-    }
-}
-
-/// The hysteretic model's stand criterion \[mm\]: a released wrinkle stands if no end of the
-/// strip slides more than this, that is, if its feet hold. Below a μ2 the model's end slips
-/// scatter between 0.7 and 3.8 mm from one μ2 to the next (its feet stick and slip in the
-/// release, as kinetic friction below static makes them) and from it on they are a few µm:
-/// that edge is the same within 0.021 (two bisection brackets) at 1, 0.5 and 0.25 mm and with
-/// half the steps in all nine handkerchief cases, while a threshold inside the scatter (the elastic models' 2 mm) moves
-/// by up to 0.14 (`tests/it/convergence.rs`;
-/// `docs/studies/2026-12-18-hysteretic-threshold-convergence.md`). Any value between 0 and 0.7 mm
-/// gives the same verdicts. The elastic models keep 2 mm: their standing wrinkles' feet slide up to
-/// 0.8 mm in the release and their collapses at least 5 mm.
-pub const FEET_HOLD_SLIP_MM: f64 = 0.1;
-
-/// The Stribeck velocity v_s of the kinetic and hysteretic models \[mm/s\], not fitted: LuGre's
-/// nominal value (Canudas de Wit, Olsson, Åström & Lischinsky, IEEE TAC 40(3), 1995), inside
-/// the 0.1–10 mm/s of dry and boundary-lubricated contacts ([`STRIBECK_RANGE_MM_S`]). No
-/// measurement for fabric on PVC or wood is cited here; between 0.3 and 5 mm/s the
-/// handkerchief's stand/collapse thresholds move by at most 0.04 in μ2 but on the shortest wipe
-/// (`docs/studies/2026-12-17-stribeck-vs-sharp-drop.md`). With a sharp drop (v_s → 0) the verdict
-/// moves with the segment length and the step (`tests/it/convergence.rs`).
-pub const STRIBECK_VELOCITY_MM_S: f64 = 1.0;
-
 /// The range of Stribeck velocities of dry and boundary-lubricated contacts \[mm/s\]
 /// (Armstrong-Hélouvry, Dupont & Canudas de Wit, Automatica 30(7), 1994, as recalled; no
 /// fabric data).
 pub const STRIBECK_RANGE_MM_S: [f64; 2] = [0.1, 10.0];
 
-/// The kinetic model's μk/μs, fitted to Table 2 by [`calibrate`] (`wipinch experiments
-/// --model kinetic --calibrate`: 10 trials per cell, seed 1, 0.5 mm segments, the grid
-/// [`KINETIC_GRID`]; 38.9 points at 0.76, 0.80 and 0.82, the tie to the ratio nearest 1).
-/// Table 2's error is that of the ideal model over the whole grid: with a Stribeck velocity the
-/// feet of a released elastic wrinkle creep too slowly for friction to leave μs.
-pub const KINETIC_OVER_STATIC: f64 = 0.82;
-
 /// The literature range of μk/μs for fabric on solids: 0.7–0.9 (Textile Research Journal 1997,
 /// doi 10.1177/004051759706701103; Das, Kothari & Vandana, AUTEX Research Journal 2005; the
 /// range as recalled in `shared/notes/real-cloth-physics.md`, not checked against the papers).
 pub const KINETIC_RANGE: [f64; 2] = [0.7, 0.9];
-
-/// The hysteretic model's μk/μs and 2HB/B \[1/cm\], fitted together to Table 2 by
-/// [`calibrate`] (`wipinch experiments --calibrate`: 10 trials per cell, seed 1, 0.5 mm
-/// segments, the grids [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], κ_y = 0.2 /cm, the feet-hold
-/// criterion [`FEET_HOLD_SLIP_MM`]; 10.0 points, 3 of 3 thresholds in bracket). 2HB/B is at
-/// the top of the cotton range, and Table 2 does not constrain μk/μs (every ratio of the grid
-/// scores 10.0 at that 2HB/B): the tie goes to the ratio nearest 1.
-pub const HYSTERETIC_KINETIC_OVER_STATIC: f64 = 0.90;
-/// See [`HYSTERETIC_KINETIC_OVER_STATIC`].
-pub const HYSTERESIS_OVER_RIGIDITY_PER_CM: f64 = 1.5;
-
-/// The segment length of the calibration and of the benchmark by default \[mm\]: with its
-/// feet-hold criterion the hysteretic model's stand/collapse thresholds in μ2 at 1, 0.5 and
-/// 0.25 mm, with half the steps and with a quarter of the lift per release step agree within
-/// 0.021 in all nine handkerchief cases, while at 2 mm four of them fall lower, by up to
-/// 0.08 (`docs/studies/2026-12-18-hysteretic-threshold-convergence.md`).
-pub const CALIBRATED_SEGMENT_LENGTH_MM: f64 = 0.5;
 
 /// The 2HB/B values \[1/cm\] [`calibrate`] tries for the hysteretic model: the literature
 /// range of cotton every 0.25 /cm.

@@ -50,6 +50,7 @@ pub mod energy;
 mod error;
 pub mod experiments;
 pub mod linalg;
+pub mod model;
 pub mod rod;
 pub mod run_file;
 pub mod scenario;

@@ -70,6 +70,7 @@
 //! ```
 
 use crate::Error;
+use crate::model::Model;
 use serde::{Deserialize, Deserializer, Serialize};
 use wipinch_mech::units::{
     Cm, CmPerS, Gf, GfCmPerCm, Grams, Mm, MmPerS, Mu, Pascal, PerCm, Quantity, Seconds,
@@ -496,13 +497,66 @@ fn non_negative(field: &str, v: f64) -> Result<(), Error> {
 }
 
 impl Scenario {
-    /// Parses a scenario TOML (see the module docs for the schema) and validates it.
+    /// Parses a scenario TOML (see the module docs for the schema) and validates it. A file
+    /// without `model = "…"` is read on the ideal model's values, the scenario defaults.
     pub fn from_toml(text: &str) -> Result<Self, Error> {
-        let s: Self = toml::from_str(text).map_err(|e| Error::ScenarioToml {
+        Ok(Self::from_toml_for(text, Model::Ideal)?.0)
+    }
+
+    /// Parses a scenario TOML on the values of a model: the file's `model = "…"`, else
+    /// `default`. The keys the model sets ([`Model::apply`]) take the model's values unless the
+    /// file gives them. Returns the scenario and the model it was read on.
+    pub fn from_toml_for(text: &str, default: Model) -> Result<(Self, Model), Error> {
+        let toml_error = |e: toml::de::Error| Error::ScenarioToml {
             message: e.to_string().trim().replace('\n', " "),
-        })?;
+        };
+        let mut table: toml::Table = toml::from_str(text).map_err(toml_error)?;
+        let model = match table.remove("model") {
+            None => default,
+            Some(v) => {
+                v.as_str().and_then(Model::from_name).ok_or_else(|| Error::ScenarioToml {
+                    message: format!(
+                        "model = {v}: not a model; known: {}",
+                        Model::ALL.map(Model::name).join(", ")
+                    ),
+                })?
+            }
+        };
+        let given = |section: &str, key: &str| {
+            table.get(section).and_then(toml::Value::as_table).is_some_and(|t| t.contains_key(key))
+        };
+        let keep = [
+            given("strip", "segment_length_mm"),
+            given("friction", "kinetic_over_static"),
+            given("friction", "stribeck_velocity_mm_s"),
+            given("bending", "hysteresis_over_rigidity_per_cm"),
+            given("bending", "yield_curvature_per_cm"),
+            given("criteria", "max_end_slip_mm"),
+        ];
+        let mut s: Self = table.try_into().map_err(toml_error)?;
+        let mut m = s.clone();
+        model.apply(&mut m);
+        let [segment, ratio, stribeck, hysteresis, yield_curvature, slip] = keep;
+        if !segment {
+            s.strip.segment_length = m.strip.segment_length;
+        }
+        if !ratio {
+            s.friction.kinetic_over_static = m.friction.kinetic_over_static;
+        }
+        if !stribeck {
+            s.friction.stribeck_velocity = m.friction.stribeck_velocity;
+        }
+        if !hysteresis {
+            s.bending.hysteresis_ratio = m.bending.hysteresis_ratio;
+        }
+        if !yield_curvature {
+            s.bending.yield_curvature = m.bending.yield_curvature;
+        }
+        if !slip {
+            s.criteria.max_end_slip = m.criteria.max_end_slip;
+        }
         s.validate()?;
-        Ok(s)
+        Ok((s, model))
     }
 
     /// The strip's thickness: the scenario's, else the fabric's, else [`DEFAULT_THICKNESS`].
@@ -740,8 +794,7 @@ mod tests {
         assert_eq!(Scenario::from_toml(text).unwrap(), Scenario::default());
     }
 
-    /// scenarios/hysteretic.toml is the calibrated model as `experiments` and `plan` run it:
-    /// a recalibration that leaves the file behind fails here.
+    /// scenarios/hysteretic.toml is the calibrated model as `experiments` and `plan` run it.
     #[test]
     fn the_shipped_hysteretic_scenario_is_the_calibrated_model() {
         use crate::experiments::ExperimentsSpec;
@@ -751,6 +804,29 @@ mod tests {
         calibrated.strip.segment_length = spec.segment_length;
         let text = include_str!("../scenarios/hysteretic.toml");
         assert_eq!(Scenario::from_toml(text).unwrap(), calibrated);
+    }
+
+    /// A file is read on its model's values, and the keys it gives win over the model's.
+    #[test]
+    fn a_scenario_file_names_its_model_and_its_own_keys_win() {
+        let mut hysteretic = Scenario::default();
+        Model::Hysteretic.apply(&mut hysteretic);
+        let (s, m) = Scenario::from_toml_for("", Model::Hysteretic).unwrap();
+        assert_eq!((s, m), (hysteretic.clone(), Model::Hysteretic));
+        let (s, m) = Scenario::from_toml_for("model = \"ideal\"\n", Model::Hysteretic).unwrap();
+        assert_eq!((s, m), (Scenario::default(), Model::Ideal));
+        let text = "model = \"hysteretic\"\n[strip]\nsegment_length_mm = 2.0\n[criteria]\nmax_end_slip_mm = 3.0\n";
+        let s = Scenario::from_toml(text).unwrap();
+        assert_eq!((s.strip.segment_length, s.criteria.max_end_slip), (Mm(2.0), Mm(3.0)));
+        assert_eq!(s.bending.hysteresis_ratio, hysteretic.bending.hysteresis_ratio);
+        assert_eq!(s.friction, hysteretic.friction);
+        let e = Scenario::from_toml("model = \"silk\"\n").unwrap_err().to_string();
+        assert!(e.contains("silk") && e.contains("hysteretic"), "{e}");
+        assert_eq!(Model::of(&hysteretic), Model::Hysteretic);
+        assert_eq!(Model::of(&Scenario::default()), Model::Ideal);
+        let mut kinetic = Scenario::default();
+        Model::Kinetic.apply(&mut kinetic);
+        assert_eq!(Model::of(&kinetic), Model::Kinetic);
     }
 
     #[test]

@@ -11,11 +11,7 @@ use wipinch_sim::experiments::{
 use wipinch_sim::sweep::Uncertainty;
 
 pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
-    let model = match args.model.as_str() {
-        "ideal" => Model::Ideal,
-        "kinetic" => Model::Kinetic,
-        _ => Model::Hysteretic,
-    };
+    let model = args.model;
     let fitted = ExperimentsSpec::for_model(model);
     let ratio = args.kinetic_over_static.unwrap_or(fitted.kinetic_over_static);
     if !(ratio > 0.0 && ratio <= 1.0) {

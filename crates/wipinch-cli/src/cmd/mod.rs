@@ -18,6 +18,7 @@ use crate::bad_input;
 use crate::cli::{Cli, Command, FabricArgs, FabricOverrides};
 use anyhow::Result;
 use wipinch_mech::{Catalogue, Specimen};
+use wipinch_sim::model::Model;
 
 /// Runs the chosen subcommand.
 pub(crate) fn run(cli: Cli) -> Result<()> {
@@ -93,6 +94,39 @@ pub(crate) fn apply_overrides(args: &FabricOverrides, s: &mut Specimen) {
         f.name = format!("{} (modified: {flags})", f.name);
         f.source = format!("{}; changed by {flags}", f.source);
     }
+}
+
+/// The commands' physics when neither `--model` nor a scenario file names one: the calibrated
+/// model of real cloth.
+pub(crate) const DEFAULT_MODEL: Model = Model::Hysteretic;
+
+/// The scenario of `SCENARIO.toml` (or the default one) read on its model: the file's
+/// `model = "…"`, else `--model`, else [`DEFAULT_MODEL`]. A file and a flag that name different
+/// models are refused.
+pub(crate) fn scenario_for(
+    model: Option<Model>,
+    path: Option<&std::path::Path>,
+) -> Result<wipinch_sim::Scenario> {
+    let chosen = model.unwrap_or(DEFAULT_MODEL);
+    let Some(path) = path else {
+        let mut sc = wipinch_sim::Scenario::default();
+        chosen.apply(&mut sc);
+        return Ok(sc);
+    };
+    let text = read_text("scenario", path, MAX_CONFIG_BYTES)?;
+    let (sc, named) = wipinch_sim::Scenario::from_toml_for(&text, chosen)
+        .map_err(|e| bad_input(format!("scenario {}: {e}", path.display())))?;
+    if let Some(m) = model
+        && m != named
+    {
+        return Err(bad_input(format!(
+            "--model {}: the scenario {} names model = \"{}\"; give one of the two",
+            m.name(),
+            path.display(),
+            named.name()
+        )));
+    }
+    Ok(sc)
 }
 
 /// The largest configuration file read (fabric, scenario, camera and scene TOML) \[bytes\]: a

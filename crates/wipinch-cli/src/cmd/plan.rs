@@ -56,6 +56,7 @@ fn request(a: &PlanArgs) -> Result<PlanRequest> {
         toml::from_str::<PlanParams>(t).map_err(|e| e.message().to_string())
     })?;
     let params = PlanParams {
+        sim_model: a.model.unwrap_or(base.sim_model),
         sim_trials: a.trials as usize,
         sim_seed: a.seed,
         sim_segment_length: a.segment_length,

@@ -11,6 +11,7 @@ use std::path::Path;
 use wipinch_mech::units::Cm;
 use wipinch_sim::convergence::{ConvergenceCheck, check_convergence};
 use wipinch_sim::energy::{EnergyBooks, EnergyBudget, energy_budget};
+use wipinch_sim::model::Model;
 use wipinch_sim::{
     Outcome, Record, RunFile, RunFileWriter, RunHeader, RunObserver, Scenario, SimParams,
 };
@@ -28,7 +29,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario> {
     if let Some(path) = &args.plan {
         return plan_scenario(path);
     }
-    let mut sc = super::toml_or_default("scenario", args.scenario.as_deref(), Scenario::from_toml)?;
+    let mut sc = super::scenario_for(args.model, args.scenario.as_deref())?;
     let f = &args.fabric;
     if f.fabric.is_some() || f.fabric_file.is_some() {
         sc.fabric = super::specimen(f)?;
@@ -188,6 +189,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     if args.json {
         let mut outcome = serde_json::to_value(&o)?;
         outcome["wall_time_ms"] = json!(wall_ms);
+        outcome["model"] = json!(Model::of(&sc).name());
         if let Some(b) = budget {
             outcome["energy_budget"] = serde_json::to_value(b)?;
         }
@@ -207,6 +209,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
         sc.finger_gap().0,
         sc.strip.segment_length.0
     )?;
+    writeln!(out, "{}", wipinch_sim::model::summary(&sc))?;
     writeln!(out, "wrinkle formed: {}", if o.formed { "yes" } else { "no" })?;
     writeln!(out, "stands after release: {}", if o.stands { "yes" } else { "no" })?;
     writeln!(

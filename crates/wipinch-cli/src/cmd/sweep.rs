@@ -11,10 +11,10 @@ use std::io::Write;
 use std::path::Path;
 use wipinch_mech::Catalogue;
 use wipinch_mech::units::{Cm, Quantity};
+use wipinch_sim::SimParams;
 use wipinch_sim::sweep::{
     Progress, SweepSpec, TableRow, TrialRecord, Uncertainty, run_trials, table,
 };
-use wipinch_sim::{Scenario, SimParams};
 
 /// The `"format"` of a sweep file's header line.
 pub(crate) const FORMAT: &str = "wipinch-sweep";
@@ -78,7 +78,7 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
     let strip_lengths = args.strip_length.as_deref().ok_or_else(|| {
         bad_input("--strip-length: required (a list `10cm,15cm,20cm` or a range `10cm..30cm/2cm`)")
     })?;
-    let base = super::toml_or_default("scenario", args.scenario.as_deref(), Scenario::from_toml)?;
+    let base = super::scenario_for(args.model, args.scenario.as_deref())?;
     // The property overrides apply to every fabric of the sweep.
     let mut fabrics = if args.fabric_file.is_some() {
         let file = crate::cli::FabricArgs {
@@ -400,9 +400,11 @@ fn pct(rate: Option<f64>) -> String {
 
 fn print_table(spec: &SweepSpec, rows: &[TableRow], json: bool, note: &str) -> Result<()> {
     if json {
-        return super::print_json(&serde_json::json!({ "rows": rows }));
+        let model = wipinch_sim::model::Model::of(&spec.base).name();
+        return super::print_json(&serde_json::json!({ "model": model, "rows": rows }));
     }
     let mut out = std::io::stdout().lock();
+    writeln!(out, "{}", wipinch_sim::model::summary(&spec.base))?;
     let u = &spec.uncertainty;
     writeln!(
         out,

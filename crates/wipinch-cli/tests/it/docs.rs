@@ -178,18 +178,28 @@ fn run_block(block: &Block) -> Vec<String> {
         .collect()
 }
 
-/// The expected lines blessed with `actual`: where both have as many lines, the expected lines
-/// that still match stay (with their wildcards); otherwise the output as it is.
+/// The expected lines blessed with `actual`: an elided example (`…`) keeps its elision with as
+/// many lines before and after it as it had, and every line of the output that an expected line
+/// with a wildcard matches keeps that line (wall times stay `[..]`).
 fn blessed(expected: &[String], actual: &[&str]) -> Vec<String> {
     let expected = trim_blank_tail(expected);
-    if expected.len() == actual.len() && !expected.iter().any(|e| e == ANY_LINES) {
+    let keep = |a: &str| {
         expected
             .iter()
-            .zip(actual)
-            .map(|(e, a)| if line_matches(e, a) { e.clone() } else { a.to_string() })
-            .collect()
-    } else {
-        actual.iter().map(|s| s.to_string()).collect()
+            .find(|e| e.contains(ANY_TEXT) && line_matches(e, a))
+            .map_or_else(|| a.to_string(), |e| e.clone())
+    };
+    let first = expected.iter().position(|e| e == ANY_LINES);
+    let last = expected.iter().rposition(|e| e == ANY_LINES);
+    match (first, last) {
+        (Some(head), Some(l)) if head + (expected.len() - l - 1) <= actual.len() => {
+            let tail = expected.len() - l - 1;
+            let mut out: Vec<String> = actual[..head].iter().map(|a| keep(a)).collect();
+            out.push(ANY_LINES.to_string());
+            out.extend(actual[actual.len() - tail..].iter().map(|a| keep(a)));
+            out
+        }
+        _ => actual.iter().map(|a| keep(a)).collect(),
     }
 }
 
@@ -286,4 +296,9 @@ fn the_example_matcher_takes_its_wildcards_and_nothing_else() {
     assert_eq!(b[0].examples[0].expected, ["ok", ""]);
     assert_eq!(b[0].examples[1].args, ["fabrics", "--json"]);
     assert_eq!(blessed(&e(&["t [..] s", "old"]), &["t 1 s", "new"]), ["t [..] s", "new"]);
+    assert_eq!(
+        blessed(&e(&["a", "…", "t [..] s"]), &["b", "x", "y", "t 2 s"]),
+        ["b", "…", "t [..] s"]
+    );
+    assert_eq!(blessed(&e(&["t [..] s"]), &["new", "t 3 s"]), ["new", "t [..] s"]);
 }

@@ -292,14 +292,14 @@ fn a_run_beyond_the_work_bound_is_refused_up_front() {
 }
 
 /// `--check-convergence` adds the check to the JSON outcome: the trial as given, then half the
-/// segments and half the steps, each with its resolution and verdict; the default trial's
-/// verdict holds.
+/// segments and half the steps, each with its resolution and verdict; the ideal model's default
+/// trial's verdict holds.
 #[test]
 fn the_convergence_check_reports_three_runs() {
     let out = wipinch()
         .arg("simulate")
         .args(FAST)
-        .args(["--json", "--check-convergence"])
+        .args(["--model", "ideal", "--json", "--check-convergence"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -325,11 +325,67 @@ fn the_convergence_check_reports_three_runs() {
 fn a_refined_run_that_fails_leaves_the_check_incomplete() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = dir.path().join("long.toml");
-    std::fs::write(&scenario, "[motion]\nsettle_s = 590.0\n").unwrap();
+    std::fs::write(&scenario, "model = \"ideal\"\n[motion]\nsettle_s = 590.0\n").unwrap();
     let out = wipinch().arg("simulate").arg(&scenario).arg("--check-convergence").output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("convergence check: incomplete: a refined run failed"), "{text}");
     assert_eq!(text.matches("failed: scenario field").count(), 2, "{text}");
     assert!(text.contains("at most 2e6 node-steps"), "{text}");
+}
+
+/// Issue 36: one model everywhere, chosen by name. The commands default to the calibrated
+/// hysteretic model and name it with its values; `--model` and a scenario's `model = "…"` choose
+/// another; a file and a flag that disagree, or an unknown name, are refused by name.
+#[test]
+fn issue_36_every_command_runs_the_named_model_and_says_which() {
+    let json = |args: &[&str]| crate::json(args);
+    let hysteretic =
+        json(&["simulate", "--strip-length", "10cm", "--segment-length", "2mm", "--json"]);
+    assert_eq!(hysteretic["model"], "hysteretic");
+    assert!(hysteretic["bending_dissipated_mj"].as_f64().unwrap() > 0.0, "{hysteretic}");
+    let ideal = json(&["simulate", "--model", "ideal", "--strip-length", "10cm", "--json"]);
+    assert_eq!(ideal["model"], "ideal");
+    assert!(ideal.get("bending_dissipated_mj").is_none_or(|v| v.is_null() || v == 0.0));
+    let out = wipinch()
+        .args(["simulate", "--strip-length", "10cm", "--segment-length", "2mm"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let header = text.lines().nth(1).unwrap();
+    assert!(
+        header.starts_with("model hysteretic: μk/μs = 0.90") && header.contains("0.1 mm"),
+        "{text}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("k.toml");
+    std::fs::write(
+        &file,
+        "model = \"kinetic\"\n[strip]\nlength_cm = 10.0\nsegment_length_mm = 2.0\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    assert_eq!(json(&["simulate", f, "--json"])["model"], "kinetic");
+    let e = crate::bad_input(&["simulate", f, "--model", "ideal"]);
+    assert!(e.contains("--model ideal") && e.contains("model = \"kinetic\""), "{e}");
+    let e = crate::bad_input(&["simulate", "--model", "silk"]);
+    assert!(e.contains("silk") && e.contains("hysteretic, kinetic, ideal"), "{e}");
+
+    let sweep = json(&[
+        "sweep",
+        "--model",
+        "ideal",
+        "--strip-length",
+        "10cm",
+        "--trials",
+        "1",
+        "--segment-length",
+        "4mm",
+        "--json",
+    ]);
+    assert_eq!(sweep["model"], "ideal");
+    let plan = json(&["plan", "--model", "kinetic", "--trials", "1", "--json"]);
+    assert_eq!(plan["verdicts"]["simulator"]["model"], "kinetic");
+    assert_eq!(plan["request"]["params"]["sim_model"], "kinetic");
 }
