@@ -201,6 +201,11 @@ pub(crate) struct ExperimentsArgs {
     /// feet hold, the verdict that converges) and 2 mm for the elastic models.
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Mm>)]
     pub(crate) max_end_slip: Option<Mm>,
+    /// The paper's stand criterion instead of the end slip: at rest after the settle, the
+    /// wrinkle's height and span within this fraction of theirs when the hand let go (the
+    /// criterion's default is 0.1; see `[criteria.shape]` in the scenario docs).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "max_end_slip")]
+    pub(crate) shape_tolerance: Option<f64>,
     /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
     /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]

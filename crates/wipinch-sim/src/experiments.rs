@@ -75,6 +75,9 @@ pub struct ExperimentsSpec {
     /// The stand criterion's largest end slip after release. Default: the model's
     /// ([`Model::max_end_slip`]).
     pub max_end_slip: Mm,
+    /// The paper's shape criterion instead of the end slip ([`crate::criterion`]). Default
+    /// none: the model's end-slip criterion, as calibrated.
+    pub shape: Option<crate::criterion::ShapeCriterion>,
 }
 
 /// The literature range of 2HB/B \[1/cm\] for cotton (KES-FB2; as recalled in
@@ -105,6 +108,7 @@ impl ExperimentsSpec {
             variation_cv: 0.0,
             pad_adhesion: Pascal(0.0),
             max_end_slip: model.max_end_slip(),
+            shape: None,
         }
     }
 
@@ -112,6 +116,7 @@ impl ExperimentsSpec {
     /// model has kinetic friction), its bending hysteresis and its stand criterion.
     pub fn apply_model(&self, sc: &mut Scenario) {
         sc.criteria.max_end_slip = self.max_end_slip;
+        sc.criteria.shape = self.shape;
         sc.bending.hysteresis_ratio = self.hysteresis_ratio;
         sc.bending.yield_curvature = self.yield_curvature;
         if self.model != Model::Ideal {
@@ -340,6 +345,16 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
             unfitted(u.strip_cut_sd.0, "sweep default: cut with scissors to a mark"),
         ),
     ]);
+    if let Some(c) = &spec.shape {
+        out.insert(
+            "shape_tolerance".into(),
+            unfitted(
+                c.tolerance,
+                "chosen by the user (--shape-tolerance): the paper's criterion, the wrinkle at \
+                 rest within this fraction of its height and span when the hand let go",
+            ),
+        );
+    }
     let mut chosen = |name: &str, value: f64, source: &str| {
         if value > 0.0 {
             out.insert(name.into(), unfitted(value, source));

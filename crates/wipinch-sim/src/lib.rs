@@ -46,6 +46,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod convergence;
+pub mod criterion;
 pub mod energy;
 mod error;
 pub mod experiments;
@@ -63,8 +64,8 @@ pub use error::Error;
 pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, StepState};
 pub use scenario::{Control, Scenario, SimParams};
 pub use trial::{
-    Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, Stage, check_work_bound, run,
-    run_outcome, simulate, simulate_with, strip_rod,
+    Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, ShapeOutcome, Stage,
+    check_work_bound, run, run_outcome, simulate, simulate_with, strip_rod,
 };
 pub use wipinch_mech::Phase;
 pub use world::{

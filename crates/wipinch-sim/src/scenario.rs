@@ -67,6 +67,10 @@
 //! min_wrinkle_height_mm = 3.0      # "formed": peak height before release at least this
 //! min_height_kept = 0.5            # "stands": keeps this fraction of that height …
 //! max_end_slip_mm = 2.0            # … and no strip end slides more than this after release
+//! # [criteria.shape]               # the paper's criterion instead (crate::criterion):
+//! # tolerance = 0.1                # height and span at rest within 10 % of the let-go shape
+//! # rest_speed_mm_s = 0.1          # at rest: no node faster than this for 0.1 s
+//! # max_extra_settle_s = 10.0      # settled on while it moves; then unresolved
 //! ```
 
 use crate::Error;
@@ -360,11 +364,21 @@ pub struct Criteria {
     /// ([`crate::experiments::FEET_HOLD_SLIP_MM`]).
     #[serde(rename = "max_end_slip_mm")]
     pub max_end_slip: Mm,
+    /// The paper's criterion instead of the two above ([`crate::criterion`]): at rest after the
+    /// settle (settled on while the strip still moves), with the shape it had when the hand let
+    /// go. Default: none (the end-slip criterion).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shape: Option<crate::criterion::ShapeCriterion>,
 }
 
 impl Default for Criteria {
     fn default() -> Self {
-        Self { min_wrinkle_height: Mm(3.0), min_height_kept: 0.5, max_end_slip: Mm(2.0) }
+        Self {
+            min_wrinkle_height: Mm(3.0),
+            min_height_kept: 0.5,
+            max_end_slip: Mm(2.0),
+            shape: None,
+        }
     }
 }
 
@@ -752,6 +766,27 @@ impl Scenario {
             "in (0, 1]",
         )?;
         non_negative("criteria.max_end_slip_mm", cr.max_end_slip.0)?;
+        if let Some(sh) = &cr.shape {
+            check(
+                "criteria.shape.tolerance",
+                sh.tolerance,
+                sh.tolerance > 0.0 && sh.tolerance <= 1.0,
+                "in (0, 1]",
+            )?;
+            check(
+                "criteria.shape.rest_speed_mm_s",
+                sh.rest_speed.0,
+                sh.rest_speed.0 >= 1e-6 && sh.rest_speed.0 <= 1e3,
+                "1e-6–1e3 mm/s",
+            )?;
+            non_negative("criteria.shape.max_extra_settle_s", sh.max_extra_settle.0)?;
+            check(
+                "criteria.shape.max_extra_settle_s (with the motion)",
+                total + sh.max_extra_settle.0,
+                total + sh.max_extra_settle.0 <= 600.0,
+                "≤ 600 s of simulated time with the motion",
+            )?;
+        }
         Ok(())
     }
 }

@@ -269,8 +269,15 @@ impl SweepSpec {
         let result: Result<Outcome, crate::Error> = simulate(&sc, &params, &mut Discard);
         let (end, before, after, needed) = match result {
             Ok(o) => {
+                let unresolved = o
+                    .shape
+                    .as_ref()
+                    .is_some_and(|s| s.verdict == crate::criterion::ShapeVerdict::NotAtRest);
                 let end = match (o.formed, o.stands) {
                     (_, true) => TrialEnd::Stands,
+                    // Still moving at the end of the extended settle: no verdict, counted with
+                    // the trials that did not give one.
+                    (true, false) if unresolved => TrialEnd::Failed("unresolved".into()),
                     (true, false) => TrialEnd::Collapses,
                     (false, false) => TrialEnd::NoWrinkle,
                 };

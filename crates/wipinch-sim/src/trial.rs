@@ -11,6 +11,7 @@
 //! retried at half the size down to `min_step_s`.
 
 use crate::Error;
+use crate::criterion::{REST_WINDOW_S, RestWindow, Shape, ShapeCriterion, ShapeVerdict, judge};
 use crate::rod::Rod;
 use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
@@ -154,6 +155,27 @@ pub struct Outcome {
     /// an elastic strip).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub bending_dissipated_mj: f64,
+    /// What the paper's criterion found, where the scenario asks for it (`[criteria.shape]`):
+    /// the shapes when the hand let go and at the end, and the verdict; `stands` is then
+    /// `verdict == kept` (and formed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ShapeOutcome>,
+}
+
+/// The paper's criterion applied to a trial ([`crate::criterion`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeOutcome {
+    /// The wrinkle when the hand let go (none: no wrinkle then).
+    pub let_go: Option<Shape>,
+    /// The wrinkle at the end (none: flattened).
+    pub end: Option<Shape>,
+    /// When the hand let go \[s\].
+    pub let_go_time_s: f64,
+    /// How long the settle was extended while the strip still moved \[s\].
+    pub extra_settle_s: f64,
+    /// The verdict.
+    pub verdict: ShapeVerdict,
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -495,9 +517,31 @@ struct Trial<'a> {
     ends_wipe: [f64; 2],
     ends_release: [f64; 2],
     collapse: Option<(Phase, f64)>,
+    /// The shape criterion's bookkeeping, where the scenario asks for it.
+    shape: Option<ShapeWatch>,
+}
+
+/// What the shape criterion needs of a running trial.
+#[derive(Debug, Default)]
+struct ShapeWatch {
+    /// The wrinkle when the hand let go, and when; set once.
+    let_go: Option<(Option<Shape>, f64)>,
+    rest: RestWindow,
+    extra_settle_s: f64,
 }
 
 impl Trial<'_> {
+    /// The wrinkle now ([`Shape::of`]).
+    fn shape_now(&self) -> Option<Shape> {
+        let on_floor: Vec<bool> = self
+            .world
+            .contact_states()
+            .iter()
+            .map(|s| matches!(s, ContactState::FloorStick | ContactState::FloorSlip))
+            .collect();
+        Shape::of(self.world.positions(), 0.5 * self.world.thickness_m(), &on_floor)
+    }
+
     fn ends(&self) -> [f64; 2] {
         let q = self.world.positions();
         [q[0], q[q.len() - 2]]
@@ -525,9 +569,10 @@ impl Trial<'_> {
         }
         while self.world.time_s() < stage.end_s - SAME_TIME_S {
             let t_start = self.world.time_s();
-            let recording_frames = self.params.frame_interval_s.is_some();
-            let q_start =
-                if recording_frames { self.world.positions().to_vec() } else { Vec::new() };
+            // The state before the step: frames interpolate from it, the rest window measures
+            // speeds from it.
+            let keep_start = self.params.frame_interval_s.is_some() || self.shape.is_some();
+            let q_start = if keep_start { self.world.positions().to_vec() } else { Vec::new() };
             let remaining = stage.end_s - t_start;
             let h = self.h;
             let h_try = if remaining <= h * (1.0 + LAST_STEP_SLACK) {
@@ -538,6 +583,9 @@ impl Trial<'_> {
                 h
             };
             let (h_try, stats) = self.take_step(h_try, phase)?;
+            if let Some(w) = &mut self.shape {
+                w.rest.push(self.world.time_s(), h_try, &q_start, self.world.positions());
+            }
             self.steps += 1;
             self.newton += stats.newton_iterations;
             // Large steps while the contact states settle in one or two passes, smaller ones
@@ -571,6 +619,36 @@ impl Trial<'_> {
                 }
             }
             self.after_step(phase, h_try)?;
+        }
+        // A pad that never let go: the hand lets go at the end of the release.
+        if phase == Phase::Release {
+            let shape = self.shape_now();
+            let t = self.world.time_s();
+            if let Some(w) = self.shape.as_mut().filter(|w| w.let_go.is_none()) {
+                w.let_go = Some((shape, t));
+            }
+        }
+        Ok(())
+    }
+
+    /// Settles on while the strip still moves, in steps of the rest window, for at most the
+    /// criterion's extra settle.
+    fn settle_until_at_rest(&mut self, c: &ShapeCriterion, release_step: f64) -> Result<(), Error> {
+        let start = self.world.time_s();
+        let end = start + c.max_extra_settle.s();
+        loop {
+            let (t, at_rest) = match &self.shape {
+                Some(w) => (self.world.time_s(), w.rest.at_rest(c.rest_speed)),
+                None => return Ok(()),
+            };
+            if at_rest || t >= end - SAME_TIME_S {
+                break;
+            }
+            let stage = Stage { phase: Phase::Settle, end_s: (t + REST_WINDOW_S).min(end) };
+            self.run_stage(stage, release_step)?;
+        }
+        if let Some(w) = &mut self.shape {
+            w.extra_settle_s = self.world.time_s() - start;
         }
         Ok(())
     }
@@ -615,6 +693,14 @@ impl Trial<'_> {
         self.min_gap = self.min_gap.min(self.world.min_gap_m());
         self.strain = self.strain.max(max_strain(&self.world));
         self.residual = self.residual.max(self.world.contact_residual());
+        let let_go_pending = self.shape.as_ref().is_some_and(|w| w.let_go.is_none());
+        if let_go_pending && matches!(phase, Phase::Release | Phase::Settle) && !self.touching() {
+            let shape = self.shape_now();
+            let t = self.world.time_s();
+            if let Some(w) = &mut self.shape {
+                w.let_go = Some((shape, t));
+            }
+        }
         if matches!(phase, Phase::Release | Phase::Settle) && self.collapse.is_none() {
             let e = self.ends();
             let r = self.ends_release;
@@ -642,11 +728,23 @@ impl Trial<'_> {
         let slip_left = Mm::from_m((end[0] - self.ends_release[0]).abs());
         let slip_right = Mm::from_m((end[1] - self.ends_release[1]).abs());
         let formed = Mm::from_m(self.before) >= cr.min_wrinkle_height;
+        let shape = cr.shape.as_ref().zip(self.shape.as_ref()).map(|(c, w)| {
+            let (let_go, let_go_time_s) = w.let_go.unwrap_or((None, self.world.time_s()));
+            let end = self.shape_now();
+            let verdict = judge(let_go.as_ref(), end.as_ref(), w.rest.at_rest(c.rest_speed), c);
+            ShapeOutcome { let_go, end, let_go_time_s, extra_settle_s: w.extra_settle_s, verdict }
+        });
         let stands = formed
-            && after >= cr.min_height_kept * self.before
-            && slip_left <= cr.max_end_slip
-            && slip_right <= cr.max_end_slip;
-        let collapse = self.collapse.filter(|_| formed && !stands);
+            && match &shape {
+                Some(s) => s.verdict == ShapeVerdict::Kept,
+                None => {
+                    after >= cr.min_height_kept * self.before
+                        && slip_left <= cr.max_end_slip
+                        && slip_right <= cr.max_end_slip
+                }
+            };
+        // The end-slip criterion's first violation; the shape criterion judges the end only.
+        let collapse = self.collapse.filter(|_| formed && !stands && shape.is_none());
         Outcome {
             formed,
             stands,
@@ -667,6 +765,7 @@ impl Trial<'_> {
             newton_iterations: self.newton,
             bending_dissipated_mj: self.world.bending_dissipated_j() * 1e3,
             floor_mu_needed: floor_mu_needed(&self.world),
+            shape,
         }
     }
 }
@@ -719,7 +818,9 @@ fn check_work(
     params: &SimParams,
 ) -> Result<(), Error> {
     let nodes = (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round() + 1.0;
-    let duration = trajectory.stages().last().map_or(0.0, |s| s.end_s);
+    // The shape criterion may settle on for its extra settle.
+    let extra = sc.criteria.shape.map_or(0.0, |c| c.max_extra_settle.s());
+    let duration = trajectory.stages().last().map_or(0.0, |s| s.end_s) + extra;
     let release = trajectory
         .stages()
         .windows(2)
@@ -783,6 +884,7 @@ pub fn simulate_with(
         ends_wipe: [0.0; 2],
         ends_release: [0.0; 2],
         collapse: None,
+        shape: scenario.criteria.shape.map(|_| ShapeWatch::default()),
     };
     if params.frame_interval_s.is_some() {
         let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, &poses, Phase::Press);
@@ -791,6 +893,9 @@ pub fn simulate_with(
     }
     for &stage in trajectory.stages() {
         trial.run_stage(stage, release_step)?;
+    }
+    if let Some(c) = &scenario.criteria.shape {
+        trial.settle_until_at_rest(c, release_step)?;
     }
     // The final state, unless a frame already shows it.
     let t = trial.world.time_s();

@@ -397,6 +397,9 @@ fn reason(o: &Outcome, c: &wipinch_sim::scenario::Criteria, mu2: f64) -> String 
             c.min_wrinkle_height.0
         );
     }
+    if let (Some(shape), Some(sc)) = (&o.shape, &c.shape) {
+        return shape_reason(o, shape, sc);
+    }
     let kept = o.peak_height_after.0 / before;
     let slip = o.slip_left.0.max(o.slip_right.0);
     let facts = format!(
@@ -432,6 +435,39 @@ fn reason(o: &Outcome, c: &wipinch_sim::scenario::Criteria, mu2: f64) -> String 
         _ => String::new(),
     };
     format!("{}{when}: {facts}", why.join(" and "))
+}
+
+/// The reason of a verdict by the paper's criterion (`[criteria.shape]`): the shapes when the
+/// hand let go and at the end against the tolerance, and the rest.
+fn shape_reason(
+    o: &Outcome,
+    s: &wipinch_sim::ShapeOutcome,
+    c: &wipinch_sim::criterion::ShapeCriterion,
+) -> String {
+    use wipinch_sim::criterion::ShapeVerdict;
+    let shape = |v: &Option<wipinch_sim::criterion::Shape>| {
+        v.map_or("no wrinkle".to_string(), |v| {
+            format!("{:.2} mm high, {:.2} mm between its feet", v.height.0, v.span.0)
+        })
+    };
+    let facts = format!(
+        "when the hand let go (t = {:.3} s) it was {}; at the end {} (within {:.0} % kept); the \
+         ends slid {:.3} mm and {:.3} mm after release",
+        s.let_go_time_s,
+        shape(&s.let_go),
+        shape(&s.end),
+        100.0 * c.tolerance,
+        o.slip_left.0,
+        o.slip_right.0
+    );
+    match s.verdict {
+        ShapeVerdict::Kept => format!("it kept its shape at rest: {facts}"),
+        ShapeVerdict::Distorted => format!("its shape distorted: {facts}"),
+        ShapeVerdict::NotAtRest => format!(
+            "no verdict: still moving faster than {} mm/s after {:.1} s of extra settle: {facts}",
+            c.rest_speed.0, s.extra_settle_s
+        ),
+    }
 }
 
 #[cfg(test)]

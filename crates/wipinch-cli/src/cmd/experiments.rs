@@ -53,6 +53,10 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         variation_cv: args.variation.unwrap_or(0.0),
         pad_adhesion: args.pad_adhesion.unwrap_or(wipinch_mech::units::Pascal(0.0)),
         max_end_slip: args.max_end_slip.unwrap_or(fitted.max_end_slip),
+        shape: args.shape_tolerance.map(|tolerance| wipinch_sim::criterion::ShapeCriterion {
+            tolerance,
+            ..Default::default()
+        }),
     };
     let mut check = wipinch_sim::Scenario::default();
     check.strip.segment_length = spec.segment_length;
@@ -69,6 +73,8 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     check.validate().map_err(|e| crate::bad_input(format!("--pad-adhesion: {e}")))?;
     check.criteria.max_end_slip = spec.max_end_slip;
     check.validate().map_err(|e| crate::bad_input(format!("--max-end-slip: {e}")))?;
+    check.criteria.shape = spec.shape;
+    check.validate().map_err(|e| crate::bad_input(format!("--shape-tolerance: {e}")))?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
         |j| j as usize,
@@ -150,12 +156,21 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
             e.parameters["mu_kinetic_over_static"].value
         ),
     };
+    let criterion = match e.parameters.get("shape_tolerance") {
+        Some(t) => format!(
+            "it stands if, at rest, it kept its height and span within {:.0} % of theirs when \
+             the hand let go",
+            t.value * 100.0
+        ),
+        None => format!(
+            "it stands if no strip end slides more than {} mm after release",
+            e.parameters["max_end_slip_mm"].value
+        ),
+    };
     writeln!(
         o,
-        "model {}: {what}; it stands if no strip end slides more than {} mm after release; {} \
-         trials per cell, seed {}, {} mm segments",
+        "model {}: {what}; {criterion}; {} trials per cell, seed {}, {} mm segments",
         e.model.name(),
-        e.parameters["max_end_slip_mm"].value,
         e.trials,
         e.seed,
         e.segment_length_mm

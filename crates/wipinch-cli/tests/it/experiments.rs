@@ -176,3 +176,22 @@ fn issue_35_no_progress_is_written_to_a_non_terminal() {
         assert_eq!(String::from_utf8_lossy(&o.stderr), "", "{args:?}");
     }
 }
+
+/// Issue 36: `--shape-tolerance` judges by the paper's criterion, reports its tolerance as chosen
+/// and says so in the header; a tolerance outside (0, 1] is refused by name.
+#[test]
+fn issue_36_the_shape_criterion_is_chosen_and_reported() {
+    let args =
+        ["experiments", "--trials", "1", "--segment-length", "4mm", "--shape-tolerance", "0.2"];
+    let o = crate::wipinch().args(args).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.lines().next().unwrap().contains("within 20 % of theirs when the hand let go"),
+        "{text}"
+    );
+    let v = crate::json(&[&args[..], &["--json"]].concat());
+    assert_eq!(v["parameters"]["shape_tolerance"]["value"], 0.2);
+    assert_eq!(v["parameters"]["shape_tolerance"]["fitted"], false);
+    let e = crate::bad_input(&["experiments", "--shape-tolerance", "1.5"]);
+    assert!(e.contains("--shape-tolerance") && e.contains("criteria.shape.tolerance"), "{e}");
+}

@@ -7,6 +7,7 @@ mod buckling;
 mod contact;
 mod convergence;
 mod corners;
+mod criterion;
 mod extremes;
 mod friction;
 mod hysteresis;

@@ -145,6 +145,16 @@ fn verdict_reasons_name_the_criterion_that_decided() {
         collapsed.reason
     );
     assert!(collapsed.reason.contains("first in the"), "{}", collapsed.reason);
+    // Judged by the paper's criterion, the reason gives the shapes it compared, in the run
+    // file's numbers.
+    let mut sc = coarse();
+    sc.criteria.shape = Some(wipinch_sim::criterion::ShapeCriterion::default());
+    let shaped = RunView::new(&run_file(&sc)).unwrap();
+    let s = shaped.outcome.shape.clone().unwrap();
+    let go = s.let_go.unwrap();
+    assert!(shaped.reason.starts_with("it kept its shape at rest"), "{}", shaped.reason);
+    let numbers = format!("{:.2} mm high, {:.2} mm between its feet", go.height.0, go.span.0);
+    assert!(shaped.reason.contains(&numbers), "{}", shaped.reason);
 }
 
 #[test]
