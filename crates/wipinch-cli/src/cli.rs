@@ -206,6 +206,11 @@ pub(crate) struct ExperimentsArgs {
     /// criterion's default is 0.1; see `[criteria.shape]` in the scenario docs).
     #[arg(long, allow_hyphen_values = true, conflicts_with = "max_end_slip")]
     pub(crate) shape_tolerance: Option<f64>,
+    /// Validate the model by leaving one fabric out: run the benchmark at every point of the
+    /// model's parameter grid, fit on three fabrics of Tables 2 and 3b, predict the fourth
+    /// (about 8 minutes on 2 cores in a release build).
+    #[arg(long, conflicts_with = "calibrate")]
+    pub(crate) cross_validate: bool,
     /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
     /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]

@@ -209,6 +209,19 @@ pub struct Experiments {
     pub eq15_table2_mae_pts: f64,
     /// Table 2 rows whose predicted threshold lies in the measured bracket.
     pub table2_thresholds_in_bracket: usize,
+    /// Mean absolute error over Table 3b's cells, the fabrics not fitted to \[points\].
+    pub table3b_mae_pts: f64,
+    /// The same for Eq. 15.
+    pub eq15_table3b_mae_pts: f64,
+    /// Mean absolute error over all the paper's cells, Tables 2 and 3b \[points\].
+    pub mae_pts: f64,
+    /// The same for Eq. 15.
+    pub eq15_mae_pts: f64,
+    /// Rows of both tables whose predicted threshold lies in the measured bracket.
+    pub thresholds_in_bracket: usize,
+    /// Leave-one-fabric-out validation ([`cross_validate`]), when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_validation: Option<CrossValidation>,
 }
 
 /// The gap of the paper's Table 3 experiments \[cm\].
@@ -256,9 +269,10 @@ fn bracket(measured: &[(f64, f64)]) -> Option<[f64; 2]> {
     measured.windows(2).find(|w| w[0].1 < 50.0 && w[1].1 >= 50.0).map(|w| [w[0].0, w[1].0])
 }
 
-fn experiment_table(experiment: &'static str, row: &TableRow, paper: &Table2) -> ExperimentTable {
-    let measured =
-        |len: f64| paper.success_rate_pct(&row.fabric, row.pinch_length_cm, row.l_cm, len);
+fn experiment_table(experiment: &'static str, row: &TableRow) -> ExperimentTable {
+    let measured = |len: f64| {
+        wipinch_mech::paper::measured_pct(&row.fabric, row.pinch_length_cm, row.l_cm, len)
+    };
     let cells: Vec<ExperimentCell> = row
         .cells
         .iter()
@@ -466,14 +480,7 @@ pub fn calibrate(
     jobs: usize,
     progress: &mut dyn Progress,
 ) -> (Vec<CalibrationPoint>, Option<CalibrationPoint>) {
-    let paper = Table2::embedded();
-    let hysteresis: Vec<Option<PerCm>> = match spec.model {
-        Model::Ideal => Vec::new(),
-        Model::Kinetic => vec![spec.hysteresis_ratio],
-        Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
-    };
-    let points: Vec<(f64, Option<PerCm>)> =
-        hysteresis.iter().flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h))).collect();
+    let points = grid_points(spec);
     // Every point runs Table 2's trials (their work does not depend on the parameters).
     let (_, table2) = sweeps(spec).swap_remove(0);
     progress.start(points.len() * table2.total_trials());
@@ -484,7 +491,7 @@ pub fn calibrate(
             let (_, sweep) = sweeps(&s).swap_remove(0);
             let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs, progress))
                 .iter()
-                .map(|row| experiment_table("Table 2", row, &paper))
+                .map(|row| experiment_table("Table 2", row))
                 .collect();
             CalibrationPoint {
                 kinetic_over_static: r,
@@ -498,17 +505,47 @@ pub fn calibrate(
         })
         .collect();
     let best = grid.iter().copied().min_by(|a, b| {
-        a.table2_mae_pts
-            .total_cmp(&b.table2_mae_pts)
-            .then(b.thresholds_in_bracket.cmp(&a.thresholds_in_bracket))
-            .then(b.kinetic_over_static.total_cmp(&a.kinetic_over_static))
-            .then(
-                a.hysteresis_over_rigidity_per_cm
-                    .unwrap_or(0.0)
-                    .total_cmp(&b.hysteresis_over_rigidity_per_cm.unwrap_or(0.0)),
-            )
+        better(
+            (
+                a.table2_mae_pts,
+                a.thresholds_in_bracket,
+                a.kinetic_over_static,
+                a.hysteresis_over_rigidity_per_cm,
+            ),
+            (
+                b.table2_mae_pts,
+                b.thresholds_in_bracket,
+                b.kinetic_over_static,
+                b.hysteresis_over_rigidity_per_cm,
+            ),
+        )
     });
     (grid, best)
+}
+
+/// The model's parameter grid over their literature ranges: every μk/μs of [`KINETIC_GRID`]
+/// for the kinetic model (with `spec`'s hysteresis, if any), every pair of [`KINETIC_GRID`] ×
+/// [`HYSTERESIS_GRID`] for the hysteretic one, nothing for the ideal one.
+fn grid_points(spec: &ExperimentsSpec) -> Vec<(f64, Option<PerCm>)> {
+    let hysteresis: Vec<Option<PerCm>> = match spec.model {
+        Model::Ideal => Vec::new(),
+        Model::Kinetic => vec![spec.hysteresis_ratio],
+        Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
+    };
+    hysteresis.iter().flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h))).collect()
+}
+
+/// The order of fits: the smaller error, then more thresholds in their bracket, then the ratio
+/// nearer 1 (the least departure from the measured static friction), then less hysteresis.
+/// Each side is (error \[points\], thresholds in bracket, μk/μs, 2HB/B \[1/cm\]).
+fn better(
+    a: (f64, usize, f64, Option<f64>),
+    b: (f64, usize, f64, Option<f64>),
+) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0)
+        .then(b.1.cmp(&a.1))
+        .then(b.2.total_cmp(&a.2))
+        .then(a.3.unwrap_or(0.0).total_cmp(&b.3.unwrap_or(0.0)))
 }
 
 /// Every trial of `sweep`, on `jobs` threads, in index order.
@@ -529,49 +566,261 @@ fn run_sweep(
 }
 
 /// Mean absolute error of `predict` against the measured cells of `tables` \[points\].
-fn mae(tables: &[ExperimentTable], predict: &dyn Fn(&ExperimentCell) -> Option<f64>) -> f64 {
+fn mae<'a>(
+    tables: impl IntoIterator<Item = &'a ExperimentTable>,
+    predict: &dyn Fn(&ExperimentCell) -> Option<f64>,
+) -> f64 {
     let errors: Vec<f64> = tables
-        .iter()
+        .into_iter()
         .flat_map(|t| &t.cells)
         .filter_map(|c| Some((predict(c)? - c.measured_pct?).abs()))
         .collect();
     errors.iter().sum::<f64>() / errors.len().max(1) as f64
 }
 
+/// Every table of the benchmark at `spec`'s parameters.
+fn tables(
+    spec: &ExperimentsSpec,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> Vec<ExperimentTable> {
+    let mut tables = Vec::new();
+    for (experiment, sweep) in sweeps(spec) {
+        let records = run_sweep(&sweep, jobs, progress);
+        tables.extend(table(&sweep, &records).iter().map(|row| experiment_table(experiment, row)));
+    }
+    tables
+}
+
+/// The trials of one benchmark run.
+fn benchmark_trials(spec: &ExperimentsSpec) -> usize {
+    sweeps(spec).iter().map(|(_, s)| s.total_trials()).sum()
+}
+
+/// Eq. 15 read as a rate: 100 % where the strip is at least L_e long, else 0 %.
+fn eq15_pct(c: &ExperimentCell) -> Option<f64> {
+    Some(if c.eq15 { 100.0 } else { 0.0 })
+}
+
+fn in_bracket<'a>(tables: impl IntoIterator<Item = &'a ExperimentTable>) -> usize {
+    tables.into_iter().filter(|t| t.threshold_in_bracket == Some(true)).count()
+}
+
 /// Runs the benchmark on `jobs` threads (results do not depend on it), telling `progress`.
 pub fn run(spec: &ExperimentsSpec, jobs: usize, progress: &mut dyn Progress) -> Experiments {
-    let paper = Table2::embedded();
-    let mut tables = Vec::new();
-    let all = sweeps(spec);
-    progress.start(all.iter().map(|(_, s)| s.total_trials()).sum());
-    for (experiment, sweep) in all {
-        let records = run_sweep(&sweep, jobs, progress);
-        tables.extend(
-            table(&sweep, &records).iter().map(|row| experiment_table(experiment, row, &paper)),
-        );
-    }
-    let table2_mae_pts = mae(&tables, &|c| c.predicted_pct);
-    let eq15_table2_mae_pts = mae(&tables, &|c| Some(if c.eq15 { 100.0 } else { 0.0 }));
-    let table2_thresholds_in_bracket = tables
-        .iter()
-        .filter(|t| t.experiment == "Table 2" && t.threshold_in_bracket == Some(true))
-        .count();
+    progress.start(benchmark_trials(spec));
+    let tables = tables(spec, jobs, progress);
+    let t2 = || tables.iter().filter(|t| t.experiment == "Table 2");
+    let t3 = || tables.iter().filter(|t| t.experiment == "Table 3");
     Experiments {
         model: spec.model,
         parameters: parameters(spec),
         trials: spec.trials,
         seed: spec.seed,
         segment_length_mm: spec.segment_length.0,
+        table2_mae_pts: mae(t2(), &|c| c.predicted_pct),
+        eq15_table2_mae_pts: mae(t2(), &eq15_pct),
+        table2_thresholds_in_bracket: in_bracket(t2()),
+        table3b_mae_pts: mae(t3(), &|c| c.predicted_pct),
+        eq15_table3b_mae_pts: mae(t3(), &eq15_pct),
+        mae_pts: mae(&tables, &|c| c.predicted_pct),
+        eq15_mae_pts: mae(&tables, &eq15_pct),
+        thresholds_in_bracket: in_bracket(&tables),
         tables,
-        table2_mae_pts,
-        eq15_table2_mae_pts,
-        table2_thresholds_in_bracket,
+        cross_validation: None,
+    }
+}
+
+/// The fabrics of the paper's measurements, the folds of the cross-validation.
+pub const FABRICS: [&str; 4] = ["handkerchief", "cotton-a", "cotton-b", "polyester"];
+
+/// One fabric held out: the parameters fitted on the other three, and how well they predict it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fold {
+    /// The fabric the fit did not see.
+    pub held_out: String,
+    /// The parameters fitted on the others, by name (`mu_kinetic_over_static`,
+    /// `bending_hysteresis_over_rigidity_per_cm`).
+    pub fitted: BTreeMap<String, f64>,
+    /// The fit's error on the other fabrics' cells \[points\].
+    pub training_mae_pts: f64,
+    /// Its error on the held-out fabric's cells \[points\].
+    pub mae_pts: f64,
+    /// The held-out fabric's rows whose predicted threshold lies in the measured bracket.
+    pub thresholds_in_bracket: usize,
+}
+
+/// Leave-one-fabric-out validation of the model's global parameters.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrossValidation {
+    /// The error over every measured cell, each predicted by the fold that held its fabric out
+    /// \[points\].
+    pub mae_pts: f64,
+    /// Rows (of the six) whose held-out prediction puts the threshold in the measured bracket.
+    pub thresholds_in_bracket: usize,
+    /// One fold per fabric.
+    pub folds: Vec<Fold>,
+    /// The fit on all four fabrics, judged on them (in-sample), for comparison; its
+    /// `held_out` is `none`.
+    pub in_sample: Fold,
+    /// Grid points tried (each the whole benchmark).
+    pub grid_points: usize,
+}
+
+/// The grid point that predicts the `train` tables best ([`better`]): the index into `grids`.
+fn fit(
+    points: &[(f64, Option<PerCm>)],
+    grids: &[Vec<ExperimentTable>],
+    train: &dyn Fn(&ExperimentTable) -> bool,
+) -> usize {
+    let score = |k: usize| {
+        let tables = grids[k].iter().filter(|t| train(t));
+        let n = in_bracket(grids[k].iter().filter(|t| train(t)));
+        (mae(tables, &|c| c.predicted_pct), n, points[k].0, points[k].1.map(|h| h.0))
+    };
+    (0..points.len()).min_by(|&a, &b| better(score(a), score(b))).unwrap_or(0)
+}
+
+/// A fold's report: the fit `k` on the tables `train` selects, judged on the others.
+fn fold(
+    held_out: &str,
+    points: &[(f64, Option<PerCm>)],
+    grids: &[Vec<ExperimentTable>],
+    k: usize,
+    train: &dyn Fn(&ExperimentTable) -> bool,
+) -> Fold {
+    let (r, h) = points[k];
+    let mut fitted = BTreeMap::from([("mu_kinetic_over_static".to_string(), r)]);
+    if let Some(h) = h {
+        fitted.insert("bending_hysteresis_over_rigidity_per_cm".into(), h.0);
+    }
+    let test = || grids[k].iter().filter(|t| !train(t));
+    Fold {
+        held_out: held_out.into(),
+        fitted,
+        training_mae_pts: mae(grids[k].iter().filter(|t| train(t)), &|c| c.predicted_pct),
+        mae_pts: mae(test(), &|c| c.predicted_pct),
+        thresholds_in_bracket: in_bracket(test()),
+    }
+}
+
+/// Leave-one-fabric-out: runs the whole benchmark at every point of the model's grid once
+/// ([`grid_points`]), then for each of the four fabrics fits the parameters on the other three
+/// (no value per fabric) and predicts it. `None` for the ideal model, which has nothing to fit.
+pub fn cross_validate(
+    spec: &ExperimentsSpec,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> Option<CrossValidation> {
+    let points = grid_points(spec);
+    if points.is_empty() {
+        return None;
+    }
+    progress.start(points.len() * benchmark_trials(spec));
+    let grids: Vec<Vec<ExperimentTable>> = points
+        .iter()
+        .map(|&(r, h)| {
+            let s = ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() };
+            tables(&s, jobs, progress)
+        })
+        .collect();
+    Some(cross_validation(&points, &grids))
+}
+
+/// The folds from the benchmark's tables at every grid point.
+fn cross_validation(
+    points: &[(f64, Option<PerCm>)],
+    grids: &[Vec<ExperimentTable>],
+) -> CrossValidation {
+    let held_out = |f: &'static str| move |t: &ExperimentTable| t.fabric != f;
+    let fits: Vec<usize> = FABRICS.iter().map(|&f| fit(points, grids, &held_out(f))).collect();
+    let folds =
+        FABRICS.iter().zip(&fits).map(|(&f, &k)| fold(f, points, grids, k, &held_out(f))).collect();
+    // Every cell predicted by the fold that held its fabric out.
+    let predicted: Vec<&ExperimentTable> = FABRICS
+        .iter()
+        .zip(&fits)
+        .flat_map(|(&f, &k)| grids[k].iter().filter(move |t| t.fabric == f))
+        .collect();
+    // In-sample: fitted on all four, judged on them.
+    let all = |_: &ExperimentTable| true;
+    let k = fit(points, grids, &all);
+    let in_sample = Fold {
+        mae_pts: mae(&grids[k], &|c| c.predicted_pct),
+        thresholds_in_bracket: in_bracket(&grids[k]),
+        ..fold("none", points, grids, k, &all)
+    };
+    CrossValidation {
+        mae_pts: mae(predicted.iter().copied(), &|c| c.predicted_pct),
+        thresholds_in_bracket: in_bracket(predicted.iter().copied()),
+        in_sample,
+        folds,
+        grid_points: points.len(),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A table of one fabric whose cells predict `predicted` against `measured`.
+    fn synthetic(fabric: &str, predicted: &[f64], measured: &[f64]) -> ExperimentTable {
+        ExperimentTable {
+            experiment: if fabric == "handkerchief" { "Table 2" } else { "Table 3" },
+            fabric: fabric.into(),
+            pinch_length_cm: 6.0,
+            l_cm: 4.0,
+            eq15_strip_length_cm: 14.0,
+            cells: predicted
+                .iter()
+                .zip(measured)
+                .enumerate()
+                .map(|(k, (&p, &m))| ExperimentCell {
+                    strip_length_cm: 10.0 + 2.0 * k as f64,
+                    predicted_pct: Some(p),
+                    predicted_ci95_pct: None,
+                    measured_pct: Some(m),
+                    eq15: false,
+                    failed: BTreeMap::new(),
+                })
+                .collect(),
+            threshold_cm: None,
+            threshold: "unknown",
+            measured_threshold_bracket_cm: None,
+            threshold_in_bracket: None,
+        }
+    }
+
+    /// Issue 36: a fold cannot see the fabric it holds out. Three grid points, each predicting
+    /// all four fabrics; the polyester fold's fit stays the same whatever polyester's measured
+    /// rates are, while the in-sample fit follows them.
+    #[test]
+    fn cross_validation_cannot_see_the_held_out_fabric() {
+        let points = [(0.7, None), (0.8, None), (0.9, None)];
+        let grids = |poly: [f64; 2]| -> Vec<Vec<ExperimentTable>> {
+            (0..3)
+                .map(|k| {
+                    let p = 10.0 * k as f64;
+                    let mut g: Vec<ExperimentTable> = FABRICS[..3]
+                        .iter()
+                        .map(|&f| synthetic(f, &[p, 100.0], &[10.0, 100.0]))
+                        .collect();
+                    g.push(synthetic("polyester", &[100.0 * (k == 2) as u8 as f64; 2], &poly));
+                    g
+                })
+                .collect()
+        };
+        let a = cross_validation(&points, &grids([0.0, 0.0]));
+        let b = cross_validation(&points, &grids([100.0, 100.0]));
+        // The other fabrics' cells measure 10 % at the first length: point 1 fits them.
+        assert_eq!(a.folds[3].fitted["mu_kinetic_over_static"], 0.8);
+        assert_eq!(a.folds[3].fitted, b.folds[3].fitted);
+        assert_eq!(a.folds[3].training_mae_pts, b.folds[3].training_mae_pts);
+        assert!(a.folds[3].mae_pts != b.folds[3].mae_pts);
+        // Polyester's rows decide between points in-sample: all 100 % favours point 2 (0.9).
+        assert_eq!(b.in_sample.fitted["mu_kinetic_over_static"], 0.9);
+        assert_eq!(a.in_sample.fitted["mu_kinetic_over_static"], 0.8);
+    }
 
     #[test]
     fn the_measured_bracket_is_where_the_rate_first_crosses_half() {

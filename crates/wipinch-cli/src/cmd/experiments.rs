@@ -6,7 +6,8 @@ use crate::progress::Bar;
 use anyhow::Result;
 use std::io::Write;
 use wipinch_sim::experiments::{
-    ExperimentTable, Experiments, ExperimentsSpec, Model, calibrate, run as run_experiments,
+    ExperimentTable, Experiments, ExperimentsSpec, Model, calibrate, cross_validate,
+    run as run_experiments,
 };
 use wipinch_sim::sweep::Uncertainty;
 
@@ -113,7 +114,10 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let e = run_experiments(&spec, jobs, &mut Bar::new("experiments"));
+    let mut e = run_experiments(&spec, jobs, &mut Bar::new("experiments"));
+    if args.cross_validate {
+        e.cross_validation = cross_validate(&spec, jobs, &mut Bar::new("cross-validation"));
+    }
     if args.json {
         return super::print_json(&serde_json::to_value(&e)?);
     }
@@ -187,7 +191,7 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
         } else {
             writeln!(
                 o,
-                "Table 3 fabrics (L = 6 cm, l = 4 cm, wood floor, 2 cm strips): predicted %, measurements held back"
+                "Table 3b (L = 6 cm, l = 4 cm, wood floor, 2 cm strips; not fitted to): predicted % (measured %)"
             )?;
         }
         for t in rows {
@@ -225,8 +229,47 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
     writeln!(
         o,
         "Table 2: mean absolute error {:.1} points (Eq. 15 alone: {:.1}); predicted thresholds in \
-         the measured bracket: {} of 3 ({secs:.1} s)",
+         the measured bracket: {} of 3",
         e.table2_mae_pts, e.eq15_table2_mae_pts, e.table2_thresholds_in_bracket
     )?;
+    writeln!(
+        o,
+        "Table 3b: {:.1} points (Eq. 15 alone: {:.1}); all 30 cells: {:.1} points (Eq. 15 alone: \
+         {:.1}), {} of 6 thresholds in the bracket",
+        e.table3b_mae_pts,
+        e.eq15_table3b_mae_pts,
+        e.mae_pts,
+        e.eq15_mae_pts,
+        e.thresholds_in_bracket
+    )?;
+    if let Some(cv) = &e.cross_validation {
+        let fitted = |f: &wipinch_sim::experiments::Fold| {
+            f.fitted.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
+        };
+        writeln!(o)?;
+        writeln!(
+            o,
+            "leave one fabric out ({} grid points): {:.1} points over the 30 cells, {} of 6 \
+             thresholds in the bracket (in-sample {:.1} with {})",
+            cv.grid_points,
+            cv.mae_pts,
+            cv.thresholds_in_bracket,
+            cv.in_sample.mae_pts,
+            fitted(&cv.in_sample)
+        )?;
+        for f in &cv.folds {
+            writeln!(
+                o,
+                "  without {:<13} fitted {} ({:.1} points on the others): {:.1} points on it, {} \
+                 threshold(s) in the bracket",
+                f.held_out,
+                fitted(f),
+                f.training_mae_pts,
+                f.mae_pts,
+                f.thresholds_in_bracket
+            )?;
+        }
+    }
+    writeln!(o, "({secs:.1} s)")?;
     Ok(())
 }

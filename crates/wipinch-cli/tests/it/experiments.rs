@@ -3,7 +3,7 @@
 use crate::{bad_input, json};
 
 #[test]
-fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predictions() {
+fn experiments_json_holds_tables_2_and_3b_beside_the_measurements() {
     let ideal = json(&[
         "experiments",
         "--model",
@@ -73,16 +73,32 @@ fn experiments_json_holds_table2_beside_the_measurements_and_the_held_back_predi
     let eq15_mae = eq15_errors.iter().sum::<f64>() / 9.0;
     assert!((eq15_mae - v["eq15_table2_mae_pts"].as_f64().unwrap()).abs() < 1e-9);
     assert!((eq15_mae - 220.0 / 9.0).abs() < 1e-9, "{eq15_mae}");
-    for t in &held {
-        assert_eq!(t["l_cm"], 4.0);
-        for c in t["cells"].as_array().unwrap() {
-            assert!(c["measured_pct"].is_null());
+    // Table 3b's 21 cells are measured too (the paper's, written here as the test's
+    // reference), and the errors over them and over all 30 are those of these cells.
+    let table3b = [
+        ("cotton-a", vec![0.0, 100.0, 100.0, 100.0, 100.0, 100.0]),
+        ("cotton-b", vec![0.0, 20.0, 100.0, 100.0, 100.0, 100.0]),
+        ("polyester", vec![0.0, 30.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]),
+    ];
+    let mut held_errors = Vec::new();
+    for (t, (fabric, measured)) in held.iter().zip(&table3b) {
+        assert_eq!((t["l_cm"].as_f64(), t["fabric"].as_str()), (Some(4.0), Some(*fabric)));
+        let cells = t["cells"].as_array().unwrap();
+        assert_eq!(cells.len(), measured.len());
+        for (c, m) in cells.iter().zip(measured) {
+            assert_eq!(c["measured_pct"].as_f64(), Some(*m), "{fabric} {c}");
+            held_errors.push((c["predicted_pct"].as_f64().unwrap() - m).abs());
             // Eq. 15's verdict is the strip length against its own L_e.
             let stands = c["strip_length_cm"].as_f64().unwrap()
                 >= t["eq15_strip_length_cm"].as_f64().unwrap();
             assert_eq!(c["eq15"].as_bool(), Some(stands));
         }
     }
+    let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
+    assert_eq!(held_errors.len(), 21);
+    assert!((mean(&held_errors) - v["table3b_mae_pts"].as_f64().unwrap()).abs() < 1e-9);
+    let all: Vec<f64> = errors.iter().chain(&held_errors).copied().collect();
+    assert!((mean(&all) - v["mae_pts"].as_f64().unwrap()).abs() < 1e-9);
 }
 
 /// The parameters `experiments` reports for one trial a cell at 5 mm with the `extra` flags.
