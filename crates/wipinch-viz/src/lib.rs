@@ -45,7 +45,7 @@ mod sweep;
 
 pub use detection::{CandidateView, DetectionView};
 pub use html::report_html;
-pub use model::{ModelKind, ModelView, Param, ParamGroup};
+pub use model::{ModelView, Param, ParamGroup};
 pub use plan::{CheckRow, JointSeries, PlanStage, PlanView, SideView};
 pub use run::{Configuration, RunView, Series, StageSpan, StateView, StepView, ViewLimits};
 pub use sweep::{PaperCell, SweepRowView, SweepView};

@@ -8,50 +8,9 @@ use crate::encode::sig;
 use serde::Serialize;
 use wipinch_mech::Specimen;
 use wipinch_mech::units::{Mu, Quantity};
+use wipinch_sim::model::Model;
 use wipinch_sim::sweep::SweepSpec;
 use wipinch_sim::{Control, Scenario, SimParams};
-
-/// Which physics a scenario runs, in the benchmark's terms (`wipinch experiments --model`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelKind {
-    /// Elastic bending and Coulomb friction with kinetic coefficients equal to the static ones:
-    /// the default scenario (the benchmark's `ideal` model).
-    Elastic,
-    /// Elastic bending with kinetic friction below static on a pad or the floor.
-    Kinetic,
-    /// Bending hysteresis (a 2HB, measured or from 2HB/B), with whatever friction the scenario
-    /// sets.
-    Hysteretic,
-}
-
-impl ModelKind {
-    /// The physics `sc` runs: hysteretic when it has a bending hysteresis
-    /// ([`Scenario::bending_hysteresis`]), kinetic when a kinetic coefficient is below its
-    /// static one ([`Scenario::mu1_kinetic`], [`Scenario::mu2_kinetic`]), else elastic.
-    pub fn of(sc: &Scenario) -> Self {
-        if sc.bending_hysteresis().is_some() {
-            Self::Hysteretic
-        } else if kinetic_below_static(sc) {
-            Self::Kinetic
-        } else {
-            Self::Elastic
-        }
-    }
-
-    /// The name the panel shows.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Elastic => "elastic",
-            Self::Kinetic => "kinetic",
-            Self::Hysteretic => "hysteretic",
-        }
-    }
-}
-
-fn kinetic_below_static(sc: &Scenario) -> bool {
-    sc.mu1_kinetic() < sc.fabric.mu1_pad || sc.mu2_kinetic() < sc.fabric.mu2_floor
-}
 
 /// One parameter as the panel shows it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -79,8 +38,8 @@ pub struct ParamGroup {
 /// The panel.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ModelView {
-    /// The physics.
-    pub kind: ModelKind,
+    /// The physics ([`Model::of`]).
+    pub kind: Model,
     /// One line: the bending, the friction and the stand criterion.
     pub summary: String,
     /// The parameters, by group.
@@ -236,7 +195,9 @@ fn summary(sc: &Scenario) -> String {
             unit_of::<wipinch_mech::units::PerCm>()
         ),
     };
-    let friction = if kinetic_below_static(sc) {
+    let kinetic_below_static =
+        sc.mu1_kinetic() < sc.fabric.mu1_pad || sc.mu2_kinetic() < sc.fabric.mu2_floor;
+    let friction = if kinetic_below_static {
         let drop = match sc.friction.stribeck_velocity {
             Some(v) => format!("through a Stribeck law, v_s = {} mm/s", num(v.0)),
             None => "sharply".to_owned(),
@@ -351,7 +312,7 @@ impl ModelView {
         ];
         strip.extend(fingers(sc, true));
         Self {
-            kind: ModelKind::of(sc),
+            kind: Model::of(sc),
             summary: summary(sc),
             groups: vec![
                 physics("model".into(), sc),
@@ -417,7 +378,7 @@ impl ModelView {
         groups.push(group("fingers", fingers(sc, false)));
         groups.push(motion(sc));
         groups.push(solver(sc, &spec.params));
-        Self { kind: ModelKind::of(sc), summary: summary(sc), groups }
+        Self { kind: Model::of(sc), summary: summary(sc), groups }
     }
 }
 

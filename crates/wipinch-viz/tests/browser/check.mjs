@@ -100,14 +100,14 @@ async function modelPanel(page, sel) {
 
 // The model a scenario (as a run or plan file writes it) runs, decided here from the file
 // alone: hysteretic with a 2HB (the fabric's or from 2HB/B), kinetic with a kinetic coefficient
-// below its static one, else elastic.
+// below its static one, else ideal (the elastic strip).
 function modelOf(sc) {
   if (sc.fabric.bending_hysteresis_gf_cm_per_cm || (sc.bending && sc.bending.hysteresis_over_rigidity_per_cm)) return "hysteretic";
   const f = sc.friction || {};
   const r = f.kinetic_over_static ?? 1;
   const mu1 = sc.fabric.mu1_pad, mu2 = sc.fabric.mu2_floor;
   if ((f.mu1_kinetic ?? mu1 * r) < mu1 || (f.mu2_kinetic ?? mu2 * r) < mu2) return "kinetic";
-  return "elastic";
+  return "ideal";
 }
 
 // Whether a panel shows `value` (a number, in the unit the row names) for `name`.
@@ -268,7 +268,7 @@ try {
   const plots = await s.page.evaluate(() => [...document.querySelectorAll("section[data-kind=sweep] svg.plot")].map((p) => p.querySelectorAll("path.series").length));
   check(plots.length > 0 && plots.every((n) => n >= 1), `the sweep shows a success-rate plot per row (${JSON.stringify(plots)} series)`);
   const sm = await modelPanel(s.page, "section[data-kind=sweep]");
-  check(sm && /: (elastic|kinetic|hysteretic) —/.test(sm.head) && "trials per cell" in sm.rows && "ρ areal weight" in sm.rows, `the sweep's model panel names its model, its fabric's parameters and the grid ("${sm ? sm.head.slice(0, 60) : "no panel"}…")`);
+  check(sm && /: (ideal|kinetic|hysteretic) —/.test(sm.head) && "trials per cell" in sm.rows && "ρ areal weight" in sm.rows, `the sweep's model panel names its model, its fabric's parameters and the grid ("${sm ? sm.head.slice(0, 60) : "no panel"}…")`);
   await s.page.screenshot({ path: join(outDir, "sweep.png"), fullPage: true });
   check(s.errors.length === 0, `no console errors in the sweep report${s.errors.length ? ": " + s.errors.join("; ") : ""}`);
   await s.page.close();

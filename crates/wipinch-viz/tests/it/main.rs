@@ -299,10 +299,10 @@ fn row(m: &wipinch_viz::ModelView, name: &str) -> String {
 #[test]
 fn the_model_panel_shows_the_physics_and_numbers_of_the_run_files_scenario() {
     use wipinch_mech::units::{GfCmPerCm, MmPerS, PerCm};
-    use wipinch_viz::ModelKind;
+    use wipinch_sim::model::Model;
     // The default scenario: elastic bending, kinetic = static friction, 2 mm of end slip.
     let v = RunView::new(&run_file(&coarse())).unwrap();
-    assert_eq!(v.model.kind, ModelKind::Elastic);
+    assert_eq!(v.model.kind, Model::Ideal);
     assert_eq!(row(&v.model, "bending"), "elastic");
     assert_eq!(row(&v.model, "μk/μs"), "1");
     assert_eq!(row(&v.model, "max end slip after release (stands)"), "2 mm");
@@ -315,7 +315,7 @@ fn the_model_panel_shows_the_physics_and_numbers_of_the_run_files_scenario() {
     sc.friction.stribeck_velocity = Some(MmPerS(1.0));
     sc.criteria.max_end_slip = Mm(0.1);
     let v = RunView::new(&run_file(&sc)).unwrap();
-    assert_eq!(v.model.kind, ModelKind::Kinetic);
+    assert_eq!(v.model.kind, Model::Kinetic);
     let mu1 = format!("{}", (2.07f64 * 0.8 * 1e3).round() / 1e3);
     assert_eq!(row(&v.model, "μ1 kinetic, pad–fabric"), mu1);
     assert_eq!(row(&v.model, "v_s Stribeck velocity"), "1 mm/s");
@@ -324,7 +324,7 @@ fn the_model_panel_shows_the_physics_and_numbers_of_the_run_files_scenario() {
     // Bending hysteresis from 2HB/B: 2HB = 1.5 /cm × K′; a fabric's measured 2HB wins.
     sc.bending.hysteresis_ratio = Some(PerCm(1.5));
     let v = RunView::new(&run_file(&sc)).unwrap();
-    assert_eq!(v.model.kind, ModelKind::Hysteretic);
+    assert_eq!(v.model.kind, Model::Hysteretic);
     let two_hb = 1.5 * sc.fabric.fabric.bending_rigidity.0;
     assert_eq!(row(&v.model, "2HB bending hysteresis"), format!("{two_hb} gf·cm/cm"));
     assert_eq!(row(&v.model, "2HB/B"), "1.5 1/cm");
@@ -336,7 +336,7 @@ fn the_model_panel_shows_the_physics_and_numbers_of_the_run_files_scenario() {
     // A Stribeck law with kinetic = static coefficients changes nothing: still elastic.
     let mut sharp = coarse();
     sharp.friction.stribeck_velocity = Some(MmPerS(1.0));
-    assert_eq!(wipinch_viz::ModelKind::of(&sharp), ModelKind::Elastic);
+    assert_eq!(Model::of(&sharp), Model::Ideal);
 }
 
 /// The `(x, y)` of every `<text>` of an SVG whose content is `label`.
