@@ -665,6 +665,58 @@ pub struct CrossValidation {
     pub in_sample: Fold,
     /// Grid points tried (each the whole benchmark).
     pub grid_points: usize,
+    /// Every measured cell's band of predictions ([`Band`]).
+    pub bands: Vec<Band>,
+    /// Measured rates that fall inside their bands.
+    pub measured_inside_bands: usize,
+}
+
+/// A cell's prediction with the model's uncertainty: the union of the Wilson 95 % intervals of
+/// its predicted rate at every fit the folds and the in-sample fit chose. It spans the fitted
+/// parameters' spread across folds and the trials' own scatter (each trial draws its inputs
+/// from the sweep's scatter), not only the binomial interval of one fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Band {
+    /// Fabric.
+    pub fabric: String,
+    /// Gap l \[cm\].
+    pub l_cm: f64,
+    /// Strip length \[cm\].
+    pub strip_length_cm: f64,
+    /// The paper's rate \[%\].
+    pub measured_pct: f64,
+    /// The band's ends \[%\].
+    pub band_pct: [f64; 2],
+    /// Whether the measured rate lies in it.
+    pub inside: bool,
+}
+
+/// The bands of every measured cell over the fits `ks`.
+fn bands(grids: &[Vec<ExperimentTable>], ks: &[usize]) -> Vec<Band> {
+    let Some(&first) = ks.first() else { return Vec::new() };
+    let mut out = Vec::new();
+    for (t, table) in grids[first].iter().enumerate() {
+        for (c, cell) in table.cells.iter().enumerate() {
+            let Some(measured) = cell.measured_pct else { continue };
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &k in ks {
+                if let Some([a, b]) = grids[k][t].cells[c].predicted_ci95_pct {
+                    (lo, hi) = (lo.min(a), hi.max(b));
+                }
+            }
+            if lo <= hi {
+                out.push(Band {
+                    fabric: table.fabric.clone(),
+                    l_cm: table.l_cm,
+                    strip_length_cm: cell.strip_length_cm,
+                    measured_pct: measured,
+                    band_pct: [lo, hi],
+                    inside: (lo..=hi).contains(&measured),
+                });
+            }
+        }
+    }
+    out
 }
 
 /// The grid point that predicts the `train` tables best ([`better`]): the index into `grids`.
@@ -745,6 +797,11 @@ fn cross_validation(
     // In-sample: fitted on all four, judged on them.
     let all = |_: &ExperimentTable| true;
     let k = fit(points, grids, &all);
+    let mut chosen = fits.clone();
+    chosen.push(k);
+    chosen.sort_unstable();
+    chosen.dedup();
+    let bands = bands(grids, &chosen);
     let in_sample = Fold {
         mae_pts: mae(&grids[k], &|c| c.predicted_pct),
         thresholds_in_bracket: in_bracket(&grids[k]),
@@ -756,6 +813,8 @@ fn cross_validation(
         in_sample,
         folds,
         grid_points: points.len(),
+        measured_inside_bands: bands.iter().filter(|b| b.inside).count(),
+        bands,
     }
 }
 
@@ -778,7 +837,7 @@ mod tests {
                 .map(|(k, (&p, &m))| ExperimentCell {
                     strip_length_cm: 10.0 + 2.0 * k as f64,
                     predicted_pct: Some(p),
-                    predicted_ci95_pct: None,
+                    predicted_ci95_pct: Some([(p - 10.0).max(0.0), (p + 10.0).min(100.0)]),
                     measured_pct: Some(m),
                     eq15: false,
                     failed: BTreeMap::new(),
@@ -820,6 +879,24 @@ mod tests {
         // Polyester's rows decide between points in-sample: all 100 % favours point 2 (0.9).
         assert_eq!(b.in_sample.fitted["mu_kinetic_over_static"], 0.9);
         assert_eq!(a.in_sample.fitted["mu_kinetic_over_static"], 0.8);
+    }
+
+    /// A cell's band is the union of its predictions' intervals over the chosen fits.
+    #[test]
+    fn a_band_spans_every_chosen_fit() {
+        let grids = [
+            vec![synthetic("x", &[20.0, 80.0], &[25.0, 100.0])],
+            vec![synthetic("x", &[40.0, 90.0], &[25.0, 100.0])],
+        ];
+        let both = bands(&grids, &[0, 1]);
+        assert_eq!(
+            both.iter().map(|b| b.band_pct).collect::<Vec<_>>(),
+            [[10.0, 50.0], [70.0, 100.0]]
+        );
+        assert!(both.iter().all(|b| b.inside));
+        let one = bands(&grids, &[0]);
+        assert_eq!(one[1].band_pct, [70.0, 90.0]);
+        assert!(one[0].inside && !one[1].inside);
     }
 
     #[test]

@@ -257,6 +257,13 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
             cv.in_sample.mae_pts,
             fitted(&cv.in_sample)
         )?;
+        writeln!(
+            o,
+            "  measured rates inside their bands (every fit the folds chose, with its 95 % \
+             interval): {} of {}",
+            cv.measured_inside_bands,
+            cv.bands.len()
+        )?;
         for f in &cv.folds {
             writeln!(
                 o,
