@@ -80,9 +80,16 @@ impl Table2 {
         l_cm: f64,
         strip_cm: f64,
     ) -> Option<f64> {
-        let cells = self.row(fabric, pinch_cm, l_cm)?.cells();
-        cells.iter().find(|(len, _)| (len - strip_cm).abs() < SAME_CM).map(|&(_, pct)| pct)
+        rate_at(&self.row(fabric, pinch_cm, l_cm)?.success_rate_pct, strip_cm)
     }
+}
+
+/// The rate \[%\] of a table row's cell at `strip_cm` (its keys are strip lengths in cm).
+fn rate_at(rates: &BTreeMap<String, f64>, strip_cm: f64) -> Option<f64> {
+    rates
+        .iter()
+        .find(|(k, _)| k.parse::<f64>().is_ok_and(|len| (len - strip_cm).abs() < SAME_CM))
+        .map(|(_, &v)| v)
 }
 
 /// Table 3b of the paper: the success rates of the other fabrics, one row per fabric, all at
@@ -139,10 +146,7 @@ impl Table3b {
             return None;
         }
         let row = self.rows.iter().find(|r| r.fabric == fabric)?;
-        row.success_rate_pct
-            .iter()
-            .find(|(k, _)| k.parse::<f64>().is_ok_and(|len| (len - strip_cm).abs() < SAME_CM))
-            .map(|(_, &v)| v)
+        rate_at(&row.success_rate_pct, strip_cm)
     }
 }
 

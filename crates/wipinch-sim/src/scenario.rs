@@ -539,35 +539,33 @@ impl Scenario {
         let given = |section: &str, key: &str| {
             table.get(section).and_then(toml::Value::as_table).is_some_and(|t| t.contains_key(key))
         };
-        let keep = [
-            given("strip", "segment_length_mm"),
-            given("friction", "kinetic_over_static"),
-            given("friction", "stribeck_velocity_mm_s"),
-            given("bending", "hysteresis_over_rigidity_per_cm"),
-            given("bending", "yield_curvature_per_cm"),
-            given("criteria", "max_end_slip_mm"),
+        // The keys a model sets, each with how to take the model's value.
+        type Take = fn(&mut Scenario, &Scenario);
+        let keys: [(&str, &str, Take); 6] = [
+            ("strip", "segment_length_mm", |s, m| s.strip.segment_length = m.strip.segment_length),
+            ("friction", "kinetic_over_static", |s, m| {
+                s.friction.kinetic_over_static = m.friction.kinetic_over_static
+            }),
+            ("friction", "stribeck_velocity_mm_s", |s, m| {
+                s.friction.stribeck_velocity = m.friction.stribeck_velocity
+            }),
+            ("bending", "hysteresis_over_rigidity_per_cm", |s, m| {
+                s.bending.hysteresis_ratio = m.bending.hysteresis_ratio
+            }),
+            ("bending", "yield_curvature_per_cm", |s, m| {
+                s.bending.yield_curvature = m.bending.yield_curvature
+            }),
+            ("criteria", "max_end_slip_mm", |s, m| {
+                s.criteria.max_end_slip = m.criteria.max_end_slip
+            }),
         ];
+        let unset: Vec<Take> =
+            keys.iter().filter(|(sec, key, _)| !given(sec, key)).map(|k| k.2).collect();
         let mut s: Self = table.try_into().map_err(toml_error)?;
         let mut m = s.clone();
         model.apply(&mut m);
-        let [segment, ratio, stribeck, hysteresis, yield_curvature, slip] = keep;
-        if !segment {
-            s.strip.segment_length = m.strip.segment_length;
-        }
-        if !ratio {
-            s.friction.kinetic_over_static = m.friction.kinetic_over_static;
-        }
-        if !stribeck {
-            s.friction.stribeck_velocity = m.friction.stribeck_velocity;
-        }
-        if !hysteresis {
-            s.bending.hysteresis_ratio = m.bending.hysteresis_ratio;
-        }
-        if !yield_curvature {
-            s.bending.yield_curvature = m.bending.yield_curvature;
-        }
-        if !slip {
-            s.criteria.max_end_slip = m.criteria.max_end_slip;
+        for take in unset {
+            take(&mut s, &m);
         }
         s.validate()?;
         Ok((s, model))
