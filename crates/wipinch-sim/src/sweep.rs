@@ -405,10 +405,15 @@ pub fn wilson_ci95(k: usize, n: usize) -> Option<[f64; 2]> {
     if n == 0 {
         return None;
     }
+    let (all, none) = (k >= n, k == 0);
     let (z, n, p) = (1.959_963_984_540_054, n as f64, k as f64 / n as f64);
     let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
     let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
-    Some([(centre - half).max(0.0), (centre + half).min(1.0)])
+    // At k = 0 and k = n the interval ends exactly at 0 and 1 (the closed form); computed, they
+    // round to one ulp inside, which would leave a measured 0 % or 100 % out of its band.
+    let low = if none { 0.0 } else { (centre - half).max(0.0) };
+    let high = if all { 1.0 } else { (centre + half).min(1.0) };
+    Some([low, high])
 }
 
 /// The success-rate table of the records given (any subset of the sweep's trials; the last
@@ -569,6 +574,13 @@ mod tests {
         // 0 of 10: [0, 0.278].
         let [lo, hi] = wilson_ci95(0, 10).unwrap();
         assert!(lo == 0.0 && (hi - 0.2775).abs() < 5e-4, "{lo} {hi}");
+        // 10 of 10: [0.722, 1], its upper end exactly 1 (a measured 100 % lies in it); and so
+        // for every n, as 0 is the lower end at k = 0.
+        let [lo, hi] = wilson_ci95(10, 10).unwrap();
+        assert!((lo - 0.7225).abs() < 5e-4 && hi == 1.0, "{lo} {hi}");
+        for n in 1..=200 {
+            assert_eq!((wilson_ci95(n, n).unwrap()[1], wilson_ci95(0, n).unwrap()[0]), (1.0, 0.0));
+        }
         assert_eq!(wilson_ci95(0, 0), None);
     }
 
