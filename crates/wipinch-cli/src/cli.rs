@@ -531,9 +531,9 @@ pub(crate) struct SweepArgs {
     /// Seed of the parameter scatter.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
-    /// Worker threads; default: the machine's cores. Results do not depend on it.
-    #[arg(long)]
-    pub(crate) jobs: Option<usize>,
+    /// Worker threads (1 to 1024); default: the machine's cores. Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub(crate) jobs: Option<u32>,
     /// Append each finished trial to this JSONL file (first line: the sweep's specification).
     #[arg(long, value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,

@@ -71,7 +71,9 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match cmd::run(cli) {
+    let result = cmd::run(cli);
+    cmd::output::release_all();
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             if err.chain().any(|c| {

@@ -335,9 +335,16 @@ impl Progress for () {
     fn trial_done(&mut self) {}
 }
 
-/// Runs the trials `indices` on `jobs` threads, handing each record to `done` in index order
-/// (so a file written from `done` is the same whatever `jobs` is). Work goes in chunks of a few
-/// trials per thread; `done` returning an error stops the sweep.
+/// The most worker threads a study runs on (a `--jobs` above it is refused by the CLI and
+/// clamped here): far more than the cores of any machine the trials are worth spreading over,
+/// few enough that their stacks fit a modest address space.
+pub const MAX_JOBS: usize = 1024;
+
+/// Runs the trials `indices` on `jobs` threads (at most [`MAX_JOBS`]), handing each record to
+/// `done` in index order (so a file written from `done` is the same whatever `jobs` is). Work
+/// goes in chunks of a few trials per thread; `done` returning an error stops the sweep. Where
+/// the system refuses that many threads, half as many are tried, down to one; where it refuses
+/// even one, the trials run on the calling thread — the records are the same either way.
 pub fn run_trials<E>(
     spec: &SweepSpec,
     indices: &[usize],
@@ -345,13 +352,17 @@ pub fn run_trials<E>(
     mut done: impl FnMut(TrialRecord) -> Result<(), E>,
 ) -> Result<(), E> {
     use rayon::prelude::*;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .expect("a thread pool of that many threads can be built");
-    for chunk in indices.chunks(4 * jobs.max(1)) {
-        let records: Vec<TrialRecord> =
-            pool.install(|| chunk.par_iter().map(|&i| spec.run_trial(i)).collect());
+    let wanted = jobs.clamp(1, MAX_JOBS);
+    let pool = std::iter::successors(Some(wanted), |&j| (j > 1).then_some(j / 2))
+        .find_map(|j| rayon::ThreadPoolBuilder::new().num_threads(j).build().ok().map(|p| (p, j)));
+    let per_chunk = 4 * pool.as_ref().map_or(1, |(_, j)| *j);
+    for chunk in indices.chunks(per_chunk) {
+        let records: Vec<TrialRecord> = match &pool {
+            Some((pool, _)) => {
+                pool.install(|| chunk.par_iter().map(|&i| spec.run_trial(i)).collect())
+            }
+            None => chunk.iter().map(|&i| spec.run_trial(i)).collect(),
+        };
         for r in records {
             done(r)?;
         }

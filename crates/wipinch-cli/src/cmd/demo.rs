@@ -30,9 +30,16 @@ const RANKS_TRIED: usize = 10;
 
 pub(crate) fn run(a: &DemoArgs) -> Result<()> {
     let dir = &a.out_dir;
-    if dir.exists() && !dir.is_dir() {
-        return Err(bad_input(format!("--out-dir {}: is a file, not a folder", dir.display())));
-    }
+    let files = [
+        "depth.png",
+        "camera.toml",
+        "mask.png",
+        "detect.json",
+        "plan.json",
+        "run.json",
+        "report.html",
+    ];
+    super::OutputPlan::new([]).folder("--out-dir", dir, files).check()?;
     let jobs = a.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,

@@ -63,11 +63,10 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
         args.mask.as_deref(),
         args.image.as_deref(),
     ];
-    for (flag, path) in [("--overlay", &args.overlay), ("--view", &args.view)] {
-        if let Some(path) = path {
-            super::check_output(flag, path, &inputs)?;
-        }
-    }
+    super::OutputPlan::new(inputs)
+        .file("--overlay", args.overlay.as_deref())
+        .file("--view", args.view.as_deref())
+        .check()?;
     let frame = frame(args)?;
     let specimen = super::specimen(&args.fabric)?;
     let params = DetectParams {

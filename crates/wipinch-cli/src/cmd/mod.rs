@@ -7,6 +7,7 @@ mod demo;
 mod detect;
 mod experiments;
 mod fabrics;
+pub(crate) mod output;
 mod plan;
 mod scene;
 mod simulate;
@@ -137,12 +138,28 @@ pub(crate) const MAX_CONFIG_BYTES: u64 = 1 << 20;
 pub(crate) const MAX_DATA_BYTES: u64 = 256 << 20;
 
 /// Reads at most `limit` bytes of an input file: a missing, unreadable or larger file (or an
-/// endless one such as `/dev/zero`) is bad input named by `what` (the flag).
+/// endless device such as `/dev/zero`) is bad input named by `what` (the flag), and so are a
+/// folder, a named pipe and a socket: the file is opened without blocking (a named pipe with no
+/// writer would block `open` forever) and refused by its type.
 pub(crate) fn read_bounded(what: &str, path: &std::path::Path, limit: u64) -> Result<Vec<u8>> {
     use std::io::Read;
+    use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
     let cannot =
         |e: std::io::Error| bad_input(format!("{what} {}: cannot read: {e}", path.display()));
-    let file = std::fs::File::open(path).map_err(cannot)?;
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+        .map_err(cannot)?;
+    let meta = file.metadata().map_err(cannot)?;
+    let ft = meta.file_type();
+    if ft.is_dir() || ft.is_fifo() || ft.is_socket() {
+        return Err(bad_input(format!(
+            "{what} {}: is {}; give a regular file",
+            path.display(),
+            output::kind_of(ft)
+        )));
+    }
     let mut bytes = Vec::new();
     file.take(limit + 1).read_to_end(&mut bytes).map_err(cannot)?;
     if bytes.len() as u64 > limit {
@@ -173,62 +190,7 @@ pub(crate) fn toml_or_default<T: Default, E: std::fmt::Display>(
         .map_err(|e| bad_input(format!("{what} {}: {e}", path.display())))
 }
 
-/// The temporary name an output is written under before it is renamed into place.
-pub(crate) fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
-    let mut part = path.as_os_str().to_owned();
-    part.push(".part");
-    part.into()
-}
-
-/// Writes an output file whole or not at all: to `<path>.part` in the same directory, synced,
-/// then renamed over `path` (a full disk or a kill leaves no truncated file under the name).
-pub(crate) fn write_atomically(what: &str, path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    use anyhow::Context;
-    use std::io::Write;
-    let part = partial_path(path);
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&part)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&part, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&part);
-    }
-    result.with_context(|| format!("{what} {}: cannot write", path.display()))
-}
-
-/// Checks an output path before any work is done: its folder must exist (a long run must not
-/// end in "cannot write"), and it must not be one of the inputs (it would be overwritten
-/// before or while it is read).
-pub(crate) fn check_output(
-    what: &str,
-    output: &std::path::Path,
-    inputs: &[Option<&std::path::Path>],
-) -> Result<()> {
-    let parent = output.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(dir) = parent
-        && !dir.is_dir()
-    {
-        return Err(bad_input(format!(
-            "{what} {}: the folder {} does not exist",
-            output.display(),
-            dir.display()
-        )));
-    }
-    let same = |input: &std::path::Path| match (output.canonicalize(), input.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if let Some(input) = inputs.iter().flatten().find(|i| same(i)) {
-        return Err(bad_input(format!(
-            "{what} {}: is also an input ({}); choose another output path",
-            output.display(),
-            input.display()
-        )));
-    }
-    Ok(())
-}
+pub(crate) use output::{OutputPlan, Pending, write_atomically};
 
 /// Writes `value` as pretty JSON and a newline to stdout.
 pub(crate) fn print_json(value: &serde_json::Value) -> Result<()> {

@@ -83,11 +83,11 @@ pub(crate) fn run(a: &PlanArgs) -> Result<()> {
         a.fabric.fabric_file.as_deref(),
         a.params.as_deref(),
     ];
-    for (flag, path) in [("--out", &a.out), ("--csv", &a.csv), ("--view", &a.view)] {
-        if let Some(path) = path {
-            super::check_output(flag, path, &inputs)?;
-        }
-    }
+    super::OutputPlan::new(inputs)
+        .file("--out", a.out.as_deref())
+        .file("--csv", a.csv.as_deref())
+        .file("--view", a.view.as_deref())
+        .check()?;
     let req = request(a)?;
     let jobs = a.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),

@@ -40,7 +40,14 @@ fn scene(args: &SceneArgs) -> Result<Scene> {
     Ok(s)
 }
 
+/// The files `scene` writes into its folder.
+const FILES: [&str; 4] = ["depth.png", "mask.png", "camera.toml", "truth.json"];
+
 pub(crate) fn run(args: &SceneArgs) -> Result<()> {
+    let ply = args.ply.then_some("cloud.ply");
+    super::OutputPlan::new([args.config.as_deref()])
+        .folder("--out", &args.out, FILES.into_iter().chain(ply))
+        .check()?;
     let s = scene(args)?;
     let (frame, truth) = s.render().map_err(|e| bad_input(format!("scene: {e}")))?;
     let mask = s.render_mask()?;

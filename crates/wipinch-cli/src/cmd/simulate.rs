@@ -94,8 +94,9 @@ impl<O: RunObserver> RunObserver for Audited<'_, O> {
     }
 }
 
-/// Streams the run to `path` as it is computed: written to `<path>.part` and renamed when
-/// complete, so a failed or interrupted run never leaves a truncated file under the name.
+/// Streams the run to `path` as it is computed: written to a temporary file and renamed when
+/// complete ([`super::Pending`]), so a failed or interrupted run never leaves a truncated file
+/// under the name.
 /// Returns the outcome, the number of frames written and the run's energy budget.
 fn run_to_file(
     sc: &Scenario,
@@ -103,10 +104,8 @@ fn run_to_file(
     path: &Path,
 ) -> Result<(Outcome, usize, EnergyBudget)> {
     let shown = path.display();
-    let part = super::partial_path(path);
-    let file = std::fs::File::create(&part)
-        .with_context(|| format!("--out {shown}: cannot create {}", part.display()))?;
-    let result = (|| -> Result<(Outcome, usize, EnergyBudget)> {
+    let (file, pending) = super::Pending::create("--out", path)?;
+    let result = (|| -> Result<(Outcome, usize, EnergyBudget, std::fs::File)> {
         let mut writer =
             RunFileWriter::new(std::io::BufWriter::new(file), &RunHeader::new(sc, params))?;
         let mut audited =
@@ -117,18 +116,16 @@ fn run_to_file(
             None => audited.books.budget(),
         }?;
         let frames = writer.frames_written();
-        writer.finish(&outcome)?.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        Ok((outcome, frames, budget))
+        let file = writer.finish(&outcome)?.into_inner().map_err(|e| e.into_error())?;
+        Ok((outcome, frames, budget, file))
     })();
     match result {
-        Ok(r) => {
-            std::fs::rename(&part, path).with_context(|| format!("--out {shown}: cannot write"))?;
-            Ok(r)
+        Ok((outcome, frames, budget, file)) => {
+            pending.commit(file)?;
+            Ok((outcome, frames, budget))
         }
-        Err(e) => {
-            let _ = std::fs::remove_file(&part);
-            Err(e.context(format!("--out {shown}")))
-        }
+        // The temporary file goes with `pending`.
+        Err(e) => Err(e.context(format!("--out {shown}"))),
     }
 }
 
@@ -151,11 +148,10 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let sc = scenario(args)?;
     let inputs =
         [args.scenario.as_deref(), args.fabric.fabric_file.as_deref(), args.plan.as_deref()];
-    for (flag, path) in [("--out", &args.out), ("--view", &args.view)] {
-        if let Some(path) = path {
-            super::check_output(flag, path, &inputs)?;
-        }
-    }
+    super::OutputPlan::new(inputs)
+        .file("--out", args.out.as_deref())
+        .file("--view", args.view.as_deref())
+        .check()?;
     let params = SimParams::default();
     let start = std::time::Instant::now();
     let (o, frames, run, budget) = match (&args.out, &args.view) {

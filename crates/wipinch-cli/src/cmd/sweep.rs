@@ -239,25 +239,20 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
     }
     let spec = spec(args)?;
     let inputs = [args.scenario.as_deref(), args.fabric_file.as_deref()];
-    check_shown(args.view.as_deref(), args.plot.as_deref(), &inputs)?;
+    check_shown(args.out.as_deref(), args.view.as_deref(), args.plot.as_deref(), &inputs)?;
     let (k, n) = args.shard.as_deref().map(shard).transpose()?.unwrap_or((1, 1));
     let mut records = Vec::new();
     let mut file = match &args.out {
-        Some(path) => {
-            super::check_output("--out", path, &inputs)?;
-            Some(open_out(path, &spec, args.resume, &mut records)?)
-        }
+        Some(path) => Some(open_out(path, &spec, args.resume, &mut records)?),
         None => None,
     };
     let done: std::collections::HashSet<usize> = records.iter().map(|r| r.index).collect();
     let pending: Vec<usize> =
         (0..spec.total_trials()).filter(|i| i % n == k - 1 && !done.contains(i)).collect();
-    let jobs = args.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-    });
-    if jobs == 0 {
-        return Err(bad_input("--jobs 0: at least one worker thread"));
-    }
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
+        |j| j as usize,
+    );
     let mut bar = Bar::new("sweep");
     bar.start(pending.len());
     let start = std::time::Instant::now();
@@ -290,13 +285,18 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
     print_table(&spec, &table(&spec, &ours), args.json, &note)
 }
 
-/// Checks `--view` and `--plot` before any trial runs.
-fn check_shown(view: Option<&Path>, plot: Option<&Path>, inputs: &[Option<&Path>]) -> Result<()> {
-    for (flag, path) in [("--view", view), ("--plot", plot)] {
-        if let Some(path) = path {
-            super::check_output(flag, path, inputs)?;
-        }
-    }
+/// Checks the outputs (`--out`, `--view`, `--plot`) before any trial runs.
+fn check_shown(
+    out: Option<&Path>,
+    view: Option<&Path>,
+    plot: Option<&Path>,
+    inputs: &[Option<&Path>],
+) -> Result<()> {
+    super::OutputPlan::new(inputs.iter().copied())
+        .file("--out", out)
+        .file("--view", view)
+        .file("--plot", plot)
+        .check()?;
     if let Some(path) = plot {
         super::view::Figure::of("--plot", path)?;
     }
@@ -362,7 +362,7 @@ fn open_out(
 /// duplicates.
 fn report(args: &SweepReportArgs) -> Result<()> {
     let inputs: Vec<Option<&Path>> = args.files.iter().map(|p| Some(p.as_path())).collect();
-    check_shown(args.view.as_deref(), args.plot.as_deref(), &inputs)?;
+    check_shown(None, args.view.as_deref(), args.plot.as_deref(), &inputs)?;
     let mut spec: Option<SweepSpec> = None;
     let mut records = Vec::new();
     let mut owner: std::collections::HashMap<usize, String> = Default::default();

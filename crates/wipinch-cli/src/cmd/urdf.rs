@@ -6,9 +6,7 @@ use std::io::Write;
 
 pub(crate) fn run(args: &UrdfArgs) -> Result<()> {
     let hand = super::plan::hand(args.hand.as_deref())?;
-    if let Some(out) = &args.out {
-        super::check_output("--out", out, &[args.hand.as_deref()])?;
-    }
+    super::OutputPlan::new([args.hand.as_deref()]).file("--out", args.out.as_deref()).check()?;
     let text = wipinch_hand::to_urdf(&hand);
     match &args.out {
         Some(path) => super::write_atomically("--out", path, text.as_bytes()),

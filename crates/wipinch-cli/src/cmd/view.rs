@@ -137,8 +137,14 @@ fn read_input(path: &Path) -> Result<Input> {
 }
 
 pub(crate) fn run(args: &ViewArgs) -> Result<()> {
-    let inputs: Vec<Option<&Path>> = args.files.iter().map(|p| Some(p.as_path())).collect();
-    super::check_output("--out", &args.out, &inputs)?;
+    let inputs = args.files.iter().map(|p| Some(p.as_path()));
+    let mut plan = super::OutputPlan::new(inputs).file("--out", Some(&args.out));
+    for (flag, dir) in [("--svg", &args.svg), ("--png", &args.png)] {
+        if let Some(dir) = dir {
+            plan = plan.folder(flag, dir, []);
+        }
+    }
+    plan.check()?;
     let formats: Vec<(Figure, &PathBuf)> = [(Figure::Svg, &args.svg), (Figure::Png, &args.png)]
         .into_iter()
         .filter_map(|(f, d)| d.as_ref().map(|d| (f, d)))
@@ -171,10 +177,16 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
             },
         }
     }
-    let mut stems = Vec::with_capacity(slots.len());
+    let mut stems: Vec<String> = Vec::with_capacity(slots.len());
     let mut views = Vec::with_capacity(slots.len());
     for (stem, slot) in slots {
-        stems.push(stem);
+        // Two inputs of one name in different folders get figures of different names.
+        let taken = |s: &String| stems.contains(s);
+        let unique = std::iter::once(stem.clone())
+            .chain((2..).map(|k| format!("{stem}-{k}")))
+            .find(|s| !taken(s))
+            .unwrap_or(stem);
+        stems.push(unique);
         views.push(match slot {
             Slot::Done(v) => v,
             Slot::Sweep(k) => sweep_view(&sweeps[k].0, &sweeps[k].1)?,

@@ -59,6 +59,9 @@ fn fixtures(d: &Path) {
     );
     w("sweep_garbage.jsonl", b"{\"format\":\"wipinch-sweep\",\"version\":1}\n");
     w("run_wrong_version.json", b"{\"format\":\"wipinch-run\",\"version\":99}");
+    std::fs::create_dir(d.join("folder")).unwrap();
+    let fifo = Command::new("mkfifo").arg(d.join("fifo")).status().expect("mkfifo runs");
+    assert!(fifo.success());
 }
 
 /// A scene TOML with `n` small holes.
@@ -203,6 +206,32 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("experiments --variation nan", 2, "--variation"),
     ("experiments --hysteresis 1/cm --calibrate", 2, "--hysteresis"),
     ("experiments --open-distance 7cm", 2, "--open-distance"),
+    // outputs: colliding with each other, folders for files and files for folders, pipes as
+    // inputs (a row's output is named `refused*`: none may exist after the table)
+    ("simulate --out {d}/refused.json --view {d}/refused.json", 2, "--view"),
+    ("simulate --out {d}/folder", 2, "folder: is a folder"),
+    ("simulate --out {d}/refused1.json --view {d}/folder", 2, "--view"),
+    ("sweep --strip-length 10cm --out {d}/refused.jsonl --view {d}/refused.jsonl", 2, "--view"),
+    ("sweep --strip-length 10cm --plot {d}/refused.svg --view {d}/refused.svg", 2, "--view"),
+    ("sweep --strip-length 10cm --out {d}/folder", 2, "is a folder"),
+    ("sweep --strip-length 10cm --jobs 10000", 2, "--jobs"),
+    (
+        "detect {s}/depth.png --camera {s}/camera.toml --overlay {d}/refused.png --view {d}/refused.png",
+        2,
+        "--view",
+    ),
+    ("plan --trials 0 --out {d}/refused.json --view {d}/refused.json", 2, "--view"),
+    ("plan --trials 0 --out {d}/refused.json --csv {d}/refused.json", 2, "--csv"),
+    ("plan --trials 0 --csv {d}/folder", 2, "--csv"),
+    ("urdf --out {d}/folder", 2, "--out"),
+    ("scene --out {d}/dup.toml", 2, "not a folder"),
+    ("demo --out-dir {d}/dup.toml", 2, "--out-dir"),
+    ("view {d}/garbage.json -o {d}/refused.html --svg {d}/dup.toml", 2, "--svg"),
+    ("view {d}/garbage.json -o {d}/folder", 2, "is a folder"),
+    ("classify {d}/fifo", 2, "named pipe"),
+    ("analyze --fabric-file {d}/fifo", 2, "named pipe"),
+    ("simulate {d}/fifo", 2, "named pipe"),
+    ("classify {d}/folder", 2, "folder"),
     // the command line itself
     ("fabrics --bogus", 2, "--bogus"),
     ("pinch", 2, "pinch"),
@@ -244,6 +273,13 @@ fn hostile_invocations_fail_cleanly_under_memory_and_time_limits() {
         }
     }
     assert!(ROWS.len() >= 60, "the table holds {} rows", ROWS.len());
+    // Nothing half-written or refused is left behind, and no lock.
+    for e in std::fs::read_dir(d).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if name.starts_with("refused") || name.ends_with(".part") || name.ends_with("-lock") {
+            failures.push(format!("left behind: {name}"));
+        }
+    }
     assert!(
         failures.is_empty(),
         "{} of {} rows failed:\n{}",
@@ -251,4 +287,72 @@ fn hostile_invocations_fail_cleanly_under_memory_and_time_limits() {
         ROWS.len(),
         failures.join("\n")
     );
+}
+
+/// Issue 40: two writers of one output corrupted it while one reported success. A writer holds
+/// the output's lock from its check to its end: a second one is refused before any work, and
+/// the output keeps what it held.
+#[test]
+fn a_second_writer_of_one_output_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.json");
+    std::fs::write(&out, b"what the first writer left").unwrap();
+    // Held here as a running `wipinch` holds it (the lock file is documented in docs/cli.md).
+    let lock = std::fs::File::create(dir.path().join(".c.json.wipinch-lock")).unwrap();
+    lock.lock().unwrap();
+    for args in [
+        vec!["simulate", "--out"],
+        vec!["plan", "--trials", "0", "--out"],
+        vec!["sweep", "--strip-length", "10cm", "--trials", "1", "--out"],
+    ] {
+        let o = crate::wipinch().args(&args).arg(&out).output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("another process is writing it"), "{stderr}");
+    }
+    assert_eq!(std::fs::read(&out).unwrap(), b"what the first writer left");
+    drop(lock);
+    // Released (as when that process ends), the next writer goes ahead and removes the lock.
+    let o = crate::wipinch().args(["plan", "--trials", "0", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let names: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["c.json"]);
+}
+
+/// Writers started together: each either writes the whole output or is refused (exit 2), the
+/// output is one of theirs, whole, and no temporary file or lock is left.
+#[test]
+fn concurrent_writers_leave_one_whole_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.json");
+    let bin = assert_cmd::cargo::cargo_bin("wipinch");
+    let children: Vec<_> = (0..6)
+        .map(|_| {
+            Command::new(&bin)
+                .args(["plan", "--trials", "0", "--out"])
+                .arg(&out)
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    let mut written = 0;
+    for c in children {
+        let o = c.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        match o.status.code() {
+            Some(0) => written += 1,
+            Some(2) => assert!(stderr.contains("another process is writing it"), "{stderr}"),
+            code => panic!("exit {code:?}: {stderr}"),
+        }
+    }
+    assert!(written >= 1);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["format"], "wipinch-plan");
+    let names: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["p.json"]);
 }

@@ -83,7 +83,9 @@ fn run_file_follows_the_contract() {
     let path = dir.path().join("run.json");
     let out = wipinch().arg("simulate").args(FAST).arg("--out").arg(&path).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(!dir.path().join("run.json.part").exists(), "the partial file is renamed");
+    let names: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["run.json"], "the temporary file is renamed, the lock removed");
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(v["format"], "wipinch-run");
     assert_eq!(v["version"], 2);
