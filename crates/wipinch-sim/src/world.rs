@@ -544,14 +544,22 @@ struct StepStart {
     beside: Vec<[Option<usize>; 2]>,
     /// The pad each node is over (above its top, within its length).
     over: Vec<Option<usize>>,
-    /// Each node's share of its pad's pressing force \[N\].
+    /// Each node's share of its pad's pressing force \[N\] (0 where its pad does not press).
     press: Vec<f64>,
+    /// Per pad: whether it presses with a force (force control) over the step.
+    pad_presses: Vec<bool>,
     /// False for a static solve (no friction).
     friction: bool,
     tol: f64,
 }
 
 impl StepStart {
+    /// Whether node `k` is under a pad in force control: that pad's push on it is its share
+    /// [`StepStart::press`] (0 included), and the floor's is the reaction that holds it.
+    fn pressed(&self, k: usize) -> bool {
+        self.under[k].is_some_and(|p| self.pad_presses[p])
+    }
+
     /// The pad whose side face bounds node `k`'s x from below (`Lower`) or above (`Upper`).
     fn side_pad(&self, k: usize, side: Bound) -> Option<usize> {
         match side {
@@ -837,6 +845,7 @@ impl World {
             beside,
             over,
             press,
+            pad_presses: next.iter().map(|p| p.press_force_n().is_some()).collect(),
             friction: h_s.is_some(),
             tol: settings.force_tol_n,
         };
@@ -904,9 +913,10 @@ impl World {
             first_exact = false;
             if changes == 0 {
                 // With self-contact, the strip overlapping itself is a penetration too.
+                let overlap_m = self.self_overlap_m(&q);
                 let mut depth_m = self.penetration_m(&q, next);
                 if self.self_contact {
-                    depth_m = depth_m.max(self.self_overlap_m(&q));
+                    depth_m = depth_m.max(overlap_m);
                 }
                 if depth_m > PENETRATION_TOL_M {
                     return Err(StepError::Penetrated { depth_m });
@@ -924,7 +934,7 @@ impl World {
                     .fold(0.0, f64::max);
                 self.add_corner_forces();
                 self.add_self_forces();
-                self.residual.self_overlap_m = self.self_overlap_m(&q);
+                self.residual.self_overlap_m = overlap_m;
                 break;
             }
         }
@@ -1298,7 +1308,7 @@ impl World {
                 }
             } else if start.friction {
                 let xs = c.stuck.map(|s| start.shift_of(c, s));
-                let press = start.press[k] > 0.0;
+                let press = start.pressed(k);
                 // Which normal force each interface's kinetic friction uses: the solution's own
                 // reaction where it is the force that holds z at its bound (the floor alone or
                 // under a pressing pad: λ = ∂Φ/∂z; a raised pad alone: λ = −∂Φ/∂z), the
@@ -1339,7 +1349,14 @@ impl World {
                             }
                         }
                         None if s == Surface::Pad => {
-                            pb.add_force(2 * k, -(mu * c.pad_friction_n() * d))
+                            // Under a pressing pad, the share this pass presses with (the
+                            // last check recorded the share of the pass before it).
+                            let normal_n = if press {
+                                (start.press[k] + c.pad_adhesion_n).max(0.0)
+                            } else {
+                                c.pad_friction_n()
+                            };
+                            pb.add_force(2 * k, -(mu * normal_n * d))
                         }
                         None => pb.add_force(2 * k, -(mu * n.max(0.0) * d)),
                     }
@@ -1407,10 +1424,9 @@ impl World {
                 landed = Some(Surface::Pad);
             }
             let rz = g[2 * k + 1];
-            let press = start.press[k];
-            if press > 0.0 {
+            if start.pressed(k) {
                 c.floor_n = rz;
-                c.pad_n = press;
+                c.pad_n = start.press[k];
             } else if c.top.is_some() {
                 c.top_n = rz;
                 if rz < -SEPARATION_TOL * tol {
@@ -1869,8 +1885,9 @@ impl World {
     }
 
     /// The self-contacts of a step and their constraints: every node within `t` plus a
-    /// segment length of a segment more than π t away from it along the strip (the tightest
-    /// fold whose faces touch, as for [`ContactResidual::self_overlap_m`]), linearised at the
+    /// segment length of a segment more than π t (the tightest fold whose faces touch, as for
+    /// [`ContactResidual::self_overlap_m`]) and two segment lengths away from it along the
+    /// strip, linearised at the
     /// step's start ([`World::self_constraint`]). A node's closest point that is a node counts
     /// once (see the loop).
     fn self_candidates(&self, q: &[f64]) -> (Vec<SelfContact>, Vec<LinearConstraint>) {
@@ -1880,9 +1897,22 @@ impl World {
         let reach = t + longest;
         let nn = self.rod.nodes();
         let (mut contacts, mut constraints) = (Vec::new(), Vec::new());
+        // Sweep and prune along x: a segment within reach of a node has an end within
+        // `reach + longest` of it in x, so its left end lies in a window around the node
+        // (widened by twice the longest rest length for the segments' stretch).
+        let left = |i: usize| q[2 * i].min(q[2 * i + 2]);
+        let mut order: Vec<usize> = (0..nn - 1).collect();
+        order.sort_by(|&a, &b| left(a).total_cmp(&left(b)));
+        let lefts: Vec<f64> = order.iter().map(|&i| left(i)).collect();
+        let mut near = Vec::new();
         for node in 0..nn {
             let p = [q[2 * node], q[2 * node + 1]];
-            for segment in 0..nn - 1 {
+            let from = lefts.partition_point(|&x| x < p[0] - reach - 3.0 * longest);
+            let to = lefts.partition_point(|&x| x <= p[0] + reach + longest);
+            near.clear();
+            near.extend_from_slice(&order[from..to]);
+            near.sort_unstable();
+            for &segment in &near {
                 let apart = if node < segment {
                     arc[segment] - arc[node]
                 } else if node > segment + 1 {
@@ -1890,7 +1920,10 @@ impl World {
                 } else {
                     continue;
                 };
-                if apart <= std::f64::consts::PI * t {
+                // Nearer along the strip than the tightest fold whose faces touch, or than two
+                // segments: a node meets a segment that near only by turning by about π at one
+                // node, which fails the step ([`FOLD_RAD`]) before any contact could.
+                if apart <= (std::f64::consts::PI * t).max(2.0 * longest) {
                     continue;
                 }
                 let (a, b) =

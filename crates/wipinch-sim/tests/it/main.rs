@@ -3,6 +3,7 @@
 
 mod adhesion;
 mod arch;
+mod balance;
 mod buckling;
 mod contact;
 mod convergence;
