@@ -71,6 +71,15 @@ pub(crate) fn signed<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<f64
 }
 
 /// A model's name (`--model`).
+/// `--hand-control position|effort`.
+pub(crate) fn hand_control(s: &str) -> Result<wipinch_plan::HandControl, String> {
+    match s {
+        "position" => Ok(wipinch_plan::HandControl::Position),
+        "effort" => Ok(wipinch_plan::HandControl::Effort),
+        _ => Err(format!("`{s}` is not a hand control; known: position, effort")),
+    }
+}
+
 pub(crate) fn model(s: &str) -> Result<wipinch_sim::model::Model, String> {
     wipinch_sim::model::Model::from_name(s).ok_or_else(|| {
         let known = wipinch_sim::model::Model::ALL.map(|m| m.name()).join(", ");

@@ -92,6 +92,15 @@ pub(crate) struct PlanArgs {
     /// Which candidate of `--from-detect` (1 = the best).
     #[arg(long, default_value_t = 1, requires = "from_detect")]
     pub(crate) rank: usize,
+    /// Start the trajectory from the robot's joint state (a `sensor_msgs/JointState` as JSON:
+    /// `name` and `position` in m and rad, at rest), not from the planner's home.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) from_state: Option<PathBuf>,
+    /// How the hand's drives are commanded: `position` (a joint_trajectory_controller on
+    /// position interfaces, no effort in the trajectory; the default) or `effort` (position and
+    /// effort interfaces: each point's effort is the force a gripping joint presses with).
+    #[arg(long, value_parser = args::hand_control)]
+    pub(crate) hand_control: Option<wipinch_plan::HandControl>,
     /// Single-layer fabric along the inward direction from the edge (mm | cm | m); default: the
     /// detection's, else 20 cm (the paper's strip).
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Cm>)]
@@ -137,7 +146,8 @@ pub(crate) struct PlanArgs {
     /// Write the plan JSON (stages, checks, trajectory) to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,
-    /// Write the trajectory at a fixed rate as CSV (time, stage, one column per joint).
+    /// Write the trajectory at a fixed rate as CSV (time, stage, each joint's position and
+    /// force limit, the grips' positions).
     #[arg(long, value_name = "PATH")]
     pub(crate) csv: Option<PathBuf>,
     /// Write the plan's HTML report (its checks, stages, joint trajectories and the hand seen

@@ -14,7 +14,11 @@
 //!   are run, else on Eq. 15.
 //! - The trajectory is laid out like ROS 2 `trajectory_msgs/JointTrajectory` (SI units,
 //!   strictly increasing times, within every joint's speed and acceleration limits), with the
-//!   stages' boundaries; [`Plan::to_csv`] resamples it at a fixed rate.
+//!   stages' boundaries: positions, velocities and accelerations for a
+//!   `joint_trajectory_controller` on position interfaces, never a pad below the surface it
+//!   presses, from the robot's [`JointState`] when one is given. The forces are typed
+//!   [`ForceLimit`]s, stage by stage, with the `GripperCommand`s of the grips;
+//!   [`Plan::to_csv`] resamples the positions and the limits at a fixed rate.
 //!
 //! ```no_run
 //! use wipinch_hand::HandModel;
@@ -23,6 +27,7 @@
 //! let req = PlanRequest {
 //!     fabric: Catalogue::embedded().get("handkerchief")?.clone(),
 //!     hand: HandModel::embedded(),
+//!     start_state: None,
 //!     pose: PinchPose { edge_m: [0.25, 0.0, 0.0], yaw_rad: 0.0 },
 //!     available_length: Cm(20.0),
 //!     pinch_length: None,
@@ -41,18 +46,22 @@
 mod checks;
 mod detect;
 mod error;
+mod force;
 mod params;
 mod plan;
+mod state;
 mod trajectory;
 mod verdict;
 
 pub use checks::{Check, CheckId};
 pub use detect::{DetectedPose, pose_from_detection};
 pub use error::Error;
-pub use params::{PinchPose, PlanParams, PlanRequest};
+pub use force::{ForceControl, ForceLimit, ForceRole, GripperCommand};
+pub use params::{HandControl, PinchPose, PlanParams, PlanRequest};
 pub use plan::{
     Basis, Choices, FORMAT, MAX_CSV_ROWS, MAX_SEQUENCE_S, MAX_TRAJECTORY_POINTS, Plan, Reliance,
     StageId, StagePlan, VERSION, Verdicts, plan, plan_with_progress,
 };
+pub use state::{JointState, REST_VELOCITY};
 pub use trajectory::{Duration, JointTrajectory, TrajectoryPoint};
 pub use verdict::SimVerdict;

@@ -41,8 +41,10 @@ pub struct PlanParams {
     /// over the wrinkle in step (g)). Default 20 mm.
     #[serde(rename = "approach_clearance_mm")]
     pub approach_clearance: Mm,
-    /// The press's position target below the cloth's top: the effort cap, not the position,
-    /// ends the press (no force sensor, as in the paper). Default 2 mm.
+    /// How far past the surface a grip's `GripperCommand` closes (below the cloth's top in the
+    /// press, into the layers on the jaw in the pinch): its `max_effort`, not the position, ends
+    /// the press (no force sensor, as in the paper). The position trajectory stops at the
+    /// surface. Default 2 mm.
     #[serde(rename = "press_overtravel_mm")]
     pub press_overtravel: Mm,
     /// Vertical speed of pressing and of lowering onto the cloth. Default 10 mm/s (the paper's
@@ -119,6 +121,25 @@ pub struct PlanParams {
     /// flat and is not reached by the wrinkle's thrust). Default 40 cm.
     #[serde(rename = "sim_max_strip_cm")]
     pub sim_max_strip: Cm,
+    /// How the hand's drives are commanded, which decides the trajectory's `effort` fields.
+    /// Default position: a `joint_trajectory_controller` on position interfaces.
+    pub hand_control: HandControl,
+}
+
+/// How the robot's controller commands the joints, and so what the exported trajectory holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HandControl {
+    /// Every joint on a position interface: the trajectory has positions, velocities and
+    /// accelerations and no effort (a `joint_trajectory_controller` refuses effort on position
+    /// interfaces); the forces are the plan's force limits and grips, applied by the drives.
+    #[default]
+    Position,
+    /// Position and effort interfaces (a `joint_trajectory_controller` with `command_interfaces:
+    /// [position, effort]`, or an admittance-controlled hand): each point's `effort` is the
+    /// force a gripping joint is commanded to press with (its grip's `max_effort`), 0 elsewhere.
+    /// The positions are the same as for `Position`, never below the cloth.
+    Effort,
 }
 
 impl Default for PlanParams {
@@ -152,6 +173,7 @@ impl Default for PlanParams {
             sim_segment_length: Mm(wipinch_sim::experiments::CALIBRATED_SEGMENT_LENGTH_MM),
             min_success: 0.8,
             sim_max_strip: Cm(40.0),
+            hand_control: HandControl::Position,
         }
     }
 }
@@ -164,6 +186,10 @@ pub struct PlanRequest {
     pub fabric: Specimen,
     /// The hand and arm.
     pub hand: HandModel,
+    /// The robot's joint positions when the plan starts (the trajectory's first point), if
+    /// given; else the arm at [`PlanParams::home_flange`] with the hand's joints retracted.
+    #[serde(default)]
+    pub start_state: Option<crate::JointState>,
     /// Where to pinch.
     pub pose: PinchPose,
     /// Single-layer fabric along the inward direction from the edge point.

@@ -12,7 +12,8 @@
 //! presses the wrinkle's two faces onto the jaw.
 
 use crate::checks::{Check, CheckId};
-use crate::params::{PinchPose, PlanRequest};
+use crate::force::{ForceControl, ForceLimit, ForceRole, GripperCommand, JointForce};
+use crate::params::{HandControl, PinchPose, PlanRequest};
 use crate::trajectory::{self, JointTrajectory, Move};
 use crate::{Error, verdict};
 use serde::{Deserialize, Serialize};
@@ -24,8 +25,8 @@ use wipinch_sim::Scenario;
 
 /// The plan file's format name.
 pub const FORMAT: &str = "wipinch-plan";
-/// The plan file's version.
-pub const VERSION: u32 = 1;
+/// The plan file's version (2: a position-only trajectory, the forces in `force_limits`).
+pub const VERSION: u32 = 2;
 
 /// The paper's pinch length (§4, Table 2), preferred when it is workable: the simulator's
 /// calibration and the paper's experiments are at it (Eq. 17's `L_le` only minimises the strip
@@ -206,8 +207,6 @@ pub struct StagePlan {
     pub end_s: f64,
     /// Joint positions at the stage's end, in [`Plan::joint_names`] order \[m, rad\].
     pub set_points: Vec<f64>,
-    /// The largest effort cap of each joint during the stage \[N, N·m\].
-    pub effort_caps: Vec<f64>,
     /// The inequalities the stage relies on.
     pub relies_on: Vec<Reliance>,
     /// Index of the stage's first and last trajectory point.
@@ -238,8 +237,13 @@ pub struct Plan {
     pub joint_names: Vec<String>,
     /// The stages (empty when infeasible and not forced, or when the hand cannot reach).
     pub stages: Vec<StagePlan>,
-    /// The trajectory, like ROS 2 `trajectory_msgs/JointTrajectory`.
+    /// The trajectory, like ROS 2 `trajectory_msgs/JointTrajectory`: positions, velocities
+    /// and accelerations (efforts only for [`HandControl::Effort`]), never a pad below the
+    /// surface it presses.
     pub trajectory: Option<JointTrajectory>,
+    /// Every drive whose force must be limited, stage by stage, with the grips that press:
+    /// the trajectory is safe and the verdicts hold only with all of them applied.
+    pub force_limits: Vec<ForceLimit>,
 }
 
 impl Plan {
@@ -274,8 +278,17 @@ impl Plan {
             return Err(format!("\"joint_names\" must be {JOINT_NAMES:?}"));
         }
         for (k, s) in self.stages.iter().enumerate() {
-            if s.set_points.len() != 8 || s.effort_caps.len() != 8 {
-                return Err(format!("stage {k}: set points and effort caps need 8 entries"));
+            if s.set_points.len() != 8 {
+                return Err(format!("stage {k}: set points need 8 entries"));
+            }
+        }
+        for (k, f) in self.force_limits.iter().enumerate() {
+            let numbers = [f.start_s, f.end_s, f.control.max_effort_n()];
+            if !JOINT_NAMES.contains(&f.joint.as_str())
+                || !numbers.iter().all(|x| x.is_finite())
+                || f.end_s < f.start_s
+            {
+                return Err(format!("force limit {k}: an unknown joint, or times out of order"));
             }
         }
         if let Some(t) = &self.trajectory {
@@ -284,7 +297,7 @@ impl Plan {
             }
             for (k, p) in t.points.iter().enumerate() {
                 let lens = [p.positions.len(), p.velocities.len(), p.accelerations.len()];
-                if lens.iter().chain([&p.effort.len()]).any(|&n| n != 8) {
+                if lens.iter().any(|&n| n != 8) || ![0, 8].contains(&p.effort.len()) {
                     return Err(format!("trajectory point {k}: every vector needs 8 entries"));
                 }
                 let finite = [&p.positions, &p.velocities, &p.accelerations, &p.effort]
@@ -301,7 +314,10 @@ impl Plan {
         Ok(())
     }
 
-    /// The trajectory at a fixed rate: `time_s, stage, positions…` per row, as CSV.
+    /// The trajectory at a fixed rate as CSV: per row `time_s`, the stage's letter, every
+    /// joint's position (its name, m or rad), every joint's force limit (`<joint>_max_effort_n`:
+    /// the plan's where it sets one, else the drive's) and, for each joint that grips, the grip's
+    /// `GripperCommand` position (`<joint>_grip_position_m`, empty where it does not grip).
     pub fn to_csv(&self, rate_hz: f64) -> Result<String, Error> {
         let moves = stage_moves(&self.request, &self.choices)?;
         let rows = moves.duration_s() * rate_hz;
@@ -313,12 +329,40 @@ impl Plan {
             )
             .into());
         }
-        let mut out = format!("time_s,stage,{}\n", JOINT_NAMES.join(","));
+        let limits = self.request.hand.joints();
+        let grips: Vec<usize> = (0..8)
+            .filter(|&j| {
+                moves
+                    .moves
+                    .iter()
+                    .flat_map(|m| &m.forces)
+                    .any(|f| f.joint == j && matches!(f.control, ForceControl::Grip { .. }))
+            })
+            .collect();
+        let mut out = format!("time_s,stage,{}", JOINT_NAMES.join(","));
+        for name in JOINT_NAMES {
+            out.push_str(&format!(",{name}_max_effort_n"));
+        }
+        for &j in &grips {
+            out.push_str(&format!(",{}_grip_position_m", JOINT_NAMES[j]));
+        }
+        out.push('\n');
         for (t, k, q) in trajectory::resample(&moves.moves, rate_hz) {
-            let stage = moves.stage_of[k];
+            let (stage, m) = (moves.stage_of[k], &moves.moves[k]);
             out.push_str(&format!("{t:.6},{}", stage.letter()));
             for v in q {
                 out.push_str(&format!(",{v:.9}"));
+            }
+            for j in 0..8 {
+                out.push_str(&format!(",{:.6}", m.max_effort(&limits, j)));
+            }
+            for &j in &grips {
+                match m.forces.iter().find(|f| f.joint == j).map(|f| f.control) {
+                    Some(ForceControl::Grip { command, .. }) => {
+                        out.push_str(&format!(",{:.9}", command.position));
+                    }
+                    _ => out.push(','),
+                }
             }
             out.push('\n');
         }
@@ -360,11 +404,11 @@ pub fn plan_with_progress(
         .iter()
         .all(|c| c.ok || (c.id == CheckId::StripLength && planned_on == Basis::Simulator));
     let reachable = checks.iter().filter(|c| is_geometry(c.id)).all(|c| c.ok);
-    let (stages, trajectory) = if (feasible || req.force) && reachable {
-        let (s, t) = stages(req, &choices, &checks)?;
-        (s, Some(t))
+    let (stages, trajectory, force_limits) = if (feasible || req.force) && reachable {
+        let (s, t, f) = stages(req, &choices, &checks)?;
+        (s, Some(t), f)
     } else {
-        (Vec::new(), None)
+        (Vec::new(), None, Vec::new())
     };
     Ok(Plan {
         format: FORMAT.into(),
@@ -378,6 +422,7 @@ pub fn plan_with_progress(
         joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
         stages,
         trajectory,
+        force_limits,
     })
 }
 
@@ -438,6 +483,9 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
     }
     for (k, v) in p.home_flange.iter().enumerate() {
         at_least(&format!("home_flange_mm[{k}]"), *v, -1e5, 1e5)?;
+    }
+    if let Some(state) = &req.start_state {
+        state.positions(&req.hand.joints())?;
     }
     let pose = &req.pose;
     for (k, v) in pose.edge_m.iter().enumerate() {
@@ -777,11 +825,17 @@ struct Layout {
     i_jaw_out: f64,
     i_jaw_in: f64,
     j_over_jaw: f64,
+    /// The vertical extension that puts the pads on the cloth's top (the trajectory's press).
     press: f64,
+    /// Past it by the overtravel: where the press's grip closes toward.
+    press_goal: f64,
     lift: f64,
     jaw_down: f64,
     j_up: f64,
+    /// Gripper j's pad on the two cloth layers on the jaw (the trajectory's pinch).
     pinch: f64,
+    /// Past it by the overtravel: where the pinch's grip closes toward.
+    pinch_goal: f64,
 }
 
 impl Layout {
@@ -808,11 +862,13 @@ impl Layout {
             i_jaw_out,
             i_jaw_in: i_jaw_out + insert,
             j_over_jaw: tip - half - margin,
-            press: ext(tc - p.press_overtravel.m()),
+            press: ext(tc),
+            press_goal: ext(tc - p.press_overtravel.m()),
             lift: ext(tc + p.lift_height.m()),
             jaw_down: ext(tc + p.jaw_clearance.m()),
             j_up: ext(wrinkle),
-            pinch: ext(tc + p.jaw_clearance.m() + jt + 2.0 * tc - p.press_overtravel.m()),
+            pinch: ext(tc + p.jaw_clearance.m() + jt + 2.0 * tc),
+            pinch_goal: ext(tc + p.jaw_clearance.m() + jt + 2.0 * tc - p.press_overtravel.m()),
         }
     }
 }
@@ -866,9 +922,10 @@ fn hand_checks(
             .map(|&x| if x < j.lower.m() { x - j.lower.m() } else { j.upper.m() - x })
             .fold(f64::INFINITY, f64::min)
     };
-    let vertical = headroom(&gi.vertical, &[y.press, y.lift, y.jaw_down])
-        .min(headroom(&gj.vertical, &[y.press, y.lift, y.j_up, y.pinch]));
-    let needed = y.press - y.j_up;
+    // The grips close past the surfaces: their goals must lie within the strokes too.
+    let vertical = headroom(&gi.vertical, &[y.press_goal, y.lift, y.jaw_down])
+        .min(headroom(&gj.vertical, &[y.press_goal, y.lift, y.j_up, y.pinch_goal]));
+    let needed = y.press_goal - y.j_up;
     let vertical = Check::new(
         CheckId::VerticalStroke,
         "hand",
@@ -877,9 +934,9 @@ fn hand_checks(
         false,
         format!(
             "headroom of the vertical strokes: the fingers extend from {:.1} mm (gripper j over \
-             the wrinkle) to {:.1} mm (pressing)",
+             the wrinkle) to {:.1} mm (the press's grip goal)",
             y.j_up * 1e3,
-            y.press * 1e3
+            y.press_goal * 1e3
         ),
     )
     .fix(format!(
@@ -1031,28 +1088,31 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
     let with = |a: [f64; 4], h: [f64; 4]| [a[0], a[1], a[2], a[3], h[0], h[1], h[2], h[3]];
     let free: [f64; 8] = std::array::from_fn(|k| limits[k].velocity * p.free_speed_fraction);
     let near = |speed: f64| -> [f64; 8] { std::array::from_fn(|k| speed.min(limits[k].velocity)) };
-    let max_effort: [f64; 8] = std::array::from_fn(|k| limits[k].effort);
-    let pressing = {
-        let mut e = max_effort;
-        e[5] = c.press_cap_i.0;
-        e[7] = c.press_cap_j.0;
-        e
+    let grip = |joint: usize, role: ForceRole, contact: f64, goal: f64, force: Newtons| {
+        let command = GripperCommand { position: goal, max_effort: force.0 };
+        JointForce {
+            joint,
+            role,
+            control: ForceControl::Grip { contact_position_m: contact, command },
+        }
     };
+    let limit = |joint: usize, role: ForceRole, force: Newtons| JointForce {
+        joint,
+        role,
+        control: ForceControl::Limit { max_effort_n: force.0 },
+    };
+    let (vi, vj, hi) = (5, 7, 4);
+    let pressing = vec![
+        grip(vi, ForceRole::Press, y.press, y.press_goal, c.press_cap_i),
+        grip(vj, ForceRole::Hold, y.press, y.press_goal, c.press_cap_j),
+    ];
     let wiping = {
-        let mut e = pressing;
-        e[4] = c.drive_force_cap.0;
-        e
+        let mut f = pressing.clone();
+        f.push(limit(hi, ForceRole::WipeDrive, c.drive_force_cap));
+        f
     };
-    let inserting = {
-        let mut e = max_effort;
-        e[4] = c.drive_force_cap.0;
-        e
-    };
-    let pinching = {
-        let mut e = max_effort;
-        e[7] = p.pinch_force.0;
-        e
-    };
+    let inserting = vec![limit(hi, ForceRole::InsertDrive, c.drive_force_cap)];
+    let pinching = vec![grip(vj, ForceRole::Pinch, y.pinch, y.pinch_goal, p.pinch_force)];
     let (press_v, wipe_v, lift_v, insert_v) = (
         p.press_speed.m_per_s(),
         p.wipe_speed.m_per_s(),
@@ -1061,68 +1121,66 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
     );
     let wa = arm(&work);
     let mut plan = StageMoves { moves: Vec::new(), stage_of: Vec::new() };
-    let mut at = with(arm(&home), [y.i_start, 0.0, y.j_start, 0.0]);
-    let mut go = |stage: StageId, to: [f64; 8], speed: [f64; 8], effort: [f64; 8], hold: f64| {
-        let m = Move::new(&limits, at, to, speed, effort, hold);
-        at = m.end();
-        plan.moves.push(m);
-        plan.stage_of.push(stage);
+    let home = with(arm(&home), [y.i_start, 0.0, y.j_start, 0.0]);
+    let mut at = match &req.start_state {
+        Some(state) => state.positions(&limits)?,
+        None => home,
     };
+    let mut go =
+        |stage: StageId, to: [f64; 8], speed: [f64; 8], forces: &[JointForce], hold: f64| {
+            let m = Move::new(&limits, at, to, speed, forces.to_vec(), hold);
+            at = m.end();
+            plan.moves.push(m);
+            plan.stage_of.push(stage);
+        };
     use StageId as S;
-    go(S::Detect, with(wa, [y.i_start, 0.0, y.j_start, 0.0]), free, max_effort, 0.0);
-    go(S::Press, with(wa, [y.i_start, y.press, y.j_start, y.press]), near(press_v), pressing, 0.0);
+    // From a given state, the quill and the fingers retract before anything moves sideways:
+    // an extended finger would sweep the table.
+    if let Some(start) = req.start_state.as_ref().map(|s| s.positions(&limits)).transpose()?
+        && [2, 5, 7].iter().any(|&k| start[k] > 0.0)
+    {
+        let mut up = start;
+        for k in [2, 5, 7] {
+            up[k] = up[k].min(0.0);
+        }
+        go(S::Detect, up, free, &[], 0.0);
+    }
+    go(S::Detect, with(wa, [y.i_start, 0.0, y.j_start, 0.0]), free, &[], 0.0);
+    go(S::Press, with(wa, [y.i_start, y.press, y.j_start, y.press]), near(press_v), &pressing, 0.0);
     go(
         S::Press,
         with(wa, [y.i_start, y.press, y.j_start, y.press]),
         free,
-        pressing,
+        &pressing,
         p.press_hold.0,
     );
-    go(S::Wipe, with(wa, [y.i_wiped, y.press, y.j_start, y.press]), near(wipe_v), wiping, 0.0);
-    go(S::Open, with(wa, [y.i_open, y.press, y.j_open, y.press]), near(wipe_v), pressing, 0.0);
-    go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), near(lift_v), max_effort, 0.0);
-    go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), free, max_effort, p.settle.0);
-    go(S::Insert, with(wa, [y.i_jaw_out, y.lift, y.j_open, y.lift]), near(wipe_v), max_effort, 0.0);
-    go(
-        S::Insert,
-        with(wa, [y.i_jaw_out, y.jaw_down, y.j_open, y.lift]),
-        near(press_v),
-        max_effort,
-        0.0,
-    );
+    go(S::Wipe, with(wa, [y.i_wiped, y.press, y.j_start, y.press]), near(wipe_v), &wiping, 0.0);
+    go(S::Open, with(wa, [y.i_open, y.press, y.j_open, y.press]), near(wipe_v), &pressing, 0.0);
+    go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), near(lift_v), &[], 0.0);
+    go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), free, &[], p.settle.0);
+    go(S::Insert, with(wa, [y.i_jaw_out, y.lift, y.j_open, y.lift]), near(wipe_v), &[], 0.0);
+    go(S::Insert, with(wa, [y.i_jaw_out, y.jaw_down, y.j_open, y.lift]), near(press_v), &[], 0.0);
     go(
         S::Insert,
         with(wa, [y.i_jaw_in, y.jaw_down, y.j_open, y.lift]),
         near(insert_v),
-        inserting,
+        &inserting,
         0.0,
     );
-    go(
-        S::Pinch,
-        with(wa, [y.i_jaw_in, y.jaw_down, y.j_open, y.j_up]),
-        near(lift_v),
-        max_effort,
-        0.0,
-    );
-    go(
-        S::Pinch,
-        with(wa, [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.j_up]),
-        near(wipe_v),
-        max_effort,
-        0.0,
-    );
+    go(S::Pinch, with(wa, [y.i_jaw_in, y.jaw_down, y.j_open, y.j_up]), near(lift_v), &[], 0.0);
+    go(S::Pinch, with(wa, [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.j_up]), near(wipe_v), &[], 0.0);
     go(
         S::Pinch,
         with(wa, [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.pinch]),
         near(press_v),
-        pinching,
+        &pinching,
         p.press_hold.0,
     );
     go(
         S::Done,
         with(arm(&lifted), [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.pinch]),
         near(lift_v),
-        pinching,
+        &pinching,
         0.0,
     );
     Ok(plan)
@@ -1133,7 +1191,7 @@ fn action(stage: StageId) -> &'static str {
     match stage {
         StageId::Detect => "move from home to above the pinch pose, fingers L apart, retracted",
         StageId::Press => {
-            "lower both fingers onto the cloth; the effort caps set the pressing forces"
+            "lower both fingers onto the cloth; their grips' force limits set the pressing forces"
         }
         StageId::Wipe => "gripper i drags the cloth toward gripper j by L − l; j holds",
         StageId::Open => "open both grippers by the opening distance, still touching",
@@ -1163,11 +1221,12 @@ fn relies_on(stage: StageId) -> &'static [CheckId] {
     }
 }
 
+/// The stages, the trajectory and the force limits of the sequence.
 fn stages(
     req: &PlanRequest,
     c: &Choices,
     checks: &[Check],
-) -> Result<(Vec<StagePlan>, JointTrajectory), Error> {
+) -> Result<(Vec<StagePlan>, JointTrajectory, Vec<ForceLimit>), Error> {
     let sm = stage_moves(req, c)?;
     let (total, interval) = (sm.duration_s(), req.params.sample_interval.0);
     if !(0.0..=MAX_SEQUENCE_S).contains(&total) {
@@ -1189,20 +1248,37 @@ fn stages(
         )
         .into());
     }
-    let (traj, ends) = trajectory::sample(&sm.moves, interval);
+    let with_effort = req.params.hand_control == HandControl::Effort;
+    let (traj, ends) = trajectory::sample(&sm.moves, interval, with_effort);
     let mut out: Vec<StagePlan> = Vec::new();
+    let mut forces: Vec<ForceLimit> = Vec::new();
     let mut t = 0.0;
     for (k, m) in sm.moves.iter().enumerate() {
         let stage = sm.stage_of[k];
         let start = t;
         t += m.duration;
+        for f in &m.forces {
+            let joint = JOINT_NAMES[f.joint];
+            // A limit that goes on unchanged from the last move of its stage extends it.
+            let same = |l: &&mut ForceLimit| {
+                l.stage == stage && l.joint == joint && l.role == f.role && l.control == f.control
+            };
+            match forces.iter_mut().rev().find(same) {
+                Some(l) if (l.end_s - start).abs() < 1e-12 => l.end_s = t,
+                _ => forces.push(ForceLimit {
+                    stage,
+                    joint: joint.into(),
+                    role: f.role,
+                    start_s: start,
+                    end_s: t,
+                    control: f.control,
+                }),
+            }
+        }
         match out.last_mut() {
             Some(last) if last.stage == stage => {
                 last.end_s = t;
                 last.set_points = m.end().to_vec();
-                for (cap, e) in last.effort_caps.iter_mut().zip(m.effort) {
-                    *cap = cap.max(e);
-                }
                 last.points[1] = ends[k];
             }
             _ => {
@@ -1218,12 +1294,11 @@ fn stages(
                     start_s: start,
                     end_s: t,
                     set_points: m.end().to_vec(),
-                    effort_caps: m.effort.to_vec(),
                     relies_on: relies,
                     points: [first, ends[k]],
                 });
             }
         }
     }
-    Ok((out, traj))
+    Ok((out, traj, forces))
 }

@@ -1,8 +1,9 @@
 //! Time-parametrised joint motion: each move is a set of synchronised trapezoidal velocity
 //! profiles (every joint starts and stops together, none exceeds its speed or acceleration
 //! limit), sampled into a trajectory shaped like ROS 2 `trajectory_msgs/JointTrajectory`, and
-//! resampled at a fixed rate for CSV.
+//! resampled at a fixed rate for CSV. Moves start and end at rest, with no acceleration.
 
+use crate::force::{ForceControl, JointForce};
 use serde::{Deserialize, Serialize};
 use wipinch_hand::{JOINT_NAMES, JointLimits};
 
@@ -47,10 +48,16 @@ impl Profile {
     }
 
     /// Position offset, velocity and acceleration at time `t` into the move (the acceleration
-    /// of the phase that starts at `t`; at the end, of the phase that ends there).
+    /// of the phase that starts at `t`; at either end, where the joint is at rest, none).
     fn at(&self, t: f64) -> (f64, f64, f64) {
         if self.distance == 0.0 {
             return (0.0, 0.0, 0.0);
+        }
+        if t <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        if t >= self.duration {
+            return (self.distance, 0.0, 0.0);
         }
         let sign = self.distance.signum();
         let (a, v, ta, tt) = (self.accel, self.cruise, self.accel_time, self.duration);
@@ -72,21 +79,21 @@ impl Profile {
 pub(crate) struct Move {
     from: [f64; 8],
     profiles: [Profile; 8],
-    /// Effort caps during the move, per joint (N or N·m).
-    pub(crate) effort: [f64; 8],
+    /// The joints whose force is limited during the move (the others may use their drive's).
+    pub(crate) forces: Vec<JointForce>,
     pub(crate) duration: f64,
 }
 
 impl Move {
     /// The move from `from` to `to` in the least time that keeps joint k within `speed[k]` and
-    /// its acceleration limit, holding `effort` as the caps; or a dwell of `hold` seconds when
-    /// nothing moves.
+    /// its acceleration limit, with the force limits `forces`; or a dwell of `hold` seconds
+    /// when nothing moves.
     pub(crate) fn new(
         limits: &[JointLimits; 8],
         from: [f64; 8],
         to: [f64; 8],
         speed: [f64; 8],
-        effort: [f64; 8],
+        forces: Vec<JointForce>,
         hold: f64,
     ) -> Self {
         let duration = (0..8)
@@ -95,7 +102,7 @@ impl Move {
         let profiles = std::array::from_fn(|k| {
             Profile::with_duration(to[k] - from[k], limits[k].acceleration, duration)
         });
-        Self { from, profiles, effort, duration }
+        Self { from, profiles, forces, duration }
     }
 
     /// Positions, velocities and accelerations at `t` into the move.
@@ -113,6 +120,27 @@ impl Move {
     /// The joint positions at the end.
     pub(crate) fn end(&self) -> [f64; 8] {
         self.at(self.duration).0
+    }
+
+    /// The most force or torque joint `k` may use during the move: its force limit, else its
+    /// drive's \[N, N·m\].
+    pub(crate) fn max_effort(&self, limits: &[JointLimits; 8], k: usize) -> f64 {
+        self.forces
+            .iter()
+            .find(|f| f.joint == k)
+            .map_or(limits[k].effort, |f| f.control.max_effort_n())
+    }
+
+    /// The force each joint is commanded to press with: a grip's, else none \[N\] (the effort
+    /// of an effort-commanded hand, [`crate::HandControl::Effort`]).
+    fn desired_effort(&self) -> [f64; 8] {
+        let mut e = [0.0; 8];
+        for f in &self.forces {
+            if let ForceControl::Grip { command, .. } = f.control {
+                e[f.joint] = command.max_effort;
+            }
+        }
+        e
     }
 }
 
@@ -138,8 +166,9 @@ impl Duration {
     }
 }
 
-/// One point of a [`JointTrajectory`] (SI: m, rad, m/s, rad/s, m/s², rad/s², N, N·m).
+/// One point of a [`JointTrajectory`] (SI: m, rad, m/s, rad/s, m/s², rad/s², N).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrajectoryPoint {
     /// Joint positions.
     pub positions: Vec<f64>,
@@ -147,8 +176,12 @@ pub struct TrajectoryPoint {
     pub velocities: Vec<f64>,
     /// Joint accelerations.
     pub accelerations: Vec<f64>,
-    /// Effort caps: the force or torque each drive may use (the paper's hand has no force
-    /// sensor, so pressing is a position target below the cloth with this cap).
+    /// Empty (and left out of the JSON) for a hand on position interfaces, which a
+    /// `joint_trajectory_controller` requires. For [`crate::HandControl::Effort`]: the force
+    /// each joint is commanded to press with, as ROS means it (a desired effort, not a limit):
+    /// a grip's force on the joints that grip, 0 on the others. Limits are in
+    /// [`crate::ForceLimit`]s.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub effort: Vec<f64>,
     /// Time of the point from the start of the trajectory.
     pub time_from_start: Duration,
@@ -163,9 +196,14 @@ pub struct JointTrajectory {
     pub points: Vec<TrajectoryPoint>,
 }
 
-/// Samples `moves` (run one after the other) every `interval` seconds and at each move's end.
-/// Returns the trajectory and, per move, the index of its last point.
-pub(crate) fn sample(moves: &[Move], interval: f64) -> (JointTrajectory, Vec<usize>) {
+/// Samples `moves` (run one after the other) every `interval` seconds and at each move's end,
+/// with the desired efforts when `with_effort`. Returns the trajectory and, per move, the index
+/// of its last point.
+pub(crate) fn sample(
+    moves: &[Move],
+    interval: f64,
+    with_effort: bool,
+) -> (JointTrajectory, Vec<usize>) {
     let mut points = Vec::new();
     let mut ends = Vec::with_capacity(moves.len());
     let mut t0 = 0.0;
@@ -175,7 +213,7 @@ pub(crate) fn sample(moves: &[Move], interval: f64) -> (JointTrajectory, Vec<usi
             positions: q.to_vec(),
             velocities: v.to_vec(),
             accelerations: a.to_vec(),
-            effort: m.effort.to_vec(),
+            effort: if with_effort { m.desired_effort().to_vec() } else { Vec::new() },
             time_from_start: Duration::from_secs(at),
         }
     };
@@ -201,7 +239,8 @@ pub(crate) fn sample(moves: &[Move], interval: f64) -> (JointTrajectory, Vec<usi
     (JointTrajectory { joint_names, points }, ends)
 }
 
-/// Positions of `moves` at a fixed `rate_hz`, from 0 to the end: `(time, move index, positions)`.
+/// Positions of `moves` at a fixed `rate_hz`, from 0 to the end: `(time, move index,
+/// positions)`.
 pub(crate) fn resample(moves: &[Move], rate_hz: f64) -> Vec<(f64, usize, [f64; 8])> {
     let total: f64 = moves.iter().map(|m| m.duration).sum();
     let n = (total * rate_hz).floor() as usize;

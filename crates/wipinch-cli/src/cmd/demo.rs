@@ -169,6 +169,7 @@ fn reachable_candidate(
         let mut request = PlanRequest {
             fabric: fabric.clone(),
             hand: wipinch_hand::HandModel::embedded(),
+            start_state: None,
             pose: d.pose,
             available_length: d.available_length,
             pinch_length: None,

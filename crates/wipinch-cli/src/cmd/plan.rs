@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::Path;
 use wipinch_hand::HandModel;
 use wipinch_mech::units::{Cm, Deg};
-use wipinch_plan::{Basis, PinchPose, Plan, PlanParams, PlanRequest};
+use wipinch_plan::{Basis, JointState, PinchPose, Plan, PlanParams, PlanRequest};
 
 /// The hand of `--hand PATH`, or the embedded one.
 pub(crate) fn hand(path: Option<&Path>) -> Result<HandModel> {
@@ -55,7 +55,17 @@ fn request(a: &PlanArgs) -> Result<PlanRequest> {
     let base = super::toml_or_default("--params", a.params.as_deref(), |t| {
         toml::from_str::<PlanParams>(t).map_err(|e| e.message().to_string())
     })?;
+    let start_state = match &a.from_state {
+        Some(path) => {
+            let text = super::read_text("--from-state", path, super::MAX_DATA_BYTES)?;
+            let state = JointState::from_json(&text)
+                .map_err(|e| bad_input(format!("--from-state {}: {e}", path.display())))?;
+            Some(state)
+        }
+        None => None,
+    };
     let params = PlanParams {
+        hand_control: a.hand_control.unwrap_or(base.hand_control),
         sim_model: a.model.unwrap_or(base.sim_model),
         sim_trials: a.trials as usize,
         sim_seed: a.seed,
@@ -65,6 +75,7 @@ fn request(a: &PlanArgs) -> Result<PlanRequest> {
     Ok(PlanRequest {
         fabric,
         hand,
+        start_state,
         pose,
         available_length: a.available_length.or(detected).unwrap_or(DEFAULT_AVAILABLE),
         pinch_length: a.pinch_length,
@@ -80,6 +91,7 @@ pub(crate) fn run(a: &PlanArgs) -> Result<()> {
     let inputs = [
         a.hand.as_deref(),
         a.from_detect.as_deref(),
+        a.from_state.as_deref(),
         a.fabric.fabric_file.as_deref(),
         a.params.as_deref(),
     ];
@@ -246,6 +258,15 @@ fn print_summary(plan: &Plan, a: &PlanArgs) -> Result<()> {
         }
         let n = plan.trajectory.as_ref().map_or(0, |t| t.points.len());
         writeln!(o, "trajectory: {n} points over {} joints", plan.joint_names.len())?;
+        writeln!(
+            o,
+            "force limits: {} in {} stages, the drives must apply them (docs/robot.md#safety)",
+            plan.force_limits.len(),
+            plan.stages
+                .iter()
+                .filter(|s| plan.force_limits.iter().any(|f| f.stage == s.stage))
+                .count()
+        )?;
     }
     for (flag, path) in [("plan", &a.out), ("CSV", &a.csv), ("report", &a.view)] {
         if let Some(p) = path {

@@ -34,7 +34,7 @@ fn the_default_plan_is_feasible_and_its_files_agree() {
     let last = csv.lines().last().unwrap();
     let end = plan["stages"][7]["end_s"].as_f64().unwrap();
     assert!((last.split(',').next().unwrap().parse::<f64>().unwrap() - end).abs() < 1e-6);
-    let final_q: Vec<f64> = last.split(',').skip(2).map(|v| v.parse().unwrap()).collect();
+    let final_q: Vec<f64> = last.split(',').skip(2).take(8).map(|v| v.parse().unwrap()).collect();
     let json_q: Vec<f64> = points.last().unwrap()["positions"]
         .as_array()
         .unwrap()
@@ -94,6 +94,44 @@ fn a_detection_in_the_robot_frame_gives_the_pose() {
     assert_eq!(v["request"]["pose"]["edge_m"], serde_json::json!([0.2, 0.1, 0.0]));
     assert_eq!(v["request"]["available_length_cm"], 25.0);
     assert_eq!(v["feasible"], true);
+}
+
+#[test]
+fn from_state_starts_at_the_robot_and_hand_control_effort_adds_the_grips_forces() {
+    let dir = tempfile::tempdir().unwrap();
+    let state = dir.path().join("state.json");
+    let names = [
+        "arm_shoulder_joint",
+        "arm_elbow_joint",
+        "arm_quill_joint",
+        "arm_wrist_joint",
+        "hand_i_horizontal_joint",
+        "hand_i_vertical_joint",
+        "hand_j_horizontal_joint",
+        "hand_j_vertical_joint",
+    ];
+    let q = [0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0];
+    let body = serde_json::json!({"name": names, "position": q, "velocity": vec![0.0; 8]});
+    std::fs::write(&state, body.to_string()).unwrap();
+    let s = state.to_str().unwrap();
+    let v =
+        json(&["plan", "--trials", "0", "--from-state", s, "--hand-control", "effort", "--json"]);
+    let first = &v["trajectory"]["points"][0];
+    assert_eq!(first["positions"], serde_json::json!(q));
+    assert_eq!(first["effort"].as_array().unwrap().len(), 8);
+    assert_eq!(v["request"]["params"]["hand_control"], "effort");
+    // Without the flag, no effort anywhere in the trajectory.
+    let v = json(&["plan", "--trials", "0", "--from-state", s, "--json"]);
+    assert!(
+        v["trajectory"]["points"].as_array().unwrap().iter().all(|p| p.get("effort").is_none())
+    );
+    // A state that leaves a joint out is refused by name, with exit 2.
+    let body = serde_json::json!({"name": &names[..7], "position": &q[..7]});
+    std::fs::write(&state, body.to_string()).unwrap();
+    let out = wipinch().args(["plan", "--trials", "0", "--from-state", s]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("hand_j_vertical_joint"), "{stderr}");
 }
 
 #[test]

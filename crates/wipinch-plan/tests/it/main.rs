@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod detect;
+mod jtc;
 mod plan;
 
 use wipinch_hand::HandModel;
@@ -18,6 +19,7 @@ pub(crate) fn request() -> PlanRequest {
     PlanRequest {
         fabric: Catalogue::embedded().get("handkerchief").unwrap().clone(),
         hand: HandModel::embedded(),
+        start_state: None,
         pose: PinchPose { edge_m: [0.22, 0.12, 0.01], yaw_rad: 40f64.to_radians() },
         available_length: Cm(20.0),
         pinch_length: None,

@@ -1,7 +1,7 @@
 use crate::request;
 use wipinch_hand::{HandModel, JOINT_NAMES, Joints};
 use wipinch_mech::units::{Cm, GfCm2PerCm, Mu};
-use wipinch_plan::{Basis, CheckId, Plan, StageId, plan};
+use wipinch_plan::{Basis, CheckId, ForceControl, Plan, StageId, plan};
 
 fn set_points(p: &Plan, stage: StageId) -> Joints {
     let s = p.stages.iter().find(|s| s.stage == stage).unwrap();
@@ -31,12 +31,28 @@ fn the_stages_put_the_pads_and_the_jaw_where_the_sequence_needs_them() {
     let (big_l, l) = (c.pinch_length.m(), c.finger_gap.m());
     assert_eq!((c.pinch_length, c.finger_gap), (Cm(6.0), Cm(3.0)), "the paper's L and l");
     let tol = 1e-9;
-    // (b): both pad faces 2 mm below the cloth's top (the effort caps stop them), on the line
-    // of the pinch, gripper i n from the edge and j L further.
+    // (b): both pad faces on the cloth's top, their grips closing toward 2 mm below it (the
+    // grips' force limits stop them), on the line of the pinch, gripper i n from the edge and j
+    // L further.
     let b = hand.forward(&set_points(&p, StageId::Press));
     for pad in [b.pad_i_m, b.pad_j_m] {
-        assert!((pad[2] - (table + tc - 2e-3)).abs() < tol, "{pad:?}");
+        assert!((pad[2] - (table + tc)).abs() < tol, "{pad:?}");
         assert!(across(&p, pad).abs() < tol);
+    }
+    let grip = |stage: StageId, joint: &str| {
+        let f = p.force_limits.iter().find(|f| f.stage == stage && f.joint == joint).unwrap();
+        match f.control {
+            ForceControl::Grip { contact_position_m, command } => (contact_position_m, command),
+            ForceControl::Limit { .. } => panic!("{f:?}"),
+        }
+    };
+    let press = set_points(&p, StageId::Press).hand;
+    for (joint, at) in [
+        ("hand_i_vertical_joint", press.i_vertical_m),
+        ("hand_j_vertical_joint", press.j_vertical_m),
+    ] {
+        let (contact, command) = grip(StageId::Press, joint);
+        assert!((contact - at).abs() < tol && (command.position - at - 2e-3).abs() < tol);
     }
     assert!((along(&p, b.pad_i_m) - c.near_flat_length.m()).abs() < tol);
     assert!((along(&p, b.pad_j_m) - c.near_flat_length.m() - big_l).abs() < tol);
@@ -62,17 +78,22 @@ fn the_stages_put_the_pads_and_the_jaw_where_the_sequence_needs_them() {
     let pad_j = along(&p, g.pad_j_m);
     assert!(pad_j - 5e-3 >= along(&p, f.pad_i_m) + 5e-3 && pad_j + 5e-3 <= tip, "{pad_j}");
     let jaw_top = f.jaw_tip_m[2] + 1e-3;
-    assert!((g.pad_j_m[2] - (jaw_top + 2.0 * tc - 2e-3)).abs() < tol);
+    assert!((g.pad_j_m[2] - (jaw_top + 2.0 * tc)).abs() < tol);
+    let (_, pinch) = grip(StageId::Pinch, "hand_j_vertical_joint");
+    let at = set_points(&p, StageId::Pinch).hand.j_vertical_m;
+    assert!((pinch.position - at - 2e-3).abs() < tol && pinch.max_effort == 2.0, "{pinch:?}");
     // (h): everything 20 mm higher.
     let h = hand.forward(&set_points(&p, StageId::Done));
     assert!((h.pad_j_m[2] - g.pad_j_m[2] - 0.02).abs() < tol);
-    // The effort caps: gripper i's wipe drive inside the Eqs. 8/10 window, the press caps
-    // m1 g + F_N.
-    let wipe = p.stages.iter().find(|s| s.stage == StageId::Wipe).unwrap();
+    // The force limits: gripper i's wipe drive inside the Eqs. 8/10 window, the press m1 g + F_N.
+    let wipe = |joint: &str| {
+        let f = p.force_limits.iter().find(|f| f.stage == StageId::Wipe && f.joint == joint);
+        f.unwrap().control.max_effort_n()
+    };
     let (lo, hi) = c.drive_window.unwrap();
-    let cap_gf = wipe.effort_caps[4] / 9.80665e-3;
+    let cap_gf = wipe("hand_i_horizontal_joint") / 9.80665e-3;
     assert!(cap_gf > lo.0 && cap_gf < hi.0, "{cap_gf} in ({}, {})", lo.0, hi.0);
-    assert!((wipe.effort_caps[5] - 0.05 * 9.80665).abs() < 1e-12);
+    assert!((wipe("hand_i_vertical_joint") - 0.05 * 9.80665).abs() < 1e-12);
 }
 
 #[test]
@@ -98,8 +119,8 @@ fn every_trajectory_point_keeps_the_urdfs_limits() {
             );
             assert!(v.abs() <= limits[j].velocity + eps, "point {k} joint {j}: {v}");
             assert!(a.abs() <= accel[j] + eps, "point {k} joint {j}: {a}");
-            assert!(pt.effort[j] <= limits[j].effort + eps);
         }
+        assert!(pt.effort.is_empty(), "point {k}: position interfaces take no effort");
         if k > 0 {
             let prev = &t.points[k - 1];
             assert!(pt.time_from_start > prev.time_from_start, "point {k}");
@@ -113,8 +134,14 @@ fn every_trajectory_point_keeps_the_urdfs_limits() {
             }
         }
     }
-    let first = &t.points[0];
-    assert!(first.velocities.iter().chain(&t.points.last().unwrap().velocities).all(|v| *v == 0.0));
+    // At rest at both ends: no velocity, no acceleration.
+    for end in [&t.points[0], t.points.last().unwrap()] {
+        assert!(end.velocities.iter().chain(&end.accelerations).all(|v| *v == 0.0), "{end:?}");
+    }
+    for f in &p.force_limits {
+        let limit = robot.joints.iter().find(|j| j.name == f.joint).unwrap().limit.effort;
+        assert!(f.control.max_effort_n() <= limit, "{f:?}");
+    }
     // Stage boundaries are points, and the last stage ends at the last point.
     for s in &p.stages {
         let end = &t.points[s.points[1]];
@@ -213,9 +240,10 @@ fn the_plan_file_reads_back_and_the_plan_is_deterministic() {
     // The JSON has ROS's layout.
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let pt = &v["trajectory"]["points"][3];
-    for key in ["positions", "velocities", "accelerations", "effort"] {
+    for key in ["positions", "velocities", "accelerations"] {
         assert_eq!(pt[key].as_array().unwrap().len(), 8, "{key}");
     }
+    assert!(pt.get("effort").is_none(), "position interfaces take no effort: {pt}");
     assert!(pt["time_from_start"]["sec"].is_i64() && pt["time_from_start"]["nanosec"].is_u64());
 }
 
@@ -224,7 +252,13 @@ fn the_csv_is_the_trajectory_at_a_fixed_rate() {
     let p = plan(&request(), 1).unwrap();
     let csv = p.to_csv(50.0).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), format!("time_s,stage,{}", JOINT_NAMES.join(",")));
+    let efforts = JOINT_NAMES.map(|j| format!("{j}_max_effort_n")).join(",");
+    let header = format!(
+        "time_s,stage,{},{efforts},hand_i_vertical_joint_grip_position_m,\
+         hand_j_vertical_joint_grip_position_m",
+        JOINT_NAMES.join(",")
+    );
+    assert_eq!(lines.next().unwrap(), header);
     let rows: Vec<Vec<String>> =
         lines.map(|l| l.split(',').map(str::to_string).collect()).collect();
     let end = p.stages.last().unwrap().end_s;
@@ -237,7 +271,7 @@ fn the_csv_is_the_trajectory_at_a_fixed_rate() {
         let s = p.stages.iter().find(|s| s.stage.letter().to_string() == r[1]).unwrap();
         assert!(time >= s.start_s - 1e-6 && time <= s.end_s + 1e-6, "{r:?}");
     }
-    let last: Vec<f64> = rows.last().unwrap()[2..].iter().map(|v| v.parse().unwrap()).collect();
+    let last: Vec<f64> = rows.last().unwrap()[2..10].iter().map(|v| v.parse().unwrap()).collect();
     let set = &p.stages.last().unwrap().set_points;
     assert!(last.iter().zip(set).all(|(a, b)| (a - b).abs() < 1e-8));
 }
