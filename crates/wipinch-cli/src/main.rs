@@ -35,9 +35,20 @@ pub(crate) fn bad_input(msg: impl Into<String>) -> anyhow::Error {
 /// megabyte-long line of the input back); what it names comes first.
 const MAX_ERROR_CHARS: usize = 1000;
 
-/// `message` on one line, at most [`MAX_ERROR_CHARS`] characters of it.
+/// `message` on one line, at most [`MAX_ERROR_CHARS`] characters of it, with every character a
+/// terminal would act on (ESC, NUL, a bidirectional override, echoed from a flag or a file)
+/// written as its escape (`\u{1b}`).
 fn shortened(message: &str) -> String {
-    let one_line = message.replace(['\n', '\r'], " ");
+    let one_line: String = message
+        .chars()
+        .flat_map(|c| match c {
+            '\n' | '\r' => " ".chars().collect::<Vec<_>>(),
+            c if wipinch_mech::unprintable(c.encode_utf8(&mut [0; 4])).is_some() => {
+                c.escape_unicode().collect()
+            }
+            c => vec![c],
+        })
+        .collect();
     let total = one_line.chars().count();
     if total <= MAX_ERROR_CHARS {
         return one_line;
@@ -67,7 +78,7 @@ fn main() -> ExitCode {
                 }
             }
             // A closed stderr is no reason to panic.
-            let _ = writeln!(std::io::stderr(), "{first}");
+            let _ = writeln!(std::io::stderr(), "{}", shortened(&first));
             return ExitCode::from(2);
         }
     };

@@ -2,7 +2,7 @@
 
 /// A number outside its allowed range: the one shape every wipinch crate reports it in.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {value} is not allowed: it must be {allowed}")]
+#[error("{field} = {} is not allowed: it must be {allowed}", compact(*.value))]
 pub struct OutOfRange {
     /// The field (TOML key, flag or parameter name, with its context).
     pub field: String,
@@ -12,11 +12,29 @@ pub struct OutOfRange {
     pub allowed: String,
 }
 
+/// `v` as written, or in exponent form where that is shorter than hundreds of digits (1e300,
+/// a subnormal).
+fn compact(v: f64) -> String {
+    let a = v.abs();
+    if a.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl OutOfRange {
     /// `field` = `value` is not allowed; `allowed` says what is.
     pub fn new(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
         Self { field: field.into(), value, allowed: allowed.into() }
     }
+}
+
+/// The character of `name` that a terminal would act on instead of print (a control character
+/// such as ESC, CR, LF or NUL, or a bidirectional override such as U+202E), if any.
+pub fn unprintable(name: &str) -> Option<char> {
+    let bidi = |c: char| matches!(c, '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
+    name.chars().find(|&c| c.is_control() || bidi(c))
 }
 
 /// Everything that can go wrong in `wipinch-mech`.

@@ -125,6 +125,18 @@ impl Specimen {
                 message: "`name` must not be empty".into(),
             });
         }
+        // A name is printed in every table and header: nothing a terminal would act on.
+        for (field, text) in [("name", n), ("source", f.source.as_str())] {
+            if let Some(c) = crate::unprintable(text) {
+                return Err(Error::FabricToml {
+                    origin: None,
+                    message: format!(
+                        "`{field}` holds the character {c:?}; names and sources must be printable \
+                         text (no control characters or bidirectional overrides)"
+                    ),
+                });
+            }
+        }
         // Each field within its quantity's physical range (`units`): positive, finite, and
         // neither a typo nor a unit mix-up.
         let within = |field: &str, v: f64, (min, max): (f64, f64)| {

@@ -25,6 +25,6 @@ pub mod taxonomy;
 pub mod units;
 
 pub use analysis::{Check, Feasibility, Setup, pinch_length_interval};
-pub use error::{Error, OutOfRange};
+pub use error::{Error, OutOfRange, unprintable};
 pub use fabric::{Catalogue, Fabric, Specimen};
 pub use phase::Phase;

@@ -72,6 +72,19 @@ pub enum Error {
         /// The largest tilt allowed \[deg\].
         max_deg: f64,
     },
+    /// The camera's pose puts it at or below the world's table surface (z = 0 of the robot's
+    /// frame, which stands on the table): every point it sees would lie under the table.
+    #[error(
+        "camera pose: position_m puts the camera at z = {camera_z_m:.3} m, not above the world's \
+         table surface z = 0 (the robot's frame stands on the table); the table it sees would \
+         lie at z = {table_z_m:.3} m (is position_m in metres, z up?)"
+    )]
+    CameraBelowTable {
+        /// The camera's height in the world \[m\].
+        camera_z_m: f64,
+        /// The height in the world of the table it sees, under the camera \[m\].
+        table_z_m: f64,
+    },
     /// PLY input is malformed or unsupported.
     #[error("PLY: {0}")]
     Ply(String),

@@ -378,6 +378,13 @@ pub fn detect(frame: &Frame, p: &DetectParams) -> Result<Detection, Error> {
         if tilt_deg > MAX_TABLE_TILT_DEG {
             return Err(Error::PoseAgainstTable { tilt_deg, max_deg: MAX_TABLE_TILT_DEG });
         }
+        let c = cam.pose.as_ref().map_or([0.0; 3], |pose| pose.position_m);
+        if c[2] <= 0.0 {
+            // The table plane n·x + d = 0 of the world, under the camera's (x, y).
+            let d = fit.plane.offset_m - dot3(n_out, origin);
+            let table_z_m = -(d + n_out[0] * c[0] + n_out[1] * c[1]) / n_out[2];
+            return Err(Error::CameraBelowTable { camera_z_m: c[2], table_z_m });
+        }
     }
     let mut det = Detection {
         frame: if cam.pose.is_some() { OutputFrame::World } else { OutputFrame::Plane },

@@ -510,6 +510,21 @@ fn non_negative(field: &str, v: f64) -> Result<(), Error> {
     check(field, v, v >= 0.0, "a finite number ≥ 0")
 }
 
+/// Checks a field against its quantity's physical range ([`Quantity::RANGE`]): the range its
+/// flag's parser enforces, so that a file cannot hold what the command line refuses.
+fn ranged<Q: Quantity>(field: &str, q: Q) -> Result<(), Error> {
+    let (v, (min, max)) = (q.paper(), Q::RANGE);
+    let allowed = format!("between {min:e} and {max:e} {}", Q::UNITS[0].0);
+    check(field, v, (min..=max).contains(&v), allowed)
+}
+
+/// As [`ranged`], for a field where 0 means "none" (no hold, no approach, no force).
+fn ranged_or_zero<Q: Quantity>(field: &str, q: Q) -> Result<(), Error> {
+    let (v, (min, max)) = (q.paper(), Q::RANGE);
+    let allowed = format!("0 or between {min:e} and {max:e} {}", Q::UNITS[0].0);
+    check(field, v, v == 0.0 || (min..=max).contains(&v), allowed)
+}
+
 impl Scenario {
     /// Parses a scenario TOML (see the module docs for the schema) and validates it. A file
     /// without `model = "…"` is read on the ideal model's values, the scenario defaults.
@@ -654,16 +669,16 @@ impl Scenario {
         )?;
         let (st, fi, mo, cr) = (&self.strip, &self.fingers, &self.motion, &self.criteria);
         let thickness = self.thickness();
-        positive("strip.thickness_mm", thickness.0)?;
+        ranged("strip.thickness_mm", thickness)?;
         check("strip.thickness_mm", thickness.0, thickness.0 <= 10.0, "≤ 10 mm")?;
-        positive("fingers.pinch_length_cm", fi.pinch_length.0)?;
-        positive("fingers.pad_length_mm", fi.pad_length.0)?;
+        ranged("fingers.pinch_length_cm", fi.pinch_length)?;
+        ranged("fingers.pad_length_mm", fi.pad_length)?;
         let h = fi.pad_height.0;
         let allowed = h == 0.0 || (0.1..=1000.0).contains(&h);
         check("fingers.pad_height_mm", h, allowed, "0 (pad face only) or 0.1 mm to 1000 mm")?;
-        positive("fingers.mass_g", fi.mass.0)?;
-        non_negative("fingers.press_force_gf", fi.press_force.0)?;
-        non_negative("fingers.hold_force_gf", fi.hold_force.0)?;
+        ranged("fingers.mass_g", fi.mass)?;
+        ranged_or_zero("fingers.press_force_gf", fi.press_force)?;
+        ranged_or_zero("fingers.hold_force_gf", fi.hold_force)?;
         let pad = fi.pad_length.to_cm();
         check(
             "fingers.pad_length_mm",
@@ -679,7 +694,10 @@ impl Scenario {
             fi.travel.0 > 0.0 && fi.travel <= max_travel,
             format!("> 0 and ≤ {:.3} cm (pads must stay 1 mm apart)", max_travel.0),
         )?;
-        positive("strip.length_cm", st.length.0)?;
+        let max_offset = Cm::RANGE.1;
+        let allowed = format!("between -{max_offset:e} and {max_offset:e} cm");
+        check("strip.offset_cm", st.offset.0, st.offset.0.abs() <= max_offset, allowed)?;
+        ranged("strip.length_cm", st.length)?;
         let reach = fi.pinch_length * 0.5 + pad * 0.5;
         let min_len = (reach + Cm(st.offset.0.abs())) * 2.0;
         check(
@@ -688,8 +706,7 @@ impl Scenario {
             st.length > min_len,
             format!("> {:.3} cm so that both pads start on the strip", min_len.0),
         )?;
-        check("strip.offset_cm", st.offset.0, true, "finite")?;
-        positive("strip.segment_length_mm", st.segment_length.0)?;
+        ranged("strip.segment_length_mm", st.segment_length)?;
         let half_pad = fi.pad_length * 0.5;
         check(
             "strip.segment_length_mm",
@@ -736,34 +753,34 @@ impl Scenario {
                 format!("between {min} and {max}"),
             )?;
         }
-        non_negative("motion.approach_height_mm", mo.approach_height.0)?;
-        positive("motion.press_speed_cm_s", mo.press_speed.0)?;
-        non_negative("motion.press_hold_s", mo.press_hold.0)?;
-        positive("motion.wipe_speed_cm_s", mo.wipe_speed.0)?;
-        non_negative("motion.open_distance_mm", mo.open_distance.0)?;
+        ranged_or_zero("motion.approach_height_mm", mo.approach_height)?;
+        ranged("motion.press_speed_cm_s", mo.press_speed)?;
+        ranged_or_zero("motion.press_hold_s", mo.press_hold)?;
+        ranged("motion.wipe_speed_cm_s", mo.wipe_speed)?;
+        ranged_or_zero("motion.open_distance_mm", mo.open_distance)?;
         check(
             "motion.open_distance_mm",
             mo.open_distance.0,
             mo.open_distance <= fi.pinch_length.to_mm(),
             "at most the pinch length",
         )?;
-        positive("motion.release_speed_cm_s", mo.release_speed.0)?;
-        positive("motion.lift_height_cm", mo.lift_height.0)?;
-        non_negative("motion.settle_s", mo.settle.0)?;
+        ranged("motion.release_speed_cm_s", mo.release_speed)?;
+        ranged("motion.lift_height_cm", mo.lift_height)?;
+        ranged_or_zero("motion.settle_s", mo.settle)?;
         let total = mo.approach_height.to_cm().0 / mo.press_speed.0
             + mo.press_hold.0
             + (fi.travel.0 + mo.open_distance.to_cm().0) / mo.wipe_speed.0
             + mo.lift_height.0 / mo.release_speed.0
             + mo.settle.0;
         check("motion (total duration)", total, total <= 600.0, "≤ 600 s of simulated time")?;
-        positive("criteria.min_wrinkle_height_mm", cr.min_wrinkle_height.0)?;
+        ranged("criteria.min_wrinkle_height_mm", cr.min_wrinkle_height)?;
         check(
             "criteria.min_height_kept",
             cr.min_height_kept,
             cr.min_height_kept > 0.0 && cr.min_height_kept <= 1.0,
             "in (0, 1]",
         )?;
-        non_negative("criteria.max_end_slip_mm", cr.max_end_slip.0)?;
+        ranged_or_zero("criteria.max_end_slip_mm", cr.max_end_slip)?;
         if let Some(sh) = &cr.shape {
             check(
                 "criteria.shape.tolerance",

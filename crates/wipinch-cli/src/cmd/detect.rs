@@ -79,7 +79,8 @@ pub(crate) fn run(args: &DetectArgs) -> Result<()> {
     };
     // Every library error here comes from the inputs (images, camera, parameters).
     let det = detect(&frame, &params).map_err(|e| match e {
-        wipinch_percept::Error::PoseAgainstTable { .. } => {
+        wipinch_percept::Error::PoseAgainstTable { .. }
+        | wipinch_percept::Error::CameraBelowTable { .. } => {
             bad_input(format!("--camera {}: {e}", args.camera.display()))
         }
         e => bad_input(e.to_string()),

@@ -97,6 +97,24 @@ pub(crate) fn apply_overrides(args: &FabricOverrides, s: &mut Specimen) {
     }
 }
 
+/// Says, on stderr, that a wipe cannot work on `s`: where the floor holds the cloth at least as
+/// hard as the pads do (μ2 ≥ μ1), Eq. 9 (μ1/μ2 > 1 + m2·g/(m1·g + F_N), its right side above 1)
+/// fails whatever the masses and forces, and the pads slide over the cloth instead of dragging
+/// it. The run goes on (its verdict is the check); the warning keeps it from being read as a
+/// result about the fabric.
+pub(crate) fn warn_if_wipe_cannot_work(s: &Specimen) {
+    use std::io::Write;
+    let (mu1, mu2) = (s.mu1_pad.0, s.mu2_floor.0);
+    if mu2 >= mu1 {
+        let _ = writeln!(
+            std::io::stderr(),
+            "warning: {}: μ2 = {mu2} (floor) is not below μ1 = {mu1} (pads): Eq. 9 cannot hold, \
+             the pads cannot drag the cloth and the wipe cannot work",
+            s.fabric.name
+        );
+    }
+}
+
 /// The commands' physics when neither `--model` nor a scenario file names one: the calibrated
 /// model of real cloth.
 pub(crate) const DEFAULT_MODEL: Model = Model::Hysteretic;

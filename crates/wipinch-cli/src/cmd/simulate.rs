@@ -146,6 +146,7 @@ pub(crate) fn run_to_bytes(sc: &Scenario, params: &SimParams) -> Result<(Outcome
 
 pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let sc = scenario(args)?;
+    super::warn_if_wipe_cannot_work(&sc.fabric);
     let inputs =
         [args.scenario.as_deref(), args.fabric.fabric_file.as_deref(), args.plan.as_deref()];
     super::OutputPlan::new(inputs)

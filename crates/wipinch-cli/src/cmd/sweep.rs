@@ -238,6 +238,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
         return report(r);
     }
     let spec = spec(args)?;
+    spec.fabrics.iter().for_each(super::warn_if_wipe_cannot_work);
     let inputs = [args.scenario.as_deref(), args.fabric_file.as_deref()];
     check_shown(args.out.as_deref(), args.view.as_deref(), args.plot.as_deref(), &inputs)?;
     let (k, n) = args.shard.as_deref().map(shard).transpose()?.unwrap_or((1, 1));

@@ -26,7 +26,7 @@ fn fixtures(d: &Path) {
     w("scenario_text.toml", b"this is not toml = = =\n");
     w("empty.csv", b"");
     w("header_only.csv", b"t_s,tip1_x_cm,tip1_z_cm\n");
-    w("huge.csv", b"t_s,tip1_x_cm,tip1_z_cm,obj1_x_cm,obj1_z_cm\n0,1e300,0,1,0\n1,-1e300,0,2,0\n");
+    w("huge.csv", b"t_s,tip1_x_cm,tip1_y_cm,obj1_x_cm,obj1_y_cm\n0,1e300,0,1,0\n1,-1e300,0,2,0\n");
     w("garbage.json", b"{\"format\": \"nothing-we-know\", \"x\": [1, 2");
     w("det.json", b"{\"candidates\": [], \"plane_camera\": {}}");
     w("det_world.json", b"{\"frame\": \"world\", \"candidates\": [{\"point_m\": [0.3, 0, 0], \"yaw_rad\": 0, \"available_length_m\": 0.2}]}");
@@ -51,6 +51,7 @@ fn fixtures(d: &Path) {
         "cam_up.toml",
         cam.replace("rpy_deg = [180.0, 0.0, 0.0]", "rpy_deg = [0.0, 0.0, 0.0]").as_bytes(),
     );
+    w("scene_big.toml", b"width_px = 8192\nheight_px = 8192\n");
     w("scene_blobs.toml", b"missing_blobs = 1000000000000\n");
     w("scene_holes.toml", many_holes(10_000).as_bytes());
     w(
@@ -59,6 +60,54 @@ fn fixtures(d: &Path) {
     );
     w("sweep_garbage.jsonl", b"{\"format\":\"wipinch-sweep\",\"version\":1}\n");
     w("run_wrong_version.json", b"{\"format\":\"wipinch-run\",\"version\":99}");
+    for (name, section, key, value) in [
+        ("sc_mass", "fingers", "mass_g", "1e300"),
+        ("sc_mass_subnormal", "fingers", "mass_g", "1e-310"),
+        ("sc_press", "fingers", "press_force_gf", "1e300"),
+        ("sc_hold", "fingers", "hold_force_gf", "-1"),
+        ("sc_wipe_speed", "motion", "wipe_speed_cm_s", "1e300"),
+        ("sc_press_speed", "motion", "press_speed_cm_s", "1e-300"),
+        ("sc_approach", "motion", "approach_height_mm", "1e300"),
+        ("sc_strip", "strip", "length_cm", "2e6"),
+        ("sc_offset", "strip", "offset_cm", "1e300"),
+        ("sc_slip", "criteria", "max_end_slip_mm", "1e300"),
+    ] {
+        w(&format!("{name}.toml"), format!("[{section}]\n{key} = {value}\n").as_bytes());
+    }
+    let two = "t_s,tip1_x_cm,tip1_y_cm,obj1_x_cm,obj1_y_cm,tip2_x_cm,tip2_y_cm,obj2_x_cm,obj2_y_cm";
+    w("rec_1e308.csv", format!("{two}\n0,0,0,0,0,6,0,6,0\n1,1e308,0,1e308,0,6,0,6,0\n").as_bytes());
+    w("rec_time.csv", format!("{two}\n0,0,0,0,0,6,0,6,0\n1e-300,3,0,3,0,6,0,6,0\n").as_bytes());
+    // 700 extra points over 100 samples: 245 000 pairs of object points, 2.5e7 channel-samples.
+    let header: String = (0..700).map(|k| format!(",pt{k}_x_cm,pt{k}_y_cm")).collect();
+    let row = |t: usize| format!("{t},0,0,0,0,6,0,6,0{}\n", ",1,0".repeat(700));
+    let rows: String = (0..100).map(row).collect();
+    w("rec_points.csv", format!("{two}{header}\n{rows}").as_bytes());
+    w(
+        "tracks_esc.json",
+        br#"{"format": "wipinch-tracks", "version": 1, "length_unit": "cm", "t_s": [0, 1],
+            "fingers": [{"name": "\u001b[2Ji", "tip": [[0, 0], [1, 0]], "object": [[0, 0], [1, 0]]},
+                        {"name": "j", "tip": [[6, 0], [6, 0]], "object": [[6, 0], [6, 0]]}]}"#,
+    );
+    let fabric = |name: &str| {
+        format!(
+            "[[fabric]]\nname = \"{name}\"\nsource = \"t\"\nareal_weight_g_per_cm2 = 0.01\n\
+             bending_rigidity_gf_cm2_per_cm = 0.043\nwidth_cm = 3\nmu2_floor = 1.07\nmu1_pad = 2.07\n"
+        )
+    };
+    w("fabric_esc.toml", fabric("\\u001B[2Jred").as_bytes());
+    w("fabric_bidi.toml", fabric("\\u202Eder").as_bytes());
+    let below: Vec<String> = cam
+        .lines()
+        .map(|l| {
+            if l.starts_with("position_m") {
+                "position_m = [0.0, 0.0, -0.8]".into()
+            } else {
+                l.into()
+            }
+        })
+        .collect();
+    assert!(cam.lines().any(|l| l.starts_with("position_m")), "{cam}");
+    w("cam_below.toml", below.join("\n").as_bytes());
     std::fs::create_dir(d.join("folder")).unwrap();
     let fifo = Command::new("mkfifo").arg(d.join("fifo")).status().expect("mkfifo runs");
     assert!(fifo.success());
@@ -116,7 +165,7 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("classify {d}/missing.csv", 2, "missing.csv"),
     ("classify {d}/empty.csv", 2, "empty.csv"),
     ("classify {d}/header_only.csv", 2, "header_only.csv"),
-    ("classify {d}/huge.csv", 2, "huge.csv"),
+    ("classify {d}/huge.csv", 2, "fingers[0].tip[0]"),
     ("classify {d}/garbage.json", 2, "garbage.json"),
     ("classify /dev/zero", 2, "/dev/zero"),
     ("classify --tolerance -1mm {d}/huge.csv", 2, "--tolerance"),
@@ -206,6 +255,31 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("experiments --variation nan", 2, "--variation"),
     ("experiments --hysteresis 1/cm --calibrate", 2, "--hysteresis"),
     ("experiments --open-distance 7cm", 2, "--open-distance"),
+    // scenario fields: the range of their flag's quantity
+    ("simulate {d}/sc_mass.toml", 2, "fingers.mass_g = 1e300"),
+    ("simulate {d}/sc_mass_subnormal.toml", 2, "fingers.mass_g"),
+    ("simulate {d}/sc_press.toml", 2, "fingers.press_force_gf"),
+    ("simulate {d}/sc_hold.toml", 2, "fingers.hold_force_gf"),
+    ("simulate {d}/sc_wipe_speed.toml", 2, "motion.wipe_speed_cm_s"),
+    ("simulate {d}/sc_press_speed.toml", 2, "motion.press_speed_cm_s"),
+    ("simulate {d}/sc_approach.toml", 2, "motion.approach_height_mm"),
+    ("simulate {d}/sc_strip.toml", 2, "strip.length_cm"),
+    ("simulate {d}/sc_offset.toml", 2, "strip.offset_cm"),
+    ("simulate {d}/sc_slip.toml", 2, "criteria.max_end_slip_mm"),
+    ("sweep --strip-length 10cm {d}/sc_mass.toml", 2, "fingers.mass_g"),
+    // accepted nonsense: a camera under the table, coordinates and time scales out of range,
+    // work that grows with the square of the points
+    ("detect {s}/depth.png --camera {d}/cam_below.toml", 2, "not above the world's table"),
+    ("classify {d}/rec_1e308.csv", 2, "within"),
+    ("scene --out {d}/refused-scene --config {d}/scene_big.toml --ply", 2, "--ply"),
+    ("classify {d}/rec_time.csv", 2, "t_s[1]"),
+    ("classify {d}/rec_points.csv", 2, "channel-samples"),
+    // control characters: refused in names, escaped where echoed
+    ("classify {d}/tracks_esc.json", 2, "fingers[0].name"),
+    ("analyze --fabric-file {d}/fabric_esc.toml", 2, "printable"),
+    ("analyze --fabric-file {d}/fabric_bidi.toml", 2, "printable"),
+    ("analyze --fabric \u{1b}[2J\u{202e}red", 2, "\\u{1b}[2J\\u{202e}red"),
+    ("analyze --pinch-length 6\u{1b}[2Jcm", 2, "--pinch-length"),
     // outputs: colliding with each other, folders for files and files for folders, pipes as
     // inputs (a row's output is named `refused*`: none may exist after the table)
     ("simulate --out {d}/refused.json --view {d}/refused.json", 2, "--view"),
@@ -262,8 +336,17 @@ fn hostile_invocations_fail_cleanly_under_memory_and_time_limits() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         let got = out.status.code();
         let line = stderr.lines().next().unwrap_or_default();
-        let ok = got == Some(code)
-            && (code == 0 || (stderr.lines().count() == 1 && line.contains(fragment)))
+        // One line, and no value printed as hundreds of digits (1e300 in full).
+        let digits = line.split(|c: char| !c.is_ascii_digit()).map(str::len).max().unwrap_or(0);
+        let one_line = stderr.lines().count() == 1 && digits < 40;
+        // Nothing a terminal would act on: control characters and bidi overrides are escaped.
+        let raw = stderr.chars().any(|c| {
+            (c.is_control() && c != '\n')
+                || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+        });
+        let ok = !raw
+            && got == Some(code)
+            && (code == 0 || (one_line && line.contains(fragment)))
             && !stderr.contains("panicked");
         if start.elapsed().as_secs() > 5 {
             eprintln!("slow row ({:.0} s): wipinch {row}", start.elapsed().as_secs_f64());
@@ -355,4 +438,21 @@ fn concurrent_writers_leave_one_whole_output() {
     let names: Vec<_> =
         std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names, ["p.json"]);
+}
+
+/// Issue 40: `simulate --mu2 3` (above the pads' μ1 = 2.07) ran without a word. Where μ2 ≥ μ1,
+/// Eq. 9 cannot hold: the run says that the wipe cannot work (and still runs, as a check).
+#[test]
+fn a_floor_gripping_harder_than_the_pads_is_said_to_defeat_the_wipe() {
+    let warned = |mu2: &str| {
+        let o = crate::wipinch()
+            .args(["simulate", "--strip-length", "10cm", "--mu2", mu2, "--json"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+        stderr.contains("Eq. 9 cannot hold") && stderr.contains("μ2 = 3")
+    };
+    assert!(warned("3"));
+    assert!(!warned("1.07"), "no warning where μ2 < μ1");
 }

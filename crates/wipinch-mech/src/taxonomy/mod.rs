@@ -96,8 +96,23 @@ mod json;
 
 pub use classify::classify;
 
-use crate::units::Cm;
-use crate::{Error, Phase};
+use crate::units::{Cm, Quantity, Seconds};
+use crate::{Error, Phase, unprintable};
+
+/// The most channel-samples a classification may hold \[channels × samples\]: the classifier
+/// keeps one channel per finger (slip, floor), per pair of fingertips and per pair of object
+/// points, each over every sample, so its memory and time grow with the square of the points
+/// tracked. 2·10⁷ is about 0.5 GB of channel data at most (three coordinates a sample), and
+/// seconds of work: 2 fingers over 2 million samples, or 60 object points over 10 000 samples.
+pub const MAX_CHANNEL_SAMPLES: u64 = 20_000_000;
+
+/// The channels [`classify`] builds for `fingers` fingers and `points` object points in all
+/// (each finger's object point included).
+pub fn channel_count(fingers: usize, points: usize) -> u64 {
+    let pairs = |n: usize| (n as u64) * (n as u64).saturating_sub(1) / 2;
+    2 * fingers as u64 + pairs(fingers) + pairs(points)
+}
+
 use serde::{Deserialize, Serialize};
 
 /// A point in centimetres; 2-D data has `z = 0`.
@@ -362,6 +377,47 @@ impl Recording {
         if self.fingers.is_empty() {
             return Err(bad("fingers".into(), "is empty; at least one finger is needed".into()));
         }
+        // Samples closer than a duration's smallest value (or times beyond its largest) are a
+        // unit mix-up: rates over them overflow or vanish.
+        let (min_dt, max_t) = Seconds::RANGE;
+        if let Some(k) = self.times_s.iter().position(|t| t.abs() > max_t) {
+            return Err(bad(format!("t_s[{k}]"), format!("must be within ±{max_t:e} s")));
+        }
+        if let Some(k) = self.times_s.windows(2).position(|w| w[1] - w[0] < min_dt) {
+            return Err(bad(
+                format!("t_s[{}]", k + 1),
+                format!(
+                    "is less than {min_dt:e} s after t_s[{k}]; samples must be at least that far apart (are the times in seconds?)"
+                ),
+            ));
+        }
+        let names =
+            self.fingers.iter().map(|f| &f.name).chain(self.object_points.iter().map(|p| &p.name));
+        for (k, name) in names.enumerate() {
+            if let Some(c) = unprintable(name) {
+                let what = if k < self.fingers.len() {
+                    format!("fingers[{k}].name")
+                } else {
+                    format!("object_points[{}].name", k - self.fingers.len())
+                };
+                return Err(bad(
+                    what,
+                    format!("holds the character {:?}; names must be printable text", c),
+                ));
+            }
+        }
+        let channels = channel_count(self.fingers.len(), self.object_point_count());
+        let work = channels.saturating_mul(n as u64);
+        if work > MAX_CHANNEL_SAMPLES {
+            return Err(bad(
+                "object_points".into(),
+                format!(
+                    "{} fingers and {} object points over {n} samples make {channels} channels × {n} samples, more than the {MAX_CHANNEL_SAMPLES:e} channel-samples the classifier may hold (its memory grows with the square of the points); track fewer points or fewer samples",
+                    self.fingers.len(),
+                    self.object_point_count()
+                ),
+            ));
+        }
         let check = |name: String, track: &[PointCm]| -> Result<(), Error> {
             if track.len() != n {
                 return Err(bad(
@@ -372,10 +428,14 @@ impl Recording {
                     ),
                 ));
             }
-            if let Some(k) = track.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+            // Beyond a length's largest value a difference of two coordinates can overflow.
+            let max = Cm::RANGE.1;
+            if let Some(k) =
+                track.iter().position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > max))
+            {
                 return Err(bad(
                     format!("{name}[{k}]"),
-                    "has a coordinate that is not a finite number".into(),
+                    format!("has a coordinate that is not a finite number within ±{max:e} cm"),
                 ));
             }
             Ok(())
