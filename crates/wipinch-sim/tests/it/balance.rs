@@ -28,7 +28,7 @@ pub(crate) fn worst_imbalance_n(r: &RunFile) -> (f64, usize) {
         let q1 = flat(&s.nodes_m);
         let h = s.step_s;
         rod.elastic_derivatives(&q1, &mut grad, None);
-        for k in 0..n {
+        for (k, &m) in masses.iter().enumerate() {
             let [fl_n, fl_t] = s.floor_forces_n[k];
             let [pad_n, pad_t] = s.pad_forces_n[k];
             let [face_x, face_z] = s.face_forces_n.get(k).copied().unwrap_or_default();
@@ -36,16 +36,16 @@ pub(crate) fn worst_imbalance_n(r: &RunFile) -> (f64, usize) {
             let f = [fl_t + pad_t + face_x + self_x, fl_n - pad_n + face_z + self_z];
             for (d, f) in f.into_iter().enumerate() {
                 let j = 2 * k + d;
-                let inertia = masses[k] * (q1[j] - q0[j] - h * v0[j]) / (h * h);
-                let gravity = if d == 1 { masses[k] * 9.80665 } else { 0.0 };
+                let inertia = m * (q1[j] - q0[j] - h * v0[j]) / (h * h);
+                let gravity = if d == 1 { m * 9.80665 } else { 0.0 };
                 let r = inertia + grad[j] + gravity - f;
                 if r.abs() > worst {
                     (worst, at) = (r.abs(), i);
                 }
             }
         }
-        for j in 0..2 * n {
-            v0[j] = (q1[j] - q0[j]) / h;
+        for ((v, a), b) in v0.iter_mut().zip(&q1).zip(&q0) {
+            *v = (a - b) / h;
         }
         if law.is_some() {
             rod.set_slip_curvatures_per_m(&s.slip_curvatures_per_m);

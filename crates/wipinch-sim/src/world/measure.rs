@@ -1,0 +1,250 @@
+//! What an accepted step reports: each node's contact forces, each pad's sums, and how far they
+//! are from Coulomb's law and the normal contact conditions (the step's [`ContactResidual`]).
+
+use super::*;
+
+impl World {
+    /// The smallest clearance between a node and the floor or a pad face \[m\] (negative means
+    /// penetration).
+    pub fn min_gap_m(&self) -> f64 {
+        let half = 0.5 * self.thickness_m;
+        let mut gap = f64::INFINITY;
+        if self.floor.is_some() {
+            for k in 0..self.rod.nodes() {
+                gap = gap.min(self.q[2 * k + 1] - half);
+            }
+        }
+        for (p, pad) in self.pads.iter().enumerate() {
+            let face = self.face_of(&pad.pose);
+            // Nodes within the face's span that are below the face's top surface count as under it.
+            for k in 0..self.rod.nodes() {
+                if (self.q[2 * k] - pad.pose.center_x_m).abs() <= 0.5 * pad.length_m
+                    && self.q[2 * k + 1] <= face
+                    && self.contacts[k].pad == Some(p)
+                {
+                    gap = gap.min(face - half - self.q[2 * k + 1]);
+                }
+            }
+        }
+        gap
+    }
+
+    /// The contact forces on every node of an accepted solution (see [`NodeForces`]).
+    pub(super) fn contact_forces(
+        &self,
+        contacts: &[NodeContact],
+        measured: &[[f64; 2]],
+        g: &[f64],
+        start: &StepStart,
+    ) -> Vec<NodeForces> {
+        let floor = self.floor.map_or(NO_FLOOR, |f| f);
+        contacts
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let mut f = NodeForces {
+                    floor_normal_n: measured[k][0],
+                    pad_normal_n: measured[k][1],
+                    face_n: [
+                        if c.side == Bound::Free { 0.0 } else { g[2 * k] },
+                        if c.top.is_some() { g[2 * k + 1] } else { 0.0 },
+                    ],
+                    ..NodeForces::default()
+                };
+                if !start.friction {
+                    return f;
+                }
+                let floor_kinetic = |d: f64| -c.floor_mu * c.floor_n.max(0.0) * d;
+                let rx = g[2 * k];
+                match c.pad {
+                    Some(p) => {
+                        let pad = &self.pads[p];
+                        let shift = start.shifts[p];
+                        let pad_kinetic = |d: f64| -c.pad_mu * c.pad_friction_n() * d;
+                        (f.pad_tangential_n, f.floor_tangential_n) = match c.stuck {
+                            Some(_) if c.floor && shift == 0.0 => {
+                                let cap_pad = pad.mu_static * c.pad_friction_n();
+                                let cap_floor = floor.mu_static * c.floor_n.max(0.0);
+                                let total = cap_pad + cap_floor;
+                                let on_pad = if total > 0.0 { rx * cap_pad / total } else { 0.0 };
+                                (on_pad, rx - on_pad)
+                            }
+                            Some(Surface::Pad) => {
+                                (rx, if c.floor { floor_kinetic(sign(shift)) } else { 0.0 })
+                            }
+                            Some(Surface::Floor) => (pad_kinetic(sign(0.0 - shift)), rx),
+                            None => (
+                                pad_kinetic(c.pad_dir),
+                                if c.floor { floor_kinetic(c.floor_dir) } else { 0.0 },
+                            ),
+                        };
+                    }
+                    None if c.floor => {
+                        f.floor_tangential_n =
+                            if c.stuck.is_some() { rx } else { floor_kinetic(c.floor_dir) };
+                    }
+                    None => {}
+                }
+                f
+            })
+            .collect()
+    }
+
+    /// The residual of the node forces just computed (see [`ContactResidual`]).
+    pub(super) fn residual_of(
+        &self,
+        contacts: &[NodeContact],
+        start: &StepStart,
+    ) -> ContactResidual {
+        let mut r = ContactResidual::default();
+        let floor = self.floor.map_or(NO_FLOOR, |f| f);
+        for (c, f) in contacts.iter().zip(&self.node_forces) {
+            if c.side != Bound::Free {
+                let push = if c.side == Bound::Lower { f.face_n[0] } else { -f.face_n[0] };
+                r.pull_n = r.pull_n.max(-push);
+            }
+            if c.top.is_some() {
+                r.pull_n = r.pull_n.max(-f.face_n[1]);
+            }
+            let (sticks_floor, sticks_pad) = match c.stuck {
+                Some(_) => {
+                    let (_, with_floor, with_pad) =
+                        stick_capacity(self.floor, &self.pads, c, &start.shifts);
+                    (with_floor, with_pad)
+                }
+                None => (false, false),
+            };
+            let pad = c.pad.map(|p| self.pads[p]);
+            for (present, sticks, n, t, mu_s, mu_k, adhesion) in [
+                (
+                    c.floor,
+                    sticks_floor,
+                    f.floor_normal_n,
+                    f.floor_tangential_n,
+                    floor.mu_static,
+                    c.floor_mu,
+                    0.0,
+                ),
+                (
+                    pad.is_some(),
+                    sticks_pad,
+                    f.pad_normal_n,
+                    f.pad_tangential_n,
+                    pad.map_or(0.0, |p| p.mu_static),
+                    c.pad_mu,
+                    c.pad_adhesion_n,
+                ),
+            ] {
+                if !present {
+                    continue;
+                }
+                // An adhering pad may pull up to its capacity; friction acts on N + A.
+                let n = if adhesion > 0.0 { n + adhesion } else { n };
+                r.pull_n = r.pull_n.max(-n);
+                if !start.friction {
+                    continue;
+                }
+                let n = n.max(0.0);
+                let mut excess = (t.abs() - mu_s * n).max(0.0);
+                if !sticks {
+                    excess = excess.max((t.abs() - mu_k * n).abs());
+                }
+                r.coulomb_n = r.coulomb_n.max(excess);
+                if n > 0.0 {
+                    r.coulomb_rel = r.coulomb_rel.max(excess / (mu_s * n));
+                }
+            }
+        }
+        r
+    }
+
+    /// The deepest penetration of a node at `q` into the floor or a pad at `poses` \[m\] (see
+    /// [`ContactResidual::penetration_m`]).
+    pub(super) fn penetration_m(&self, q: &[f64], poses: &[PadPose]) -> f64 {
+        let half = 0.5 * self.thickness_m;
+        let mut depth = 0.0_f64;
+        for node in q.chunks_exact(2) {
+            if self.floor.is_some() {
+                depth = depth.max(half - node[1]);
+            }
+            for (p, (pad, pose)) in self.pads.iter().zip(poses).enumerate() {
+                if pose.control == PadControl::Away || pad.height_m == 0.0 {
+                    continue;
+                }
+                let top = self.top_of(p, pose);
+                let face = top - pad.height_m;
+                let inside_by = (node[1] - (face - half))
+                    .min(top + half - node[1])
+                    .min(0.5 * pad.length_m + half - (node[0] - pose.center_x_m).abs());
+                depth = depth.max(inside_by);
+            }
+        }
+        for (p, pose) in poses.iter().enumerate() {
+            for (i, corner) in self.corner_points(p, pose) {
+                if !self.corners_in_play.contains(&(p, i)) {
+                    continue;
+                }
+                for k in 0..self.rod.nodes() - 1 {
+                    let (a, b) = ([q[2 * k], q[2 * k + 1]], [q[2 * k + 2], q[2 * k + 3]]);
+                    depth = depth.max(half - closest_on_segment(corner, a, b).0);
+                }
+            }
+        }
+        depth
+    }
+
+    /// Each pad's total force on the strip: the sums of its nodes' forces (a node's normal
+    /// force counts only where it pushes; a side face's force is tangential).
+    pub(super) fn sum_pad_forces(
+        &self,
+        contacts: &[NodeContact],
+        start: &StepStart,
+    ) -> Vec<PadForce> {
+        let mut out = vec![PadForce::default(); self.pads.len()];
+        for (k, (c, f)) in contacts.iter().zip(&self.node_forces).enumerate() {
+            if let Some(p) = start.side_pad(k, c.side) {
+                out[p].in_contact = true;
+                out[p].tangential_n += f.face_n[0];
+            }
+            let Some(p) = c.pad else { continue };
+            let total = &mut out[p];
+            total.in_contact = true;
+            total.normal_n += f.pad_normal_n.max(0.0);
+            total.tangential_n += f.pad_tangential_n;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A node 1 µm into the floor and one 2 µm into a 10 mm fingertip from its left face: the
+    /// deeper one is the step's penetration.
+    #[test]
+    fn penetration_is_the_deepest_node_inside_the_floor_or_a_pad() {
+        let t = 3e-4;
+        let q = vec![0.0, 0.5 * t - 1e-6, 0.02, 0.005, 0.04, 0.5 * t];
+        let rod = Rod::uniform(2, 0.04, 0.01, 1e-6, 500.0);
+        let mut w = World::new(rod, q, t, 9.81);
+        w.set_floor(Some(Floor { mu_static: 0.5, mu_kinetic: 0.5, stribeck_m_s: 0.0 }));
+        let pose = PadPose {
+            center_x_m: 0.02 + 0.005 + 0.5 * t - 2e-6,
+            bottom_z_m: 0.002,
+            control: PadControl::Position,
+        };
+        w.add_pad(Pad {
+            length_m: 0.01,
+            height_m: 0.01,
+            mu_static: 2.0,
+            mu_kinetic: 2.0,
+            stribeck_m_s: 0.0,
+            adhesion_n_per_m: 0.0,
+            pose,
+        });
+        let depth = w.penetration_m(w.positions(), &[pose]);
+        assert!((depth - 2e-6).abs() < 1e-12, "{depth}");
+        assert!((w.penetration_m(w.positions(), &[]) - 1e-6).abs() < 1e-12);
+    }
+}
