@@ -167,6 +167,11 @@ pub(crate) struct UrdfArgs {
     /// Write the URDF to this path instead of stdout.
     #[arg(short = 'o', long = "out", value_name = "PATH")]
     pub(crate) out: Option<PathBuf>,
+    /// Also write ros2_control's controllers.yaml for the plan's exports (a
+    /// joint_trajectory_controller over the eight joints, a gripper controller per vertical
+    /// joint) to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) controllers: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -8,7 +8,8 @@
 //!   SI limits in one list ([`HandModel::joints`]).
 //! - [`kinematics`]: closed-form SCARA forward and inverse kinematics (both elbows), the pads'
 //!   and the jaw's positions.
-//! - [`urdf`]: the robot description for ROS tools.
+//! - [`urdf`]: the robot description for ROS tools, with its `<ros2_control>` block and the
+//!   matching `controllers.yaml`.
 //!
 //! ```
 //! use wipinch_hand::{Elbow, FlangePose, HandModel};
@@ -29,4 +30,4 @@ pub mod urdf;
 pub use error::Error;
 pub use kinematics::{ArmJoints, Elbow, FlangePose, HandJoints, HandPoints, Joints};
 pub use model::{HandModel, JOINT_NAMES, JointKind, JointLimits};
-pub use urdf::to_urdf;
+pub use urdf::{controllers_yaml, to_urdf};

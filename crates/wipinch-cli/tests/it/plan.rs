@@ -147,9 +147,23 @@ fn the_urdf_names_the_trajectorys_joints() {
     let hand = dir.path().join("hand.toml");
     std::fs::write(&hand, "name = \"lab-hand\"\n[arm]\nlink1_mm = 300\n").unwrap();
     let path = dir.path().join("robot.urdf");
-    wipinch().args(["urdf", "--hand"]).arg(&hand).arg("-o").arg(&path).assert().success();
+    let yaml = dir.path().join("controllers.yaml");
+    wipinch()
+        .args(["urdf", "--hand"])
+        .arg(&hand)
+        .arg("-o")
+        .arg(&path)
+        .arg("--controllers")
+        .arg(&yaml)
+        .assert()
+        .success();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains(r#"<robot name="lab-hand">"#) && text.contains(r#"xyz="0.3 0 0""#));
+    assert!(text.contains(r#"<ros2_control name="lab-hand_system" type="system">"#));
+    let yaml = std::fs::read_to_string(&yaml).unwrap();
+    for name in plan["joint_names"].as_array().unwrap() {
+        assert!(yaml.contains(&format!("      - {}\n", name.as_str().unwrap())), "{name}");
+    }
 }
 
 #[test]

@@ -118,3 +118,118 @@ fn walking_the_urdf_puts_the_pads_where_the_forward_kinematics_does() {
         }
     }
 }
+
+/// The inertia tensor about the centre of mass of a uniform solid over `boxes` (centre, size),
+/// by summing a fine grid of point masses: an independent reference for the URDF's inertials.
+fn grid_inertia(boxes: &[([f64; 3], [f64; 3])], kg: f64) -> ([f64; 3], [[f64; 3]; 3]) {
+    let n = 40;
+    let mut points = Vec::new();
+    for (c, s) in boxes {
+        let cell = s[0] * s[1] * s[2] / (n * n * n) as f64;
+        for a in 0..n {
+            for b in 0..n {
+                for d in 0..n {
+                    let f = |k: usize, i: usize| c[k] + s[k] * ((i as f64 + 0.5) / n as f64 - 0.5);
+                    points.push(([f(0, a), f(1, b), f(2, d)], cell));
+                }
+            }
+        }
+    }
+    let volume: f64 = points.iter().map(|p| p.1).sum();
+    let mut com = [0.0; 3];
+    for (p, v) in &points {
+        for k in 0..3 {
+            com[k] += p[k] * v / volume;
+        }
+    }
+    let mut i = [[0.0; 3]; 3];
+    for (p, v) in &points {
+        let m = kg * v / volume;
+        let d = [p[0] - com[0], p[1] - com[1], p[2] - com[2]];
+        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        for r in 0..3 {
+            for q in 0..3 {
+                i[r][q] += m * (if r == q { d2 } else { 0.0 } - d[r] * d[q]);
+            }
+        }
+    }
+    (com, i)
+}
+
+#[test]
+fn every_moving_link_has_an_inertial_that_a_solid_over_its_boxes_has_and_every_visual_a_material() {
+    let hand = HandModel::embedded();
+    let robot = urdf_rs::read_from_string(&to_urdf(&hand)).unwrap();
+    let defined: Vec<&str> = robot.materials.iter().map(|m| m.name.as_str()).collect();
+    let frames = ["base_link", "hand_i_pad", "hand_j_pad", "hand_i_jaw_tip"];
+    for link in &robot.links {
+        for v in &link.visual {
+            let m = v.material.as_ref().unwrap_or_else(|| panic!("{}: no material", link.name));
+            assert!(defined.contains(&m.name.as_str()), "{}: {}", link.name, m.name);
+        }
+        if frames.contains(&link.name.as_str()) {
+            continue;
+        }
+        let inertial = &link.inertial;
+        let i = &inertial.inertia;
+        let (ixx, iyy, izz) = (i.ixx, i.iyy, i.izz);
+        assert!(inertial.mass.value > 0.0, "{}", link.name);
+        // Positive and physical: each principal sum at least the third (here axis-aligned).
+        assert!(ixx > 0.0 && iyy > 0.0 && izz > 0.0, "{}", link.name);
+        assert!(ixx + iyy >= izz && iyy + izz >= ixx && ixx + izz >= iyy, "{}", link.name);
+        // The tensor is the one of a uniform solid over the link's boxes (a carriage has none:
+        // a 30 × 30 × 20 mm box).
+        let boxes: Vec<([f64; 3], [f64; 3])> = link
+            .collision
+            .iter()
+            .map(|c| match &c.geometry {
+                urdf_rs::Geometry::Box { size } => (*c.origin.xyz, **size),
+                g => panic!("{g:?}"),
+            })
+            .collect();
+        let boxes =
+            if boxes.is_empty() { vec![(*inertial.origin.xyz, [0.03, 0.03, 0.02])] } else { boxes };
+        let (com, want) = grid_inertia(&boxes, inertial.mass.value);
+        for (got, want) in inertial.origin.xyz.iter().zip(com) {
+            assert!((got - want).abs() < 1e-9, "{} centre", link.name);
+        }
+        let got = [[i.ixx, i.ixy, i.ixz], [i.ixy, i.iyy, i.iyz], [i.ixz, i.iyz, i.izz]];
+        let scale = ixx.max(iyy).max(izz);
+        for r in 0..3 {
+            for q in 0..3 {
+                assert!((got[r][q] - want[r][q]).abs() < 2e-3 * scale, "{} I[{r}][{q}]", link.name);
+            }
+        }
+    }
+    // The fingers weigh hand.toml's m1.
+    let finger = robot.links.iter().find(|l| l.name == "hand_i_finger").unwrap();
+    assert_eq!(finger.inertial.mass.value, 0.05);
+}
+
+#[test]
+fn the_ros2_control_block_and_the_controllers_name_every_joint_with_the_exports_interfaces() {
+    let hand = HandModel::embedded();
+    let urdf = to_urdf(&hand);
+    let block = &urdf[urdf.find("<ros2_control").unwrap()..urdf.find("</ros2_control>").unwrap()];
+    for (k, limits) in hand.joints().iter().enumerate() {
+        let at = block.find(&format!(r#"<joint name="{}">"#, limits.name)).expect(limits.name);
+        let joint = &block[at..at + block[at..].find("</joint>").unwrap()];
+        assert!(joint.contains(r#"<command_interface name="position">"#), "{joint}");
+        assert!(joint.contains(&format!(r#"<param name="max">{}</param>"#, limits.upper)));
+        assert_eq!(joint.contains(r#"<command_interface name="effort">"#), k >= 4, "{joint}");
+        for state in ["position", "velocity", "effort"] {
+            assert!(joint.contains(&format!(r#"<state_interface name="{state}""#)), "{joint}");
+        }
+    }
+    let yaml = wipinch_hand::controllers_yaml(&hand);
+    let jtc = &yaml[yaml.find("\njoint_trajectory_controller:").unwrap()..];
+    let listed: Vec<&str> = jtc
+        .lines()
+        .skip_while(|l| !l.contains("joints:"))
+        .skip(1)
+        .map_while(|l| l.trim().strip_prefix("- "))
+        .collect();
+    assert_eq!(listed, JOINT_NAMES);
+    assert!(jtc.contains("command_interfaces: [position]\n"), "{jtc}");
+    assert!(yaml.contains("joint: hand_j_vertical_joint") && yaml.contains("allow_stalling: true"));
+}
