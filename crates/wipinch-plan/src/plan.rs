@@ -502,6 +502,19 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
             at_least(field, v, 0.01, 1e3)?;
         }
     }
+    // A pinch length the user fixed is kept or refused, never replaced: the pads (their faces'
+    // length apart at least, with clearance) must fit between the fingers at l < L.
+    let min_pinch = req.hand.pad.length.to_cm() + Cm::from_m(2.0 * PAD_CLEARANCE_M);
+    if let Some(big) = req.pinch_length
+        && big < min_pinch
+    {
+        return Err(Error::Input(format!(
+            "pinch length L = {big} is shorter than the {min_pinch:.2} the hand's pads need \
+             (a {} pad on each finger, {} mm clear of each other at l < L); give L ≥ {min_pinch:.2}",
+            req.hand.pad.length,
+            PAD_CLEARANCE_M * 1e3
+        )));
+    }
     if let (Some(big), Some(small)) = (req.pinch_length, req.finger_gap)
         && small >= big
     {

@@ -102,10 +102,13 @@ fn read_input(path: &Path) -> Result<Input> {
     let shown = path.display();
     let text = super::read_text("FILE", path, super::MAX_DATA_BYTES)?;
     let first_line = text.lines().next().unwrap_or_default();
-    let format = |s: &str| -> Option<String> {
-        let v: serde_json::Value = serde_json::from_str(s).ok()?;
-        v.get("format")?.as_str().map(str::to_owned)
-    };
+    // Probed through structs that skip what they do not name: a run file is one line of up to
+    // 256 MiB, which as a `serde_json::Value` took eight times its size.
+    #[derive(serde::Deserialize)]
+    struct Format {
+        format: Option<String>,
+    }
+    let format = |s: &str| serde_json::from_str::<Format>(s).ok().and_then(|f| f.format);
     // A plan file names its format in its first lines.
     let head: String = text.chars().take(200).collect();
     if head.contains(&format!("\"{}\"", wipinch_plan::FORMAT)) {
@@ -120,8 +123,13 @@ fn read_input(path: &Path) -> Result<Input> {
     match RunFile::from_json(&text) {
         Ok(run) => Ok(Input::Run(Box::new(run))),
         Err(e) => {
-            let is_detection = serde_json::from_str::<serde_json::Value>(&text)
-                .is_ok_and(|v| v.get("candidates").is_some() && v.get("plane_camera").is_some());
+            #[derive(serde::Deserialize)]
+            struct Detection {
+                candidates: Option<serde::de::IgnoredAny>,
+                plane_camera: Option<serde::de::IgnoredAny>,
+            }
+            let is_detection = serde_json::from_str::<Detection>(&text)
+                .is_ok_and(|d| d.candidates.is_some() && d.plane_camera.is_some());
             if is_detection {
                 return Err(bad_input(format!(
                     "{shown}: a `detect --json` result holds no depth frame to draw; write its \

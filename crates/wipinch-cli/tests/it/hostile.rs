@@ -19,6 +19,14 @@ fn fixtures(d: &Path) {
     let scene = d.join("scene");
     crate::wipinch().args(["scene", "--out"]).arg(&scene).assert().success();
     let cam = std::fs::read_to_string(scene.join("camera.toml")).unwrap();
+    let run = d.join("run.json");
+    crate::wipinch()
+        .args(["simulate", "--strip-length", "10cm", "--out"])
+        .arg(&run)
+        .assert()
+        .success();
+    let run = std::fs::read(&run).unwrap();
+    w("run_truncated.json", &run[..run.len() / 2]);
     w("dup.toml", b"[[fabric]]\nname = \"a\"\nname = \"b\"\n");
     w("fabric_unknown_key.toml", b"[[fabric]]\nname = \"x\"\ncolour = 3\n");
     w("scenario_unknown.toml", b"[strip]\nlength_cm = 20\nwidth_cm = 3\n");
@@ -271,6 +279,9 @@ const ROWS: &[(&str, i32, &str)] = &[
     // work that grows with the square of the points
     ("detect {s}/depth.png --camera {d}/cam_below.toml", 2, "not above the world's table"),
     ("classify {d}/rec_1e308.csv", 2, "within"),
+    ("plan --pinch-length 1cm --trials 0", 2, "pinch length L = 1 cm"),
+    ("view {d}/run_truncated.json -o {d}/refused.html", 2, "run_truncated.json"),
+    ("classify {d}/run_truncated.json", 2, "run_truncated.json"),
     ("scene --out {d}/refused-scene --config {d}/scene_big.toml --ply", 2, "--ply"),
     ("classify {d}/rec_time.csv", 2, "t_s[1]"),
     ("classify {d}/rec_points.csv", 2, "channel-samples"),
