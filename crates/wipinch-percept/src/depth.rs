@@ -44,9 +44,14 @@ struct Decoded {
     bytes: Vec<u8>,
 }
 
-/// The largest image decoded \[pixels\]: 64 Mpx, four times an 8K frame and far above any depth
-/// camera's; checked from the header before anything is allocated.
-pub const MAX_IMAGE_PIXELS: u64 = 64 << 20;
+/// The largest image decoded \[pixels\]: 16 Mpx (4096 × 4096), twice a 4K frame and far above
+/// any depth camera's (1–2 Mpx); checked from the header before anything is allocated. A
+/// detection holds about 36 bytes a pixel at its peak (measured: 596 MB at 4096 × 4096), so this
+/// bounds `detect` to about 0.6 GB; at the former 64 Mpx it took 2.4 GB.
+pub const MAX_IMAGE_PIXELS: u64 = 16 << 20;
+
+/// The largest side of a synthetic scene \[px\]: its frame is at most [`MAX_IMAGE_PIXELS`].
+pub const MAX_SIDE_PX: u32 = 4096;
 
 fn decode(what: &'static str, bytes: &[u8], expand: bool) -> Result<Decoded, Error> {
     let err = |e: png::DecodingError| Error::Decode { what, message: e.to_string() };

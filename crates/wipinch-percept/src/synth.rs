@@ -292,8 +292,9 @@ fn rot2(deg: f64, p: V2) -> V2 {
 
 impl Scene {
     fn validate(&self) -> Result<(), Error> {
-        check_range("width_px", f64::from(self.width_px), 16.0, 8192.0)?;
-        check_range("height_px", f64::from(self.height_px), 16.0, 8192.0)?;
+        let max_side = f64::from(crate::depth::MAX_SIDE_PX);
+        check_range("width_px", f64::from(self.width_px), 16.0, max_side)?;
+        check_range("height_px", f64::from(self.height_px), 16.0, max_side)?;
         check_range("fx_px", self.fx_px, 10.0, 1e5)?;
         check_range("fy_px", self.fy_px, 10.0, 1e5)?;
         check_range("camera_height_m", self.camera_height_m, 0.1, 10.0)?;

@@ -49,16 +49,6 @@ pub(crate) fn run(args: &SceneArgs) -> Result<()> {
         .folder("--out", &args.out, FILES.into_iter().chain(ply))
         .check()?;
     let s = scene(args)?;
-    // A cloud is written only where `detect` can read it back.
-    let points = u64::from(s.width_px) * u64::from(s.height_px);
-    let max = wipinch_percept::ply::MAX_PLY_VERTICES as u64;
-    if args.ply && points > max {
-        return Err(bad_input(format!(
-            "--ply: a {} × {} px scene makes {points} points, more than the {max} a point cloud \
-             may hold (detect refuses it); give a smaller width_px × height_px",
-            s.width_px, s.height_px
-        )));
-    }
     let (frame, truth) = s.render().map_err(|e| bad_input(format!("scene: {e}")))?;
     let mask = s.render_mask()?;
     let dir = &args.out;

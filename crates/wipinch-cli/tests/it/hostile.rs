@@ -59,12 +59,12 @@ fn fixtures(d: &Path) {
         "cam_up.toml",
         cam.replace("rpy_deg = [180.0, 0.0, 0.0]", "rpy_deg = [0.0, 0.0, 0.0]").as_bytes(),
     );
-    w("scene_big.toml", b"width_px = 8192\nheight_px = 8192\n");
+    w("scene_big.toml", b"width_px = 8192\nheight_px = 4096\n");
     w("scene_blobs.toml", b"missing_blobs = 1000000000000\n");
     w("scene_holes.toml", many_holes(10_000).as_bytes());
     w(
         "scene_work.toml",
-        format!("width_px = 8192\nheight_px = 8192\n{}", many_holes(100)).as_bytes(),
+        format!("width_px = 4096\nheight_px = 4096\n{}", many_holes(100)).as_bytes(),
     );
     w("sweep_garbage.jsonl", b"{\"format\":\"wipinch-sweep\",\"version\":1}\n");
     w("run_wrong_version.json", b"{\"format\":\"wipinch-run\",\"version\":99}");
@@ -282,7 +282,7 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("plan --pinch-length 1cm --trials 0", 2, "pinch length L = 1 cm"),
     ("view {d}/run_truncated.json -o {d}/refused.html", 2, "run_truncated.json"),
     ("classify {d}/run_truncated.json", 2, "run_truncated.json"),
-    ("scene --out {d}/refused-scene --config {d}/scene_big.toml --ply", 2, "--ply"),
+    ("scene --out {d}/refused-scene --config {d}/scene_big.toml --ply", 2, "width_px"),
     ("classify {d}/rec_time.csv", 2, "t_s[1]"),
     ("classify {d}/rec_points.csv", 2, "channel-samples"),
     // control characters: refused in names, escaped where echoed
