@@ -200,6 +200,13 @@ pub(crate) fn read_file(
             MAX_TRIALS * MAX_VALUES
         )));
     }
+    // Its scenario and fabrics within the ranges a scenario file's are held to: a table or a
+    // figure is drawn from them.
+    let fields = s.base.validate().and_then(|()| s.params.validate());
+    let fabrics = s.fabrics.iter().try_for_each(|f| f.validate().map_err(wipinch_sim::Error::from));
+    if let Err(e) = fields.and(fabrics) {
+        return Err(bad_input(format!("{shown}: line 1: the sweep's specification: {e}")));
+    }
     if let Some(spec) = spec
         && serde_json::to_value(spec)? != serde_json::to_value(&header.spec)?
     {

@@ -27,6 +27,14 @@ fn fixtures(d: &Path) {
         .success();
     let run = std::fs::read(&run).unwrap();
     w("run_truncated.json", &run[..run.len() / 2]);
+    let sweep = d.join("sweep_ok.jsonl");
+    let one = ["sweep", "--strip-length", "10cm", "--trials", "1", "--out"];
+    crate::wipinch().args(one).arg(&sweep).assert().success();
+    let sweep = std::fs::read_to_string(&sweep).unwrap();
+    let (header, rest) = sweep.split_once('\n').unwrap();
+    let at = header.find("\"mass_g\":").unwrap() + "\"mass_g\":".len();
+    let end = at + header[at..].find(',').unwrap();
+    w("sweep_mass.jsonl", format!("{}1e300{}\n{rest}", &header[..at], &header[end..]).as_bytes());
     w("dup.toml", b"[[fabric]]\nname = \"a\"\nname = \"b\"\n");
     w("fabric_unknown_key.toml", b"[[fabric]]\nname = \"x\"\ncolour = 3\n");
     w("scenario_unknown.toml", b"[strip]\nlength_cm = 20\nwidth_cm = 3\n");
@@ -215,6 +223,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("sweep report {d}/missing.jsonl", 2, "missing.jsonl"),
     ("sweep report {d}/sweep_garbage.jsonl", 2, "sweep_garbage.jsonl"),
     ("sweep report {d}/garbage.json", 2, "garbage.json"),
+    ("sweep report {d}/sweep_mass.jsonl", 2, "fingers.mass_g = 1e300"),
+    ("view {d}/sweep_mass.jsonl -o {d}/refused.html", 2, "fingers.mass_g = 1e300"),
     // view
     ("view {d}/missing.json -o {d}/r.html", 2, "missing.json"),
     ("view {d}/garbage.json -o {d}/r.html", 2, "garbage.json"),
