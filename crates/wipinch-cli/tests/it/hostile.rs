@@ -477,3 +477,27 @@ fn a_floor_gripping_harder_than_the_pads_is_said_to_defeat_the_wipe() {
     assert!(warned("3"));
     assert!(!warned("1.07"), "no warning where μ2 < μ1");
 }
+
+/// Issue 40: a symlinked output was replaced by a file, so `--out /dev/stdout` could not work.
+/// An output that is a link is written to its target (the link stays); a pipe is written into.
+#[test]
+fn outputs_are_written_through_links_and_into_pipes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (target, link) = (dir.path().join("target.json"), dir.path().join("link.json"));
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    std::fs::write(&target, b"old").unwrap();
+    let o = crate::wipinch().args(["plan", "--trials", "0", "--out"]).arg(&link).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&target).unwrap()).unwrap();
+    assert_eq!(v["format"], "wipinch-plan");
+    let mut names: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    names.sort();
+    assert_eq!(names, ["link.json", "target.json"]);
+    // stdout is a pipe here.
+    let o = crate::wipinch().args(["urdf", "--out", "/dev/stdout"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("<robot name="));
+}
