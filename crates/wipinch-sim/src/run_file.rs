@@ -210,6 +210,10 @@ impl RunFile {
             )));
         }
         let run: Self = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
+        // The scenario and tunables in the ranges a scenario file's are held to: the viewer and
+        // the classifier compute from them.
+        let fields = run.scenario.validate().and_then(|()| run.params.validate());
+        fields.map_err(|e| bad(format!("its {e}")))?;
         run.check_shapes().map_err(bad)?;
         Ok(run)
     }

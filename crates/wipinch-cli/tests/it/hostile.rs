@@ -27,6 +27,10 @@ fn fixtures(d: &Path) {
         .success();
     let run = std::fs::read(&run).unwrap();
     w("run_truncated.json", &run[..run.len() / 2]);
+    let run = String::from_utf8(run).unwrap();
+    let at = run.find("\"mass_g\":").unwrap() + "\"mass_g\":".len();
+    let end = at + run[at..].find(',').unwrap();
+    w("run_mass.json", format!("{}1e300{}", &run[..at], &run[end..]).as_bytes());
     let sweep = d.join("sweep_ok.jsonl");
     let one = ["sweep", "--strip-length", "10cm", "--trials", "1", "--out"];
     crate::wipinch().args(one).arg(&sweep).assert().success();
@@ -292,6 +296,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("plan --pinch-length 1cm --trials 0", 2, "pinch length L = 1 cm"),
     ("view {d}/run_truncated.json -o {d}/refused.html", 2, "run_truncated.json"),
     ("classify {d}/run_truncated.json", 2, "run_truncated.json"),
+    ("classify {d}/run_mass.json", 2, "fingers.mass_g = 1e300"),
+    ("view {d}/run_mass.json -o {d}/refused.html", 2, "fingers.mass_g = 1e300"),
     ("scene --out {d}/refused-scene --config {d}/scene_big.toml --ply", 2, "width_px"),
     ("classify {d}/rec_time.csv", 2, "t_s[1]"),
     ("classify {d}/rec_points.csv", 2, "channel-samples"),
