@@ -487,6 +487,10 @@ pub(crate) struct SimulateArgs {
     /// Write the run's HTML report (as `wipinch view`) to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) view: Option<PathBuf>,
+    /// Write the run as an MCAP log for Foxglove (the strip, the pads, contact states and
+    /// forces, a 3D scene, the verdict) to this path.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) mcap: Option<PathBuf>,
     /// Run the trial again with half the segment length and with half the time step and
     /// release lift per step, and say whether the verdict holds (about 4× the time).
     #[arg(long)]

@@ -19,6 +19,9 @@
 //! `detection`), with `-2`, `-3`, … for a second, third, … view of that kind: a plan's report
 //! holds `plan` and `run` (its trial).
 //!
+//! [`mcap::run_to_mcap`] writes a run as an MCAP log for Foxglove (the strip, the pads, contact
+//! forces, a 3D scene, the verdict).
+//!
 //! ```
 //! use wipinch_sim::{RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
 //! let mut sc = Scenario::default();
@@ -37,6 +40,7 @@
 mod detection;
 mod encode;
 mod html;
+pub mod mcap;
 mod model;
 mod plan;
 pub mod plot;

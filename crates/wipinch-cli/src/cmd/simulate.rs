@@ -152,36 +152,43 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     super::OutputPlan::new(inputs)
         .file("--out", args.out.as_deref())
         .file("--view", args.view.as_deref())
+        .file("--mcap", args.mcap.as_deref())
         .check()?;
     let params = SimParams::default();
     let start = std::time::Instant::now();
-    let (o, frames, run, budget) = match (&args.out, &args.view) {
+    let in_memory = args.view.is_some() || args.mcap.is_some();
+    let (o, frames, run, budget) = match (&args.out, in_memory) {
         (Some(path), _) => {
             let (o, frames, budget) = run_to_file(&sc, &params, path)?;
             (o, Some(frames), None, Some(budget))
         }
-        (None, Some(_)) => {
+        (None, true) => {
             let (o, run) = run_to_memory(&sc, &params)?;
             let budget = energy_budget(&run)?;
             (o, None, Some(run), Some(budget))
         }
-        (None, None) => {
+        (None, false) => {
             (wipinch_sim::run_outcome(&sc, &params).map_err(run_error)?, None, None, None)
         }
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let check = args.check_convergence.then(|| check_convergence(&sc, &params, &o));
-    if let Some(view) = &args.view {
+    if in_memory {
         let run = match (run, &args.out) {
             (Some(run), _) => run,
             (None, Some(out)) => {
                 let text = super::read_text("--out", out, super::MAX_DATA_BYTES)?;
                 RunFile::from_json(&text).with_context(|| format!("--out {}", out.display()))?
             }
-            (None, None) => unreachable!("a run for --view is kept in memory or written"),
+            (None, None) => unreachable!("a run for --view or --mcap is kept in memory or written"),
         };
-        let v = super::view::run_view("the run", &run)?;
-        super::view::write_report("--view", view, &[v])?;
+        if let Some(view) = &args.view {
+            let v = super::view::run_view("the run", &run)?;
+            super::view::write_report("--view", view, &[v])?;
+        }
+        if let Some(path) = &args.mcap {
+            super::write_atomically("--mcap", path, &wipinch_viz::mcap::run_to_mcap(&run))?;
+        }
     }
     if args.json {
         let mut outcome = serde_json::to_value(&o)?;
@@ -296,6 +303,9 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     }
     if let Some(path) = &args.view {
         writeln!(out, "report written to {}", path.display())?;
+    }
+    if let Some(path) = &args.mcap {
+        writeln!(out, "MCAP log written to {} (open it in Foxglove)", path.display())?;
     }
     if args.plan.is_some() {
         writeln!(

@@ -391,3 +391,30 @@ fn issue_36_every_command_runs_the_named_model_and_says_which() {
     assert_eq!(plan["verdicts"]["simulator"]["model"], "kinetic");
     assert_eq!(plan["request"]["params"]["sim_model"], "kinetic");
 }
+
+/// `--mcap` writes the run as an MCAP log (read back message by message in wipinch-viz's
+/// tests): framed by the format's magic, with the run's channels, beside `--view`.
+#[test]
+fn simulate_mcap_writes_the_run_as_an_mcap_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mcap, view) = (dir.path().join("run.mcap"), dir.path().join("report.html"));
+    let out = crate::wipinch()
+        .args(["simulate", "--segment-length", "4mm", "--mcap"])
+        .arg(&mcap)
+        .arg("--view")
+        .arg(&view)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && stdout.contains("MCAP log written to"), "{stdout}");
+    let bytes = std::fs::read(&mcap).unwrap();
+    let magic = b"\x89MCAP0\r\n";
+    assert!(bytes.starts_with(magic) && bytes.ends_with(magic));
+    for topic in ["/wipinch/strip", "/wipinch/pads", "/wipinch/scene", "/wipinch/verdict"] {
+        assert!(bytes.windows(topic.len()).any(|w| w == topic.as_bytes()), "{topic}");
+    }
+    assert!(view.exists());
+    // The same path for two outputs is refused before anything runs.
+    let e = crate::bad_input(&["simulate", "--mcap", "x.mcap", "--view", "x.mcap"]);
+    assert!(e.contains("--mcap") || e.contains("x.mcap"), "{e}");
+}

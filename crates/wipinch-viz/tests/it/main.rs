@@ -1,6 +1,8 @@
 //! Integration tests of wipinch-viz: every number a view shows is checked against the run
 //! file or the detection it came from, recomputed here without the viewer's code.
 
+mod mcap_log;
+
 use wipinch_mech::units::{G_STANDARD, Mm};
 use wipinch_sim::{Record, RunFile, RunFileWriter, RunHeader, Scenario, SimParams};
 use wipinch_viz::{DetectionView, RunView, View, ViewLimits, report_html};
