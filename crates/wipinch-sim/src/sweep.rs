@@ -340,7 +340,13 @@ impl Progress for () {
 /// few enough that their stacks fit a modest address space.
 pub const MAX_JOBS: usize = 1024;
 
-/// Runs the trials `indices` on `jobs` threads (at most [`MAX_JOBS`]), handing each record to
+/// The most worker threads started per core of the machine: more add no speed, only stacks
+/// (2 MiB of address space each; 1024 of them overran a 2 GiB limit, and std aborts a thread
+/// that cannot map its signal stack before any error can be returned).
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
+/// Runs the trials `indices` on `jobs` threads (at most [`MAX_JOBS`] and
+/// [`MAX_JOBS_PER_CORE`] per core), handing each record to
 /// `done` in index order (so a file written from `done` is the same whatever `jobs` is). Work
 /// goes in chunks of a few trials per thread; `done` returning an error stops the sweep. Where
 /// the system refuses that many threads, half as many are tried, down to one; where it refuses
@@ -352,7 +358,8 @@ pub fn run_trials<E>(
     mut done: impl FnMut(TrialRecord) -> Result<(), E>,
 ) -> Result<(), E> {
     use rayon::prelude::*;
-    let wanted = jobs.clamp(1, MAX_JOBS);
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let wanted = jobs.clamp(1, MAX_JOBS.min(MAX_JOBS_PER_CORE * cores));
     let pool = std::iter::successors(Some(wanted), |&j| (j > 1).then_some(j / 2))
         .find_map(|j| rayon::ThreadPoolBuilder::new().num_threads(j).build().ok().map(|p| (p, j)));
     let per_chunk = 4 * pool.as_ref().map_or(1, |(_, j)| *j);

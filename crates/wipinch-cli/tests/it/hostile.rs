@@ -316,6 +316,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("sweep --strip-length 10cm --plot {d}/refused.svg --view {d}/refused.svg", 2, "--view"),
     ("sweep --strip-length 10cm --out {d}/folder", 2, "is a folder"),
     ("sweep --strip-length 10cm --jobs 10000", 2, "--jobs"),
+    // 1024 threads' stacks overran the address-space limit and aborted in std.
+    ("sweep --strip-length 10cm --trials 2 --jobs 1024", 0, ""),
     (
         "detect {s}/depth.png --camera {s}/camera.toml --overlay {d}/refused.png --view {d}/refused.png",
         2,
