@@ -26,10 +26,9 @@
 //! The fingertips are rigid rectangles (a frictional bottom face, frictionless sides and top;
 //! they do not rotate). Each step reports how far its forces are from Coulomb's law, from
 //! pushing-only surfaces and from non-penetration ([`ContactResidual`], also in the outcome and
-//! the run file). Known limitations: self-contact of the strip and contact with the
-//! fingertips' corners are experimental options, off by default (without self-contact a step
-//! whose solution passes the strip through itself is refused, and a run whose motion forces it
-//! stops with a named error); the verdict of a trial near its μ2 threshold can change with the
+//! the run file). The strip's layers keep a thickness apart (self-contact, on by default).
+//! Known limitations: contact with the fingertips' corners is an experimental option, off by
+//! default; the verdict of a trial near its μ2 threshold can change with the
 //! resolution ([`convergence`] checks a given trial; `docs/studies/` has the measured tables).
 //!
 //! ```no_run

@@ -23,7 +23,7 @@
 //! offset_cm = 0.0                  # strip centre minus the midpoint of the fingers
 //! segment_length_mm = 1.0          # discretisation, ≤ pad_length/2
 //! seed_bump_mm = 1.0               # initial ripple between the pads, ≥ 0
-//! self_contact = false             # the strip's layers keep a thickness apart (experimental)
+//! self_contact = true              # the strip's layers keep a thickness apart
 //!
 //! [fingers]
 //! pinch_length_cm = 6.0            # L, initial distance of the pad centres
@@ -109,9 +109,9 @@ pub struct StripSpec {
     #[serde(rename = "seed_bump_mm")]
     pub seed_bump: Mm,
     /// Frictionless contact of the strip with itself: its layers keep a thickness apart
-    /// (experimental: `tests/it/self_contact.rs`). Default false: a step that brings two layers
-    /// through each other fails ("the strip passes through itself").
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    /// (`tests/it/self_contact.rs`). Default true (free on a strip that does not fold: no node
+    /// is a candidate there); false restores the strip without it, where a step that brings two
+    /// layers through each other fails ("the strip passes through itself").
     pub self_contact: bool,
 }
 
@@ -123,7 +123,7 @@ impl Default for StripSpec {
             offset: Cm(0.0),
             segment_length: Mm(1.0),
             seed_bump: Mm(1.0),
-            self_contact: false,
+            self_contact: true,
         }
     }
 }

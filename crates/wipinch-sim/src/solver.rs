@@ -465,6 +465,23 @@ impl Problem {
         elastic + self.node_energy(rod, q, nodes)
     }
 
+    /// What the strip asks of its surroundings at the point [`Problem::minimize`] returned
+    /// successfully, per degree of freedom \[N\]: the derivative of its elastic energy,
+    /// inertia and gravity, `∇Φ + f_ext` (the external forces the pass applied — loads,
+    /// pressing shares, kinetic friction — put back), with the linear constraints' forces
+    /// included: at every node, the sum of all the forces that acted on it.
+    pub(crate) fn demanded_forces(&self) -> Vec<f64> {
+        let mut f: Vec<f64> = self.grad.iter().zip(&self.ext_n).map(|(g, e)| g + e).collect();
+        for (c, &l) in self.constraints.iter().zip(&self.multipliers) {
+            for (t, &(i, a)) in c.terms.iter().enumerate() {
+                if !(t % 2 == 1 && c.merged_z[t / 2]) {
+                    f[i] += l * a;
+                }
+            }
+        }
+        f
+    }
+
     /// ∇Φ at the point [`Problem::minimize`] returned successfully, less the forces of the
     /// active linear constraints (`Σ λ_j a_j`): the entries of fixed degrees of freedom are the
     /// forces that hold them \[N\]. (Every successful exit of `minimize` evaluates the whole

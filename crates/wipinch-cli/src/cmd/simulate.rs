@@ -251,18 +251,19 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     let r = o.max_contact_residual;
     writeln!(
         out,
-        "contact residual (largest over the steps): Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m, self-overlap {:.1e} m{}, pad over-press {:.1e} N{}",
+        "contact residual (largest over the steps): force balance {:.1e} N, Coulomb {:.1e} N ({:.1e} of μ·N), surface pull {:.1e} N, penetration {:.1e} m, self-overlap {:.1e} m{}, pad over-press {:.1e} N{}",
+        r.balance_n,
         r.coulomb_n,
         r.coulomb_rel,
         r.pull_n,
         r.penetration_m,
         r.self_overlap_m,
-        if sc.strip.self_contact {
-            " (self-contact on: layers touching within round-off)"
-        } else if r.self_overlap_m > 0.0 {
-            " (two layers of the strip came closer than its thickness: self-contact is off)"
-        } else {
-            ""
+        match (r.self_overlap_m > 0.0, sc.strip.self_contact) {
+            (false, _) => "",
+            (true, true) => " (layers touching, within round-off)",
+            (true, false) => {
+                " (two layers of the strip came closer than its thickness: self-contact is off)"
+            }
         },
         r.overpress_n,
         if r.overpress_n > 0.0 {

@@ -158,6 +158,29 @@ impl World {
         r
     }
 
+    /// The largest imbalance of an accepted step's node between the forces the strip asks
+    /// for ([`Problem::demanded_forces`], less the loads) and the contact forces reported for
+    /// it (see [`ContactResidual::balance_n`]); clamped degrees of freedom are left out.
+    pub(super) fn balance_n(&self) -> f64 {
+        let demanded = self.problem.demanded_forces();
+        let mut worst = 0.0_f64;
+        for (k, f) in self.node_forces.iter().enumerate() {
+            let reported = [
+                f.floor_tangential_n + f.pad_tangential_n + f.face_n[0] + f.self_n[0],
+                f.floor_normal_n - f.pad_normal_n + f.face_n[1] + f.self_n[1],
+            ];
+            for (d, r) in reported.into_iter().enumerate() {
+                let i = 2 * k + d;
+                if self.clamps.iter().any(|&(c, _)| c == i) {
+                    // A clamp's reaction is not a contact force.
+                    continue;
+                }
+                worst = worst.max((demanded[i] - self.loads_n[i] - r).abs());
+            }
+        }
+        worst
+    }
+
     /// The deepest penetration of a node at `q` into the floor or a pad at `poses` \[m\] (see
     /// [`ContactResidual::penetration_m`]).
     pub(super) fn penetration_m(&self, q: &[f64], poses: &[PadPose]) -> f64 {

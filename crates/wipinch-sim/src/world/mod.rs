@@ -310,6 +310,13 @@ pub struct ContactResidual {
     /// excess here (beyond the split's tolerance, 1e-6 of the force; 0 within it).
     #[serde(default)]
     pub overpress_n: f64,
+    /// The largest force out of balance at a node \[N\]: what its strip's energy, inertia,
+    /// gravity and loads ask of its surroundings (`M (q₁ − q₀ − h v₀)/h² + ∇Ψ(q₁) + M g −
+    /// f_load`) minus the contact forces reported for it ([`NodeForces`]). Zero to the solver's
+    /// tolerance when the reported forces are the ones that acted (`tests/it/balance.rs`
+    /// recomputes it from the run file alone).
+    #[serde(default)]
+    pub balance_n: f64,
 }
 
 impl ContactResidual {
@@ -322,6 +329,7 @@ impl ContactResidual {
             penetration_m: self.penetration_m.max(o.penetration_m),
             self_overlap_m: self.self_overlap_m.max(o.self_overlap_m),
             overpress_n: self.overpress_n.max(o.overpress_n),
+            balance_n: self.balance_n.max(o.balance_n),
         }
     }
 }
@@ -870,6 +878,7 @@ impl World {
                 self.add_corner_forces();
                 self.add_self_forces();
                 self.residual.self_overlap_m = overlap_m;
+                self.residual.balance_n = self.balance_n();
                 break;
             }
         }

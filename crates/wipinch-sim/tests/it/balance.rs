@@ -82,6 +82,9 @@ fn assert_balanced(label: &str, sc: &Scenario) {
     let r = run(sc, &SimParams::default()).unwrap_or_else(|e| panic!("{label}: {e}"));
     let (worst, at) = worst_imbalance_n(&r);
     assert!(worst <= BALANCE_N, "{label}: a node is out of balance by {worst:.3e} N at step {at}");
+    // The residual the run reports says the same, to round-off.
+    let reported = r.outcome.max_contact_residual.balance_n;
+    assert!((reported - worst).abs() <= 1e-10, "{label}: reported {reported:e} N, {worst:e} N");
 }
 
 /// The cases where the reported forces were not those that acted (issue 37): the stiff strip

@@ -236,12 +236,13 @@ fn reported_contact_residuals_match_a_recomputation_from_the_run_file() {
     }
 }
 
-/// A long wipe (4.9 cm of the 6 cm) pushes the wrinkle's legs into each other. With no
-/// self-contact in the model, the run must stop there with a named failure, and no step it
-/// accepted before may have the strip through itself (recomputed here from the states alone).
+/// A long wipe (4.9 cm of the 6 cm) pushes the wrinkle's legs into each other. With
+/// self-contact off, the run must stop there with a named failure, and no step it accepted
+/// before may have the strip through itself (recomputed here from the states alone).
 #[test]
-fn a_wipe_that_pushes_the_legs_through_each_other_is_refused() {
-    let sc = scenario("handkerchief", 20.0, 4.9, None);
+fn a_wipe_that_pushes_the_legs_through_each_other_is_refused_without_self_contact() {
+    let mut sc = scenario("handkerchief", 20.0, 4.9, None);
+    sc.strip.self_contact = false;
     let params = SimParams { frame_interval_s: None, ..SimParams::default() };
     let mut records: Vec<Record> = Vec::new();
     let e = wipinch_sim::simulate(&sc, &params, &mut records).unwrap_err();

@@ -64,6 +64,7 @@ fn a_limp_strip_that_folds_in_the_wipe_keeps_its_layers_apart() {
     // K′ × 0.01: the wiped cloth folds over onto itself between the pads.
     let mut sc = Scenario::default();
     sc.fabric.fabric.bending_rigidity.0 *= 0.01;
+    sc.strip.self_contact = false;
     let params = SimParams::default();
     match run(&sc, &params) {
         Err(wipinch_sim::Error::StepFailed { reason: StepError::SelfCrossed, .. }) => {}
