@@ -19,7 +19,7 @@ use crate::{Error, verdict};
 use serde::{Deserialize, Serialize};
 use wipinch_hand::{ArmJoints, Elbow, FlangePose, HandModel, JOINT_NAMES, JointLimits};
 use wipinch_mech::equations as eq;
-use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, Grams, Mm, Mu, Newtons};
+use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, Grams, Mm, Mu, Newtons, Quantity};
 use wipinch_mech::{OutOfRange, pinch_length_interval};
 use wipinch_sim::Scenario;
 
@@ -426,6 +426,17 @@ pub fn plan_with_progress(
     })
 }
 
+/// Checks a plan tunable against its quantity's range ([`Quantity::RANGE`]), or 0 where
+/// `zero_ok`.
+fn ranged<Q: Quantity>(field: &str, q: Q, zero_ok: bool) -> Result<(), OutOfRange> {
+    let (v, (min, max)) = (q.paper(), Q::RANGE);
+    if (zero_ok && v == 0.0) || (min..=max).contains(&v) {
+        return Ok(());
+    }
+    let zero = if zero_ok { "0 or " } else { "" };
+    Err(OutOfRange::new(field, v, format!("{zero}between {min:e} and {max:e} {}", Q::UNITS[0].0)))
+}
+
 /// Checks without which no joint trajectory can be written.
 fn is_geometry(id: CheckId) -> bool {
     matches!(id, CheckId::Stroke | CheckId::VerticalStroke | CheckId::JawLength | CheckId::Reach)
@@ -457,30 +468,32 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
     at_least("free_speed_fraction", p.free_speed_fraction, 0.01, 1.0)?;
     at_least("sample_interval_s", p.sample_interval.0, 1e-3, 10.0)?;
     at_least("sim_trials", p.sim_trials as f64, 0.0, 10_000.0)?;
+    // Each typed tunable in its unit's range (`wipinch_mech::units`, the one its flags and a
+    // scenario file's fields are held to); 0 is "none" for a clearance, a margin or a wait.
     for (field, v) in [
-        ("approach_clearance_mm", p.approach_clearance.0),
-        ("press_overtravel_mm", p.press_overtravel.0),
-        ("open_distance_mm", p.open_distance.0),
-        ("jaw_clearance_mm", p.jaw_clearance.0),
-        ("insert_margin_mm", p.insert_margin.0),
-        ("final_lift_mm", p.final_lift.0),
-        ("press_hold_s", p.press_hold.0),
-        ("settle_s", p.settle.0),
+        ("approach_clearance_mm", p.approach_clearance),
+        ("press_overtravel_mm", p.press_overtravel),
+        ("open_distance_mm", p.open_distance),
+        ("jaw_clearance_mm", p.jaw_clearance),
+        ("insert_margin_mm", p.insert_margin),
+        ("final_lift_mm", p.final_lift),
     ] {
-        at_least(field, v, 0.0, 1e4)?;
+        ranged(field, v, true)?;
     }
+    ranged("press_hold_s", p.press_hold, true)?;
+    ranged("settle_s", p.settle, true)?;
     for (field, v) in [
-        ("press_speed_mm_s", p.press_speed.0),
-        ("wipe_speed_mm_s", p.wipe_speed.0),
-        ("lift_speed_mm_s", p.lift_speed.0),
-        ("insert_speed_mm_s", p.insert_speed.0),
-        ("lift_height_mm", p.lift_height.0),
-        ("pinch_force_n", p.pinch_force.0),
-        ("sim_segment_length_mm", p.sim_segment_length.0),
-        ("sim_max_strip_cm", p.sim_max_strip.0),
+        ("press_speed_mm_s", p.press_speed),
+        ("wipe_speed_mm_s", p.wipe_speed),
+        ("lift_speed_mm_s", p.lift_speed),
+        ("insert_speed_mm_s", p.insert_speed),
     ] {
-        at_least(field, v, 1e-3, 1e5)?;
+        ranged(field, v, false)?;
     }
+    ranged("lift_height_mm", p.lift_height, false)?;
+    ranged("sim_segment_length_mm", p.sim_segment_length, false)?;
+    ranged("pinch_force_n", p.pinch_force, false)?;
+    ranged("sim_max_strip_cm", p.sim_max_strip, false)?;
     for (k, v) in p.home_flange.iter().enumerate() {
         at_least(&format!("home_flange_mm[{k}]"), *v, -1e5, 1e5)?;
     }

@@ -52,6 +52,8 @@ fn fixtures(d: &Path) {
     w("det_world.json", b"{\"frame\": \"world\", \"candidates\": [{\"point_m\": [0.3, 0, 0], \"yaw_rad\": 0, \"available_length_m\": 0.2}]}");
     w("hand_unknown.toml", b"[pad]\ncolour = 3\n");
     w("plan_slow.toml", b"press_speed_mm_s = 0.001\n");
+    w("plan_speed.toml", b"wipe_speed_mm_s = 1e300\n");
+    w("plan_force.toml", b"pinch_force_n = 1e-300\n");
     w("plan_fine.toml", b"sample_interval_s = 0.001\nsettle_s = 200\n");
     w("hand_stroke.toml", b"[gripper_i.vertical]\nupper_mm = -5\n");
     // A 16-bit grey PNG whose header claims 100000 × 100000 pixels, with no data.
@@ -255,6 +257,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("plan --trials 0 --csv {d}/no/such.csv", 2, "does not exist"),
     ("plan --trials 0 --params {d}/plan_slow.toml", 2, "duration"),
     ("plan --trials 0 --params {d}/plan_fine.toml", 2, "sample_interval_s"),
+    ("plan --trials 0 --params {d}/plan_speed.toml", 2, "wipe_speed_mm_s = 1e300"),
+    ("plan --trials 0 --params {d}/plan_force.toml", 2, "pinch_force_n"),
     (
         "plan --trials 0 --hand {d}/hand_unknown.toml --out {d}/hand_unknown.toml",
         2,
