@@ -212,11 +212,7 @@ pub fn run_to_mcap(run: &RunFile) -> Vec<u8> {
         ),
     );
     // Foxglove's 3D panel knows the message by its schema's name.
-    let scene = m.channel(
-        TOPICS[3],
-        "foxglove.SceneUpdate",
-        &json!({"title": "foxglove.SceneUpdate", "type": "object"}),
-    );
+    let scene = m.channel(TOPICS[3], "foxglove.SceneUpdate", &scene_schema());
     let verdict = m.channel(
         TOPICS[4],
         "wipinch.Verdict",
@@ -269,6 +265,55 @@ pub fn run_to_mcap(run: &RunFile) -> Vec<u8> {
     let outcome = serde_json::to_value(&run.outcome).unwrap_or(Value::Null);
     m.message(verdict, nanos(end_s), &outcome);
     m.finish()
+}
+
+/// The JSON schema of the part of `foxglove.SceneUpdate` that [`scene_update`] writes: entities
+/// with a stamp, a frame, metadata, boxes and line strips (Foxglove's field names and types).
+fn scene_schema() -> Value {
+    let number = json!({"type": "number"});
+    let xyz = |title: &str| object_schema(title, json!({"x": number, "y": number, "z": number}));
+    let quaternion = object_schema(
+        "foxglove.Quaternion",
+        json!({"x": number, "y": number, "z": number, "w": number}),
+    );
+    let pose = object_schema(
+        "foxglove.Pose",
+        json!({"position": xyz("foxglove.Vector3"), "orientation": quaternion}),
+    );
+    let color = object_schema(
+        "foxglove.Color",
+        json!({"r": number, "g": number, "b": number, "a": number}),
+    );
+    let time = |title: &str| {
+        object_schema(title, json!({"sec": {"type": "integer"}, "nsec": {"type": "integer"}}))
+    };
+    let array = |items: Value| json!({"type": "array", "items": items});
+    let cube = object_schema(
+        "foxglove.CubePrimitive",
+        json!({"pose": pose, "size": xyz("foxglove.Vector3"), "color": color}),
+    );
+    let line = object_schema(
+        "foxglove.LinePrimitive",
+        json!({"type": {"type": "integer", "description": "0: a line strip"}, "pose": pose,
+               "thickness": number, "scale_invariant": {"type": "boolean"},
+               "points": array(xyz("foxglove.Point3")), "color": color,
+               "colors": array(color.clone()), "indices": array(json!({"type": "integer"}))}),
+    );
+    let pair = object_schema(
+        "foxglove.KeyValuePair",
+        json!({"key": {"type": "string"}, "value": {"type": "string"}}),
+    );
+    let entity = object_schema(
+        "foxglove.SceneEntity",
+        json!({"timestamp": time("time"), "frame_id": {"type": "string"},
+               "id": {"type": "string"}, "lifetime": time("duration"),
+               "frame_locked": {"type": "boolean"}, "metadata": array(pair),
+               "cubes": array(cube), "lines": array(line)}),
+    );
+    object_schema(
+        "foxglove.SceneUpdate",
+        json!({"deletions": array(json!({"type": "object"})), "entities": array(entity)}),
+    )
 }
 
 /// A frame as `foxglove.SceneUpdate`: the strip's centreline as a line strip and each pad's

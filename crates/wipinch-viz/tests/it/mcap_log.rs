@@ -12,6 +12,7 @@ fn the_mcap_log_reads_back_with_every_channel_and_message_of_the_run() {
     let run = crate::run_file(&crate::coarse());
     let bytes = run_to_mcap(&run);
     let mut by_topic: BTreeMap<String, Vec<(u64, serde_json::Value)>> = BTreeMap::new();
+    let mut schemas: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let schema = m.channel.schema.as_ref().expect("every channel has a schema");
@@ -19,7 +20,9 @@ fn the_mcap_log_reads_back_with_every_channel_and_message_of_the_run() {
             (m.channel.message_encoding.as_str(), schema.encoding.as_str()),
             ("json", "jsonschema")
         );
-        let _: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        let schema: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        assert_eq!(schema["title"], m.channel.schema.as_ref().unwrap().name.as_str());
+        schemas.insert(m.channel.topic.clone(), schema);
         assert_eq!(m.log_time, m.publish_time);
         let value = serde_json::from_slice(&m.data).unwrap();
         by_topic.entry(m.channel.topic.clone()).or_default().push((m.log_time, value));
@@ -58,6 +61,13 @@ fn the_mcap_log_reads_back_with_every_channel_and_message_of_the_run() {
         assert_eq!(line[3]["x"].as_f64(), Some(f.nodes_m[3][0]));
         assert_eq!(line[3]["z"].as_f64(), Some(f.nodes_m[3][1]));
         assert_eq!(entity["cubes"].as_array().unwrap().len(), f.pads.len());
+        // Every field written is one the schema declares (Foxglove reads fields by schema).
+        let declared = &schemas["/wipinch/scene"]["properties"]["entities"]["items"]["properties"];
+        for key in entity.as_object().unwrap().keys() {
+            let known = declared.get(key).is_some();
+            let empty = entity[key].as_array().is_some_and(|a| a.is_empty());
+            assert!(known || empty, "{key} is not in the schema");
+        }
     }
     // Contact forces: one per solver step, with its per-node forces.
     assert_eq!(by_topic["/wipinch/contact_forces"].len(), steps.len());
