@@ -389,3 +389,61 @@ impl OutputPlan {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Issue 40: every writer shared one `<out>.part`. Two writers now have two temporary
+    /// files; one abandoned leaves the name as it was, one committed replaces it whole.
+    #[test]
+    fn each_writer_has_its_own_temporary_file_and_an_abandoned_one_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("x.txt");
+        std::fs::write(&out, b"before").unwrap();
+        let (mut first, abandoned) = Pending::create("--a", &out).unwrap();
+        let (mut second, pending) = Pending::create("--b", &out).unwrap();
+        let parts = names(dir.path()).into_iter().filter(|n| n.ends_with(".part")).count();
+        assert_eq!(parts, 2);
+        first.write_all(b"one").unwrap();
+        drop((first, abandoned));
+        assert_eq!(std::fs::read(&out).unwrap(), b"before");
+        second.write_all(b"two").unwrap();
+        pending.commit(second).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), b"two");
+        assert_eq!(names(dir.path()), [".x.txt.wipinch-lock", "x.txt"]);
+        release_all();
+        assert_eq!(names(dir.path()), ["x.txt"]);
+    }
+
+    /// The plan knows a file by what it is: an output given through a link or a second
+    /// spelling of its path collides with the first.
+    #[test]
+    fn outputs_collide_by_identity_not_by_spelling() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("sub")).unwrap();
+        let a = d.join("a.json");
+        let other = d.join("sub").join("..").join("a.json");
+        let e = OutputPlan::new([]).file("--out", Some(&a)).file("--view", Some(&other)).check();
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("--view") && e.contains("is also the output of --out"), "{e}");
+        std::fs::write(&a, b"x").unwrap();
+        std::os::unix::fs::symlink(&a, d.join("link.json")).unwrap();
+        let e = OutputPlan::new([Some(a.as_path())])
+            .file("--out", Some(&d.join("link.json")))
+            .check()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("is also an input"), "{e}");
+    }
+}
