@@ -118,6 +118,21 @@ fn target(flag: &str, path: &Path) -> Result<Target> {
     Ok(Target::Regular(dir.join(name)))
 }
 
+/// Opens a device or pipe output for writing without blocking: a named pipe with no reader
+/// would block `open` forever, and fails at once instead (ENXIO). Once it has a reader, the
+/// output is opened again for blocking writes.
+fn probe_special(flag: &str, path: &Path) -> Result<File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new().write(true).custom_flags(libc::O_NONBLOCK).open(path).map_err(|e| {
+        let why = if e.raw_os_error() == Some(libc::ENXIO) {
+            "a named pipe that no process reads; start its reader first".to_string()
+        } else {
+            format!("cannot open: {e}")
+        };
+        bad_input(format!("{flag} {}: {why}", path.display()))
+    })
+}
+
 /// A hidden file beside `path`: `DIR/.NAME<suffix>`.
 fn beside(path: &Path, suffix: &str) -> PathBuf {
     let mut name = std::ffi::OsString::from(".");
@@ -222,10 +237,12 @@ impl Pending {
         let shown = path.display();
         match target(what, path)? {
             Target::Special => {
+                let probe = probe_special(what, path)?;
                 let file = std::fs::OpenOptions::new()
                     .write(true)
                     .open(path)
                     .with_context(|| format!("{what} {shown}: cannot open"))?;
+                drop(probe);
                 let p = Pending {
                     what: what.into(),
                     shown: path.into(),
@@ -382,8 +399,10 @@ impl OutputPlan {
             seen.push((id, o));
         }
         for o in self.outputs.iter().filter(|o| !o.folder) {
-            if let Ok(Target::Regular(real)) = target(&o.flag, &o.path) {
-                claim(&o.flag, &o.path, &real)?;
+            match target(&o.flag, &o.path) {
+                Ok(Target::Regular(real)) => claim(&o.flag, &o.path, &real)?,
+                Ok(Target::Special) => drop(probe_special(&o.flag, &o.path)?),
+                Err(_) => {}
             }
         }
         Ok(())

@@ -336,6 +336,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("view {d}/garbage.json -o {d}/refused.html --svg {d}/dup.toml", 2, "--svg"),
     ("view {d}/garbage.json -o {d}/folder", 2, "is a folder"),
     ("classify {d}/fifo", 2, "named pipe"),
+    ("simulate --out {d}/fifo", 2, "--out"),
+    ("plan --trials 0 --out {d}/fifo", 2, "no process reads"),
     ("analyze --fabric-file {d}/fifo", 2, "named pipe"),
     ("simulate {d}/fifo", 2, "named pipe"),
     ("classify {d}/folder", 2, "folder"),
