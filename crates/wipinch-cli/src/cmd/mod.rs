@@ -164,6 +164,7 @@ pub(crate) fn read_bounded(what: &str, path: &std::path::Path, limit: u64) -> Re
     use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
     let cannot =
         |e: std::io::Error| bad_input(format!("{what} {}: cannot read: {e}", path.display()));
+    output::printable_path(what, path)?;
     let file = std::fs::OpenOptions::new()
         .read(true)
         .custom_flags(libc::O_NONBLOCK)

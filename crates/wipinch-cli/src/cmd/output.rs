@@ -49,6 +49,19 @@ fn identity(path: &Path) -> Identity {
     }
 }
 
+/// Refuses a path holding a character a terminal would act on (ESC, CR, a bidirectional
+/// override): every path a command reads or writes may be printed.
+pub(crate) fn printable_path(flag: &str, path: &Path) -> Result<()> {
+    match wipinch_mech::unprintable(&path.to_string_lossy()) {
+        // The message is escaped by `main`.
+        Some(c) => Err(bad_input(format!(
+            "{flag} {}: the path holds the character {c:?}; give a path of printable characters",
+            path.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Where the bytes of an output go.
 #[derive(Debug)]
 enum Target {
@@ -82,6 +95,7 @@ fn target(flag: &str, path: &Path) -> Result<Target> {
     if path.as_os_str().is_empty() {
         return Err(bad_input(format!("{flag} '': an empty path; give a file path")));
     }
+    printable_path(flag, path)?;
     match std::fs::metadata(path) {
         Ok(m) if m.is_dir() => {
             return Err(bad_input(format!("{flag} {shown}: is a folder; give a file path")));

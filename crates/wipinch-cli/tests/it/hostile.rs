@@ -311,6 +311,8 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("analyze --fabric-file {d}/fabric_bidi.toml", 2, "printable"),
     ("analyze --fabric \u{1b}[2J\u{202e}red", 2, "\\u{1b}[2J\\u{202e}red"),
     ("analyze --pinch-length 6\u{1b}[2Jcm", 2, "--pinch-length"),
+    ("classify {d}/\u{1b}[2J.csv", 2, "printable"),
+    ("plan --trials 0 --out {d}/refused\r.json", 2, "printable"),
     // outputs: colliding with each other, folders for files and files for folders, pipes as
     // inputs (a row's output is named `refused*`: none may exist after the table)
     ("simulate --out {d}/refused.json --view {d}/refused.json", 2, "--view"),
