@@ -741,8 +741,8 @@ function planView(p, section) {
     window.addEventListener("resize", draw);
     update();
     const stages = el("table", { class: "stages" });
-    stages.append(el("tr", {}, ...["stage", "start s", "end s", "what the hand does", "relies on (margin)"].map((h) => el("th", { text: h }))));
-    for (const s of p.stages) stages.append(el("tr", {}, ...[s.phase, fmt(s.start_s, 2), fmt(s.end_s, 2), s.action, s.relies_on.join(", ")].map((v) => el("td", { text: String(v) }))));
+    stages.append(el("tr", {}, ...["stage", "start s", "end s", "what the hand does", "relies on (margin)", "force limits (docs/robot.md)"].map((h) => el("th", { text: h }))));
+    for (const s of p.stages) stages.append(el("tr", {}, ...[s.phase, fmt(s.start_s, 2), fmt(s.end_s, 2), s.action, s.relies_on.join(", "), s.force_limits.join("; ")].map((v) => el("td", { text: String(v) }))));
     section.append(stages);
   }
   const checks = el("table", { class: "checks" });

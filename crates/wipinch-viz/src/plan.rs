@@ -29,6 +29,9 @@ pub struct PlanStage {
     pub action: String,
     /// The checks it relies on, with their margins, in words.
     pub relies_on: Vec<String>,
+    /// The plan's force limits in the stage, in words (`hand_i_vertical_joint press: grip,
+    /// ≤ 0.490 N`).
+    pub force_limits: Vec<String>,
 }
 
 /// One joint's positions at the trajectory's points, in a readable unit.
@@ -128,6 +131,19 @@ impl PlanView {
                     .relies_on
                     .iter()
                     .map(|x| format!("{} {:+.3} {}", x.check.name(), x.margin, x.unit))
+                    .collect(),
+                force_limits: plan
+                    .force_limits
+                    .iter()
+                    .filter(|f| f.stage == s.stage)
+                    .map(|f| {
+                        let how = match f.control {
+                            wipinch_plan::ForceControl::Grip { .. } => "grip",
+                            wipinch_plan::ForceControl::Limit { .. } => "limit",
+                        };
+                        let n = f.control.max_effort_n();
+                        format!("{} {}: {how}, ≤ {n:.3} N", f.joint, f.role.name())
+                    })
                     .collect(),
             })
             .collect();

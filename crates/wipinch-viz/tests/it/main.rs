@@ -422,3 +422,33 @@ fn small_sweep(
     let records = (0..spec.total_trials()).map(|i| spec.run_trial(i)).collect();
     (spec, records)
 }
+
+/// The plan's view lists, stage by stage, the force limits the plan sets (issue 39).
+#[test]
+fn plan_view_lists_each_stages_force_limits() {
+    let req = wipinch_plan::PlanRequest {
+        fabric: wipinch_mech::Catalogue::embedded().get("handkerchief").unwrap().clone(),
+        hand: wipinch_hand::HandModel::embedded(),
+        start_state: None,
+        pose: wipinch_plan::PinchPose { edge_m: [0.25, 0.0, 0.0], yaw_rad: 0.0 },
+        available_length: wipinch_mech::units::Cm(20.0),
+        pinch_length: None,
+        finger_gap: None,
+        press_force: None,
+        hold_force: None,
+        force: false,
+        params: wipinch_plan::PlanParams { sim_trials: 0, ..Default::default() },
+    };
+    let plan = wipinch_plan::plan(&req, 1).unwrap();
+    let v = wipinch_viz::PlanView::new(&plan, None);
+    for (stage, view) in plan.stages.iter().zip(&v.stages) {
+        let limits: Vec<_> = plan.force_limits.iter().filter(|f| f.stage == stage.stage).collect();
+        assert_eq!(view.force_limits.len(), limits.len(), "{}", view.phase);
+        for (text, f) in view.force_limits.iter().zip(limits) {
+            let n = format!("{:.3} N", f.control.max_effort_n());
+            assert!(text.contains(&f.joint) && text.contains(&n), "{text}");
+        }
+    }
+    let wipe = v.stages.iter().find(|s| s.phase == "(c) wipe").unwrap();
+    assert!(wipe.force_limits.iter().any(|t| t.contains("wipe-drive: limit")), "{wipe:?}");
+}
