@@ -8,6 +8,10 @@ use serde::{Deserialize, Serialize};
 /// The paper's silicone-rubber pad on the handkerchief (Table 1), used when a specimen gives no μ1.
 pub const DEFAULT_MU1_PAD: Mu = Mu(2.07);
 
+/// The largest relative uncertainty a measured value may carry: `sweep` draws 1 + cv·z with
+/// |z| ≤ 3, which stays positive below 1/3.
+pub const MAX_MEASURED_CV: f64 = 0.33;
+
 /// The material of a fabric strip.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fabric {
@@ -43,6 +47,64 @@ pub struct Specimen {
     pub mu1_pad: Mu,
     /// μ2, static friction fabric–floor.
     pub mu2_floor: Mu,
+    /// Where each measured value comes from and how sure it is (`[fabric.measured]`); empty for
+    /// the paper's specimens, whose numbers are the paper's.
+    pub measured: Provenance,
+}
+
+/// One measured value's relative uncertainty and where it comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Measured {
+    /// Relative uncertainty (a coefficient of variation: 0.06 = ±6 %), in [0, 1).
+    pub cv: f64,
+    /// How it was measured ("cantilever (ASTM D1388 …), 4 readings, ±6.1 %").
+    pub source: String,
+}
+
+/// The `[fabric.measured]` table: one entry per value that `wipinch measure` wrote, keyed as
+/// the value's own key. A value without an entry was not measured there (it is the paper's,
+/// or was typed in); `sweep` scatters a measured value by its `cv` instead of its default.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// Of ρ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub areal_weight_g_per_cm2: Option<Measured>,
+    /// Of K′.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bending_rigidity_gf_cm2_per_cm: Option<Measured>,
+    /// Of μ2 (static).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu2_floor: Option<Measured>,
+    /// Of μ1 (static).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu1_pad: Option<Measured>,
+    /// Of the thickness.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_mm: Option<Measured>,
+    /// μk fabric–floor from the incline (its stop angle or slide), recorded beside μ2: the
+    /// models read their kinetic friction as a fitted fraction of μ2, not from this value yet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu2_floor_kinetic: Option<f64>,
+}
+
+impl Provenance {
+    /// No value measured.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Every entry with its key, for validation.
+    fn entries(&self) -> [(&'static str, Option<&Measured>); 5] {
+        [
+            ("areal_weight_g_per_cm2", self.areal_weight_g_per_cm2.as_ref()),
+            ("bending_rigidity_gf_cm2_per_cm", self.bending_rigidity_gf_cm2_per_cm.as_ref()),
+            ("mu2_floor", self.mu2_floor.as_ref()),
+            ("mu1_pad", self.mu1_pad.as_ref()),
+            ("thickness_mm", self.thickness_mm.as_ref()),
+        ]
+    }
 }
 
 /// One `[\[fabric\]]` table of a catalogue TOML file, exactly as written.
@@ -64,9 +126,11 @@ struct FabricRecord {
     kes_friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     bending_hysteresis_gf_cm_per_cm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Provenance::is_empty")]
+    measured: Provenance,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CatalogueFile {
     fabric: Vec<FabricRecord>,
@@ -89,6 +153,7 @@ impl TryFrom<FabricRecord> for Specimen {
             },
             mu1_pad: r.mu1_pad.map_or(DEFAULT_MU1_PAD, Mu),
             mu2_floor: Mu(r.mu2_floor),
+            measured: r.measured,
         };
         specimen.validate()?;
         Ok(specimen)
@@ -109,6 +174,7 @@ impl From<Specimen> for FabricRecord {
             thickness_mm: f.thickness.map(|t| t.0),
             kes_friction: f.kes_friction.map(|m| m.0),
             bending_hysteresis_gf_cm_per_cm: f.bending_hysteresis.map(|h| h.0),
+            measured: s.measured,
         }
     }
 }
@@ -164,6 +230,24 @@ impl Specimen {
         if let Some(h) = f.bending_hysteresis {
             within("bending_hysteresis_gf_cm_per_cm", h.0, GfCmPerCm::RANGE)?;
         }
+        for (key, m) in self.measured.entries() {
+            let Some(m) = m else { continue };
+            // A coefficient of variation that keeps every scattered draw 1 + cv·z (|z| ≤ 3)
+            // positive, as `sweep --cv-*` does.
+            within(&format!("measured.{key}.cv"), m.cv, (0.0, MAX_MEASURED_CV))?;
+            if let Some(c) = crate::unprintable(&m.source) {
+                return Err(Error::FabricToml {
+                    origin: None,
+                    message: format!(
+                        "`measured.{key}.source` holds the character {c:?}; sources must be \
+                         printable text"
+                    ),
+                });
+            }
+        }
+        if let Some(k) = self.measured.mu2_floor_kinetic {
+            within("measured.mu2_floor_kinetic", k, Mu::RANGE)?;
+        }
         Ok(())
     }
 }
@@ -208,6 +292,23 @@ impl Catalogue {
     /// All specimens, in file order.
     pub fn specimens(&self) -> &[Specimen] {
         &self.specimens
+    }
+
+    /// Puts `specimen` in the catalogue: in place of the one of the same name, else last.
+    pub fn upsert(&mut self, specimen: Specimen) {
+        match self.specimens.iter_mut().find(|s| s.fabric.name == specimen.fabric.name) {
+            Some(old) => *old = specimen,
+            None => self.specimens.push(specimen),
+        }
+    }
+
+    /// The catalogue as TOML in its own schema, which [`Catalogue::from_toml`] reads back to
+    /// an equal catalogue.
+    pub fn to_toml(&self) -> String {
+        let file = CatalogueFile {
+            fabric: self.specimens.iter().cloned().map(FabricRecord::from).collect(),
+        };
+        toml::to_string(&file).expect("a catalogue's records serialise (plain keys and numbers)")
     }
 
     /// The specimen called `name`, or an error that suggests the nearest names.

@@ -19,6 +19,7 @@ pub mod analysis;
 pub mod equations;
 mod error;
 pub mod fabric;
+pub mod measure;
 pub mod paper;
 mod phase;
 pub mod taxonomy;
@@ -26,5 +27,5 @@ pub mod units;
 
 pub use analysis::{Check, Feasibility, Setup, pinch_length_interval};
 pub use error::{Error, OutOfRange, unprintable};
-pub use fabric::{Catalogue, Fabric, Specimen};
+pub use fabric::{Catalogue, Fabric, Measured, Provenance, Specimen};
 pub use phase::Phase;
