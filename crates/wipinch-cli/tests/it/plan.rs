@@ -42,9 +42,16 @@ fn the_default_plan_is_feasible_and_its_files_agree() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     assert!(final_q.iter().zip(&json_q).all(|(a, b)| (a - b).abs() < 1e-8));
-    // The simulator runs the plan's trial: its fabric, L and l.
+    // The simulator runs the plan's trial: its fabric, L and l; and logs it for Foxglove.
     let outcome = json(&["simulate", "--plan", plan_path.to_str().unwrap(), "--json"]);
     assert_eq!(outcome["formed"], true, "{outcome}");
+    let mcap = dir.path().join("trial.mcap");
+    wipinch()
+        .args(["simulate", "--plan", plan_path.to_str().unwrap(), "--mcap"])
+        .arg(&mcap)
+        .assert()
+        .success();
+    assert!(std::fs::read(&mcap).unwrap().starts_with(b"\x89MCAP0\r\n"));
 }
 
 #[test]
