@@ -36,6 +36,13 @@ const PREFERRED_PINCH_LENGTH: Cm = Cm(6.0);
 const PAD_CLEARANCE_M: f64 = 1e-3;
 /// Gripper j passes this far above the highest wrinkle possible in step (g) \[m\].
 const WRINKLE_CLEARANCE_M: f64 = 5e-3;
+/// Indices into [`JOINT_NAMES`]: gripper i's horizontal and vertical joints, gripper j's
+/// vertical joint, and the joints that extend downward toward the table (the quill and both
+/// vertical joints; 0 is retracted).
+const I_HORIZONTAL: usize = 4;
+const I_VERTICAL: usize = 5;
+const J_VERTICAL: usize = 7;
+const EXTENDING_DOWN: [usize; 3] = [2, I_VERTICAL, J_VERTICAL];
 /// The longest sequence planned \[s\]: 24 times the default's 25 s, and the simulator's own
 /// limit on a trial; longer ones come from speeds or waits typed in the wrong unit.
 pub const MAX_SEQUENCE_S: f64 = 600.0;
@@ -1127,7 +1134,7 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
         role,
         control: ForceControl::Limit { max_effort_n: force.0 },
     };
-    let (vi, vj, hi) = (5, 7, 4);
+    let (vi, vj, hi) = (I_VERTICAL, J_VERTICAL, I_HORIZONTAL);
     let pressing = vec![
         grip(vi, ForceRole::Press, y.press, y.press_goal, c.press_cap_i),
         grip(vj, ForceRole::Hold, y.press, y.press_goal, c.press_cap_j),
@@ -1163,10 +1170,10 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
     // From a given state, the quill and the fingers retract before anything moves sideways:
     // an extended finger would sweep the table.
     if let Some(start) = req.start_state.as_ref().map(|s| s.positions(&limits)).transpose()?
-        && [2, 5, 7].iter().any(|&k| start[k] > 0.0)
+        && EXTENDING_DOWN.iter().any(|&k| start[k] > 0.0)
     {
         let mut up = start;
-        for k in [2, 5, 7] {
+        for k in EXTENDING_DOWN {
             up[k] = up[k].min(0.0);
         }
         go(S::Detect, up, free, &[], 0.0);
