@@ -70,3 +70,45 @@ fn a_stiff_strip_buckles_at_the_clamped_euler_load_of_the_span_between_the_pads(
     assert!(before >= 0.9, "the thrust reached only {before} of the Euler load before lift-off");
     assert!(r.outcome.formed, "{:?}", r.outcome);
 }
+
+/// Without the seed ripple the same strip, pushed well past the clamped Euler load of the span,
+/// stays flat: a heavy strip lying on a rigid floor is a constrained minimum of the energy
+/// under any thrust. Along any admissible shape `a φ(x)` (φ ≥ 0: it cannot enter the floor),
+/// `ΔE(a) = a q ∫φ + ½ a² (EI ∫φ″² − P ∫φ′²) + O(a⁴)`, whose first-order term, the weight
+/// lifted, is positive for every φ ≠ 0 whatever P: beyond the Euler load the flat state is
+/// not a saddle but a minimum behind a barrier `(q ∫φ)² / (2 (P ∫φ′² − EI ∫φ″²))`, which only
+/// a finite disturbance (the ripple, a real cloth's own waviness) crosses. (Measured
+/// 2026-12-24: the thrust reaches 2.45 × the clamped Euler load and the strip stays on the
+/// floor; the pads slide over it instead.)
+#[test]
+fn a_flat_stiff_strip_without_a_ripple_stays_flat_past_the_euler_load() {
+    let mut sc = stiff_strip();
+    sc.strip.seed_bump = Mm(0.0);
+    let params = SimParams { frame_interval_s: None, ..SimParams::default() };
+    let r = run(&sc, &params).unwrap();
+    let f = &sc.fabric.fabric;
+    let ei = f.bending_rigidity.times_width(f.width).newton_m2();
+    let (ea, ds, pad) =
+        (params.axial_stiffness_n, sc.strip.segment_length.m(), sc.fingers.pad_length.m());
+    let half_t = 0.5 * sc.thickness().m();
+    let mut largest: f64 = 0.0;
+    for s in r.steps().filter(|s| matches!(s.phase, Phase::Press | Phase::Wipe)) {
+        let (x0, x1) = (s.pads[0].center_m[0], s.pads[1].center_m[0]);
+        let span = x1 - x0 - pad;
+        let q = &s.nodes_m;
+        // The thrust: the largest compression of a segment between the pads.
+        let thrust = (0..q.len() - 1)
+            .filter(|&k| q[k][0] > x0 + 0.5 * pad && q[k + 1][0] < x1 - 0.5 * pad)
+            .map(|k| {
+                let (dx, dz) = (q[k + 1][0] - q[k][0], q[k + 1][1] - q[k][1]);
+                let len = dx.hypot(dz);
+                -ea * (len - ds) / ds * dx / len
+            })
+            .fold(0.0, f64::max);
+        largest = largest.max(thrust / clamped_euler_load_n(ei, span));
+        let lifted = q.iter().map(|p| p[1] - half_t).fold(0.0, f64::max);
+        assert!(lifted <= 1e-9, "at t = {} s a node left the floor by {lifted:e} m", s.t_s);
+    }
+    assert!(largest >= 1.5, "the thrust reached only {largest} of the Euler load");
+    assert!(!r.outcome.formed, "{:?}", r.outcome);
+}
