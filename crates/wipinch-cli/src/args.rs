@@ -86,3 +86,42 @@ pub(crate) fn model(s: &str) -> Result<wipinch_sim::model::Model, String> {
         format!("`{s}` is not a model; known: {known}")
     })
 }
+
+/// An angle of a bench test (`41.5deg`, `0.72rad`): above 0° and below 90°.
+pub(crate) fn angle(s: &str) -> Result<wipinch_mech::units::Deg, String> {
+    use wipinch_mech::units::Deg;
+    let a: Deg = quantity(s.trim().strip_prefix('+').unwrap_or(s.trim()))
+        .map_err(|e| format!("{e}; an angle above 0 and below 90 deg"))?;
+    if a.0 < 90.0 {
+        Ok(a)
+    } else {
+        Err(format!("`{s}` = {}° is not allowed: an angle must be above 0 and below 90 deg", a.0))
+    }
+}
+
+/// A cut piece's area: its sides `10cm*10cm` (or `10cmx10cm`) or the area itself `100cm2`
+/// (mm2 | cm2 | m2).
+pub(crate) fn cut(s: &str) -> Result<wipinch_mech::measure::Cut, String> {
+    use wipinch_mech::measure::Cut;
+    use wipinch_mech::units::Cm;
+    let t = s.trim();
+    if let Some((a, b)) = t.split_once('*').or_else(|| t.split_once('x')) {
+        let side = |v: &str| quantity::<Cm>(v).map_err(|e| format!("a side of `{s}`: {e}"));
+        return Ok(Cut::Rectangle { length: side(a)?, width: side(b)? });
+    }
+    let units = [("cm2", 1.0), ("mm2", 1e-2), ("m2", 1e4)];
+    let norm = t.replace('²', "2");
+    let Some((number, factor)) =
+        units.iter().find_map(|(u, f)| norm.strip_suffix(u).map(|n| (n.trim(), *f)))
+    else {
+        return Err(format!(
+            "`{s}` is not an area; write its sides `10cm*10cm` or the area `100cm2` (mm2 | cm2 | m2)"
+        ));
+    };
+    match number.parse::<f64>() {
+        // 1 mm² to 100 m²: a piece cut for weighing.
+        Ok(v) if (1e-2..=1e6).contains(&(v * factor)) => Ok(Cut::Area { area_cm2: v * factor }),
+        Ok(_) => Err(format!("`{s}` must be an area from 1 mm2 to 100 m2")),
+        Err(_) => Err(format!("`{s}` is not a number followed by mm2, cm2 or m2")),
+    }
+}

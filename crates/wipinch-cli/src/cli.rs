@@ -1,7 +1,10 @@
 //! The command line as given (clap derive); `cmd::*` validates it into library configurations.
 
+mod measure;
+
 use crate::args;
 use clap::{Args, Parser, Subcommand};
+pub(crate) use measure::*;
 use std::path::PathBuf;
 use wipinch_mech::units::{
     Cm, Gf, GfCm2PerCm, GfPerCm2, Grams, Mm, MmPerS, Mu, Pascal, PerCm, Seconds,
@@ -44,6 +47,9 @@ pub(crate) enum Command {
     Plan(Box<PlanArgs>),
     /// Write the URDF of the SCARA arm and the hand (joint names as in `plan`'s trajectory).
     Urdf(UrdfArgs),
+    /// Measure a fabric without a KES machine (a ruler, a scale, a board that tilts) and write
+    /// its values, with their uncertainty and source, into a fabric TOML.
+    Measure(MeasureArgs),
     /// The whole pipeline on the embedded defaults: a synthetic scene, its pinch candidates,
     /// the plan for the best one the arm reaches, the plan's simulated trial, one HTML report.
     Demo(DemoArgs),

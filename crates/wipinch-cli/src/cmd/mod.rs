@@ -7,6 +7,7 @@ mod demo;
 mod detect;
 mod experiments;
 mod fabrics;
+mod measure;
 pub(crate) mod output;
 mod plan;
 mod scene;
@@ -36,6 +37,7 @@ pub(crate) fn run(cli: Cli) -> Result<()> {
         Command::Experiments(a) => experiments::run(&a),
         Command::Plan(a) => plan::run(&a),
         Command::Urdf(a) => urdf::run(&a),
+        Command::Measure(a) => measure::run(&a),
     }
 }
 

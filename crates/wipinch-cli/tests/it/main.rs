@@ -5,6 +5,7 @@ mod classify;
 mod docs;
 mod experiments;
 mod hostile;
+mod measure;
 mod percept;
 mod plan;
 mod simulate;

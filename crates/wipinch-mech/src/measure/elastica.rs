@@ -113,8 +113,9 @@ pub fn ratio_for_angle(theta: Deg, field: &str) -> Result<f64, Error> {
             field,
             theta.0,
             format!(
-                "a chord angle in degrees between {:.3} and {:.1} (0 to 90°: the strip's tip \
-                 below the platform edge, neither level nor hanging straight down)",
+                "a chord angle in degrees between {:.4} and {:.1}: beyond it the strip hangs \
+                 almost straight down (or lies level) and the angle no longer tells its \
+                 stiffness; read the overhang at a plane angle within this range",
                 lo_angle.0, hi_angle.0
             ),
         )
