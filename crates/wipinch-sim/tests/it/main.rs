@@ -12,6 +12,7 @@ mod criterion;
 mod extremes;
 mod friction;
 mod hysteresis;
+mod measure;
 mod press;
 mod run_file;
 mod self_contact;
