@@ -127,14 +127,32 @@ fn spec(args: &SweepArgs) -> Result<SweepSpec> {
         base.strip.segment_length = v;
     }
     let defaults = Uncertainty::default();
+    // A sweep of one measured fabric (`wipinch measure --into`) scatters each measured value by
+    // its own uncertainty, unless a flag says otherwise or overrides the value.
+    let measured = |m: Option<&wipinch_mech::Measured>, overridden: bool| match &fabrics[..] {
+        [_] if !overridden => m.map(|m| m.cv),
+        _ => None,
+    };
+    let (one, o) = (&fabrics[0].measured, &args.overrides);
+    let measured_mu2 = measured(one.mu2_floor.as_ref(), o.mu2.is_some());
+    let measured_mu1 = measured(one.mu1_pad.as_ref(), o.mu1.is_some());
+    let measured_k =
+        measured(one.bending_rigidity_gf_cm2_per_cm.as_ref(), o.bending_rigidity.is_some());
+    let measured_rho = measured(one.areal_weight_g_per_cm2.as_ref(), o.areal_weight.is_some());
     let uncertainty = if args.deterministic {
         Uncertainty::none()
     } else {
         Uncertainty {
-            cv_mu2: args.cv_mu2.unwrap_or(defaults.cv_mu2),
-            cv_mu1: args.cv_mu1.unwrap_or(defaults.cv_mu1),
-            cv_bending_rigidity: args.cv_bending_rigidity.unwrap_or(defaults.cv_bending_rigidity),
-            cv_areal_weight: args.cv_areal_weight.unwrap_or(defaults.cv_areal_weight),
+            cv_mu2: args.cv_mu2.or(measured_mu2).unwrap_or(defaults.cv_mu2),
+            cv_mu1: args.cv_mu1.or(measured_mu1).unwrap_or(defaults.cv_mu1),
+            cv_bending_rigidity: args
+                .cv_bending_rigidity
+                .or(measured_k)
+                .unwrap_or(defaults.cv_bending_rigidity),
+            cv_areal_weight: args
+                .cv_areal_weight
+                .or(measured_rho)
+                .unwrap_or(defaults.cv_areal_weight),
             finger_placement_sd: args.placement_sd.map_or(defaults.finger_placement_sd, Cm::to_mm),
             strip_cut_sd: args.cut_sd.map_or(defaults.strip_cut_sd, Cm::to_mm),
         }

@@ -78,6 +78,18 @@ fn measurements_build_a_fabric_file_the_other_commands_read() {
     let mu2 = (44.0_f64.to_radians().tan() + 46.0_f64.to_radians().tan()) / 2.0;
     assert!((a["mu2"].as_f64().unwrap() - mu2).abs() < 1e-3, "{a}");
     assert_eq!(a["mu1"], 1.881);
+    // A sweep of the measured fabric scatters K′ and ρ by their measured uncertainty.
+    let out = wipinch()
+        .args(["sweep", "--fabric-file", f, "--strip-length", "15cm", "--trials", "1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    let cv = |v: &serde_json::Value| 100.0 * v["cv"].as_f64().unwrap();
+    let k = format!("K′ {:.0} %", cv(&c["report"]["bending_rigidity"]));
+    let rho = format!("ρ {:.0} %", cv(&w["areal_weight"]));
+    assert!(text.contains(&k) && text.contains(&rho), "{k}, {rho} in {text}");
 }
 
 #[test]
