@@ -8,6 +8,7 @@ mod buckling;
 mod contact;
 mod convergence;
 mod corners;
+mod enumeration;
 mod criterion;
 mod extremes;
 mod friction;
