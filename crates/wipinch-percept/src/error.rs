@@ -41,6 +41,12 @@ pub enum Error {
         /// The decoder's message.
         message: String,
     },
+    /// A photo that should show a cantilever test does not.
+    #[error("the photo does not show a cantilever: {reason}")]
+    NotACantilever {
+        /// What is missing, and what the photo must show.
+        reason: String,
+    },
     /// The camera TOML is malformed or has unknown keys.
     #[error("camera TOML: {0}")]
     CameraToml(String),

@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod camera;
+pub mod cantilever;
 mod candidate;
 pub mod depth;
 mod error;

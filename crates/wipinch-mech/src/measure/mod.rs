@@ -10,10 +10,12 @@
 pub mod cantilever;
 pub mod elastica;
 pub mod incline;
+pub mod photo;
 pub mod weigh;
 
 pub use cantilever::{Cantilever, CantileverReading, CantileverReport};
 pub use incline::{Incline, InclineReport, KineticReading};
+pub use photo::{Profile, ProfileReport};
 pub use weigh::{Cut, Stack, Weighing};
 
 use serde::Serialize;
@@ -26,7 +28,7 @@ pub struct Estimate<T> {
     /// Its relative uncertainty, √(spread² + reading² + input²) (a fraction: 0.06 = ±6 %).
     pub cv: f64,
     /// The readings' spread as the standard error of their mean over the mean (0 for one
-    /// reading, whose spread is unknown).
+    /// reading, whose spread is unknown; for a photo, its shape's and its tip's disagreement).
     pub spread_cv: f64,
     /// The stated reading errors (ruler, protractor, scale) propagated, as a fraction.
     pub reading_cv: f64,
