@@ -125,3 +125,28 @@ pub(crate) fn cut(s: &str) -> Result<wipinch_mech::measure::Cut, String> {
         Err(_) => Err(format!("`{s}` is not a number followed by mm2, cm2 or m2")),
     }
 }
+
+/// A photo's scale: `90px/cm` (px/mm | px/cm | px/m), in pixels per centimetre, 1 to 1e5.
+pub(crate) fn px_per_cm(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let units = [("px/cm", 1.0), ("px/mm", 10.0), ("px/m", 0.01)];
+    let Some((n, f)) = units.iter().find_map(|(u, f)| t.strip_suffix(u).map(|n| (n.trim(), *f)))
+    else {
+        return Err(format!("`{s}` is not a scale; write it as `90px/cm` (px/mm | px/cm | px/m)"));
+    };
+    match n.parse::<f64>() {
+        Ok(v) if (1.0..=1e5).contains(&(v * f)) => Ok(v * f),
+        _ => Err(format!("`{s}` must be a scale from 1 to 1e5 px/cm")),
+    }
+}
+
+/// A pixel position `COLUMN,ROW`, each 0 to 1e5.
+pub(crate) fn pixel(s: &str) -> Result<[f64; 2], String> {
+    let bad = || format!("`{s}` is not a pixel position; write it as `COLUMN,ROW` (e.g. `60,50`)");
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    let v = |t: &str| match t.trim().parse::<f64>() {
+        Ok(v) if (0.0..=1e5).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}`: each of COLUMN,ROW must be a number from 0 to 1e5")),
+    };
+    Ok([v(x)?, v(y)?])
+}

@@ -20,6 +20,9 @@ pub(crate) enum MeasureTest {
     Incline(InclineArgs),
     /// Areal weight ρ from weighing a cut piece (ASTM D3776); thickness from a stack.
     Weigh(WeighArgs),
+    /// Bending rigidity K′ from a side photo of the cantilever: its centreline's shape, and a
+    /// first look at whether the bending is linear.
+    Photo(PhotoArgs),
 }
 
 /// Where the measured values go.
@@ -131,6 +134,28 @@ pub(crate) struct WeighArgs {
     /// The caliper's reading error (mm | cm | m).
     #[arg(long, default_value = "0.05mm", allow_hyphen_values = true, value_parser = args::quantity_or_zero::<Mm>)]
     pub(crate) caliper_error: Mm,
+    #[command(flatten)]
+    pub(crate) into: MeasureInto,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub(crate) struct PhotoArgs {
+    /// The side photo (PNG, grey or colour): the strip dark on a light background or light on
+    /// a dark one, the camera level and square to the strip.
+    #[arg(value_name = "PHOTO.png")]
+    pub(crate) photo: PathBuf,
+    /// The photo's scale in the plane of the strip: `90px/cm` (px/mm | px/cm | px/m), from a
+    /// ruler in the picture.
+    #[arg(long, value_parser = args::px_per_cm)]
+    pub(crate) scale: f64,
+    /// Where the strip's centreline leaves the platform edge, in pixels: `COLUMN,ROW` (the
+    /// strip overhangs to the right, rows count down).
+    #[arg(long, value_name = "X,Y", value_parser = args::pixel)]
+    pub(crate) edge: [f64; 2],
+    /// Areal weight ρ (g/cm2 | kg/m2 | g/m2); default: the weighed ρ of the fabric in `--into`.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<GfPerCm2>)]
+    pub(crate) areal_weight: Option<GfPerCm2>,
     #[command(flatten)]
     pub(crate) into: MeasureInto,
 }

@@ -3,7 +3,8 @@
 
 use crate::bad_input;
 use crate::cli::{
-    CantileverArgs, InclineArgs, MeasureArgs, MeasureInto, MeasureTest, Surface, WeighArgs,
+    CantileverArgs, InclineArgs, MeasureArgs, MeasureInto, MeasureTest, PhotoArgs, Surface,
+    WeighArgs,
 };
 use anyhow::Result;
 use std::io::Write;
@@ -22,6 +23,7 @@ pub(crate) fn run(args: &MeasureArgs) -> Result<()> {
         MeasureTest::Cantilever(a) => cantilever(a),
         MeasureTest::Incline(a) => incline(a),
         MeasureTest::Weigh(a) => weigh(a),
+        MeasureTest::Photo(a) => photo(a),
     }
 }
 
@@ -95,6 +97,32 @@ impl Target {
     }
 }
 
+/// ρ and its uncertainty: the flag's (exact as typed), else the `--into` fabric's weighed one.
+fn areal_weight(flag: Option<GfPerCm2>, target: Option<&Target>) -> Result<(GfPerCm2, f64)> {
+    match (
+        flag,
+        target.and_then(|t| t.specimen.measured.areal_weight_g_per_cm2.as_ref().map(|m| (t, m))),
+    ) {
+        (Some(w), _) => Ok((w, 0.0)),
+        (None, Some((t, m))) => Ok((t.specimen.fabric.areal_weight, m.cv)),
+        (None, None) => Err(bad_input(
+            "--areal-weight: K′ = ρ·c³ needs the areal weight; give --areal-weight, or \
+             `wipinch measure weigh --into FILE` first and the same --into here",
+        )),
+    }
+}
+
+/// Puts a measured K′ and the ρ it was read with into the target fabric.
+fn set_bending_rigidity(t: &mut Target, k: &Estimate<GfCm2PerCm>, rho: GfPerCm2, source: String) {
+    t.specimen.fabric.bending_rigidity = GfCm2PerCm(four_digits(k.value.0));
+    if t.specimen.fabric.areal_weight != rho {
+        // A typed-in ρ replaces the file's, and whatever it said about how ρ was measured.
+        t.specimen.fabric.areal_weight = rho;
+        t.specimen.measured.areal_weight_g_per_cm2 = None;
+    }
+    t.specimen.measured.bending_rigidity_gf_cm2_per_cm = Some(measured(k, source));
+}
+
 /// `Measured` from an estimate and its source line; the cv to three decimals (0.1 %).
 fn measured<T>(e: &Estimate<T>, source: String) -> Measured {
     let cv = (e.cv * 1e3).round() / 1e3;
@@ -147,19 +175,7 @@ fn cantilever(args: &CantileverArgs) -> Result<()> {
         }
     };
     let mut target = target(&args.into)?;
-    let (areal_weight, areal_weight_cv) = match (args.areal_weight, &target) {
-        (Some(w), _) => (w, 0.0),
-        (None, Some(t)) if t.specimen.measured.areal_weight_g_per_cm2.is_some() => {
-            let m = t.specimen.measured.areal_weight_g_per_cm2.as_ref().expect("checked");
-            (t.specimen.fabric.areal_weight, m.cv)
-        }
-        _ => {
-            return Err(bad_input(
-                "--areal-weight: K′ = ρ·c³ needs the areal weight; give --areal-weight, or \
-                 `wipinch measure weigh --into FILE` first and the same --into here",
-            ));
-        }
-    };
+    let (areal_weight, areal_weight_cv) = areal_weight(args.areal_weight, target.as_ref())?;
     let test = Cantilever {
         readings: args
             .overhang
@@ -185,13 +201,7 @@ fn cantilever(args: &CantileverArgs) -> Result<()> {
     let k = &report.bending_rigidity;
     let source = report.source();
     if let Some(t) = target.as_mut() {
-        t.specimen.fabric.bending_rigidity = GfCm2PerCm(four_digits(k.value.0));
-        if t.specimen.fabric.areal_weight != areal_weight {
-            // A typed-in ρ replaces the file's, and whatever it said about how ρ was measured.
-            t.specimen.fabric.areal_weight = areal_weight;
-            t.specimen.measured.areal_weight_g_per_cm2 = None;
-        }
-        t.specimen.measured.bending_rigidity_gf_cm2_per_cm = Some(measured(k, source.clone()));
+        set_bending_rigidity(t, k, areal_weight, source.clone());
     }
     let peirce_excess = report.peirce_bending_rigidity.0 / k.value.0 - 1.0;
     if args.into.json {
@@ -364,6 +374,69 @@ fn weigh(args: &WeighArgs) -> Result<()> {
     }
     let what = if thickness.is_some() { "ρ and the thickness" } else { "ρ" };
     finish(target, &args.into, what)
+}
+
+fn photo(args: &PhotoArgs) -> Result<()> {
+    let shown = args.photo.display().to_string();
+    let bytes = super::read_bounded("photo", &args.photo, super::MAX_DATA_BYTES)?;
+    let img = wipinch_percept::GreyImage::from_png("photo", &bytes)
+        .map_err(|e| bad_input(format!("photo {shown}: {e}")))?;
+    let frame =
+        wipinch_percept::cantilever::PhotoFrame { edge_px: args.edge, px_per_cm: args.scale };
+    let points = wipinch_percept::cantilever::centreline(&img, frame).map_err(|e| {
+        bad_input(format!("photo {shown} (--edge {},{}): {e}", args.edge[0], args.edge[1]))
+    })?;
+    let mut target = target(&args.into)?;
+    let (areal_weight, areal_weight_cv) = areal_weight(args.areal_weight, target.as_ref())?;
+    let columns = points.len();
+    let profile = wipinch_mech::measure::Profile {
+        points_cm: points,
+        areal_weight,
+        areal_weight_cv,
+        resolution: wipinch_mech::units::Cm(1.0 / args.scale),
+    };
+    let report = profile.evaluate().map_err(|e| bad_input(format!("photo {shown}: {e}")))?;
+    let k = &report.bending_rigidity;
+    let source = report.source();
+    if let Some(t) = target.as_mut() {
+        set_bending_rigidity(t, k, areal_weight, source.clone());
+    }
+    if args.into.json {
+        super::print_json(&serde_json::json!({
+            "test": "photo",
+            "areal_weight_g_per_cm2": areal_weight.0,
+            "columns": columns,
+            "report": report,
+            "source": source,
+            "fabric": target.as_ref().map(|t| &t.specimen),
+        }))?;
+    } else {
+        let mut out = std::io::stdout().lock();
+        writeln!(
+            out,
+            "photo of the cantilever: {columns} columns, overhang {:.3} cm, tip {:.2}° below the \
+             edge, ρ = {:.4e} g/cm2",
+            report.overhang.0, report.chord_angle.0, areal_weight.0
+        )?;
+        writeln!(
+            out,
+            "K′ = {:.4e} gf·cm²/cm ±{:.1} % (shape against tip {:.1} %, one pixel {:.1} %, ρ {:.1} %)",
+            k.value.0,
+            100.0 * k.cv,
+            100.0 * k.spread_cv,
+            100.0 * k.reading_cv,
+            100.0 * k.input_cv
+        )?;
+        writeln!(
+            out,
+            "the tip alone (exact heavy elastica): {:.4e}; inner / outer half: {:.4e} / {:.4e} \
+             (linear strips differ by up to 13 %: the outer half turns little)",
+            report.tip_bending_rigidity.0,
+            report.inner_half_bending_rigidity.0,
+            report.outer_half_bending_rigidity.0
+        )?;
+    }
+    finish(target, &args.into, "K′")
 }
 
 /// Writes the updated fabric into `--into` and says so on stderr (stdout stays the report).

@@ -217,3 +217,100 @@ fn bad_readings_exit_2_naming_the_flag_value_and_range() {
         }
     }
 }
+
+/// A PNG of a heavy cantilever of ℓ/c = 2 (bending length `c_px` pixels) leaving the edge at
+/// (60, 50) px, drawn 5 px thick, dark on light; or, with `c_px` = 0, a blank photo.
+fn cantilever_png(c_px: f64) -> Vec<u8> {
+    let (w, h) = (360_u32, 300_u32);
+    // The heavy elastica φ″ = −(2 − σ) cos φ, shot on its edge curvature (RK4, bisection).
+    let run = |k0: f64| {
+        let (n, lambda) = (2000, 2.0);
+        let hs = lambda / n as f64;
+        let mut y = [0.0_f64, k0, 0.0, 0.0];
+        let mut pts = vec![[0.0, 0.0]];
+        let f = |s: f64, y: [f64; 4]| [y[1], -(lambda - s) * y[0].cos(), y[0].cos(), y[0].sin()];
+        for i in 0..n {
+            let s = i as f64 * hs;
+            let k1 = f(s, y);
+            let k2 = f(s + hs / 2.0, std::array::from_fn(|j| y[j] + hs / 2.0 * k1[j]));
+            let k3 = f(s + hs / 2.0, std::array::from_fn(|j| y[j] + hs / 2.0 * k2[j]));
+            let k4 = f(s + hs, std::array::from_fn(|j| y[j] + hs * k3[j]));
+            y = std::array::from_fn(|j| {
+                y[j] + hs / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            });
+            pts.push([60.0 + c_px * y[2], 50.0 + c_px * y[3]]);
+        }
+        (y[1], pts)
+    };
+    let (mut lo, mut hi) = (0.0, 2.0);
+    for _ in 0..60 {
+        let m = 0.5 * (lo + hi);
+        if run(m).0 > 0.0 { hi = m } else { lo = m }
+    }
+    let mut path = vec![[0.0, 50.0]];
+    path.extend(run(0.5 * (lo + hi)).1);
+    let mut rgb = vec![225_u8; (w * h * 3) as usize];
+    if c_px > 0.0 {
+        for y in 0..h {
+            for x in 0..w {
+                let (px, py) = (f64::from(x), f64::from(y));
+                let d = path
+                    .windows(2)
+                    .map(|p| {
+                        let (a, b) = (p[0], p[1]);
+                        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                        let t = (((px - a[0]) * dx + (py - a[1]) * dy) / (dx * dx + dy * dy))
+                            .clamp(0.0, 1.0);
+                        (px - a[0] - t * dx).hypot(py - a[1] - t * dy)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                let c = (3.0 - d).clamp(0.0, 1.0);
+                let v = (225.0 - 190.0 * c).round() as u8;
+                let i = 3 * (y * w + x) as usize;
+                rgb[i..i + 3].copy_from_slice(&[v, v, v]);
+            }
+        }
+    }
+    wipinch_percept::depth::rgb_to_png(w, h, &rgb).unwrap()
+}
+
+#[test]
+fn a_cantilever_photo_gives_k_within_3_percent_and_a_blank_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let photo = dir.path().join("strip.png");
+    // 1.25 cm bending length at 80 px/cm: ρ = 0.02 g/cm², K′ = ρ·c³.
+    std::fs::write(&photo, cantilever_png(100.0)).unwrap();
+    let p = photo.to_str().unwrap();
+    let v = json(&[
+        "measure",
+        "photo",
+        p,
+        "--scale",
+        "80px/cm",
+        "--edge",
+        "60,50",
+        "--areal-weight",
+        "0.02g/cm2",
+        "--json",
+    ]);
+    let k = v["report"]["bending_rigidity"]["value"].as_f64().unwrap();
+    let expect = 0.02 * 1.25_f64.powi(3);
+    assert!((k / expect - 1.0).abs() < 0.03, "{k} vs {expect}");
+    std::fs::write(&photo, cantilever_png(0.0)).unwrap();
+    let e = bad_input(&[
+        "measure",
+        "photo",
+        p,
+        "--scale",
+        "80px/cm",
+        "--edge",
+        "60,50",
+        "--areal-weight",
+        "0.02g/cm2",
+    ]);
+    assert!(e.contains("does not show a cantilever") && e.contains("--edge 60,50"), "{e}");
+    let e = bad_input(&["measure", "photo", p, "--scale", "80", "--edge", "60,50"]);
+    assert!(e.contains("--scale") && e.contains("px/cm"), "{e}");
+    let e = bad_input(&["measure", "photo", p, "--scale", "80px/cm", "--edge", "60"]);
+    assert!(e.contains("--edge") && e.contains("COLUMN,ROW"), "{e}");
+}
