@@ -92,7 +92,9 @@ pub(crate) struct InclineArgs {
     /// list or the flag repeated.
     #[arg(long, required = true, value_delimiter = ',', allow_hyphen_values = true, value_parser = args::angle)]
     pub(crate) slide_angle: Vec<Deg>,
-    /// The angle at which a sliding strip stops as the board is lowered (deg | rad): μk.
+    /// The highest angle at which a nudged strip comes to rest (deg | rad): μk. Hold the board
+    /// there and push the strip off gently; do not lower the board during a slide (that stop
+    /// lies as far below the kinetic angle as the slide began above it).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = args::angle, conflicts_with = "slide_acceleration")]
     pub(crate) stop_angle: Vec<Deg>,
     /// The slide's acceleration at the slide angle (mm/s2 | m/s2): μk = tan θ − a/(g cos θ).

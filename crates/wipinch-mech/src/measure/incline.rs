@@ -1,6 +1,9 @@
 //! Friction from an incline: a strip of the fabric on a board of the floor material, loaded only
-//! by its own weight, tilted until it slides (μs = tan θs), and either lowered until the slide
-//! stops (μk = tan θ_stop) or timed on its slide (a = g·(sin θ − μk·cos θ)).
+//! by its own weight, tilted until it slides (μs = tan θs); then μk from the highest angle at
+//! which a nudged strip comes to rest (μk = tan θ_stop), or from the slide timed
+//! (a = g·(sin θ − μk·cos θ)). Lowering the board while the strip slides does not give μk: the
+//! speed gained above the kinetic angle carries the strip as far below it, θ_stop ≈ 2θk − θs
+//! whatever the rate (24 % low in μk for μs = 1, μk = 0.77; tested).
 //!
 //! The strip's own weight matters: a wrinkle's foot presses about ρ·g ≈ 1 Pa, and fabric
 //! friction depends on pressure (Howell's F = a·Nⁿ, n < 1): a sled of a few hundred grams
@@ -19,8 +22,8 @@ use serde::Serialize;
 pub enum KineticReading {
     /// Only the static coefficient.
     None,
-    /// The angles at which a sliding strip stops as the board is lowered: μk = tan θ_stop
-    /// (the kinetic coefficient at the slide's vanishing speed).
+    /// The highest angles at which a nudged strip comes to rest, the board held still:
+    /// μk = tan θ_stop (the kinetic coefficient at the slide's vanishing speed).
     StopAngles(Vec<Deg>),
     /// The slide's acceleration down the board at the (mean) slide angle:
     /// μk = tan θ − a/(g·cos θ).

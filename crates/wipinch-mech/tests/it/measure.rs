@@ -218,3 +218,53 @@ fn measured_values_round_trip_through_a_fabric_file() {
     let unknown = text.replace("cv = 0.061", "cv = 0.061\nspread = 1");
     assert!(Catalogue::from_toml(&unknown, None).is_err());
 }
+
+/// A strip sliding down a board as one body with Coulomb friction (μs to start, μk while it
+/// slides), integrated here on its own (semi-implicit Euler, 10 µs): the board at `angle(t)`
+/// [rad], the strip starting at speed `v0` [m/s]. Returns the angle when it comes to rest, or
+/// `None` if it still slides after `t_max` seconds.
+fn slide(mu_k: f64, v0: f64, angle: impl Fn(f64) -> f64, t_max: f64) -> Option<f64> {
+    let (g, dt) = (9.80665, 1e-5);
+    let (mut v, mut t) = (v0, 0.0);
+    while t < t_max {
+        let th = angle(t);
+        v += g * (th.sin() - mu_k * th.cos()) * dt;
+        t += dt;
+        if v <= 0.0 {
+            return Some(th);
+        }
+    }
+    None
+}
+
+#[test]
+fn the_stop_angle_of_a_nudged_strip_gives_mu_k_and_a_lowered_board_does_not() {
+    let (mu_s, mu_k) = (1.0_f64, 0.77_f64);
+    // The protocol `measure incline --stop-angle` asks for: the board held at an angle below
+    // the slide angle, the strip nudged (1 cm/s); the highest angle at which it comes to rest
+    // within 2 s (a strip that stops slower reads as sliding on: μk comes out low by the
+    // deceleration one waits for, 0.1 % here), on a 0.05° grid.
+    let stop = (0..1800)
+        .map(|i| (i as f64 * 0.05).to_radians())
+        .filter(|&th| slide(mu_k, 0.01, |_| th, 2.0).is_some())
+        .fold(0.0_f64, f64::max);
+    let r = Incline {
+        slide_angles: vec![Deg::from_rad(mu_s.atan())],
+        kinetic: KineticReading::StopAngles(vec![Deg::from_rad(stop)]),
+        angle_error: Deg(0.0),
+    }
+    .evaluate()
+    .unwrap();
+    let k = r.kinetic_mu.unwrap().value.0;
+    assert!((k / mu_k - 1.0).abs() < 0.005, "nudged: μk {k} vs {mu_k}");
+    // Lowering the board from the slide angle while the strip slides is not that: the speed it
+    // gains above the kinetic angle carries it as far below, θ_stop ≈ 2θk − θs, whatever the
+    // rate — tan θ_stop is 24 % low here.
+    for deg_per_s in [1.0, 5.0] {
+        let w = f64::to_radians(deg_per_s);
+        let lowered = slide(mu_k, 0.0, |t| mu_s.atan() - w * t, 600.0).unwrap();
+        let symmetric = 2.0 * mu_k.atan() - mu_s.atan();
+        assert!((lowered - symmetric).abs() < 0.1_f64.to_radians(), "{deg_per_s}°/s: {lowered}");
+        assert!(lowered.tan() / mu_k - 1.0 < -0.2);
+    }
+}
