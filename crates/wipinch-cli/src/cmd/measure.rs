@@ -38,6 +38,9 @@ struct Target {
 fn target(into: &MeasureInto) -> Result<Option<Target>> {
     let Some(path) = &into.into else { return Ok(None) };
     super::output::printable_path("--into", path)?;
+    // Claimed (locked) before it is read: two `measure --into` of one file must not both read
+    // it and each write back its own update.
+    super::OutputPlan::new([]).file("--into", Some(path)).check()?;
     let shown = path.display().to_string();
     let catalogue = if path.exists() {
         let text = super::read_text("--into", path, super::MAX_CONFIG_BYTES)?;
@@ -92,7 +95,6 @@ impl Target {
              # measured, how, and how sure they are.\n\n{}",
             self.catalogue.to_toml()
         );
-        super::OutputPlan::new([]).file("--into", Some(path)).check()?;
         super::write_atomically("--into", path, text.as_bytes())
     }
 }
