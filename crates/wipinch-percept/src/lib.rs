@@ -24,8 +24,8 @@
 #![warn(missing_docs)]
 
 pub mod camera;
-pub mod cantilever;
 mod candidate;
+pub mod cantilever;
 pub mod depth;
 mod error;
 mod geom;
