@@ -757,7 +757,7 @@ fn fold(
 }
 
 /// Leave-one-fabric-out: runs the whole benchmark at every point of the model's grid once
-/// ([`grid_points`]), then for each of the four fabrics fits the parameters on the other three
+/// (`grid_points`), then for each of the four fabrics fits the parameters on the other three
 /// (no value per fabric) and predicts it. `None` for the ideal model, which has nothing to fit.
 pub fn cross_validate(
     spec: &ExperimentsSpec,
