@@ -102,8 +102,8 @@ fn reported_forces_balance_every_node_of_the_failing_cases() {
 }
 
 /// The grid: the handkerchief at 10/15/20 cm × l 3/4/5 cm × μ2 0.5/1.07/1.6 at 2, 1,
-/// 0.5 and 0.25 mm, on both the ideal and the calibrated model, plus the stiff strip (216
-/// trials, a few minutes in release).
+/// 0.5 and 0.25 mm, on both the ideal and the calibrated model, plus the stiff strip and (to
+/// 0.5 mm) the limp one (230 trials, under a minute in the test build).
 #[test]
 #[ignore = "slow: the whole grid"]
 fn reported_forces_balance_every_node_over_the_grid() {
@@ -111,6 +111,12 @@ fn reported_forces_balance_every_node_over_the_grid() {
     for model in [Model::Ideal, Model::Hysteretic] {
         for seg in [2.0, 1.0, 0.5, 0.25] {
             let mut cases = vec![(format!("stiff {seg} mm"), stiff(model, seg))];
+            if seg >= 0.5 {
+                // K′ × 0.01: the wiped cloth folds onto itself (self-contact carries it).
+                let mut limp = handkerchief(model, 20.0, 3.0, 1.07, seg);
+                limp.fabric.fabric.bending_rigidity.0 *= 0.01;
+                cases.push((format!("limp {seg} mm"), limp));
+            }
             for strip in [10.0, 15.0, 20.0] {
                 for l in [3.0, 4.0, 5.0] {
                     for mu2 in [0.5, 1.07, 1.6] {
