@@ -8,8 +8,13 @@ pub(crate) fn quantity<Q: Quantity + Send + Sync + 'static>(s: &str) -> Result<Q
         ParseQuantityError::MissingUnit { .. } | ParseQuantityError::UnknownUnit { .. } => {
             e.to_string()
         }
-        _ => format!("{e}, a {} in {}", Q::KIND, Q::allowed_units()),
+        _ => format!("{e}, {} {} in {}", article(Q::KIND), Q::KIND, Q::allowed_units()),
     })
+}
+
+/// "a" or "an" before `word` (by its first letter: the quantities' names are plain English).
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" }
 }
 
 /// clap value parser for a quantity that may also be zero (`0gf`: an extra force that is off by

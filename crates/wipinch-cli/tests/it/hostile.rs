@@ -343,6 +343,15 @@ const ROWS: &[(&str, i32, &str)] = &[
     ("analyze --fabric-file {d}/fifo", 2, "named pipe"),
     ("simulate {d}/fifo", 2, "named pipe"),
     ("classify {d}/folder", 2, "folder"),
+    // measure: readings out of range, inputs and outputs that are not what they must be
+    ("measure cantilever --overhang 4.2cm --angle 95deg --areal-weight 10g/m2", 2, "--angle"),
+    ("measure cantilever --overhang 0cm --areal-weight 10g/m2", 2, "--overhang"),
+    ("measure cantilever --overhang 4.2cm --areal-weight nan", 2, "--areal-weight"),
+    ("measure cantilever --overhang 4.2cm --areal-weight 0.01g/cm2 --into {d}/folder", 2, "--into"),
+    ("measure incline --slide-angle 95deg", 2, "--slide-angle"),
+    ("measure weigh --mass -3g --area 10cm*10cm", 2, "--mass"),
+    ("measure photo /dev/zero --scale 80px/cm --edge 10,10", 2, "/dev/zero"),
+    ("measure photo {d}/fifo --scale 80px/cm --edge 10,10", 2, "named pipe"),
     // the command line itself
     ("fabrics --bogus", 2, "--bogus"),
     ("pinch", 2, "pinch"),
