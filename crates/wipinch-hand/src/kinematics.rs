@@ -10,9 +10,11 @@
 //! - Wrist θ4: `yaw = θ1 + θ2 + θ4`.
 //! - A gripper's pad centre is `q_h` along the hand's x axis from the flange axis, its face
 //!   `drop + q_v` below the flange.
+//! - Gripper i's blade tip is `q_b` ahead of its pad's outer edge (`q_h − pad/2 + q_b` along
+//!   x), its tail a blade's length behind the tip, its underside in the pad face's plane.
 
 use crate::model::{Arm, HandModel, RevoluteJoint};
-use crate::{Error, JOINT_NAMES};
+use crate::{Error, JOINT_NAMES, N_JOINTS};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 
@@ -40,20 +42,22 @@ pub struct HandJoints {
     pub j_horizontal_m: f64,
     /// Gripper j's extension down.
     pub j_vertical_m: f64,
+    /// Gripper i's blade: its tip ahead of the pad's outer edge (0: retracted).
+    pub i_blade_m: f64,
 }
 
-/// All eight joints.
+/// All nine joints.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Joints {
     /// The arm's four.
     pub arm: ArmJoints,
-    /// The hand's four.
+    /// The hand's five (the grippers' four and the blade).
     pub hand: HandJoints,
 }
 
 impl Joints {
     /// The positions in [`JOINT_NAMES`] order.
-    pub fn to_array(&self) -> [f64; 8] {
+    pub fn to_array(&self) -> [f64; N_JOINTS] {
         let (a, h) = (&self.arm, &self.hand);
         [
             a.shoulder_rad,
@@ -64,11 +68,12 @@ impl Joints {
             h.i_vertical_m,
             h.j_horizontal_m,
             h.j_vertical_m,
+            h.i_blade_m,
         ]
     }
 
     /// The joints from positions in [`JOINT_NAMES`] order.
-    pub fn from_array(q: [f64; 8]) -> Self {
+    pub fn from_array(q: [f64; N_JOINTS]) -> Self {
         Self {
             arm: ArmJoints { shoulder_rad: q[0], elbow_rad: q[1], quill_m: q[2], wrist_rad: q[3] },
             hand: HandJoints {
@@ -76,6 +81,7 @@ impl Joints {
                 i_vertical_m: q[5],
                 j_horizontal_m: q[6],
                 j_vertical_m: q[7],
+                i_blade_m: q[8],
             },
         }
     }
@@ -113,8 +119,10 @@ pub struct HandPoints {
     pub pad_i_m: [f64; 3],
     /// Centre of gripper j's pad face.
     pub pad_j_m: [f64; 3],
-    /// The tip of gripper i's jaw, at its underside.
+    /// The tip of gripper i's blade, at its underside.
     pub jaw_tip_m: [f64; 3],
+    /// The tail of gripper i's blade (a blade's length behind the tip), at its underside.
+    pub jaw_tail_m: [f64; 3],
 }
 
 /// Largest excess of |cos θ2| over 1 still read as the arm stretched (or folded) exactly: the
@@ -203,23 +211,24 @@ impl Arm {
 }
 
 impl HandModel {
-    /// Where the pads and the jaw tip are for the joint positions `q`.
+    /// Where the pads and the blade's ends are for the joint positions `q`.
     pub fn forward(&self, q: &Joints) -> HandPoints {
         let flange = self.arm.forward(&q.arm);
         let (c, s) = (flange.yaw_rad.cos(), flange.yaw_rad.sin());
         let along = |d: f64, drop: f64| [flange.x_m + c * d, flange.y_m + s * d, flange.z_m - drop];
         let drop = self.pad.drop.m();
         let h = &q.hand;
-        let tip = h.i_horizontal_m + self.pad.length.m() / 2.0 + self.jaw.length.m();
+        let tip = h.i_horizontal_m - self.pad.length.m() / 2.0 + h.i_blade_m;
         HandPoints {
             flange,
             pad_i_m: along(h.i_horizontal_m, drop + h.i_vertical_m),
             pad_j_m: along(h.j_horizontal_m, drop + h.j_vertical_m),
             jaw_tip_m: along(tip, drop + h.i_vertical_m),
+            jaw_tail_m: along(tip - self.jaw.length.m(), drop + h.i_vertical_m),
         }
     }
 
-    /// Checks all eight joints against their limits.
+    /// Checks all nine joints against their limits.
     pub fn check(&self, q: &Joints) -> Result<(), Error> {
         self.arm.check(&q.arm)?;
         let h = &q.hand;
@@ -228,6 +237,7 @@ impl HandModel {
             (JOINT_NAMES[5], &self.gripper_i.vertical, h.i_vertical_m),
             (JOINT_NAMES[6], &self.gripper_j.horizontal, h.j_horizontal_m),
             (JOINT_NAMES[7], &self.gripper_j.vertical, h.j_vertical_m),
+            (JOINT_NAMES[8], &self.jaw.extension, h.i_blade_m),
         ];
         for (joint, j, v) in joints {
             if !j.contains_m(v) {

@@ -1,13 +1,14 @@
 //! # wipinch-hand
 //!
 //! The pinching hand of the paper (§4) on its arm: two grippers, each with a horizontal and a
-//! vertical prismatic joint, silicone pads, a thin jaw on gripper i for sliding under the
-//! wrinkle, carried by a 4-DOF SCARA arm.
+//! vertical prismatic joint, silicone pads, a thin retractable blade (the jaw) on its own joint
+//! in gripper i's fingertip for sliding under the cloth from its free edge, carried by a 4-DOF
+//! SCARA arm.
 //!
 //! - [`model`]: `hand.toml` (embedded default in `data/hand.toml`), validated; every joint's
 //!   SI limits in one list ([`HandModel::joints`]).
 //! - [`kinematics`]: closed-form SCARA forward and inverse kinematics (both elbows), the pads'
-//!   and the jaw's positions.
+//!   and the blade's positions.
 //! - [`urdf`]: the robot description for ROS tools, with its `<ros2_control>` block and the
 //!   matching `controllers.yaml`.
 //!
@@ -29,5 +30,5 @@ pub mod urdf;
 
 pub use error::Error;
 pub use kinematics::{ArmJoints, Elbow, FlangePose, HandJoints, HandPoints, Joints};
-pub use model::{HandModel, JOINT_NAMES, JointKind, JointLimits};
+pub use model::{HandModel, JOINT_NAMES, JointKind, JointLimits, N_JOINTS};
 pub use urdf::{controllers_yaml, to_urdf};

@@ -14,8 +14,12 @@
 //!   lifts gripper j over a wrinkle as high as half of a 10 cm pinch length;
 //! - silicone pads 10 mm × 20 mm (the simulator's pad length and the detector's finger width),
 //!   μ1 = 2.07 (the paper's Table 1);
-//! - a 1 mm spring-steel jaw, 15 mm long with a 15° wedge tip, under gripper i's front: thin
-//!   enough to pass under a wrinkle a few millimetres high;
+//! - a 1 mm polished spring-steel blade with a 1:15 bevel and a ground nose (μ 0.3 on cotton),
+//!   120 mm long on its own 110 mm prismatic joint (the tip up to 100 mm ahead of the pad's
+//!   front): retracted behind gripper i's pad through (b)–(e), it reaches in (f) from beyond the
+//!   fabric's free edge past a near foot of up to 86 mm (a pad and 4 mm of margins on the way),
+//!   which holds the 75 mm foot the planner puts the handkerchief's wrinkle on (its Eq. 14
+//!   contact length at the plan's margins is 54 mm);
 //! - a SCARA arm with 250 + 200 mm links (450 mm reach), ±130°/±145° shoulder/elbow, a 200 mm
 //!   quill and a ±360° wrist, speeds of a small commercial SCARA (180°/s, 300 mm/s).
 
@@ -101,33 +105,35 @@ pub struct Pad {
     pub drop: Mm,
 }
 
-/// The shape of the jaw's tip.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JawTip {
-    /// Tapered to an edge (its included angle in [`Jaw::tip_angle`]).
-    Wedge,
-    /// Rounded with a radius of half the thickness.
-    Round,
-    /// Cut square.
-    Square,
-}
-
-/// Gripper i's jaw: the thin plate at the front of its fingertip that slides under the wrinkle.
+/// Gripper i's jaw: a thin, smooth, low-friction blade on its own prismatic joint
+/// (`hand_i_blade_joint`), sliding along the hand's x axis in a groove through gripper i's
+/// fingertip with its flat underside in the plane of the pad face and a single bevel on top
+/// (`docs/robot.md`, "The blade", says why it is carried so).
+///
+/// The joint's position is the blade tip's distance ahead of the pad's **outer** edge (the side
+/// toward the fabric's free edge): retracted (0) the whole blade lies behind the pad, outside the
+/// wrinkle; extended, the tip reaches `extension.upper − pad length` ahead of the pad's front.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Jaw {
-    /// Plate thickness.
+    /// Blade thickness t (`notes/jaw-insertion.md`: lifting the free edge by t detaches a).
     #[serde(rename = "thickness_mm")]
     pub thickness: Mm,
-    /// How far it reaches ahead of the pad's front edge, toward gripper j.
+    /// The blade's length; at least the joint's stroke, so that its tail never leaves the
+    /// fingertip's groove.
     #[serde(rename = "length_mm")]
     pub length: Mm,
-    /// Tip shape.
-    pub tip: JawTip,
-    /// Included angle of a wedge tip.
-    #[serde(rename = "tip_angle_deg")]
-    pub tip_angle: Deg,
+    /// Bevel angle α of the top face at the nose, above the flat underside (a 1:15 bevel is
+    /// atan(1/15) = 3.81°).
+    #[serde(rename = "bevel_deg")]
+    pub bevel: Deg,
+    /// Radius r of the nose (condition 0 of `notes/jaw-insertion.md`).
+    #[serde(rename = "nose_radius_mm")]
+    pub nose_radius: Mm,
+    /// μj = tan φj, static friction blade–fabric.
+    pub mu_cloth: Mu,
+    /// The blade's own joint: the tip ahead of the pad's outer edge.
+    pub extension: PrismaticJoint,
 }
 
 /// The 4-DOF SCARA arm.
@@ -203,8 +209,18 @@ pub struct JointLimits {
     pub effort: f64,
 }
 
-/// The joints in trajectory order: the arm's four, then the hand's four.
-pub const JOINT_NAMES: [&str; 8] = [
+/// How many joints the arm and the hand have (the trajectory's width).
+pub const N_JOINTS: usize = 9;
+
+/// The smallest bevel accepted \[°\]: a 1:100 taper; shallower is a typing slip.
+const MIN_BEVEL_DEG: f64 = 0.5;
+/// The blade must reach at least this far ahead of the pad's front edge \[mm\] (a blade that
+/// cannot leave the fingertip's groove is not one).
+const MIN_BLADE_REACH_MM: f64 = 1.0;
+
+/// The joints in trajectory order: the arm's four, the grippers' four, then gripper i's blade
+/// (last, so that the first eight keep their places of plan version 2).
+pub const JOINT_NAMES: [&str; N_JOINTS] = [
     "arm_shoulder_joint",
     "arm_elbow_joint",
     "arm_quill_joint",
@@ -213,6 +229,7 @@ pub const JOINT_NAMES: [&str; 8] = [
     "hand_i_vertical_joint",
     "hand_j_horizontal_joint",
     "hand_j_vertical_joint",
+    "hand_i_blade_joint",
 ];
 
 impl Default for HandModel {
@@ -267,7 +284,16 @@ impl HandModel {
         let j = &self.jaw;
         positive("jaw.thickness_mm", j.thickness)?;
         positive("jaw.length_mm", j.length)?;
-        within("jaw.tip_angle_deg", j.tip_angle.0, (1.0, 90.0))?;
+        within("jaw.bevel_deg", j.bevel.0, (MIN_BEVEL_DEG, 90.0))?;
+        within("jaw.nose_radius_mm", j.nose_radius.0, (0.0, j.thickness.0 / 2.0))?;
+        within("jaw.mu_cloth", j.mu_cloth.0, Mu::RANGE)?;
+        j.extension.validate("jaw.extension")?;
+        within("jaw.extension.lower_mm", j.extension.lower.0, (0.0, 0.0))?;
+        within(
+            "jaw.extension.upper_mm",
+            j.extension.upper.0,
+            (p.length.0 + MIN_BLADE_REACH_MM, j.length.0),
+        )?;
         let a = &self.arm;
         positive("arm.link1_mm", a.link1)?;
         positive("arm.link2_mm", a.link2)?;
@@ -288,7 +314,7 @@ impl HandModel {
     }
 
     /// Every joint's limits in SI, in [`JOINT_NAMES`] order.
-    pub fn joints(&self) -> [JointLimits; 8] {
+    pub fn joints(&self) -> [JointLimits; N_JOINTS] {
         let a = &self.arm;
         let (gi, gj) = (&self.gripper_i, &self.gripper_j);
         [
@@ -300,6 +326,7 @@ impl HandModel {
             gi.vertical.limits(JOINT_NAMES[5]),
             gj.horizontal.limits(JOINT_NAMES[6]),
             gj.vertical.limits(JOINT_NAMES[7]),
+            self.jaw.extension.limits(JOINT_NAMES[8]),
         ]
     }
 }

@@ -1,7 +1,7 @@
 //! The URDF of the arm and the hand: joint names as in trajectories ([`crate::JOINT_NAMES`]),
 //! limits from [`HandModel::joints`], collision and visual boxes with materials for the links,
-//! the pads and the jaw, an estimated inertial for every moving link, frames at the pad faces
-//! and the jaw tip, and a `<ros2_control>` block with the interfaces the plan's exports assume;
+//! the pads and the blade (gripper i's jaw, on its own prismatic joint `hand_i_blade_joint`), an
+//! estimated inertial for every moving link, frames at the pad faces and the blade's tip, and a `<ros2_control>` block with the interfaces the plan's exports assume;
 //! [`controllers_yaml`] is the matching `joint_trajectory_controller` configuration.
 //!
 //! # Mass estimates
@@ -15,11 +15,12 @@
 //! - `arm_quill` 0.5 kg: a 200 mm ball-spline shaft of 20 mm steel;
 //! - `hand_base` 0.8 kg: the hand's body with its two horizontal ball screws and motors;
 //! - `hand_{i,j}_carriage` 0.15 kg each: a screw nut and carriage with the vertical drive;
+//! - `hand_i_blade`: spring steel (7 850 kg/m³) over its box, 120 × 10 × 1 mm ≈ 9.4 g;
 //! - `base_link`, fixed to the table, has none (the root link's inertia is ignored by KDL and by
 //!   simulators that fix it), nor have the frame links of the pads and the jaw tip.
 
 use crate::kinematics::Joints;
-use crate::model::{HandModel, JointKind, JointLimits};
+use crate::model::{HandModel, JointKind, JointLimits, N_JOINTS};
 use std::fmt::Write as _;
 
 /// Half the width and height of the arm's link boxes \[m\] (drawn, not used by the planner).
@@ -34,6 +35,11 @@ const ARM_LINK2_KG: f64 = 1.5;
 const ARM_QUILL_KG: f64 = 0.5;
 const HAND_BASE_KG: f64 = 0.8;
 const CARRIAGE_KG: f64 = 0.15;
+/// Density of the blade's spring steel \[kg/m³\] (EN 10132 C75S: 7 850).
+const STEEL_KG_PER_M3: f64 = 7850.0;
+/// The blade's width as a share of the pad's: it runs in a groove along the pad face's centre
+/// line, and the pad's two halves either side of it still press the cloth in (b)–(d).
+const BLADE_WIDTH_OF_PAD: f64 = 0.5;
 /// A carriage's extent, for its inertia \[m\].
 const CARRIAGE_M: [f64; 3] = [0.03, 0.03, 0.02];
 
@@ -113,24 +119,31 @@ pub fn to_urdf(hand: &HandModel) -> String {
         u.joint(horizontal, "hand_base", &carriage, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
         u.inertial_only(&carriage, CARRIAGE_KG, [0.0, 0.0, -HAND_BODY_M / 2.0], CARRIAGE_M);
         u.joint(vertical, &carriage, &finger, [0.0, 0.0, 0.0], [0.0, 0.0, -1.0]);
-        let mut boxes = vec![
+        let boxes = [
             b([0.0, 0.0, -HAND_BODY_M - rod / 2.0], [FINGER_ROD_M, FINGER_ROD_M, rod], "aluminium"),
             b([0.0, 0.0, -drop + tip_h / 2.0], [pad_l, pad_w, tip_h], "silicone"),
         ];
-        if g == "i" {
-            let (jl, jt) = (hand.jaw.length.m(), hand.jaw.thickness.m());
-            boxes.push(b(
-                [pad_l / 2.0 + jl / 2.0, 0.0, -drop + jt / 2.0],
-                [jl, pad_w, jt],
-                "spring_steel",
-            ));
-        }
         u.link(&finger, &boxes, Some(gripper.finger_mass.kg()));
         u.fixed(&finger, &format!("hand_{g}_pad"), [0.0, 0.0, -drop]);
         u.link(&format!("hand_{g}_pad"), &[], None);
     }
-    let tip = pad_l / 2.0 + hand.jaw.length.m();
-    u.fixed("hand_i_finger", "hand_i_jaw_tip", [tip, 0.0, -drop]);
+    // The blade: its link's origin is the tip, at the underside; the joint's zero puts the tip
+    // at the pad's outer edge in the pad face's plane, and extends it along x.
+    let (jl, jt) = (hand.jaw.length.m(), hand.jaw.thickness.m());
+    let blade_w = pad_w * BLADE_WIDTH_OF_PAD;
+    u.joint(
+        &joints[8],
+        "hand_i_finger",
+        "hand_i_blade",
+        [-pad_l / 2.0, 0.0, -drop],
+        [1.0, 0.0, 0.0],
+    );
+    u.link(
+        "hand_i_blade",
+        &[b([-jl / 2.0, 0.0, jt / 2.0], [jl, blade_w, jt], "spring_steel")],
+        Some(STEEL_KG_PER_M3 * jl * blade_w * jt),
+    );
+    u.fixed("hand_i_blade", "hand_i_jaw_tip", [0.0, 0.0, 0.0]);
     u.link("hand_i_jaw_tip", &[], None);
     u.ros2_control(hand, &joints);
     u.line("</robot>");
@@ -139,7 +152,7 @@ pub fn to_urdf(hand: &HandModel) -> String {
 
 /// The `joint_trajectory_controller` configuration (ros2_control's `controllers.yaml`) for the
 /// exports of `wipinch plan`: a joint state broadcaster, one trajectory controller over the
-/// eight joints on position interfaces (what the plan's trajectory is checked against), and a
+/// nine joints on position interfaces (what the plan's trajectory is checked against), and a
 /// `GripperActionController` per vertical joint for the plan's grips, loaded inactive (a grip's
 /// controller takes its joint over from the trajectory controller for the grip's stages).
 pub fn controllers_yaml(hand: &HandModel) -> String {
@@ -205,7 +218,7 @@ const GOAL_TOLERANCE_RAD: f64 = 1e-3;
 /// The home configuration the URDF's zero positions describe (every joint at 0), for tests and
 /// viewers.
 pub fn zero_joints() -> Joints {
-    Joints::from_array([0.0; 8])
+    Joints::from_array([0.0; N_JOINTS])
 }
 
 struct Urdf {
@@ -296,10 +309,10 @@ impl Urdf {
     }
 
     /// The `<ros2_control>` block: every joint commanded by position (what a
-    /// `joint_trajectory_controller` on position interfaces needs), the hand's four also by
+    /// `joint_trajectory_controller` on position interfaces needs), the hand's five also by
     /// effort (`--hand-control effort`), each within its limits; position, velocity and effort
     /// states. The hardware is ros2_control's mock system until a driver replaces it.
-    fn ros2_control(&mut self, hand: &HandModel, joints: &[JointLimits; 8]) {
+    fn ros2_control(&mut self, hand: &HandModel, joints: &[JointLimits; N_JOINTS]) {
         let t = &mut self.text;
         let _ = writeln!(t, r#"  <ros2_control name="{}_system" type="system">"#, hand.name);
         let _ = writeln!(

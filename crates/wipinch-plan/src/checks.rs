@@ -3,6 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The `equation` of the checks that come from `notes/jaw-insertion.md` (the blade's insertion
+/// under the free edge), short for the checks' table.
+pub const JAW_NOTE: &str = "jaw-note";
+
 /// Which inequality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -26,8 +30,20 @@ pub enum CheckId {
     DriveForces,
     /// The drives' speed limits cover the sequence's speeds (press, wipe, lift, insert).
     DriveSpeeds,
-    /// The jaw is long enough to carry gripper j's pad beside gripper i's fingertip.
-    JawLength,
+    /// The tunnel under the wrinkle (foot to foot after (d)) holds gripper j's pad on the blade,
+    /// with margins.
+    Tunnel,
+    /// Eq. 14 on the near foot: L_f ≥ L_c, its friction on the table holds the wrinkle's thrust
+    /// once gripper i has lifted.
+    NearFootStands,
+    /// Condition 1 of `notes/jaw-insertion.md`: `tan(α + φj)·a < 2·μt·L_f`, the free edge
+    /// climbs the blade's bevel instead of being pushed ahead.
+    BladeInsertion,
+    /// Condition 0 of the note: the nose is fine enough to get under the cloth's edge.
+    BladeNose,
+    /// The blade, from beyond the free edge, reaches past the near foot's lift-off point far
+    /// enough into the tunnel: a longer foot is refused with this reason.
+    BladeReach,
     /// The arm reaches every set point within its joint limits.
     Reach,
     /// The simulator predicts the wrinkle stands in at least the required share of trials.
@@ -46,7 +62,11 @@ impl CheckId {
             Self::VerticalStroke => "vertical-stroke",
             Self::DriveForces => "drive-forces",
             Self::DriveSpeeds => "drive-speeds",
-            Self::JawLength => "jaw-length",
+            Self::Tunnel => "tunnel",
+            Self::NearFootStands => "near-foot-stands",
+            Self::BladeInsertion => "blade-insertion",
+            Self::BladeNose => "blade-nose",
+            Self::BladeReach => "blade-reach",
             Self::Reach => "reach",
             Self::Simulator => "simulator",
         }
@@ -79,8 +99,11 @@ pub struct Check {
 
 impl Check {
     /// Where the inequality comes from, in words: `Eq. 9`, `Eqs. 8, 10`, `the hand`, `the
-    /// simulator`.
+    /// simulator`, `notes/jaw-insertion.md`.
     pub fn source(&self) -> String {
+        if self.equation == JAW_NOTE {
+            return "notes/jaw-insertion.md".into();
+        }
         match self.equation.chars().next() {
             Some(c) if c.is_ascii_digit() && self.equation.contains(',') => {
                 format!("Eqs. {}", self.equation)

@@ -20,8 +20,12 @@ pub enum ForceRole {
     /// Gripper i's horizontal drive in the wipe, limited to the middle of the Eq. 8/10 window:
     /// a snag stalls the drive instead of slipping the pad.
     WipeDrive,
-    /// Gripper i's horizontal drive while its jaw slides under the wrinkle (the same limit).
+    /// Gripper i's blade drive while the blade slides under the cloth into the tunnel (the wipe
+    /// drive's limit: a snag stalls it instead of shoving the cloth).
     InsertDrive,
+    /// Gripper i's vertical drive seats its fingertip and blade on the bare table beyond the
+    /// free edge in (f)–(g), with the finger's weight.
+    Seat,
     /// Gripper j's vertical drive pinching the wrinkle's two faces onto the jaw.
     Pinch,
 }
@@ -34,6 +38,7 @@ impl ForceRole {
             Self::Hold => "hold",
             Self::WipeDrive => "wipe-drive",
             Self::InsertDrive => "insert-drive",
+            Self::Seat => "seat",
             Self::Pinch => "pinch",
         }
     }

@@ -47,16 +47,21 @@ mod checks;
 mod detect;
 mod error;
 mod force;
+mod insertion;
 mod params;
 mod plan;
 mod state;
 mod trajectory;
 mod verdict;
 
-pub use checks::{Check, CheckId};
+pub use checks::{Check, CheckId, JAW_NOTE};
 pub use detect::{DetectedPose, pose_from_detection};
 pub use error::Error;
 pub use force::{ForceControl, ForceLimit, ForceRole, GripperCommand};
+pub use insertion::{
+    Climb, FootLimit, NearFoot, detached_length, edge_climb, max_nose_radius,
+    min_near_foot_to_climb,
+};
 pub use params::{HandControl, PinchPose, PlanParams, PlanRequest};
 pub use plan::{
     Basis, Choices, FORMAT, MAX_CSV_ROWS, MAX_SEQUENCE_S, MAX_TRAJECTORY_POINTS, Plan, Reliance,

@@ -33,8 +33,9 @@ pub struct PlanParams {
     /// (added to the fingers' weight). Default 1.5.
     pub force_factor: f64,
     /// The flat part between the fabric's edge and gripper i is this multiple of Eq. 14's
-    /// contact length L_c (when the fabric is long enough): the wrinkle sits near the edge,
-    /// which keeps the dragged mass m2 and the reach short, with margin on the edge side.
+    /// contact length L_c (when the fabric is long enough and the blade reaches past it; else
+    /// the middle of the near foot's window, [`crate::NearFoot`]): the wrinkle sits near the
+    /// edge, which keeps the dragged mass m2 and the reach short, with margin on the edge side.
     /// Default 2.
     pub near_side_factor: f64,
     /// Pad faces above the cloth before pressing, at least (raised when gripper j must pass
@@ -73,18 +74,26 @@ pub struct PlanParams {
     /// Default 1 s, the simulator's settle.
     #[serde(rename = "settle_s")]
     pub settle: Seconds,
-    /// The jaw's underside above the cloth's top while it slides in. Default 0.2 mm: neither
-    /// jaw nor pad drags the flat cloth, and the tip meets the wrinkle's leg within a
-    /// millimetre of its foot.
-    #[serde(rename = "jaw_clearance_mm")]
-    pub jaw_clearance: Mm,
-    /// Speed of the jaw sliding under the wrinkle. Default 5 mm/s: half the wipe speed.
+    /// Gripper i's fingertip stays this far behind the fabric's free edge (where the wipe and
+    /// the opening left it) while it seats on the table and its blade slides in, step (f).
+    /// Default 2 mm: twice the drives' 0.5 mm goal tolerance, with room for an edge that the
+    /// wipe dragged a little less far than the pad.
+    #[serde(rename = "edge_clearance_mm")]
+    pub edge_clearance: Mm,
+    /// Speed of the blade sliding under the cloth. Default 5 mm/s: half the wipe speed.
     #[serde(rename = "insert_speed_mm_s")]
     pub insert_speed: MmPerS,
-    /// Clearances of step (f)–(g): the jaw tip stops this short of the far foot, gripper j's
-    /// pad lands this far from gripper i's fingertip. Default 1 mm.
+    /// Margins of step (f)–(g) inside the tunnel under the wrinkle: gripper j's pad lands this
+    /// far past the near foot's lift-off point, and the blade's tip this far past gripper j's
+    /// pad and short of the far foot. Default 1 mm.
     #[serde(rename = "insert_margin_mm")]
     pub insert_margin: Mm,
+    /// The near foot L_f (the cloth from its free edge to the lift-off point at gripper i's
+    /// pad's inner edge), if the user fixes it — "pinch 3 cm from the edge"; else the planner
+    /// chooses it in the window that Eq. 14, the blade's insertion and its reach leave
+    /// ([`crate::NearFoot`]). Default none.
+    #[serde(rename = "near_foot_cm", skip_serializing_if = "Option::is_none")]
+    pub near_foot: Option<Cm>,
     /// Gripper j's clamping force on the cloth and jaw in step (g). Default 2 N: a firm pinch
     /// of two cloth layers, a fifth of the default vertical drive.
     #[serde(rename = "pinch_force_n")]
@@ -158,9 +167,10 @@ impl Default for PlanParams {
             lift_height: Mm(10.0),
             lift_speed: MmPerS(10.0),
             settle: Seconds(1.0),
-            jaw_clearance: Mm(0.2),
+            edge_clearance: Mm(2.0),
             insert_speed: MmPerS(5.0),
             insert_margin: Mm(1.0),
+            near_foot: None,
             pinch_force: Newtons(2.0),
             final_lift: Mm(20.0),
             free_speed_fraction: 0.5,

@@ -5,19 +5,27 @@
 //!
 //! Distances `s` run along the inward direction from the edge point. Gripper i (nearer the
 //! edge) starts at `s = n`, gripper j at `n + L`; the flange axis sits midway, so the hand's
-//! horizontal joints start at `∓L/2`. The wipe moves gripper i by `L − l`. After (d) opens the
-//! grippers, the wrinkle's feet are at the pads' inner edges; (f) lowers gripper i's jaw, its
-//! tip at the near foot, and slides it under the wrinkle; (g) lifts gripper j over the wrinkle
-//! (at most half the arch's length `(L − pad)/2` high), moves its pad over the jaw's front and
-//! presses the wrinkle's two faces onto the jaw.
+//! horizontal joints start at `∓L/2`. The wipe moves gripper i by `L − l`, and the near flat
+//! part with it: the free edge ends at `L − l` (at `L − l − open` if the opening drew it back,
+//! the value the plan keeps clear of). After (d) opens the grippers, the wrinkle's feet are at
+//! the pads' inner edges, so the near foot (free edge → lift-off point) is `L_f = n + pad/2`
+//! of cloth. Gripper i's blade is retracted behind its pad through (b)–(e). (f) moves gripper i
+//! out beyond the free edge (its fingertip `edge_clearance` behind it), seats fingertip and
+//! blade on the bare table, and extends the blade along the table under the near foot, past the
+//! lift-off point, into the tunnel under the arch; (g) lifts gripper j over the wrinkle (at most
+//! half the arch's length `(L − pad)/2` high), moves its pad over the blade inside the tunnel
+//! and presses the wrinkle's two faces onto it. The near foot's window — long enough to stand
+//! (Eq. 14), to hold the edge while it climbs the bevel (`notes/jaw-insertion.md`), short
+//! enough for the blade to reach past — is [`crate::NearFoot`].
 
-use crate::checks::{Check, CheckId};
+use crate::checks::{Check, CheckId, JAW_NOTE};
 use crate::force::{ForceControl, ForceLimit, ForceRole, GripperCommand, JointForce};
+use crate::insertion::{self, NearFoot};
 use crate::params::{HandControl, PinchPose, PlanRequest};
 use crate::trajectory::{self, JointTrajectory, Move};
 use crate::{Error, verdict};
 use serde::{Deserialize, Serialize};
-use wipinch_hand::{ArmJoints, Elbow, FlangePose, HandModel, JOINT_NAMES, JointLimits};
+use wipinch_hand::{ArmJoints, Elbow, FlangePose, HandModel, JOINT_NAMES, JointLimits, N_JOINTS};
 use wipinch_mech::equations as eq;
 use wipinch_mech::units::{Cm, Gf, GfCm2PerCm, Grams, Mm, Mu, Newtons, Quantity};
 use wipinch_mech::{OutOfRange, pinch_length_interval};
@@ -25,8 +33,10 @@ use wipinch_sim::Scenario;
 
 /// The plan file's format name.
 pub const FORMAT: &str = "wipinch-plan";
-/// The plan file's version (2: a position-only trajectory, the forces in `force_limits`).
-pub const VERSION: u32 = 2;
+/// The plan file's version (2: a position-only trajectory, the forces in `force_limits`; 3: nine
+/// joints with gripper i's blade, which enters under the cloth from its free edge in (f), and
+/// the near foot's window in `choices.near_foot`).
+pub const VERSION: u32 = 3;
 
 /// The paper's pinch length (§4, Table 2), preferred when it is workable: the simulator's
 /// calibration and the paper's experiments are at it (Eq. 17's `L_le` only minimises the strip
@@ -42,6 +52,7 @@ const WRINKLE_CLEARANCE_M: f64 = 5e-3;
 const I_HORIZONTAL: usize = 4;
 const I_VERTICAL: usize = 5;
 const J_VERTICAL: usize = 7;
+const BLADE: usize = 8;
 const EXTENDING_DOWN: [usize; 3] = [2, I_VERTICAL, J_VERTICAL];
 /// The longest sequence planned \[s\]: 24 times the default's 25 s, and the simulator's own
 /// limit on a trial; longer ones come from speeds or waits typed in the wrong unit.
@@ -67,6 +78,8 @@ pub struct Choices {
     /// n, from the fabric's edge to gripper i's pad centre.
     #[serde(rename = "near_flat_length_cm")]
     pub near_flat_length: Cm,
+    /// The near foot L_f = n + pad/2, its window and the limit that binds.
+    pub near_foot: NearFoot,
     /// μ2 with the safety margin, the lower (Eqs. 12, 15).
     pub mu2_low: Mu,
     /// μ2 with the safety margin, the higher (Eqs. 8–10).
@@ -105,6 +118,11 @@ pub struct Choices {
     /// Gripper j's: m1 g + F_Nj.
     #[serde(rename = "press_cap_j_n")]
     pub press_cap_j: Newtons,
+    /// Gripper i's vertical effort cap while its fingertip and blade sit on the table in
+    /// (f)–(g): the finger's weight m1 g, enough to keep the blade's underside on the table
+    /// against the cloth's lift (condition 1's V = q·a/2, a fraction of a gram-force).
+    #[serde(rename = "seat_cap_n")]
+    pub seat_cap: Newtons,
     /// Pad faces above the table before pressing.
     #[serde(rename = "approach_height_mm")]
     pub approach_height: Mm,
@@ -285,8 +303,8 @@ impl Plan {
             return Err(format!("\"joint_names\" must be {JOINT_NAMES:?}"));
         }
         for (k, s) in self.stages.iter().enumerate() {
-            if s.set_points.len() != 8 {
-                return Err(format!("stage {k}: set points need 8 entries"));
+            if s.set_points.len() != N_JOINTS {
+                return Err(format!("stage {k}: set points need {N_JOINTS} entries"));
             }
         }
         for (k, f) in self.force_limits.iter().enumerate() {
@@ -304,8 +322,10 @@ impl Plan {
             }
             for (k, p) in t.points.iter().enumerate() {
                 let lens = [p.positions.len(), p.velocities.len(), p.accelerations.len()];
-                if lens.iter().any(|&n| n != 8) || ![0, 8].contains(&p.effort.len()) {
-                    return Err(format!("trajectory point {k}: every vector needs 8 entries"));
+                if lens.iter().any(|&n| n != N_JOINTS) || ![0, N_JOINTS].contains(&p.effort.len()) {
+                    return Err(format!(
+                        "trajectory point {k}: every vector needs {N_JOINTS} entries"
+                    ));
                 }
                 let finite = [&p.positions, &p.velocities, &p.accelerations, &p.effort]
                     .iter()
@@ -337,7 +357,7 @@ impl Plan {
             .into());
         }
         let limits = self.request.hand.joints();
-        let grips: Vec<usize> = (0..8)
+        let grips: Vec<usize> = (0..N_JOINTS)
             .filter(|&j| {
                 moves
                     .moves
@@ -360,7 +380,7 @@ impl Plan {
             for v in q {
                 out.push_str(&format!(",{v:.9}"));
             }
-            for j in 0..8 {
+            for j in 0..N_JOINTS {
                 out.push_str(&format!(",{:.6}", m.max_effort(&limits, j)));
             }
             for &j in &grips {
@@ -446,7 +466,14 @@ fn ranged<Q: Quantity>(field: &str, q: Q, zero_ok: bool) -> Result<(), OutOfRang
 
 /// Checks without which no joint trajectory can be written.
 fn is_geometry(id: CheckId) -> bool {
-    matches!(id, CheckId::Stroke | CheckId::VerticalStroke | CheckId::JawLength | CheckId::Reach)
+    matches!(
+        id,
+        CheckId::Stroke
+            | CheckId::VerticalStroke
+            | CheckId::Tunnel
+            | CheckId::BladeReach
+            | CheckId::Reach
+    )
 }
 
 fn validate(req: &PlanRequest) -> Result<(), Error> {
@@ -481,7 +508,7 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
         ("approach_clearance_mm", p.approach_clearance),
         ("press_overtravel_mm", p.press_overtravel),
         ("open_distance_mm", p.open_distance),
-        ("jaw_clearance_mm", p.jaw_clearance),
+        ("edge_clearance_mm", p.edge_clearance),
         ("insert_margin_mm", p.insert_margin),
         ("final_lift_mm", p.final_lift),
     ] {
@@ -542,6 +569,10 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
             "finger gap l = {small} must be less than the pinch length L = {big} (gripper i \
              travels L − l)"
         )));
+    }
+    // A near foot shorter than a pad would put gripper i's pad over the free edge.
+    if let Some(foot) = p.near_foot {
+        at_least("near_foot_cm", foot.0, req.hand.pad.length.to_cm().0, 1e3)?;
     }
     for (field, v) in [("press_force_gf", req.press_force), ("hold_force_gf", req.hold_force)] {
         if let Some(v) = v {
@@ -714,9 +745,19 @@ fn choose(req: &PlanRequest, peak: Option<Mm>) -> (Choices, Vec<Check>) {
     let Lengths { pinch: big_l, gap, workable, hand_range } = choose_lengths(req, (k, mu2_low));
     let lc = eq::min_contact_length(k, mu2_low, f.areal_weight, big_l);
     let le = eq::required_strip_length(k, mu2_low, f.areal_weight, big_l);
-    let near = Cm(((req.available_length.0 - big_l.0) / 2.0)
-        .min(p.near_side_factor * lc.0)
-        .max(hand.pad.length.to_cm().0 / 2.0));
+    let half_pad = hand.pad.length.to_cm().0 / 2.0;
+    let rule =
+        Cm(((req.available_length.0 - big_l.0) / 2.0).min(p.near_side_factor * lc.0).max(half_pad)
+            + half_pad);
+    let a = insertion::detached_length(k, f.areal_weight, hand.jaw.thickness.to_cm());
+    let climbs_min =
+        insertion::min_near_foot_to_climb(hand.jaw.bevel, hand.jaw.mu_cloth, mu2_low, a);
+    let reach_max = Cm::from_m(blade_reach_max_m(req));
+    let shortest = Cm(lc.0.max(climbs_min.0));
+    let foot =
+        p.near_foot.unwrap_or_else(|| insertion::choose_near_foot(rule, shortest, reach_max));
+    let near_foot = NearFoot::new(foot, lc, climbs_min, reach_max, a);
+    let near = Cm(foot.0 - half_pad);
     let forces = Forces::new(req, big_l, near, (k, mu2_low, mu2_high));
     let window = forces.window();
     let cap = window.map_or(forces.pad_limit, |(lo, hi)| Gf(0.5 * (lo.0 + hi.0)));
@@ -724,13 +765,12 @@ fn choose(req: &PlanRequest, peak: Option<Mm>) -> (Choices, Vec<Check>) {
     let press_cap_j = Newtons((hand.gripper_j.finger_mass.weight() + forces.hold).newtons());
     let tc = thickness(req).m();
     let wrinkle = wrinkle_clearance(big_l, hand, peak);
-    let approach = Mm::from_m(
-        p.approach_clearance.m().max(wrinkle - tc).max(p.lift_height.m()).max(p.jaw_clearance.m()),
-    );
+    let approach = Mm::from_m(p.approach_clearance.m().max(wrinkle - tc).max(p.lift_height.m()));
     let flange = work_flange(&req.pose, near, big_l, hand, tc + approach.m());
     let mut checks = forces.checks(req, (mu2_low, mu2_high)).to_vec();
     checks.push(strip_check(req, big_l, le, workable, hand_range, (k, mu2_low)));
-    checks.extend(hand_checks(req, big_l, gap, approach, tc, wrinkle));
+    checks.extend(near_foot_checks(req, &near_foot, mu2_low, tc));
+    checks.extend(hand_checks(req, (big_l, gap, near), approach, tc, wrinkle));
     checks
         .push(force_check(hand, [press_cap_i, press_cap_j, Newtons(cap.newtons()), p.pinch_force]));
     checks.push(speed_check(req));
@@ -741,6 +781,7 @@ fn choose(req: &PlanRequest, peak: Option<Mm>) -> (Choices, Vec<Check>) {
         finger_gap: gap,
         travel: big_l - gap,
         near_flat_length: near,
+        near_foot,
         mu2_low,
         mu2_high,
         bending_rigidity: k,
@@ -754,6 +795,7 @@ fn choose(req: &PlanRequest, peak: Option<Mm>) -> (Choices, Vec<Check>) {
         drive_force_cap: Newtons(cap.newtons()),
         press_cap_i,
         press_cap_j,
+        seat_cap: Newtons(hand.gripper_i.finger_mass.weight().newtons()),
         approach_height: Mm::from_m(tc) + approach,
         j_pass_height: Mm::from_m(wrinkle),
         flange,
@@ -847,7 +889,8 @@ fn strip_check(
     c
 }
 
-/// The hand-frame positions of the sequence \[m\]: horizontal joints and vertical extensions.
+/// The hand-frame positions of the sequence \[m\]: horizontal joints, vertical extensions and
+/// the blade's extension.
 #[derive(Debug, Clone, Copy)]
 struct Layout {
     i_start: f64,
@@ -855,35 +898,53 @@ struct Layout {
     i_wiped: f64,
     i_open: f64,
     j_open: f64,
-    i_jaw_out: f64,
-    i_jaw_in: f64,
+    /// The wrinkle's feet after (d): the pads' inner edges.
+    foot_i: f64,
+    foot_j: f64,
+    /// Gripper i's pad centre beyond the free edge, its fingertip `edge_clearance` behind it.
+    i_out: f64,
+    /// The blade's extension with its tip in the tunnel.
+    blade_in: f64,
     j_over_jaw: f64,
     /// The vertical extension that puts the pads on the cloth's top (the trajectory's press).
     press: f64,
     /// Past it by the overtravel: where the press's grip closes toward.
     press_goal: f64,
     lift: f64,
-    jaw_down: f64,
+    /// Gripper i's fingertip and blade on the bare table beyond the edge, and its seat's goal.
+    seat: f64,
+    seat_goal: f64,
     j_up: f64,
-    /// Gripper j's pad on the two cloth layers on the jaw (the trajectory's pinch).
+    /// Gripper j's pad on the two cloth layers on the blade (the trajectory's pinch).
     pinch: f64,
     /// Past it by the overtravel: where the pinch's grip closes toward.
     pinch_goal: f64,
 }
 
 impl Layout {
-    fn new(req: &PlanRequest, big_l: Cm, gap: Cm, approach: Mm, tc: f64, wrinkle: f64) -> Self {
+    fn new(
+        req: &PlanRequest,
+        (big_l, gap, near): (Cm, Cm, Cm),
+        approach: Mm,
+        tc: f64,
+        wrinkle: f64,
+    ) -> Self {
         let (p, hand) = (&req.params, &req.hand);
-        let half = hand.pad.length.m() / 2.0;
-        let (jl, jt) = (hand.jaw.length.m(), hand.jaw.thickness.m());
-        let margin = p.insert_margin.m();
+        let pad = hand.pad.length.m();
+        let half = pad / 2.0;
+        let jt = hand.jaw.thickness.m();
+        let (margin, open) = (p.insert_margin.m(), p.open_distance.m());
         let (i_start, j_start) = (-big_l.m() / 2.0, big_l.m() / 2.0);
         let i_wiped = big_l.m() / 2.0 - gap.m();
-        let (i_open, j_open) = (i_wiped - p.open_distance.m(), j_start + p.open_distance.m());
+        let (i_open, j_open) = (i_wiped - open, j_start + open);
         let (foot_i, foot_j) = (i_open + half, j_open - half);
-        let insert = jl.min(foot_j - foot_i) - margin;
-        let i_jaw_out = foot_i - half - jl;
-        let tip = foot_i + insert;
+        // The free edge after (d), dragged L − l by the wipe, less the opening if that drew it
+        // back (the flange sits at n + L/2 from where the edge began).
+        let edge = (big_l.m() - gap.m() - open) - near.m() - big_l.m() / 2.0;
+        let i_out = edge - p.edge_clearance.m() - half;
+        // Gripper j's pad lands `margin` past the lift-off point, the tip `margin` past the pad.
+        let blade_tip = foot_i + margin + pad + margin;
+        let blade_in = blade_tip - (i_out - half);
         // Extension that puts a pad face `h` above the table.
         let ext = |h: f64| tc + approach.m() - h;
         Self {
@@ -892,40 +953,158 @@ impl Layout {
             i_wiped,
             i_open,
             j_open,
-            i_jaw_out,
-            i_jaw_in: i_jaw_out + insert,
-            j_over_jaw: tip - half - margin,
+            foot_i,
+            foot_j,
+            i_out,
+            blade_in,
+            j_over_jaw: blade_tip - margin - half,
             press: ext(tc),
             press_goal: ext(tc - p.press_overtravel.m()),
             lift: ext(tc + p.lift_height.m()),
-            jaw_down: ext(tc + p.jaw_clearance.m()),
+            seat: ext(0.0),
+            seat_goal: ext(-p.press_overtravel.m()),
             j_up: ext(wrinkle),
-            pinch: ext(tc + p.jaw_clearance.m() + jt + 2.0 * tc),
-            pinch_goal: ext(tc + p.jaw_clearance.m() + jt + 2.0 * tc - p.press_overtravel.m()),
+            pinch: ext(jt + 2.0 * tc),
+            pinch_goal: ext(jt + 2.0 * tc - p.press_overtravel.m()),
         }
     }
 }
 
+/// The longest near foot the blade reaches past \[m\]: from a fingertip `edge_clearance` behind
+/// the free edge, the tip `pad + 2·margin` past the lift-off point (gripper j's pad on the blade
+/// in the tunnel), with the joint's stroke counted from the pad's outer edge:
+/// `L_f ≤ stroke − 2·pad − edge_clearance − 2·margin`.
+fn blade_reach_max_m(req: &PlanRequest) -> f64 {
+    let (p, hand) = (&req.params, &req.hand);
+    hand.jaw.extension.upper.m()
+        - 2.0 * hand.pad.length.m()
+        - p.edge_clearance.m()
+        - 2.0 * p.insert_margin.m()
+}
+
+/// The near foot's checks: Eq. 14 (it stands), the note's conditions 0 and 1 (the nose gets
+/// under the edge, the edge climbs the bevel) and the blade's reach, with what would fix each.
+fn near_foot_checks(req: &PlanRequest, foot: &NearFoot, mu2_low: Mu, tc: f64) -> [Check; 4] {
+    let (p, jaw) = (&req.params, &req.hand.jaw);
+    let lf = foot.length;
+    let stands = Check::new(
+        CheckId::NearFootStands,
+        "14",
+        (lf.0, foot.stands_min.0),
+        "cm",
+        false,
+        format!(
+            "the near foot L_f = {:.2} cm (free edge → lift-off) against Eq. 14's L_c = {:.2} cm \
+             (μ2·(1 − {}), K′·(1 + {}))",
+            lf.0, foot.stands_min.0, p.mu2_safety, p.bending_safety
+        ),
+    )
+    .fix(format!("a near foot of at least {:.2} cm (near_foot_cm)", foot.stands_min.0));
+    let climb = insertion::edge_climb(jaw.bevel, jaw.mu_cloth, mu2_low, foot.detached_length, lf);
+    let mut climbs = Check::new(
+        CheckId::BladeInsertion,
+        JAW_NOTE,
+        (climb.hold.0, climb.push.0),
+        "cm",
+        true,
+        format!(
+            "tan(α + φj)·a = tan({:.2}° + {:.2}°)·{:.2} cm = {:.3} cm against 2·μt·L_f = \
+             2·{:.3}·{:.2} cm = {:.3} cm: the edge {} (condition 1)",
+            jaw.bevel.0,
+            jaw.mu_cloth.0.atan().to_degrees(),
+            foot.detached_length.0,
+            climb.push.0,
+            mu2_low.0,
+            lf.0,
+            climb.hold.0,
+            if climb.climbs() { "climbs the bevel" } else { "is pushed ahead" }
+        ),
+    );
+    climbs.ok = climbs.ok && climb.climbs();
+    // Solved for each choice: φj < atan(2·μt·L_f/a) − α, and L_f above its minimum.
+    let phi_max = (climb.hold.0 / foot.detached_length.0).atan().to_degrees() - jaw.bevel.0;
+    if phi_max > 0.0 {
+        climbs = climbs.fix(format!(
+            "a smoother blade: μj < {:.2} at this bevel (polished steel or PTFE)",
+            phi_max.to_radians().tan()
+        ));
+    }
+    let climbs = climbs.fix(format!("a near foot longer than {:.2} cm", foot.climbs_min.0));
+    let h_f = Mm::from_m(tc);
+    let r_max = insertion::max_nose_radius(h_f, jaw.mu_cloth);
+    let nose = Check::new(
+        CheckId::BladeNose,
+        JAW_NOTE,
+        (r_max.0, jaw.nose_radius.0),
+        "mm",
+        true,
+        format!(
+            "the nose's {} mm radius under a {:.2} mm cloth's rounded edge: at most \
+             (h_f/2)(1 − sin φj)/(1 + sin φj) = {:.3} mm (condition 0)",
+            jaw.nose_radius.0, h_f.0, r_max.0
+        ),
+    )
+    .fix(format!(
+        "a sharper nose: a radius under {:.3} mm (a ground or sharpened steel edge)",
+        r_max.0
+    ));
+    let reach = Check::new(
+        CheckId::BladeReach,
+        "hand",
+        (foot.reach_max.0, lf.0),
+        "cm",
+        false,
+        format!(
+            "the near foot L_f = {:.2} cm {} the blade can reach past, {:.2} cm (its {} mm stroke \
+             less two pads, the fingertip's {} mm behind the edge and the tunnel's 2 × {} mm)",
+            lf.0,
+            if lf.0 <= foot.reach_max.0 { "is within what" } else { "is longer than" },
+            foot.reach_max.0,
+            jaw.extension.upper.0,
+            p.edge_clearance.0,
+            p.insert_margin.0
+        ),
+    );
+    let stroke_mm = jaw.extension.upper.0 + (lf.0 - foot.reach_max.0) * 10.0;
+    let mut reach = reach.fix(format!(
+        "a longer blade: a {:.0} mm stroke (jaw.extension.upper_mm and jaw.length_mm ≥ {:.0})",
+        stroke_mm.ceil(),
+        stroke_mm.ceil()
+    ));
+    let shortest = foot.shortest();
+    reach = if shortest.0 <= foot.reach_max.0 {
+        reach.fix(format!(
+            "pinch nearer the edge: a near foot from {:.2} to {:.2} cm (near_foot_cm)",
+            shortest.0, foot.reach_max.0
+        ))
+    } else {
+        reach.fix(format!(
+            "no placement works with this blade: the wrinkle needs a near foot of at least {:.2} \
+             cm to stand (Eq. 14) and to hold the edge on the bevel",
+            shortest.0
+        ))
+    };
+    [stands, climbs, nose, reach]
+}
+
 fn hand_checks(
     req: &PlanRequest,
-    big_l: Cm,
-    gap: Cm,
+    (big_l, gap, near): (Cm, Cm, Cm),
     approach: Mm,
     tc: f64,
     wrinkle: f64,
 ) -> [Check; 3] {
     let hand = &req.hand;
-    let y = Layout::new(req, big_l, gap, approach, tc, wrinkle);
+    let y = Layout::new(req, (big_l, gap, near), approach, tc, wrinkle);
     let (gi, gj) = (&hand.gripper_i, &hand.gripper_j);
     // The smallest distance of a set of positions to a joint's range, and the worst position.
     let slack = |j: &wipinch_hand::model::PrismaticJoint, xs: &[f64]| {
         xs.iter().map(|&x| (x - j.lower.m()).min(j.upper.m() - x)).fold(f64::INFINITY, f64::min)
     };
     let gap_slack = gap.m() - hand.pad.length.m() - PAD_CLEARANCE_M;
-    let horizontal =
-        slack(&gi.horizontal, &[y.i_start, y.i_wiped, y.i_open, y.i_jaw_out, y.i_jaw_in])
-            .min(slack(&gj.horizontal, &[y.j_start, y.j_open, y.j_over_jaw]))
-            .min(gap_slack);
+    let horizontal = slack(&gi.horizontal, &[y.i_start, y.i_wiped, y.i_open, y.i_out])
+        .min(slack(&gj.horizontal, &[y.j_start, y.j_open, y.j_over_jaw]))
+        .min(gap_slack);
     let stroke = Check::new(
         CheckId::Stroke,
         "hand",
@@ -956,7 +1135,7 @@ fn hand_checks(
             .fold(f64::INFINITY, f64::min)
     };
     // The grips close past the surfaces: their goals must lie within the strokes too.
-    let vertical = headroom(&gi.vertical, &[y.press_goal, y.lift, y.jaw_down])
+    let vertical = headroom(&gi.vertical, &[y.press_goal, y.lift, y.seat_goal])
         .min(headroom(&gj.vertical, &[y.press_goal, y.lift, y.j_up, y.pinch_goal]));
     let needed = y.press_goal - y.j_up;
     let vertical = Check::new(
@@ -976,19 +1155,28 @@ fn hand_checks(
         "vertical strokes of at least {:.0} mm, or a shorter pinch length (a lower wrinkle)",
         needed * 1e3
     ));
-    let jaw_needed = hand.pad.length.0 + 2.0 * req.params.insert_margin.0;
+    // Gripper j's pad on the blade between the lift-off point and the tip, a margin from each,
+    // and the tip a margin short of the far foot.
+    let margin = req.params.insert_margin.m();
+    let (tunnel, needed) = (y.foot_j - y.foot_i, hand.pad.length.m() + 3.0 * margin);
     let jaw = Check::new(
-        CheckId::JawLength,
+        CheckId::Tunnel,
         "hand",
-        (hand.jaw.length.0, jaw_needed),
+        (tunnel * 1e3, needed * 1e3),
         "mm",
         false,
         format!(
-            "a {:.1} mm jaw carries gripper j's {:.1} mm pad beside gripper i's fingertip",
-            hand.jaw.length.0, hand.pad.length.0
+            "the tunnel under the wrinkle, {:.1} mm from foot to foot, holds gripper j's {:.1} mm \
+             pad on the blade with {:.1} mm margins",
+            tunnel * 1e3,
+            hand.pad.length.0,
+            margin * 1e3
         ),
     )
-    .fix(format!("a jaw at least {jaw_needed:.1} mm long"));
+    .fix(format!(
+        "a finger gap l of at least {:.1} mm, or shorter pads",
+        (needed + hand.pad.length.m() - 2.0 * req.params.open_distance.m()) * 1e3
+    ));
     [stroke, vertical, jaw]
 }
 
@@ -1112,15 +1300,26 @@ impl StageMoves {
 /// Builds every move of (a)–(h) from the request and the choices.
 pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, Error> {
     let (hand, p) = (&req.hand, &req.params);
-    let limits: [JointLimits; 8] = hand.joints();
+    let limits: [JointLimits; N_JOINTS] = hand.joints();
     let tc = thickness(req).m();
     let approach = c.approach_height - Mm::from_m(tc);
-    let y = Layout::new(req, c.pinch_length, c.finger_gap, approach, tc, c.j_pass_height.m());
+    let y = Layout::new(
+        req,
+        (c.pinch_length, c.finger_gap, c.near_flat_length),
+        approach,
+        tc,
+        c.j_pass_height.m(),
+    );
     let ([work, lifted, home], _) = arm_poses(req, &c.flange)?;
     let arm = |a: &ArmJoints| [a.shoulder_rad, a.elbow_rad, a.quill_m, a.wrist_rad];
-    let with = |a: [f64; 4], h: [f64; 4]| [a[0], a[1], a[2], a[3], h[0], h[1], h[2], h[3]];
-    let free: [f64; 8] = std::array::from_fn(|k| limits[k].velocity * p.free_speed_fraction);
-    let near = |speed: f64| -> [f64; 8] { std::array::from_fn(|k| speed.min(limits[k].velocity)) };
+    let with9 = |a: [f64; 4], h: [f64; 4], blade: f64| {
+        [a[0], a[1], a[2], a[3], h[0], h[1], h[2], h[3], blade]
+    };
+    // Through (a)–(e) the blade is retracted behind gripper i's pad.
+    let with = |a: [f64; 4], h: [f64; 4]| with9(a, h, 0.0);
+    let free: [f64; N_JOINTS] = std::array::from_fn(|k| limits[k].velocity * p.free_speed_fraction);
+    let near =
+        |speed: f64| -> [f64; N_JOINTS] { std::array::from_fn(|k| speed.min(limits[k].velocity)) };
     let grip = |joint: usize, role: ForceRole, contact: f64, goal: f64, force: Newtons| {
         let command = GripperCommand { position: goal, max_effort: force.0 };
         JointForce {
@@ -1144,7 +1343,11 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
         f.push(limit(hi, ForceRole::WipeDrive, c.drive_force_cap));
         f
     };
-    let inserting = vec![limit(hi, ForceRole::InsertDrive, c.drive_force_cap)];
+    let inserting = vec![
+        grip(vi, ForceRole::Seat, y.seat, y.seat_goal, c.seat_cap),
+        limit(BLADE, ForceRole::InsertDrive, c.drive_force_cap),
+    ];
+    let seating = vec![grip(vi, ForceRole::Seat, y.seat, y.seat_goal, c.seat_cap)];
     let pinching = vec![grip(vj, ForceRole::Pinch, y.pinch, y.pinch_goal, p.pinch_force)];
     let (press_v, wipe_v, lift_v, insert_v) = (
         p.press_speed.m_per_s(),
@@ -1159,13 +1362,16 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
         Some(state) => state.positions(&limits)?,
         None => home,
     };
-    let mut go =
-        |stage: StageId, to: [f64; 8], speed: [f64; 8], forces: &[JointForce], hold: f64| {
-            let m = Move::new(&limits, at, to, speed, forces.to_vec(), hold);
-            at = m.end();
-            plan.moves.push(m);
-            plan.stage_of.push(stage);
-        };
+    let mut go = |stage: StageId,
+                  to: [f64; N_JOINTS],
+                  speed: [f64; N_JOINTS],
+                  forces: &[JointForce],
+                  hold: f64| {
+        let m = Move::new(&limits, at, to, speed, forces.to_vec(), hold);
+        at = m.end();
+        plan.moves.push(m);
+        plan.stage_of.push(stage);
+    };
     use StageId as S;
     // From a given state, the quill and the fingers retract before anything moves sideways:
     // an extended finger would sweep the table.
@@ -1191,27 +1397,38 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
     go(S::Open, with(wa, [y.i_open, y.press, y.j_open, y.press]), near(wipe_v), &pressing, 0.0);
     go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), near(lift_v), &[], 0.0);
     go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), free, &[], p.settle.0);
-    go(S::Insert, with(wa, [y.i_jaw_out, y.lift, y.j_open, y.lift]), near(wipe_v), &[], 0.0);
-    go(S::Insert, with(wa, [y.i_jaw_out, y.jaw_down, y.j_open, y.lift]), near(press_v), &[], 0.0);
+    // (f): gripper i over the bare table beyond the free edge, seated there, then its blade
+    // slides in along the table; gripper j waits lifted.
+    let r = 0.0;
+    go(S::Insert, with9(wa, [y.i_out, y.lift, y.j_open, y.lift], r), near(wipe_v), &[], 0.0);
+    go(S::Insert, with9(wa, [y.i_out, y.seat, y.j_open, y.lift], r), near(press_v), &seating, 0.0);
+    let b = y.blade_in;
     go(
         S::Insert,
-        with(wa, [y.i_jaw_in, y.jaw_down, y.j_open, y.lift]),
+        with9(wa, [y.i_out, y.seat, y.j_open, y.lift], b),
         near(insert_v),
         &inserting,
         0.0,
     );
-    go(S::Pinch, with(wa, [y.i_jaw_in, y.jaw_down, y.j_open, y.j_up]), near(lift_v), &[], 0.0);
-    go(S::Pinch, with(wa, [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.j_up]), near(wipe_v), &[], 0.0);
+    let seated_pinch = [seating.clone(), pinching.clone()].concat();
+    go(S::Pinch, with9(wa, [y.i_out, y.seat, y.j_open, y.j_up], b), near(lift_v), &seating, 0.0);
     go(
         S::Pinch,
-        with(wa, [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.pinch]),
+        with9(wa, [y.i_out, y.seat, y.j_over_jaw, y.j_up], b),
+        near(wipe_v),
+        &seating,
+        0.0,
+    );
+    go(
+        S::Pinch,
+        with9(wa, [y.i_out, y.seat, y.j_over_jaw, y.pinch], b),
         near(press_v),
-        &pinching,
+        &seated_pinch,
         p.press_hold.0,
     );
     go(
         S::Done,
-        with(arm(&lifted), [y.i_jaw_in, y.jaw_down, y.j_over_jaw, y.pinch]),
+        with9(arm(&lifted), [y.i_out, y.seat, y.j_over_jaw, y.pinch], b),
         near(lift_v),
         &pinching,
         0.0,
@@ -1230,10 +1447,11 @@ fn action(stage: StageId) -> &'static str {
         StageId::Open => "open both grippers by the opening distance, still touching",
         StageId::Lift => "lift both pads and wait: the wrinkle must stand by itself",
         StageId::Insert => {
-            "gripper i backs off, lowers its jaw to the table and slides it under the wrinkle"
+            "gripper i moves out past the free edge and seats on the table; its blade slides \
+             under the cloth, past the near foot's lift-off, into the tunnel"
         }
         StageId::Pinch => {
-            "gripper j rises over the wrinkle, moves over the jaw and presses both faces onto it"
+            "gripper j rises over the wrinkle, moves over the blade and presses both faces onto it"
         }
         StageId::Done => "lift the hand with the pinched cloth",
     }
@@ -1247,9 +1465,16 @@ fn relies_on(stage: StageId) -> &'static [CheckId] {
         StageId::Press => &[C::FrictionRatio, C::Hold, C::DriveForces],
         StageId::Wipe => &[C::DriveWindow, C::FrictionRatio, C::Hold, C::Stroke],
         StageId::Open => &[C::Stroke],
-        StageId::Lift => &[C::StripLength, C::Simulator],
-        StageId::Insert => &[C::JawLength, C::VerticalStroke],
-        StageId::Pinch => &[C::JawLength, C::VerticalStroke, C::DriveForces],
+        StageId::Lift => &[C::StripLength, C::NearFootStands, C::Simulator],
+        StageId::Insert => &[
+            C::NearFootStands,
+            C::BladeNose,
+            C::BladeInsertion,
+            C::BladeReach,
+            C::Tunnel,
+            C::VerticalStroke,
+        ],
+        StageId::Pinch => &[C::Tunnel, C::VerticalStroke, C::DriveForces],
         StageId::Done => &[C::Reach],
     }
 }

@@ -4,12 +4,12 @@
 
 use crate::Error;
 use serde::{Deserialize, Serialize};
-use wipinch_hand::{JOINT_NAMES, JointLimits};
+use wipinch_hand::{JOINT_NAMES, JointLimits, N_JOINTS};
 
 /// A joint moving slower than this is at rest \[m/s or rad/s\]: a trajectory starts from rest.
 pub const REST_VELOCITY: f64 = 1e-3;
 
-/// Joint positions by name (SI: m, rad), any order, at least the eight joints of the hand and
+/// Joint positions by name (SI: m, rad), any order, at least the nine joints of the hand and
 /// arm; other joints (a camera's pan, say) are ignored.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -36,7 +36,7 @@ impl JointState {
     }
 
     /// The state of `positions` in [`JOINT_NAMES`] order.
-    pub fn from_positions(positions: [f64; 8]) -> Self {
+    pub fn from_positions(positions: [f64; N_JOINTS]) -> Self {
         Self {
             header: None,
             name: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
@@ -48,7 +48,7 @@ impl JointState {
 
     /// The positions in [`JOINT_NAMES`] order, checked: every joint named once, lengths that
     /// agree, finite positions within `limits`, at rest.
-    pub fn positions(&self, limits: &[JointLimits; 8]) -> Result<[f64; 8], Error> {
+    pub fn positions(&self, limits: &[JointLimits; N_JOINTS]) -> Result<[f64; N_JOINTS], Error> {
         let bad = |what: String| Err(Error::Input(format!("joint state: {what}")));
         if self.position.len() != self.name.len() {
             return bad(format!("{} names but {} positions", self.name.len(), self.position.len()));
@@ -60,7 +60,7 @@ impl JointState {
                 self.velocity.len()
             ));
         }
-        let mut out = [0.0; 8];
+        let mut out = [0.0; N_JOINTS];
         for (k, joint) in limits.iter().enumerate() {
             let at: Vec<usize> =
                 (0..self.name.len()).filter(|&i| self.name[i] == joint.name).collect();

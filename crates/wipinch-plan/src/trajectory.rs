@@ -5,7 +5,7 @@
 
 use crate::force::{ForceControl, JointForce};
 use serde::{Deserialize, Serialize};
-use wipinch_hand::{JOINT_NAMES, JointLimits};
+use wipinch_hand::{JOINT_NAMES, JointLimits, N_JOINTS};
 
 /// Distances below this are no motion \[m or rad\]: a joint that moves less holds still.
 const STILL: f64 = 1e-12;
@@ -77,8 +77,8 @@ impl Profile {
 /// A rest-to-rest move of all joints from `from` to `to`, synchronised.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Move {
-    from: [f64; 8],
-    profiles: [Profile; 8],
+    from: [f64; N_JOINTS],
+    profiles: [Profile; N_JOINTS],
     /// The joints whose force is limited during the move (the others may use their drive's).
     pub(crate) forces: Vec<JointForce>,
     pub(crate) duration: f64,
@@ -89,14 +89,14 @@ impl Move {
     /// its acceleration limit, with the force limits `forces`; or a dwell of `hold` seconds
     /// when nothing moves.
     pub(crate) fn new(
-        limits: &[JointLimits; 8],
-        from: [f64; 8],
-        to: [f64; 8],
-        speed: [f64; 8],
+        limits: &[JointLimits; N_JOINTS],
+        from: [f64; N_JOINTS],
+        to: [f64; N_JOINTS],
+        speed: [f64; N_JOINTS],
         forces: Vec<JointForce>,
         hold: f64,
     ) -> Self {
-        let duration = (0..8)
+        let duration = (0..N_JOINTS)
             .map(|k| Profile::min_time(to[k] - from[k], speed[k], limits[k].acceleration))
             .fold(hold, f64::max);
         let profiles = std::array::from_fn(|k| {
@@ -106,9 +106,9 @@ impl Move {
     }
 
     /// Positions, velocities and accelerations at `t` into the move.
-    fn at(&self, t: f64) -> ([f64; 8], [f64; 8], [f64; 8]) {
-        let mut out = ([0.0; 8], [0.0; 8], [0.0; 8]);
-        for k in 0..8 {
+    fn at(&self, t: f64) -> ([f64; N_JOINTS], [f64; N_JOINTS], [f64; N_JOINTS]) {
+        let mut out = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+        for k in 0..N_JOINTS {
             let (s, v, a) = self.profiles[k].at(t);
             out.0[k] = self.from[k] + s;
             out.1[k] = v;
@@ -118,13 +118,13 @@ impl Move {
     }
 
     /// The joint positions at the end.
-    pub(crate) fn end(&self) -> [f64; 8] {
+    pub(crate) fn end(&self) -> [f64; N_JOINTS] {
         self.at(self.duration).0
     }
 
     /// The most force or torque joint `k` may use during the move: its force limit, else its
     /// drive's \[N, N·m\].
-    pub(crate) fn max_effort(&self, limits: &[JointLimits; 8], k: usize) -> f64 {
+    pub(crate) fn max_effort(&self, limits: &[JointLimits; N_JOINTS], k: usize) -> f64 {
         self.forces
             .iter()
             .find(|f| f.joint == k)
@@ -133,8 +133,8 @@ impl Move {
 
     /// The force each joint is commanded to press with: a grip's, else none \[N\] (the effort
     /// of an effort-commanded hand, [`crate::HandControl::Effort`]).
-    fn desired_effort(&self) -> [f64; 8] {
-        let mut e = [0.0; 8];
+    fn desired_effort(&self) -> [f64; N_JOINTS] {
+        let mut e = [0.0; N_JOINTS];
         for f in &self.forces {
             if let ForceControl::Grip { command, .. } = f.control {
                 e[f.joint] = command.max_effort;
@@ -241,7 +241,7 @@ pub(crate) fn sample(
 
 /// Positions of `moves` at a fixed `rate_hz`, from 0 to the end: `(time, move index,
 /// positions)`.
-pub(crate) fn resample(moves: &[Move], rate_hz: f64) -> Vec<(f64, usize, [f64; 8])> {
+pub(crate) fn resample(moves: &[Move], rate_hz: f64) -> Vec<(f64, usize, [f64; N_JOINTS])> {
     let total: f64 = moves.iter().map(|m| m.duration).sum();
     let n = (total * rate_hz).floor() as usize;
     let mut rows = Vec::with_capacity(n + 2);

@@ -171,7 +171,7 @@ impl PlanView {
         let side_points = points
             .iter()
             .filter_map(|p| {
-                let q: [f64; 8] = p.positions.clone().try_into().ok()?;
+                let q: [f64; wipinch_hand::N_JOINTS] = p.positions.clone().try_into().ok()?;
                 let h = hand.forward(&Joints::from_array(q));
                 let [a, b, c] = [h.pad_i_m, h.pad_j_m, h.jaw_tip_m].map(local);
                 Some([a[0], a[1], b[0], b[1], c[0], c[1]])

@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::Path;
 use wipinch_hand::HandModel;
 use wipinch_mech::units::{Cm, Deg};
-use wipinch_plan::{Basis, JointState, PinchPose, Plan, PlanParams, PlanRequest};
+use wipinch_plan::{Basis, CheckId, JointState, PinchPose, Plan, PlanParams, PlanRequest};
 
 /// The hand of `--hand PATH`, or the embedded one.
 pub(crate) fn hand(path: Option<&Path>) -> Result<HandModel> {
@@ -138,7 +138,19 @@ pub(crate) fn run(a: &PlanArgs) -> Result<()> {
     } else {
         print_summary(&plan, a)?;
     }
-    if plan.feasible { Ok(()) } else { Err(anyhow::anyhow!("no plan: {}", no_plan_reason(&plan))) }
+    if plan.feasible {
+        Ok(())
+    } else if let Some(reach) = plan.check(CheckId::BladeReach).filter(|c| !c.ok) {
+        // A placement the hand's blade cannot reach past is a request this hand cannot take.
+        Err(bad_input(format!(
+            "no plan: {}: {}; fix: {}",
+            no_plan_reason(&plan),
+            reach.detail,
+            reach.fixes.join("; or ")
+        )))
+    } else {
+        Err(anyhow::anyhow!("no plan: {}", no_plan_reason(&plan)))
+    }
 }
 
 /// The simulator's verdict in one line: model, trials, resolution, success rate and its interval.
@@ -158,9 +170,7 @@ pub(crate) fn simulator_summary(s: &wipinch_plan::SimVerdict) -> String {
 fn no_plan_reason(plan: &Plan) -> String {
     let failed: Vec<String> = plan
         .failures()
-        .filter(|c| {
-            c.id != wipinch_plan::CheckId::StripLength || plan.verdicts.planned_on == Basis::Eq15
-        })
+        .filter(|c| c.id != CheckId::StripLength || plan.verdicts.planned_on == Basis::Eq15)
         .map(|c| format!("{} ({}) fails", c.id.name(), c.source()))
         .collect();
     if failed.is_empty() {
@@ -196,6 +206,21 @@ fn print_summary(plan: &Plan, a: &PlanArgs) -> Result<()> {
         c.drive_force_cap.0,
         c.press_cap_i.0,
         c.press_cap_j.0
+    )?;
+    let f = &c.near_foot;
+    writeln!(
+        o,
+        "near foot: {:.2} cm of cloth from the free edge to the lift-off point, within {:.2}–{:.2} \
+         cm (Eq. 14 stands from {:.2}, the edge climbs the blade from {:.2}, the blade reaches \
+         {:.2}); binds: {} by {:+.2} cm",
+        f.length.0,
+        f.shortest().0,
+        f.reach_max.0,
+        f.stands_min.0,
+        f.climbs_min.0,
+        f.reach_max.0,
+        f.binding.name(),
+        f.binding_margin.0
     )?;
     writeln!(o)?;
     writeln!(

@@ -34,7 +34,7 @@ fn the_default_plan_is_feasible_and_its_files_agree() {
     let last = csv.lines().last().unwrap();
     let end = plan["stages"][7]["end_s"].as_f64().unwrap();
     assert!((last.split(',').next().unwrap().parse::<f64>().unwrap() - end).abs() < 1e-6);
-    let final_q: Vec<f64> = last.split(',').skip(2).take(8).map(|v| v.parse().unwrap()).collect();
+    let final_q: Vec<f64> = last.split(',').skip(2).take(9).map(|v| v.parse().unwrap()).collect();
     let json_q: Vec<f64> = points.last().unwrap()["positions"]
         .as_array()
         .unwrap()
@@ -116,16 +116,17 @@ fn from_state_starts_at_the_robot_and_hand_control_effort_adds_the_grips_forces(
         "hand_i_vertical_joint",
         "hand_j_horizontal_joint",
         "hand_j_vertical_joint",
+        "hand_i_blade_joint",
     ];
-    let q = [0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0];
-    let body = serde_json::json!({"name": names, "position": q, "velocity": vec![0.0; 8]});
+    let q = [0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0, 0.0];
+    let body = serde_json::json!({"name": names, "position": q, "velocity": vec![0.0; 9]});
     std::fs::write(&state, body.to_string()).unwrap();
     let s = state.to_str().unwrap();
     let v =
         json(&["plan", "--trials", "0", "--from-state", s, "--hand-control", "effort", "--json"]);
     let first = &v["trajectory"]["points"][0];
     assert_eq!(first["positions"], serde_json::json!(q));
-    assert_eq!(first["effort"].as_array().unwrap().len(), 8);
+    assert_eq!(first["effort"].as_array().unwrap().len(), 9);
     assert_eq!(v["request"]["params"]["hand_control"], "effort");
     // Without the flag, no effort anywhere in the trajectory.
     let v = json(&["plan", "--trials", "0", "--from-state", s, "--json"]);
@@ -238,4 +239,18 @@ fn the_demo_runs_the_pipeline_from_a_scene_to_a_report() {
     std::fs::write(&file, "x").unwrap();
     let e = crate::bad_input(&["demo", "--out-dir", file.to_str().unwrap()]);
     assert!(e.contains("--out-dir") && e.contains("is a file"), "{e}");
+}
+
+#[test]
+fn a_near_foot_longer_than_the_blade_reaches_is_refused_with_exit_2_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let hand = dir.path().join("hand.toml");
+    std::fs::write(&hand, "[jaw]\nlength_mm = 70\nextension = { upper_mm = 60 }\n").unwrap();
+    let out = wipinch().args(["plan", "--trials", "0", "--hand"]).arg(&hand).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("blade-reach") && stderr.contains("longer than"), "{stderr}");
+    assert!(stderr.contains("mm stroke"), "the fix is named: {stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("binds: reach by -"), "{stdout}");
 }

@@ -71,7 +71,7 @@ fn out_of_reach_and_out_of_limits_are_named() {
 #[test]
 fn the_pads_and_the_jaw_sit_where_the_geometry_says() {
     let hand = HandModel::embedded();
-    let q = Joints::from_array([0.3, -0.6, 0.05, 0.2, -0.03, 0.01, 0.03, 0.02]);
+    let q = Joints::from_array([0.3, -0.6, 0.05, 0.2, -0.03, 0.01, 0.03, 0.02, 0.04]);
     let p = hand.forward(&q);
     let yaw = 0.3 - 0.6 + 0.2;
     let flange = hand.arm.forward(&q.arm);
@@ -81,12 +81,22 @@ fn the_pads_and_the_jaw_sit_where_the_geometry_says() {
     assert!(close(d[0], 0.06 * yaw.cos(), 1e-12) && close(d[1], 0.06 * yaw.sin(), 1e-12));
     assert!(close(p.pad_i_m[2], flange.z_m - 0.08 - 0.01, 1e-12));
     assert!(close(p.pad_j_m[2], flange.z_m - 0.08 - 0.02, 1e-12));
-    // The jaw tip is half a pad plus the jaw length ahead of pad i.
-    let ahead = (p.jaw_tip_m[0] - p.pad_i_m[0]).hypot(p.jaw_tip_m[1] - p.pad_i_m[1]);
-    assert!(close(ahead, 0.005 + 0.015, 1e-12));
+    // The blade tip is its joint's 40 mm ahead of pad i's outer edge (half a pad behind its
+    // centre), the tail a blade's 120 mm behind the tip, both in the pad face's plane.
+    let ahead = |pt: [f64; 3]| {
+        ((pt[0] - p.pad_i_m[0]) * yaw.cos() + (pt[1] - p.pad_i_m[1]) * yaw.sin(), pt[2])
+    };
+    let (tip, tip_z) = ahead(p.jaw_tip_m);
+    let (tail, tail_z) = ahead(p.jaw_tail_m);
+    assert!(close(tip, -0.005 + 0.04, 1e-12) && close(tail, tip - 0.12, 1e-12), "{tip} {tail}");
+    assert!(close(tip_z, p.pad_i_m[2], 1e-15) && close(tail_z, p.pad_i_m[2], 1e-15));
     hand.check(&q).unwrap();
     let mut bad = q;
     bad.hand.j_vertical_m = 0.07;
     let e = hand.check(&bad).unwrap_err().to_string();
     assert!(e.contains("hand_j_vertical_joint") && e.contains("70.000 mm"), "{e}");
+    let mut bad = q;
+    bad.hand.i_blade_m = 0.115;
+    let e = hand.check(&bad).unwrap_err().to_string();
+    assert!(e.contains("hand_i_blade_joint") && e.contains("115.000 mm"), "{e}");
 }

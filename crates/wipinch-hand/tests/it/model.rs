@@ -31,8 +31,17 @@ fn bad_files_name_the_field_and_what_is_allowed() {
     assert!(e.contains("arm.quill.upper_mm"), "{e}");
     let e = err("name = \"a b\"\n");
     assert!(e.contains("name"), "{e}");
-    let e = err("[jaw]\ntip = \"spoon\"\n");
-    assert!(e.contains("spoon") && e.contains("wedge"), "{e}");
+    let e = err("[jaw]\ntip = \"wedge\"\n");
+    assert!(e.contains("tip"), "the version-2 hand's jaw keys are refused: {e}");
+    let e = err("[jaw]\nmu_cloth = -0.1\n");
+    assert!(e.contains("jaw.mu_cloth"), "{e}");
+    // A stroke longer than the blade would pull its tail out of the groove.
+    let e = err("[jaw]\nlength_mm = 80\n");
+    assert!(e.contains("jaw.extension.upper_mm") && e.contains("80"), "{e}");
+    let e = err("[jaw.extension]\nlower_mm = -5\n");
+    assert!(e.contains("jaw.extension.lower_mm"), "{e}");
+    let e = err("[jaw]\nnose_radius_mm = 0.8\n");
+    assert!(e.contains("jaw.nose_radius_mm"), "{e}");
     assert!(matches!(HandModel::from_toml("[pad"), Err(Error::Toml(_))));
     let e = err("[arm.elbow]\nlower_deg = 10\nupper_deg = 100\n");
     assert!(e.contains("arm.elbow"), "{e}");

@@ -90,11 +90,24 @@ fn the_urdf_reads_back_with_the_models_joints_limits_and_boxes() {
             })
             .collect::<Vec<_>>()
     };
-    // Gripper i: rod, fingertip with pad face 10 × 20 mm, jaw 15 × 20 × 1 mm; gripper j: no jaw.
+    // Each finger: rod and fingertip with pad face 10 × 20 mm; the blade is a link of its own,
+    // 120 × 10 × 1 mm, on a prismatic joint along the hand's x axis, a child of gripper i's finger.
     let i = boxes("hand_i_finger");
-    assert_eq!(i.len(), 3);
-    assert!(i.contains(&[0.01, 0.02, 0.01]) && i.contains(&[0.015, 0.02, 0.001]), "{i:?}");
+    assert_eq!(i.len(), 2);
+    assert!(i.contains(&[0.01, 0.02, 0.01]), "{i:?}");
     assert_eq!(boxes("hand_j_finger").len(), 2);
+    assert_eq!(boxes("hand_i_blade"), [[0.12, 0.01, 0.001]]);
+    let blade = robot.joints.iter().find(|j| j.name == "hand_i_blade_joint").unwrap();
+    assert_eq!((blade.parent.link.as_str(), *blade.axis.xyz), ("hand_i_finger", [1.0, 0.0, 0.0]));
+    // Every movable joint of the URDF is a trajectory joint, in number and by name.
+    let movable: Vec<&str> = robot
+        .joints
+        .iter()
+        .filter(|j| !matches!(j.joint_type, urdf_rs::JointType::Fixed))
+        .map(|j| j.name.as_str())
+        .collect();
+    assert_eq!(movable.len(), JOINT_NAMES.len());
+    assert!(JOINT_NAMES.iter().all(|n| movable.contains(n)), "{movable:?}");
 }
 
 #[test]
@@ -102,9 +115,9 @@ fn walking_the_urdf_puts_the_pads_where_the_forward_kinematics_does() {
     let hand = HandModel::embedded();
     let robot = urdf_rs::read_from_string(&to_urdf(&hand)).unwrap();
     for q in [
-        [0.0; 8],
-        [0.4, -1.1, 0.12, 2.5, -0.05, 0.02, 0.04, 0.03],
-        [-2.0, 2.4, 0.2, -6.0, 0.02, 0.0, -0.02, 0.04],
+        [0.0; 9],
+        [0.4, -1.1, 0.12, 2.5, -0.05, 0.02, 0.04, 0.03, 0.0],
+        [-2.0, 2.4, 0.2, -6.0, 0.02, 0.0, -0.02, 0.04, 0.07],
     ] {
         let named: HashMap<&str, f64> = JOINT_NAMES.iter().copied().zip(q).collect();
         let p = hand.forward(&Joints::from_array(q));

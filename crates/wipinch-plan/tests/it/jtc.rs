@@ -7,7 +7,7 @@
 
 use crate::request;
 use serde_json::Value;
-use wipinch_hand::{HandModel, JOINT_NAMES, Joints};
+use wipinch_hand::{HandModel, JOINT_NAMES, Joints, N_JOINTS};
 use wipinch_plan::{ForceControl, ForceRole, HandControl, JointState, Plan, StageId, plan};
 
 /// The receiving controller: its joints and command interfaces, the URDF's limits and where
@@ -25,9 +25,11 @@ const START_TOLERANCE: f64 = 1e-6;
 const LIMIT_EPS: f64 = 1e-9;
 
 impl Controller {
-    fn new(hand: &HandModel, command_interfaces: &[&'static str], current: [f64; 8]) -> Self {
+    /// The controller of the first `current.len()` joints (all nine, or the eight of a
+    /// version-1 or -2 export).
+    fn new(hand: &HandModel, command_interfaces: &[&'static str], current: &[f64]) -> Self {
         Self {
-            joints: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
+            joints: JOINT_NAMES[..current.len()].iter().map(|s| s.to_string()).collect(),
             command_interfaces: command_interfaces.to_vec(),
             robot: urdf_rs::read_from_string(&wipinch_hand::to_urdf(hand)).unwrap(),
             current: current.to_vec(),
@@ -148,15 +150,15 @@ fn as_json(p: &Plan) -> Value {
 
 /// A robot somewhere other than the planner's home, at rest, fingers retracted but the quill
 /// down by 5 cm.
-fn somewhere() -> [f64; 8] {
-    [0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0]
+fn somewhere() -> [f64; N_JOINTS] {
+    [0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0, 0.0]
 }
 
 #[test]
 fn a_position_controller_refuses_the_version_1_export_for_its_effort() {
     let home = version_1()["points"][0]["positions"].clone();
     let home: Vec<f64> = serde_json::from_value(home).unwrap();
-    let jtc = Controller::new(&HandModel::embedded(), &["position"], home.try_into().unwrap());
+    let jtc = Controller::new(&HandModel::embedded(), &["position"], &home);
     let e = jtc.validate(&version_1()).unwrap_err();
     assert!(e.contains("only supported for controllers using the 'effort'"), "{e}");
 }
@@ -167,7 +169,7 @@ fn a_position_controller_accepts_the_export_from_the_robots_state() {
     let mut req = request();
     req.start_state = Some(JointState::from_positions(somewhere()));
     let p = plan(&req, 1).unwrap();
-    let jtc = Controller::new(&hand, &["position"], somewhere());
+    let jtc = Controller::new(&hand, &["position"], &somewhere());
     jtc.validate(&as_json(&p)["trajectory"]).unwrap();
     // Read back, the file says the same.
     let back = Plan::from_json(&serde_json::to_string(&p).unwrap()).unwrap();
@@ -177,12 +179,11 @@ fn a_position_controller_accepts_the_export_from_the_robots_state() {
     let home = plan(&request(), 1).unwrap();
     let e = jtc.validate(&as_json(&home)["trajectory"]).unwrap_err();
     assert!(e.contains("would jump"), "{e}");
-    let at_home: [f64; 8] =
-        home.trajectory.as_ref().unwrap().points[0].positions[..].try_into().unwrap();
+    let at_home = &home.trajectory.as_ref().unwrap().points[0].positions;
     Controller::new(&hand, &["position"], at_home).validate(&as_json(&home)["trajectory"]).unwrap();
-    // The version-1 export also started at home at t = 0.
+    // The version-1 export (eight joints, no blade) is refused by the nine-joint controller.
     let e = jtc.validate(&version_1()).unwrap_err();
-    assert!(e.contains("effort"), "{e}");
+    assert!(e.contains("don't match"), "{e}");
 }
 
 #[test]
@@ -209,15 +210,15 @@ fn from_the_robots_state_the_quill_and_fingers_retract_first() {
     bad.start_state = Some(state.clone());
     assert!(plan(&bad, 1).unwrap_err().to_string().contains("arm_quill_joint"));
     state.position[2] = 0.0;
-    state.velocity = vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.2, 0.0];
+    state.velocity = vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0];
     bad.start_state = Some(state);
     assert!(plan(&bad, 1).unwrap_err().to_string().contains("from rest"));
     // A JointState as ROS writes it, joints in another order, an extra joint ignored.
     let json = r#"{"header": {"stamp": {"sec": 1, "nanosec": 2}, "frame_id": ""},
         "name": ["hand_j_vertical_joint", "camera_pan", "arm_shoulder_joint", "arm_elbow_joint",
                  "arm_quill_joint", "arm_wrist_joint", "hand_i_horizontal_joint",
-                 "hand_i_vertical_joint", "hand_j_horizontal_joint"],
-        "position": [0.0, 9.0, 0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02],
+                 "hand_i_vertical_joint", "hand_j_horizontal_joint", "hand_i_blade_joint"],
+        "position": [0.0, 9.0, 0.3, -0.8, 0.05, 1.0, -0.02, 0.0, 0.02, 0.0],
         "velocity": [], "effort": []}"#;
     let state = JointState::from_json(json).unwrap();
     assert_eq!(state.positions(&HandModel::embedded().joints()).unwrap(), somewhere());
@@ -229,8 +230,7 @@ fn an_effort_controller_takes_the_grips_forces_and_a_position_one_refuses_them()
     req.params.hand_control = HandControl::Effort;
     let p = plan(&req, 1).unwrap();
     let t = as_json(&p)["trajectory"].clone();
-    let start: [f64; 8] =
-        p.trajectory.as_ref().unwrap().points[0].positions[..].try_into().unwrap();
+    let start = &p.trajectory.as_ref().unwrap().points[0].positions;
     let hand = HandModel::embedded();
     Controller::new(&hand, &["position", "effort"], start).validate(&t).unwrap();
     let e = Controller::new(&hand, &["position"], start).validate(&t).unwrap_err();
@@ -245,49 +245,64 @@ fn an_effort_controller_takes_the_grips_forces_and_a_position_one_refuses_them()
     }
     let c = &p.choices;
     let wiping = &te.points[p.stages.iter().find(|s| s.stage == StageId::Wipe).unwrap().points[1]];
-    assert_eq!(wiping.effort, [0.0, 0.0, 0.0, 0.0, 0.0, c.press_cap_i.0, 0.0, c.press_cap_j.0]);
+    assert_eq!(
+        wiping.effort,
+        [0.0, 0.0, 0.0, 0.0, 0.0, c.press_cap_i.0, 0.0, c.press_cap_j.0, 0.0]
+    );
     let lifted = &te.points[p.stages.iter().find(|s| s.stage == StageId::Lift).unwrap().points[1]];
     assert!(lifted.effort.iter().all(|e| *e == 0.0));
 }
 
-/// The pads' faces and the jaw's underside at a trajectory point, above the table \[m\].
+/// The pads' faces and the blade's underside at a trajectory point, above the table \[m\]
+/// (an eight-joint point of an old export has its blade retracted).
 fn heights(hand: &HandModel, table: f64, q: &[f64]) -> [f64; 3] {
-    let p = hand.forward(&Joints::from_array(q.try_into().unwrap()));
+    let mut all = [0.0; N_JOINTS];
+    all[..q.len()].copy_from_slice(q);
+    let p = hand.forward(&Joints::from_array(all));
     [p.pad_i_m[2] - table, p.pad_j_m[2] - table, p.jaw_tip_m[2] - table]
 }
 
 #[test]
-fn no_set_point_puts_a_pad_below_the_cloth() {
+fn no_set_point_puts_a_pad_below_the_cloth_nor_anything_below_the_table() {
     let hand = HandModel::embedded();
     let tc = 0.3e-3;
-    let below = |points: &[Vec<f64>], table: f64| {
-        points.iter().map(|q| heights(&hand, table, q)).any(|h| h.iter().any(|z| *z < tc - 1e-12))
-    };
     for req in [request(), {
         let mut r = request();
         r.pose = wipinch_plan::PinchPose { edge_m: [0.25, 0.0, 0.0], yaw_rad: 0.0 };
         r
     }] {
         let p = plan(&req, 1).unwrap();
-        let points: Vec<Vec<f64>> =
-            p.trajectory.as_ref().unwrap().points.iter().map(|pt| pt.positions.clone()).collect();
-        assert!(!below(&points, req.pose.edge_m[2]));
-        // It touches, though: the pads reach the cloth's top in the press.
-        let lowest = points
-            .iter()
-            .map(|q| heights(&hand, req.pose.edge_m[2], q)[0])
-            .fold(f64::INFINITY, f64::min);
-        assert!((lowest - tc).abs() < 1e-12, "{lowest}");
+        let table = req.pose.edge_m[2];
+        let t = p.trajectory.as_ref().unwrap();
+        let insert = p.stages.iter().find(|s| s.stage == StageId::Insert).unwrap().points[0];
+        for (k, pt) in t.points.iter().enumerate() {
+            let [i, j, blade] = heights(&hand, table, &pt.positions);
+            assert!(j >= tc - 1e-12, "point {k}: gripper j's pad below the cloth");
+            assert!(i >= -1e-12 && blade >= -1e-12, "point {k}: below the table");
+            // Until (f) gripper i is over the cloth; from (f) it sits beyond the free edge, on
+            // the bare table (`crate::plan` checks where).
+            if k <= insert {
+                assert!(i >= tc - 1e-12 && blade >= tc - 1e-12, "point {k}: into the cloth");
+            }
+        }
+        // It touches, though: the pads reach the cloth's top in the press, gripper i and its
+        // blade the table in (f).
+        let lowest = |from: usize, to: usize| {
+            t.points[from..to]
+                .iter()
+                .map(|pt| heights(&hand, table, &pt.positions)[0])
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!((lowest(0, insert) - tc).abs() < 1e-12);
+        assert!(lowest(insert, t.points.len()).abs() < 1e-12);
     }
     // The version-1 export (pose (0.25, 0, 0), table at 0) pressed 2 mm into the table.
     let v1 = version_1();
-    let points: Vec<Vec<f64>> = v1["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| serde_json::from_value(p["positions"].clone()).unwrap())
-        .collect();
-    assert!(below(&points, 0.0));
+    let below = v1["points"].as_array().unwrap().iter().any(|p| {
+        let q: Vec<f64> = serde_json::from_value(p["positions"].clone()).unwrap();
+        heights(&hand, 0.0, &q).iter().any(|z| *z < 0.0)
+    });
+    assert!(below);
 }
 
 /// The CSV's columns by name, and its rows.
@@ -327,7 +342,9 @@ fn every_force_limit_is_in_the_json_and_the_csv_and_is_the_plans_choice() {
         (StageId::Wipe, "hand_i_horizontal_joint", ForceRole::WipeDrive, c.drive_force_cap.0),
         (StageId::Open, "hand_i_vertical_joint", ForceRole::Press, c.press_cap_i.0),
         (StageId::Open, "hand_j_vertical_joint", ForceRole::Hold, c.press_cap_j.0),
-        (StageId::Insert, "hand_i_horizontal_joint", ForceRole::InsertDrive, c.drive_force_cap.0),
+        (StageId::Insert, "hand_i_vertical_joint", ForceRole::Seat, c.seat_cap.0),
+        (StageId::Insert, "hand_i_blade_joint", ForceRole::InsertDrive, c.drive_force_cap.0),
+        (StageId::Pinch, "hand_i_vertical_joint", ForceRole::Seat, c.seat_cap.0),
         (StageId::Pinch, "hand_j_vertical_joint", ForceRole::Pinch, p.request.params.pinch_force.0),
         (StageId::Done, "hand_j_vertical_joint", ForceRole::Pinch, p.request.params.pinch_force.0),
     ];
@@ -340,7 +357,8 @@ fn every_force_limit_is_in_the_json_and_the_csv_and_is_the_plans_choice() {
         let f = p.force_limits.iter().find(|f| f.stage == stage && f.joint == joint).unwrap();
         assert_eq!(f.role, role, "{f:?}");
         assert_eq!(f.control.max_effort_n(), force, "{f:?}");
-        let grips = matches!(role, ForceRole::Press | ForceRole::Hold | ForceRole::Pinch);
+        let grips =
+            matches!(role, ForceRole::Press | ForceRole::Hold | ForceRole::Pinch | ForceRole::Seat);
         assert_eq!(matches!(f.control, ForceControl::Grip { .. }), grips, "{f:?}");
         let s = p.stages.iter().find(|s| s.stage == stage).unwrap();
         assert!(f.start_s >= s.start_s - 1e-9 && f.end_s <= s.end_s + 1e-9, "{f:?} in {s:?}");

@@ -4,6 +4,7 @@
 // Joint k of several per-joint vectors at once reads clearer by index.
 #![allow(clippy::needless_range_loop)]
 
+mod blade;
 mod detect;
 mod jtc;
 mod plan;

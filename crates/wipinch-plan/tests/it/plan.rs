@@ -1,5 +1,5 @@
 use crate::request;
-use wipinch_hand::{HandModel, JOINT_NAMES, Joints};
+use wipinch_hand::{HandModel, JOINT_NAMES, Joints, N_JOINTS};
 use wipinch_mech::units::{Cm, GfCm2PerCm, Mu};
 use wipinch_plan::{Basis, CheckId, ForceControl, Plan, StageId, plan};
 
@@ -63,22 +63,30 @@ fn the_stages_put_the_pads_and_the_jaw_where_the_sequence_needs_them() {
     // (e): pads 10 mm above the cloth.
     let e = hand.forward(&set_points(&p, StageId::Lift));
     assert!((e.pad_i_m[2] - (table + tc + 10e-3)).abs() < tol);
-    // (f): the jaw's underside 0.2 mm above the cloth, its tip past the wrinkle's near foot
-    // (gripper i's pad's inner edge after (d) opened it by 1 mm) and short of the far foot.
+    // (f): gripper i's fingertip on the bare table, 2 mm behind the free edge (dragged L − l by
+    // the wipe, less the 1 mm opening); the blade's underside on the table, its tip past the
+    // near foot's lift-off point (gripper i's pad's inner edge after (d)) by a pad and two
+    // margins, short of the far foot.
     let d = hand.forward(&set_points(&p, StageId::Open));
     let (foot_i, foot_j) = (along(&p, d.pad_i_m) + 5e-3, along(&p, d.pad_j_m) - 5e-3);
+    let edge = big_l - l - 1e-3;
     let f = hand.forward(&set_points(&p, StageId::Insert));
-    assert!((f.jaw_tip_m[2] - (table + tc + 0.2e-3)).abs() < tol);
+    assert!((f.pad_i_m[2] - table).abs() < tol && (f.jaw_tip_m[2] - table).abs() < tol);
+    assert!((along(&p, f.pad_i_m) + 5e-3 - (edge - 2e-3)).abs() < tol);
     let tip = along(&p, f.jaw_tip_m);
-    assert!(tip > foot_i + 5e-3 && tip < foot_j, "tip {tip}, feet {foot_i} {foot_j}");
-    // Gripper i's fingertip itself stays outside the wrinkle.
-    assert!(along(&p, f.pad_i_m) + 5e-3 <= foot_i + tol);
-    // (g): gripper j's pad over the jaw, pressing two cloth layers onto it.
+    assert!(
+        (tip - (foot_i + 12e-3)).abs() < tol && tip < foot_j,
+        "tip {tip}, feet {foot_i} {foot_j}"
+    );
+    // The near foot the plan reports is that cloth: from the free edge to the lift-off point.
+    assert!((c.near_foot.length.m() - (c.near_flat_length.m() + 5e-3)).abs() < tol);
+    assert!((foot_i - edge - c.near_foot.length.m()).abs() < tol);
+    // (g): gripper j's pad over the blade inside the tunnel, pressing two cloth layers onto it.
     let g = hand.forward(&set_points(&p, StageId::Pinch));
     let pad_j = along(&p, g.pad_j_m);
-    assert!(pad_j - 5e-3 >= along(&p, f.pad_i_m) + 5e-3 && pad_j + 5e-3 <= tip, "{pad_j}");
-    let jaw_top = f.jaw_tip_m[2] + 1e-3;
-    assert!((g.pad_j_m[2] - (jaw_top + 2.0 * tc)).abs() < tol);
+    assert!(pad_j - 5e-3 >= foot_i + 1e-3 - tol && pad_j + 5e-3 <= tip - 1e-3 + tol, "{pad_j}");
+    let blade_top = f.jaw_tip_m[2] + 1e-3;
+    assert!((g.pad_j_m[2] - (blade_top + 2.0 * tc)).abs() < tol);
     let (_, pinch) = grip(StageId::Pinch, "hand_j_vertical_joint");
     let at = set_points(&p, StageId::Pinch).hand.j_vertical_m;
     assert!((pinch.position - at - 2e-3).abs() < tol && pinch.max_effort == 2.0, "{pinch:?}");
@@ -111,7 +119,7 @@ fn every_trajectory_point_keeps_the_urdfs_limits() {
     let accel: Vec<f64> = hand.joints().iter().map(|j| j.acceleration).collect();
     let eps = 1e-9;
     for (k, pt) in t.points.iter().enumerate() {
-        for j in 0..8 {
+        for j in 0..N_JOINTS {
             let (q, v, a) = (pt.positions[j], pt.velocities[j], pt.accelerations[j]);
             assert!(
                 q >= limits[j].lower - eps && q <= limits[j].upper + eps,
@@ -127,7 +135,7 @@ fn every_trajectory_point_keeps_the_urdfs_limits() {
             let dt = pt.time_from_start.secs() - prev.time_from_start.secs();
             // The positions move as the velocities say: the mean velocity over an interval is
             // the mean of its ends' within a_max·dt/2 (exact where the acceleration is constant).
-            for j in 0..8 {
+            for j in 0..N_JOINTS {
                 let mean = (pt.positions[j] - prev.positions[j]) / dt;
                 let ends = 0.5 * (pt.velocities[j] + prev.velocities[j]);
                 assert!((mean - ends).abs() <= accel[j] * dt / 2.0 + 1e-6, "point {k} joint {j}");
@@ -241,7 +249,7 @@ fn the_plan_file_reads_back_and_the_plan_is_deterministic() {
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let pt = &v["trajectory"]["points"][3];
     for key in ["positions", "velocities", "accelerations"] {
-        assert_eq!(pt[key].as_array().unwrap().len(), 8, "{key}");
+        assert_eq!(pt[key].as_array().unwrap().len(), N_JOINTS, "{key}");
     }
     assert!(pt.get("effort").is_none(), "position interfaces take no effort: {pt}");
     assert!(pt["time_from_start"]["sec"].is_i64() && pt["time_from_start"]["nanosec"].is_u64());
