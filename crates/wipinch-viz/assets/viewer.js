@@ -611,7 +611,7 @@ function planView(p, section) {
     function clothAt(t) {
       if (insert && t >= insert.start_s - 1e-9) {
         return side.wrinkle.length
-          ? ["not-simulated", "dashed cloth: as the simulated trial left it at the end of (e) — (f)–(h) are not simulated yet, so the jaw and the pads are drawn over it, not against it"]
+          ? ["not-simulated", "dashed cloth: as the simulated trial left it at the end of (e) — (f)–(h) are not simulated yet, so the blade and the pads are drawn over it, not against it"]
           : ["not-simulated", "dashed cloth: drawn flat — (f)–(h) are not simulated"];
       }
       if (wipe && t > wipe.start_s + 1e-9) {
@@ -662,10 +662,11 @@ function planView(p, section) {
       finger(q[0], q[1], "i");
       finger(q[2], q[3], "j");
       canvas.dataset.pads = JSON.stringify(rects);
-      // Gripper i's jaw, ahead of its pad, flush with its face.
+      // Gripper i's blade, from its tip back by its length, its underside in the pad face's
+      // plane: behind the pad while retracted, under the cloth from (f) on.
       const jt = Math.max(side.jaw_thickness_mm * scale, 2);
       ctx.fillStyle = "#cf222e";
-      ctx.fillRect(X(q[0] + side.pad_length_mm / 2), Z(q[1]) - jt, side.jaw_length_mm * scale, jt);
+      ctx.fillRect(X(q[4] - side.jaw_length_mm), Z(q[5]) - jt, side.jaw_length_mm * scale, jt);
       ctx.fillStyle = "#1f2328";
       ctx.font = "13px system-ui, sans-serif";
       const st = stageAt(p.t_s[i]);
@@ -682,7 +683,7 @@ function planView(p, section) {
     const groups = [
       ["arm-angles", "arm joints [deg]", [0, 1, 3]],
       ["quill", "arm quill, extension down [mm]", [2]],
-      ["horizontal", "hand horizontal joints [mm]", [4, 6]],
+      ["horizontal", "hand horizontal joints and gripper i's blade [mm]", [4, 6, 8]],
       ["vertical", "hand vertical joints, extension down [mm]", [5, 7]],
     ];
     const plots = groups.map(([name, title, idx]) => linePlot({ name: "plan-" + name, title, x: p.t_s, xLabel: "t [s]", stages: stageList, onSeek: seek,

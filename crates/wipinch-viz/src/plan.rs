@@ -57,11 +57,12 @@ pub struct SideView {
     pub pad_length_mm: f64,
     /// Fingertip height above the face.
     pub fingertip_height_mm: f64,
-    /// Jaw length ahead of gripper i's pad.
+    /// Length of gripper i's blade (drawn back from its tip).
     pub jaw_length_mm: f64,
-    /// Jaw thickness.
+    /// Blade thickness.
     pub jaw_thickness_mm: f64,
-    /// Per trajectory point: pad i's face centre (s, z), pad j's, the jaw tip's.
+    /// Per trajectory point: pad i's face centre (s, z), pad j's, the blade tip's (its
+    /// underside).
     pub points: Vec<[f64; 6]>,
     /// The strip as the plan's simulated trial left it (s, z), shown from step (f) on; empty
     /// without a trial.

@@ -304,7 +304,7 @@ try {
   check(planOpen.t > 0 && planOpen.stage === "(c) wipe" && planOpen.cloth === "flat" && padFill.n > 500 && solid.n > 200, `the plan opens at the start of (c) with both pads (${padFill.n} px) on the solid cloth (${solid.n} px): ${JSON.stringify(planOpen)}`);
   await checkModel(p.page, plan, planFile.scenario, "the plan");
   await checkModel(p.page, "section[data-kind=run]", planFile.scenario, "the plan's trial");
-  // In (g), where pad j comes lowest onto the jaw, the cloth is the trial's end shape, dashed
+  // In (g), where pad j comes lowest onto the blade, the cloth is the trial's end shape, dashed
   // and faded, labelled as not simulated, and pad j is drawn over it.
   const g = await p.page.evaluate((sel) => {
     const P = JSON.parse(document.getElementById("wipinch-data").textContent)[0];
@@ -322,9 +322,14 @@ try {
   // counted below the canvas's labels (their anti-aliased grey passes near the solid colour).
   const [solidCloth, fadedCloth] = [["#8c959f"], ["#cbcfd4"]];
   const below = await p.page.evaluate((sel) => { const c = document.querySelector(sel + " canvas.side"); return [0, 44, c.clientWidth, c.clientHeight - 44]; }, plan);
-  const gSolid = await colourPixels(p.page, plan + " canvas.side", solidCloth, 4, below);
+  // The fingertips' anti-aliased outlines (#424a53 over #afb8c1) pass near the solid colour
+  // where an edge falls between pixel rows: those 2 px around each fingertip are not counted.
+  let gSolidAt = (await colourPixels(p.page, plan + " canvas.side", solidCloth, 4, below)).n;
+  for (const [x, y, w, h] of g.pads) {
+    gSolidAt -= (await colourPixels(p.page, plan + " canvas.side", solidCloth, 4, [x - 2, y - 2, w + 4, h + 4])).n;
+  }
   const gFaded = await colourPixels(p.page, plan + " canvas.side", fadedCloth, 10, below);
-  check(gSolid.n < 20 && gFaded.n > 100, `in (g) the cloth is drawn faded (${gFaded.n} faded px, ${gSolid.n} solid)`);
+  check(gSolidAt < 20 && gFaded.n > 100, `in (g) the cloth is drawn faded (${gFaded.n} faded px, ${gSolidAt} solid off the fingertips)`);
   const [jx, jy, jw, jh] = g.pads[1];
   const inner = [jx + 2, jy + 2, jw - 4, jh - 4];
   const padPx = await colourPixels(p.page, plan + " canvas.side", ["#afb8c1"], 2, inner);
@@ -332,7 +337,7 @@ try {
   const clothAt = await colourPixels(p.page, plan + " canvas.side", fadedCloth, 10, [jx - 4, jy - 4, jw + 8, jh + 8]);
   check(clothIn.n === 0 && padPx.n > 0.8 * padPx.all && clothAt.n > 0, `pad j is drawn over the cloth, which reaches its edge (${clothAt.n} px) and never shows inside it (${clothIn.n} of ${padPx.all} px; ${padPx.n} are the pad's)`);
   const planPlots = await p.page.evaluate((sel) => [...document.querySelectorAll(sel + " svg.plot")].map((q) => q.querySelectorAll("path.series").length), plan);
-  check(JSON.stringify(planPlots) === "[3,1,2,2]", `the plan plots the 8 joints in 4 plots (${JSON.stringify(planPlots)} series)`);
+  check(JSON.stringify(planPlots) === "[3,1,3,2]", `the plan plots the 9 joints in 4 plots (${JSON.stringify(planPlots)} series)`);
   const stageRows = await p.page.evaluate((sel) => document.querySelectorAll(sel + " table.stages tr").length - 1, plan);
   const checkRows = await p.page.evaluate((sel) => document.querySelectorAll(sel + " table.checks tr").length - 1, plan);
   check(stageRows === 8 && checkRows >= 10, `the plan lists its 8 stages and ${checkRows} checks`);
@@ -357,11 +362,11 @@ try {
   const trialAt = await viewState(l.page, "section[data-tab=run]");
   const planHidden = (await viewState(l.page, plan)).hidden;
   check(!trialAt.hidden && planHidden && Math.abs(trialAt.t - 0.5) <= 0.0101, `#tab=run&t=0.5 opens the trial's tab at t = 0.5 s (${JSON.stringify(trialAt)})`);
-  await l.page.evaluate(() => { location.hash = "#tab=plan&t=16"; });
+  await l.page.evaluate(() => { location.hash = "#tab=plan&t=41"; });
   await l.page.waitForTimeout(200);
   const planAt = await viewState(l.page, plan);
-  const nearest16 = await l.page.evaluate(() => JSON.parse(document.getElementById("wipinch-data").textContent)[0].t_s.reduce((a, b) => (Math.abs(b - 16) < Math.abs(a - 16) ? b : a)));
-  check(!planAt.hidden && planAt.t === nearest16 && /^\(g\)/.test(planAt.stage), `a new hash #tab=plan&t=16 shows the plan at its point nearest 16 s (${planAt.t} s, "${planAt.stage}")`);
+  const nearest41 = await l.page.evaluate(() => JSON.parse(document.getElementById("wipinch-data").textContent)[0].t_s.reduce((a, b) => (Math.abs(b - 41) < Math.abs(a - 41) ? b : a)));
+  check(!planAt.hidden && planAt.t === nearest41 && /^\(g\)/.test(planAt.stage), `a new hash #tab=plan&t=41 shows the plan at its point nearest 41 s (${planAt.t} s, "${planAt.stage}")`);
   const depth = await l.page.evaluate(() => history.length);
   await l.page.keyboard.press("End");
   await l.page.waitForTimeout(600);
