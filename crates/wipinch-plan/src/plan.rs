@@ -1205,7 +1205,8 @@ fn tightest(needs: [(&'static str, f64, f64); 4]) -> (&'static str, f64, f64) {
 }
 
 /// The sequence's speeds against the drives' limits (a speed above a drive's limit would be
-/// capped by it, and the plan would not be the one asked for).
+/// capped by it, and the plan would not be the one asked for): press and lift against the
+/// vertical drives, the wipe against the horizontal ones, the insertion against the blade's.
 fn speed_check(req: &PlanRequest) -> Check {
     let (p, gi, gj) = (&req.params, &req.hand.gripper_i, &req.hand.gripper_j);
     let vertical = gi.vertical.max_speed.0.min(gj.vertical.max_speed.0);
@@ -1214,7 +1215,7 @@ fn speed_check(req: &PlanRequest) -> Check {
         ("press", p.press_speed.0, vertical),
         ("lift", p.lift_speed.0, vertical),
         ("wipe", p.wipe_speed.0, horizontal),
-        ("insert", p.insert_speed.0, horizontal),
+        ("insert", p.insert_speed.0, req.hand.jaw.extension.max_speed.0),
     ];
     let (name, need, limit) = tightest(needs);
     Check::new(
