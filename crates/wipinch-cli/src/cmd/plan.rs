@@ -208,14 +208,17 @@ fn print_summary(plan: &Plan, a: &PlanArgs) -> Result<()> {
         c.press_cap_j.0
     )?;
     let f = &c.near_foot;
+    let window = if f.shortest().0 <= f.reach_max.0 {
+        format!("within {:.2}–{:.2} cm", f.shortest().0, f.reach_max.0)
+    } else {
+        "no foot works".to_string()
+    };
     writeln!(
         o,
-        "near foot: {:.2} cm of cloth from the free edge to the lift-off point, within {:.2}–{:.2} \
-         cm (Eq. 14 stands from {:.2}, the edge climbs the blade from {:.2}, the blade reaches \
-         {:.2}); binds: {} by {:+.2} cm",
+        "near foot: {:.2} cm of cloth from the free edge to the lift-off point, {window} (Eq. 14 \
+         stands from {:.2}, the edge climbs the blade from {:.2}, the blade reaches {:.2}); \
+         binds: {} by {:+.2} cm",
         f.length.0,
-        f.shortest().0,
-        f.reach_max.0,
         f.stands_min.0,
         f.climbs_min.0,
         f.reach_max.0,
