@@ -270,15 +270,8 @@ mod tests {
     const FLOOR: Floor = Floor { mu_static: 0.5, mu_kinetic: 0.4, stribeck_m_s: 0.0 };
 
     fn pad(mu_static: f64) -> Pad {
-        Pad {
-            length_m: 0.01,
-            height_m: 0.0,
-            mu_static,
-            mu_kinetic: mu_static,
-            stribeck_m_s: 0.0,
-            adhesion_n_per_m: 0.0,
-            pose: PadPose { center_x_m: 0.0, bottom_z_m: 0.0, control: PadControl::Position },
-        }
+        let pose = PadPose { center_x_m: 0.0, bottom_z_m: 0.0, control: PadControl::Position };
+        test_pad(0.01, 0.0, mu_static, pose)
     }
 
     /// A node between the floor (2 N) and a pad (1 N, μ 2): stuck to a surface, it holds by

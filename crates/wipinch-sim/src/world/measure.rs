@@ -257,15 +257,7 @@ mod tests {
             bottom_z_m: 0.002,
             control: PadControl::Position,
         };
-        w.add_pad(Pad {
-            length_m: 0.01,
-            height_m: 0.01,
-            mu_static: 2.0,
-            mu_kinetic: 2.0,
-            stribeck_m_s: 0.0,
-            adhesion_n_per_m: 0.0,
-            pose,
-        });
+        w.add_pad(test_pad(0.01, 0.01, 2.0, pose));
         let depth = w.penetration_m(w.positions(), &[pose]);
         assert!((depth - 2e-6).abs() < 1e-12, "{depth}");
         assert!((w.penetration_m(w.positions(), &[]) - 1e-6).abs() < 1e-12);

@@ -516,6 +516,21 @@ pub struct World {
     problem: Problem,
 }
 
+/// A rigid pad for the contact modules' unit tests: `length_m` long, `height_m` tall, μ_s = μ_k
+/// = `mu`, no Stribeck drop, no adhesion, at `pose`.
+#[cfg(test)]
+fn test_pad(length_m: f64, height_m: f64, mu: f64, pose: PadPose) -> Pad {
+    Pad {
+        length_m,
+        height_m,
+        mu_static: mu,
+        mu_kinetic: mu,
+        stribeck_m_s: 0.0,
+        adhesion_n_per_m: 0.0,
+        pose,
+    }
+}
+
 fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0

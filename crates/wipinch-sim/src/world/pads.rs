@@ -329,15 +329,7 @@ mod tests {
             bottom_z_m: T,
             control: PadControl::Force { press_n: 1.0 },
         };
-        w.add_pad(Pad {
-            length_m: 5e-3,
-            height_m: 0.01,
-            mu_static: 2.0,
-            mu_kinetic: 2.0,
-            stribeck_m_s: 0.0,
-            adhesion_n_per_m: 0.0,
-            pose,
-        });
+        w.add_pad(test_pad(5e-3, 0.01, 2.0, pose));
         (w, vec![pose])
     }
 
