@@ -18,6 +18,7 @@ mod press;
 mod run_file;
 mod self_contact;
 mod settle;
+mod slope;
 mod statics;
 mod trial;
 
