@@ -1,0 +1,57 @@
+"""plan: the CLI's plan, its trajectory as arrays."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import wipinch
+
+
+@pytest.mark.parametrize(
+    "py_kwargs, flags",
+    [
+        ({"trials": 0}, ["--trials", "0"]),
+        (
+            {
+                "fabric": wipinch.Fabric("cotton-a"),
+                "at": "30cm,5cm,10deg",
+                "available_length": "25cm",
+                "trials": 2,
+                "model": "ideal",
+                "segment_length": "2mm",
+                "jobs": 2,
+            },
+            [
+                "--fabric", "cotton-a", "--at", "30cm,5cm,10deg", "--available-length", "25cm",
+                "--trials", "2", "--model", "ideal", "--segment-length", "2mm", "--jobs", "2",
+            ],
+        ),
+    ],
+)
+def test_the_plan_matches_the_cli(cli, py_kwargs, flags):
+    ours = wipinch.plan(**py_kwargs)
+    assert ours.to_dict() == cli.json("plan", *flags)
+
+
+def test_the_pose_as_si_floats_is_the_pose_as_text():
+    a = wipinch.plan(at="30cm,-5cm,10deg", trials=0).to_dict()
+    b = wipinch.plan(at=(0.30, -0.05, np.deg2rad(10.0)), trials=0).to_dict()
+    pa, pb = a["request"]["pose"], b["request"]["pose"]
+    assert pa["edge_m"] == pytest.approx(pb["edge_m"]) and pa["yaw_rad"] == pytest.approx(pb["yaw_rad"])
+
+
+def test_the_trajectory_has_a_column_per_joint(cli, tmp_path):
+    p = wipinch.plan(trials=0)
+    assert p.feasible
+    t = p.trajectory
+    assert t.joint_names == p.joint_names
+    n, j = t.positions.shape
+    assert j == len(p.joint_names) and n > 10
+    assert t.time_s.shape == (n,) and np.all(np.diff(t.time_s) > 0)
+    assert t.velocities.shape == t.accelerations.shape == (n, j)
+    assert [s["stage"] for s in p.stages][:2] == ["approach", "press"] or len(p.stages) == 8
+    # The plan file it writes is one the CLI simulates.
+    path = tmp_path / "plan.json"
+    p.write(path)
+    cli.run("simulate", "--plan", str(path), "--json")
