@@ -260,3 +260,34 @@ pub(crate) fn read_text(param: &str, path: &std::path::Path, limit: u64) -> PyRe
     }
     String::from_utf8(bytes).map_err(|_| bad(param, format!("{shown}: not UTF-8 text")))
 }
+
+/// The CLI's `--jobs` bound.
+const MAX_JOBS: usize = 1024;
+
+/// `jobs=`: worker threads, 1 to [`MAX_JOBS`] as the CLI's `--jobs`; default: the machine's
+/// cores.
+pub(crate) fn jobs(value: Option<usize>) -> PyResult<usize> {
+    match value {
+        None => Ok(std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)),
+        Some(j) if (1..=MAX_JOBS).contains(&j) => Ok(j),
+        Some(j) => Err(bad("jobs", format!("{j} is not in 1..={MAX_JOBS}"))),
+    }
+}
+
+/// Warns (a Python `UserWarning`, as the CLI's `warning:` line) that a wipe cannot work on
+/// `s`: where the floor holds the cloth at least as hard as the pads do (μ2 ≥ μ1), Eq. 9
+/// fails whatever the masses and forces. The run goes on; its verdict is the check.
+pub(crate) fn warn_if_wipe_cannot_work(py: Python<'_>, s: &wipinch_mech::Specimen) -> PyResult<()> {
+    let (mu1, mu2) = (s.mu1_pad.0, s.mu2_floor.0);
+    if mu2 < mu1 {
+        return Ok(());
+    }
+    let message = std::ffi::CString::new(format!(
+        "{}: μ2 = {mu2} (floor) is not below μ1 = {mu1} (pads): Eq. 9 cannot hold, the pads \
+         cannot drag the cloth and the wipe cannot work",
+        s.fabric.name
+    ))
+    .map_err(|e| bad("fabric", e))?;
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    PyErr::warn(py, category.as_any(), &message, 1)
+}

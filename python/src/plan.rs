@@ -102,21 +102,27 @@ pub(crate) fn plan(
         force,
         params,
     };
-    let jobs = jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-    });
-    // The planner's trials cannot be stopped midway: Ctrl-C raises once they end.
-    let plan = interrupt_free_plan(py, &req, jobs)?;
+    let jobs = args::jobs(jobs)?;
+    // Without the GIL; the planner's trials cannot be stopped midway, so Ctrl-C raises once
+    // they end.
+    let plan = crate::interrupt::run(py, |_| wipinch_plan::plan(&req, jobs))?
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(Plan { plan })
 }
 
-fn interrupt_free_plan(
-    py: Python<'_>,
-    req: &PlanRequest,
-    jobs: usize,
-) -> PyResult<wipinch_plan::Plan> {
-    crate::interrupt::run(py, |_| wipinch_plan::plan(req, jobs))?
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+/// The trial of a plan's steps (b)–(e) (`wipinch simulate --plan`): of a [`Plan`] or of a plan
+/// file's path.
+pub(crate) fn plan_scenario(value: &Bound<'_, PyAny>) -> PyResult<wipinch_sim::Scenario> {
+    if let Ok(p) = value.cast::<Plan>() {
+        return Ok(p.get().plan.scenario.clone());
+    }
+    let path: PathBuf = value
+        .extract()
+        .map_err(|_| bad("plan", "expected a wipinch.Plan or a plan file's path"))?;
+    let text = args::read_text("plan", &path, args::MAX_DATA_BYTES)?;
+    let plan = wipinch_plan::Plan::from_json(&text)
+        .map_err(|e| bad("plan", format!("{}: {e}", path.display())))?;
+    Ok(plan.scenario)
 }
 
 /// `params=`: a dict or the path of a TOML file with any subset of the plan's tunables.

@@ -17,7 +17,6 @@ use wipinch_sim::{
     ContactState, FramePad, Outcome, Record, RunHeader, RunObserver, Scenario, SimParams,
 };
 
-/// The largest scenario file read \[bytes\] (the CLI's bound for configuration files).
 use crate::MAX_CONFIG_BYTES;
 
 /// The commands' physics when neither `model=` nor a scenario file names one (the CLI's
@@ -101,7 +100,7 @@ impl RunObserver for Collect<'_> {
 /// Simulates the pinch trial (press, wipe, release, settle), as `wipinch simulate`: does a
 /// wrinkle form and stand? Returns the whole run, as its run file holds it.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, *, model=None, fabric=None, strip_length=None, pinch_length=None, finger_travel=None, finger_gap=None, segment_length=None))]
+#[pyo3(signature = (scenario=None, *, model=None, fabric=None, strip_length=None, pinch_length=None, finger_travel=None, finger_gap=None, segment_length=None, plan=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
     py: Python<'_>,
@@ -113,8 +112,52 @@ pub(crate) fn simulate(
     finger_travel: Option<&Bound<'_, PyAny>>,
     finger_gap: Option<&Bound<'_, PyAny>>,
     segment_length: Option<&Bound<'_, PyAny>>,
+    plan: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<RunFile> {
-    let mut sc = base_scenario(model, scenario.as_deref())?;
+    let sc = match plan.filter(|p| !p.is_none()) {
+        Some(p) => {
+            let others =
+                [fabric, strip_length, pinch_length, finger_travel, finger_gap, segment_length];
+            if scenario.is_some()
+                || model.is_some()
+                || others.iter().any(|v| v.is_some_and(|v| !v.is_none()))
+            {
+                return Err(bad(
+                    "plan",
+                    "the plan's trial is the plan's: give no scenario, model, fabric or lengths with it",
+                ));
+            }
+            crate::plan::plan_scenario(p)?
+        }
+        None => scenario_of(
+            model,
+            scenario.as_deref(),
+            fabric,
+            [strip_length, pinch_length, finger_travel, finger_gap, segment_length],
+        )?,
+    };
+    args::warn_if_wipe_cannot_work(py, &sc.fabric)?;
+    let params = SimParams::default();
+    let result = interrupt::run(py, |cancel| {
+        let mut collect = Collect { records: Vec::new(), cancel };
+        let outcome = wipinch_sim::simulate(&sc, &params, &mut collect);
+        (outcome, collect.records)
+    })?;
+    let outcome = result.0.map_err(run_error)?;
+    let run = wipinch_sim::RunFile::new(RunHeader::new(&sc, &params), result.1, outcome);
+    Ok(RunFile::new(run))
+}
+
+/// The scenario of a scenario file (or the default) with `simulate`'s arguments applied, as
+/// the CLI's `simulate` builds it.
+fn scenario_of(
+    model: Option<&str>,
+    scenario: Option<&Path>,
+    fabric: Option<&Bound<'_, PyAny>>,
+    [strip_length, pinch_length, finger_travel, finger_gap, segment_length]: [Option<&Bound<'_, PyAny>>;
+        5],
+) -> PyResult<Scenario> {
+    let mut sc = base_scenario(model, scenario)?;
     if let Some(f) = fabric_arg("fabric", fabric)? {
         sc.fabric = f.specimen;
     }
@@ -152,15 +195,7 @@ pub(crate) fn simulate(
         sc.strip.segment_length = v;
     }
     sc.validate().map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-    let params = SimParams::default();
-    let result = interrupt::run(py, |cancel| {
-        let mut collect = Collect { records: Vec::new(), cancel };
-        let outcome = wipinch_sim::simulate(&sc, &params, &mut collect);
-        (outcome, collect.records)
-    })?;
-    let outcome = result.0.map_err(run_error)?;
-    let run = wipinch_sim::RunFile::new(RunHeader::new(&sc, &params), result.1, outcome);
-    Ok(RunFile::new(run))
+    Ok(sc)
 }
 
 /// A whole run: the scenario, the solver tunables, every solver step and every frame, the

@@ -78,6 +78,9 @@ pub(crate) fn sweep_rows<'py>(
         cut_sd: args::opt_quantity_or_zero::<Cm>("cut_sd", cut_sd)?,
     };
     let uncertainty = scatter.uncertainty(deterministic, &fabrics)?;
+    for f in &fabrics {
+        args::warn_if_wipe_cannot_work(py, &f.specimen)?;
+    }
     let spec = SweepSpec {
         base,
         params: SimParams { frame_interval_s: None, ..SimParams::default() },
@@ -101,9 +104,7 @@ pub(crate) fn sweep_rows<'py>(
             },
         )?;
     }
-    let jobs = jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-    });
+    let jobs = args::jobs(jobs)?;
     let records = interrupt::run(py, |cancel| run_trials(&spec, jobs, cancel))??;
     let model = wipinch_sim::model::Model::of(&spec.base).name();
     Ok((model, crate::to_py(py, &table(&spec, &records))?))

@@ -40,6 +40,10 @@ from conftest import tail
             lambda: wipinch.simulate(finger_gap="7cm"),
             ["simulate", "--finger-gap", "7cm"],
         ),
+        (
+            lambda: wipinch.sweep(strip_lengths="20cm", jobs=0),
+            ["sweep", "--strip-length", "20cm", "--jobs", "0"],
+        ),
     ],
 )
 def test_value_error_with_the_cli_message(cli, call, flags):
@@ -67,3 +71,13 @@ def test_a_bad_run_file_names_what_is_wrong(tmp_path):
     path.write_text('{"format": "wipinch-tracks", "version": 1}')
     with pytest.raises(ValueError, match='"format" must be "wipinch-run"'):
         wipinch.RunFile.read(path)
+
+
+def test_a_wipe_that_cannot_work_warns_as_the_cli_does(cli):
+    fabric = wipinch.Fabric(mu1=0.5, mu2=0.9)
+    with pytest.warns(UserWarning, match="Eq. 9 cannot hold") as caught:
+        wipinch.simulate(fabric=fabric, model="ideal", segment_length="2mm")
+    done = cli.run(
+        "simulate", "--mu1", "0.5", "--mu2", "0.9", "--model", "ideal", "--segment-length", "2mm"
+    )
+    assert str(caught[0].message) in done.stderr

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import wipinch
+from conftest import without
 
 
 @pytest.mark.parametrize(
@@ -50,8 +51,16 @@ def test_the_trajectory_has_a_column_per_joint(cli, tmp_path):
     assert j == len(p.joint_names) and n > 10
     assert t.time_s.shape == (n,) and np.all(np.diff(t.time_s) > 0)
     assert t.velocities.shape == t.accelerations.shape == (n, j)
-    assert [s["stage"] for s in p.stages][:2] == ["approach", "press"] or len(p.stages) == 8
-    # The plan file it writes is one the CLI simulates.
+    assert len(p.stages) > 0
+    assert all(s["end_s"] >= s["start_s"] for s in p.stages)
+
+
+def test_a_plan_simulates_as_the_cli_simulates_its_file(cli, tmp_path):
+    p = wipinch.plan(trials=0, model="ideal", segment_length="2mm")
     path = tmp_path / "plan.json"
     p.write(path)
-    cli.run("simulate", "--plan", str(path), "--json")
+    theirs = cli.json("simulate", "--plan", str(path))
+    for ours in (wipinch.simulate(plan=p), wipinch.simulate(plan=path)):
+        assert ours.outcome.to_dict() == without(theirs, ["wall_time_ms", "model", "energy_budget"])
+    with pytest.raises(ValueError, match="^plan: the plan's trial is the plan's"):
+        wipinch.simulate(plan=p, strip_length="20cm")

@@ -136,3 +136,24 @@ def test_the_gil_is_released_during_a_simulation():
     during = [x for x in ticks if start < x < start + took]
     # A thread that needs the GIL kept ticking while the trial ran.
     assert len(during) > took / 0.05, (len(during), took)
+
+
+def test_ctrl_c_stops_a_simulation():
+    import os
+    import signal
+    import threading
+    import time
+
+    def interrupt():
+        time.sleep(0.2)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    thread = threading.Thread(target=interrupt)
+    thread.start()
+    start = time.monotonic()
+    # A fine, long strip: about 2 s of solver steps on one core (a run that ended first would
+    # raise nothing).
+    with pytest.raises(KeyboardInterrupt):
+        wipinch.simulate(model="hysteretic", segment_length="0.1mm", strip_length="30cm")
+    thread.join()
+    assert time.monotonic() - start < 10

@@ -69,11 +69,13 @@ def test_ctrl_c_stops_a_long_sweep():
         time.sleep(1.0)
         os.kill(os.getpid(), signal.SIGINT)
 
-    threading.Thread(target=interrupt, daemon=True).start()
+    thread = threading.Thread(target=interrupt)
+    thread.start()
     start = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         wipinch.sweep(strip_lengths="10cm..30cm/2cm", trials=200, jobs=2, **FAST)
     took = time.monotonic() - start
+    thread.join()
     assert took < 20, took
     # The module still works after an interrupted sweep.
     assert len(wipinch.sweep(strip_lengths="20cm", trials=1, **FAST)) == 1

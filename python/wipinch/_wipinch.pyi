@@ -170,6 +170,7 @@ def simulate(
     finger_travel: Optional[Quantity] = None,
     finger_gap: Optional[Quantity] = None,
     segment_length: Optional[Quantity] = None,
+    plan: Optional[Union["Plan", Path]] = None,
 ) -> RunFile: ...
 
 class Trajectory:
