@@ -54,6 +54,7 @@ pub mod model;
 pub mod rod;
 pub mod run_file;
 pub mod scenario;
+pub mod search;
 pub(crate) mod solver;
 pub mod sweep;
 pub mod trial;
@@ -68,6 +69,6 @@ pub use trial::{
 };
 pub use wipinch_mech::Phase;
 pub use world::{
-    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepError,
-    StepSettings, World, stribeck_mu,
+    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, Plate, PlatePose,
+    StepError, StepSettings, World, stribeck_mu,
 };

@@ -114,10 +114,10 @@ impl World {
             match c.stuck {
                 Some(_) => {
                     let (cap, with_floor, with_pad) =
-                        stick_capacity(self.floor, &self.pads, c, &start.shifts);
+                        stick_capacity(self.floor_of(c), &self.pads, c, start);
                     let rx = g[2 * k];
                     if rx.abs() > cap * (1.0 + CONE_SLACK) + tol {
-                        release_stick(c, with_floor, with_pad, rx, &start.shifts);
+                        release_stick(c, with_floor, with_pad, rx, start);
                         changes += 1;
                         unstuck.push((k, rx.abs() - cap, sign(rx)));
                     }
@@ -126,7 +126,7 @@ impl World {
                     // Only a real reversal sticks a sliding node. One that did not move at all
                     // (its slide below round-off, as at the cone's edge) keeps sliding, at
                     // μ(0) = μs, which Coulomb allows; sticking it again would cycle.
-                    if c.floor && dx * c.floor_dir < 0.0 {
+                    if c.floor && (dx - start.shift_of(c, Surface::Floor)) * c.floor_dir < 0.0 {
                         c.stuck = Some(Surface::Floor);
                         changes += 1;
                     } else if let Some(p) = c.pad
@@ -171,12 +171,12 @@ impl World {
                     break;
                 }
                 let (cap, with_floor, with_pad) =
-                    stick_capacity(self.floor, &self.pads, &cj, &start.shifts);
+                    stick_capacity(self.floor_of(&cj), &self.pads, &cj, start);
                 let demand = g[2 * ju] + excess * s;
                 if demand.abs() <= cap {
                     break;
                 }
-                release_stick(&mut contacts[ju], with_floor, with_pad, demand, &start.shifts);
+                release_stick(&mut contacts[ju], with_floor, with_pad, demand, start);
                 excess = demand.abs() - cap;
                 j += step;
             }
@@ -200,7 +200,7 @@ pub(super) fn stick_slip_from_smoothed(contacts: &mut [NodeContact], q: &[f64], 
     let eps = FRICTION_SMOOTHING_M;
     for (k, c) in contacts.iter_mut().enumerate() {
         let dx = q[2 * k] - start.q0[2 * k];
-        let u_floor = if c.floor { dx } else { f64::INFINITY };
+        let u_floor = if c.floor { dx - start.shift_of(c, Surface::Floor) } else { f64::INFINITY };
         let u_pad = c.pad.map_or(f64::INFINITY, |p| dx - start.shifts[p]);
         c.stuck = if u_floor.abs() <= eps && u_floor.abs() <= u_pad.abs() {
             Some(Surface::Floor)
@@ -224,20 +224,17 @@ pub(super) fn stick_capacity(
     floor: Option<Floor>,
     pads: &[Pad],
     c: &NodeContact,
-    shifts: &[f64],
+    start: &StepStart,
 ) -> (f64, bool, bool) {
-    let xs = match c.stuck {
-        Some(Surface::Floor) | None => 0.0,
-        Some(Surface::Pad) => c.pad.map_or(0.0, |p| shifts[p]),
-    };
+    let xs = start.shift_of(c, c.stuck.unwrap_or(Surface::Floor));
     let mut cap = 0.0;
     let (mut with_floor, mut with_pad) = (false, false);
-    if c.floor && xs.abs() <= SAME_MOTION_M {
+    if c.floor && (xs - start.shift_of(c, Surface::Floor)).abs() <= SAME_MOTION_M {
         cap += floor.map_or(0.0, |f| f.mu_static) * c.floor_n.max(0.0);
         with_floor = true;
     }
     if let Some(p) = c.pad
-        && (shifts[p] - xs).abs() <= SAME_MOTION_M
+        && (start.shifts[p] - xs).abs() <= SAME_MOTION_M
     {
         cap += pads[p].mu_static * c.pad_friction_n();
         with_pad = true;
@@ -252,14 +249,12 @@ pub(super) fn release_stick(
     with_floor: bool,
     with_pad: bool,
     rx: f64,
-    shifts: &[f64],
+    start: &StepStart,
 ) {
-    let xs = match c.stuck {
-        Some(Surface::Pad) => c.pad.map_or(0.0, |p| shifts[p]),
-        _ => 0.0,
-    };
-    c.floor_dir = if with_floor { -sign(rx) } else { sign(xs) };
-    c.pad_dir = if with_pad { -sign(rx) } else { sign(xs - c.pad.map_or(0.0, |p| shifts[p])) };
+    let xs = start.shift_of(c, c.stuck.unwrap_or(Surface::Floor));
+    let floor_shift = start.shift_of(c, Surface::Floor);
+    c.floor_dir = if with_floor { -sign(rx) } else { sign(xs - floor_shift) };
+    c.pad_dir = if with_pad { -sign(rx) } else { sign(xs - start.shift_of(c, Surface::Pad)) };
     c.stuck = None;
 }
 
@@ -276,7 +271,7 @@ mod tests {
 
     /// A node between the floor (2 N) and a pad (1 N, μ 2): stuck to a surface, it holds by
     /// the static limits of the interfaces that move with that surface, and by both where the
-    /// pad does not move.
+    /// pad moves with its floor (still, or with the plate its floor is).
     #[test]
     fn a_stuck_node_holds_by_the_interfaces_moving_with_its_surface() {
         let pads = [pad(2.0)];
@@ -288,13 +283,29 @@ mod tests {
             stuck: Some(Surface::Floor),
             ..NodeContact::default()
         };
-        assert_eq!(stick_capacity(Some(FLOOR), &pads, &c, &[1e-3]), (1.0, true, false));
+        assert_eq!(
+            stick_capacity(Some(FLOOR), &pads, &c, &test_start(&[1e-3], &[])),
+            (1.0, true, false)
+        );
         let on_pad = NodeContact { stuck: Some(Surface::Pad), ..c };
-        assert_eq!(stick_capacity(Some(FLOOR), &pads, &on_pad, &[1e-3]), (2.0, false, true));
-        assert_eq!(stick_capacity(Some(FLOOR), &pads, &c, &[0.0]), (3.0, true, true));
+        assert_eq!(
+            stick_capacity(Some(FLOOR), &pads, &on_pad, &test_start(&[1e-3], &[])),
+            (2.0, false, true)
+        );
+        assert_eq!(
+            stick_capacity(Some(FLOOR), &pads, &c, &test_start(&[0.0], &[])),
+            (3.0, true, true)
+        );
+        // On a plate moving with the pad (a jaw closed on the cloth): both again.
+        let jaws = NodeContact { plate: Some(0), ..c };
+        let moving = test_start(&[1e-3], &[1e-3]);
+        assert_eq!(stick_capacity(Some(FLOOR), &pads, &jaws, &moving), (3.0, true, true));
         // A pulling floor holds nothing.
         let pulled = NodeContact { floor_n: -1.0, pad: None, ..c };
-        assert_eq!(stick_capacity(Some(FLOOR), &pads, &pulled, &[0.0]), (0.0, true, false));
+        assert_eq!(
+            stick_capacity(Some(FLOOR), &pads, &pulled, &test_start(&[0.0], &[])),
+            (0.0, true, false)
+        );
     }
 
     /// Broken loose where holding it took `∂Φ/∂x = +0.3 N` (the load pushes it toward −x), the
@@ -308,7 +319,7 @@ mod tests {
             stuck: Some(Surface::Floor),
             ..NodeContact::default()
         };
-        release_stick(&mut c, true, false, 0.3, &[-1e-3]);
+        release_stick(&mut c, true, false, 0.3, &test_start(&[-1e-3], &[]));
         assert_eq!((c.stuck, c.floor_dir, c.pad_dir), (None, -1.0, 1.0));
     }
 }

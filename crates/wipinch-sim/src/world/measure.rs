@@ -37,11 +37,12 @@ impl World {
         g: &[f64],
         start: &StepStart,
     ) -> Vec<NodeForces> {
-        let floor = self.floor.map_or(NO_FLOOR, |f| f);
         contacts
             .iter()
             .enumerate()
             .map(|(k, c)| {
+                let floor = self.floor_of(c).unwrap_or(NO_FLOOR);
+                let floor_shift = start.shift_of(c, Surface::Floor);
                 let mut f = NodeForces {
                     floor_normal_n: measured[k][0],
                     pad_normal_n: measured[k][1],
@@ -62,7 +63,7 @@ impl World {
                         let shift = start.shifts[p];
                         let pad_kinetic = |d: f64| -c.pad_mu * c.pad_friction_n() * d;
                         (f.pad_tangential_n, f.floor_tangential_n) = match c.stuck {
-                            Some(_) if c.floor && shift == 0.0 => {
+                            Some(_) if c.floor && shift == floor_shift => {
                                 let cap_pad = pad.mu_static * c.pad_friction_n();
                                 let cap_floor = floor.mu_static * c.floor_n.max(0.0);
                                 let total = cap_pad + cap_floor;
@@ -70,9 +71,10 @@ impl World {
                                 (on_pad, rx - on_pad)
                             }
                             Some(Surface::Pad) => {
-                                (rx, if c.floor { floor_kinetic(sign(shift)) } else { 0.0 })
+                                let floor = sign(shift - floor_shift);
+                                (rx, if c.floor { floor_kinetic(floor) } else { 0.0 })
                             }
-                            Some(Surface::Floor) => (pad_kinetic(sign(0.0 - shift)), rx),
+                            Some(Surface::Floor) => (pad_kinetic(sign(floor_shift - shift)), rx),
                             None => (
                                 pad_kinetic(c.pad_dir),
                                 if c.floor { floor_kinetic(c.floor_dir) } else { 0.0 },
@@ -97,8 +99,8 @@ impl World {
         start: &StepStart,
     ) -> ContactResidual {
         let mut r = ContactResidual::default();
-        let floor = self.floor.map_or(NO_FLOOR, |f| f);
         for (c, f) in contacts.iter().zip(&self.node_forces) {
+            let floor = self.floor_of(c).unwrap_or(NO_FLOOR);
             if c.side != Bound::Free {
                 let push = if c.side == Bound::Lower { f.face_n[0] } else { -f.face_n[0] };
                 r.pull_n = r.pull_n.max(-push);
@@ -109,7 +111,7 @@ impl World {
             let (sticks_floor, sticks_pad) = match c.stuck {
                 Some(_) => {
                     let (_, with_floor, with_pad) =
-                        stick_capacity(self.floor, &self.pads, c, &start.shifts);
+                        stick_capacity(self.floor_of(c), &self.pads, c, start);
                     (with_floor, with_pad)
                 }
                 None => (false, false),

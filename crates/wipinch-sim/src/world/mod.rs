@@ -215,6 +215,49 @@ pub struct Pad {
     pub pose: PadPose,
 }
 
+/// Where a plate is: the horizontal position of its centre and the height of its face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlatePose {
+    /// Horizontal position of the centre of the face \[m\].
+    pub center_x_m: f64,
+    /// Height of the face above the floor \[m\].
+    pub face_z_m: f64,
+}
+
+/// A thin rigid plate facing up, driven kinematically — a lower jaw, or the blade of the pinch
+/// once it is under the cloth: the strip may rest on its face (of zero thickness, `length_m`
+/// long), with Coulomb friction, as it rests on the floor. A node within the face's length and
+/// above it at the start of a step has the face as its floor for the step: its height is
+/// bounded below by the face's at the step's end, it sticks to the face (moving with it) or
+/// slides on it, and a pad in force control above the plate presses its nodes onto it. The
+/// floor's own reactions and friction ([`NodeForces::floor_normal_n`] and
+/// [`NodeForces::floor_tangential_n`]) are then the plate's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plate {
+    /// Length of the face along x \[m\].
+    pub length_m: f64,
+    /// Static friction coefficient plate–strip.
+    pub mu_static: f64,
+    /// Kinetic friction coefficient plate–strip.
+    pub mu_kinetic: f64,
+    /// Current pose.
+    pub pose: PlatePose,
+}
+
+impl Plate {
+    /// Whether a node at horizontal position `x_m` is over the face at `pose`: within its
+    /// length grown by the strip's half-thickness `half_m` (its contact radius), as for a pad's
+    /// face.
+    fn spans(&self, pose: &PlatePose, x_m: f64, half_m: f64) -> bool {
+        (x_m - pose.center_x_m).abs() <= 0.5 * self.length_m + half_m + ON_BOUND_M
+    }
+
+    /// The plate's friction, as the floor's (no Stribeck drop).
+    fn as_floor(&self) -> Floor {
+        Floor { mu_static: self.mu_static, mu_kinetic: self.mu_kinetic, stribeck_m_s: 0.0 }
+    }
+}
+
 /// The contact state of one node, as written to run files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -433,7 +476,10 @@ enum Surface {
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct NodeContact {
+    /// On its floor: the floor, or the face of plate [`NodeContact::plate`].
     floor: bool,
+    /// The plate whose face is the node's floor in this step ([`Plate`]); `None`: the floor.
+    plate: Option<usize>,
     pad: Option<usize>,
     /// Against the side face of the pad to the left (`Lower`: the face bounds x from below)
     /// or to the right (`Upper`), see [`StepStart::beside`].
@@ -486,6 +532,7 @@ pub struct World {
     gravity_m_s2: f64,
     floor: Option<Floor>,
     pads: Vec<Pad>,
+    plates: Vec<Plate>,
     /// Prescribed degrees of freedom `(index into q, value \[m\])` (clamps).
     clamps: Vec<(usize, f64)>,
     /// Constant applied force per degree of freedom \[N\].
@@ -528,6 +575,34 @@ fn test_pad(length_m: f64, height_m: f64, mu: f64, pose: PadPose) -> Pad {
         stribeck_m_s: 0.0,
         adhesion_n_per_m: 0.0,
         pose,
+    }
+}
+
+/// The floor a node in contact state `c` has: the floor's friction, or its plate's.
+fn floor_of(floor: Option<Floor>, plates: &[Plate], c: &NodeContact) -> Option<Floor> {
+    match c.plate {
+        Some(p) => Some(plates[p].as_floor()),
+        None => floor,
+    }
+}
+
+/// The start of a step for the contact modules' unit tests: the pads and plates moving by
+/// `shifts` and `plate_shifts` \[m\], nothing else known.
+#[cfg(test)]
+fn test_start(shifts: &[f64], plate_shifts: &[f64]) -> StepStart {
+    StepStart {
+        q0: Vec::new(),
+        shifts: shifts.to_vec(),
+        under: Vec::new(),
+        beside: Vec::new(),
+        over: Vec::new(),
+        press: Vec::new(),
+        pad_presses: vec![false; shifts.len()],
+        on_plate: Vec::new(),
+        plate_shifts: plate_shifts.to_vec(),
+        plate_z0: vec![0.0; plate_shifts.len()],
+        friction: true,
+        tol: 1e-9,
     }
 }
 
@@ -581,6 +656,12 @@ struct StepStart {
     press: Vec<f64>,
     /// Per pad: whether it presses with a force (force control) over the step.
     pad_presses: Vec<bool>,
+    /// The plate each node rests on or is over (its floor for the step, see [`Plate`]).
+    on_plate: Vec<Option<usize>>,
+    /// Per plate: its horizontal motion over the step \[m\], and the height of its face at the
+    /// step's start \[m\].
+    plate_shifts: Vec<f64>,
+    plate_z0: Vec<f64>,
     /// False for a static solve (no friction).
     friction: bool,
     tol: f64,
@@ -605,7 +686,7 @@ impl StepStart {
     /// Motion over the step of surface `s` under node contact `c` \[m\].
     fn shift_of(&self, c: &NodeContact, s: Surface) -> f64 {
         match s {
-            Surface::Floor => 0.0,
+            Surface::Floor => c.plate.map_or(0.0, |p| self.plate_shifts[p]),
             Surface::Pad => c.pad.map_or(0.0, |p| self.shifts[p]),
         }
     }
@@ -625,6 +706,7 @@ impl World {
             gravity_m_s2,
             floor: None,
             pads: Vec::new(),
+            plates: Vec::new(),
             clamps: Vec::new(),
             loads_n: vec![0.0; 2 * n],
             contacts: vec![NodeContact::default(); n],
@@ -719,6 +801,22 @@ impl World {
         &self.pads
     }
 
+    /// Adds a plate ([`Plate`]); returns its index.
+    pub fn add_plate(&mut self, plate: Plate) -> usize {
+        self.plates.push(plate);
+        self.plates.len() - 1
+    }
+
+    /// The plates.
+    pub fn plates(&self) -> &[Plate] {
+        &self.plates
+    }
+
+    /// The floor a node in contact state `c` has (see [`floor_of`]).
+    fn floor_of(&self, c: &NodeContact) -> Option<Floor> {
+        floor_of(self.floor, &self.plates, c)
+    }
+
     /// Holds degree of freedom `dof` (index into the positions) at `value_m`.
     pub fn clamp(&mut self, dof: usize, value_m: f64) {
         self.clamps.push((dof, value_m));
@@ -771,7 +869,8 @@ impl World {
     /// Static equilibrium (no inertia, frictionless contact) from the current state.
     pub fn solve_static(&mut self, settings: &StepSettings) -> Result<StepStats, StepError> {
         let poses: Vec<PadPose> = self.pads.iter().map(|p| p.pose).collect();
-        self.advance(None, &poses, settings)
+        let plates: Vec<PlatePose> = self.plates.iter().map(|p| p.pose).collect();
+        self.advance(None, &poses, &plates, settings)
     }
 
     /// One backward-Euler step of length `h_s`, with the pads moving to `next` by its end.
@@ -781,18 +880,67 @@ impl World {
         next: &[PadPose],
         settings: &StepSettings,
     ) -> Result<StepStats, StepError> {
-        self.advance(Some(h_s), next, settings)
+        let plates: Vec<PlatePose> = self.plates.iter().map(|p| p.pose).collect();
+        self.step_with_plates(h_s, next, &plates, settings)
+    }
+
+    /// [`World::step`] with the plates moving too, to `plates_next` (one pose per plate) at
+    /// the step's end.
+    pub fn step_with_plates(
+        &mut self,
+        h_s: f64,
+        next: &[PadPose],
+        plates_next: &[PlatePose],
+        settings: &StepSettings,
+    ) -> Result<StepStats, StepError> {
+        assert_eq!(plates_next.len(), self.plates.len(), "one pose per plate");
+        // The plates stand at the step's end for the whole solve (their faces bound it there);
+        // a failed step puts them back.
+        let from: Vec<PlatePose> = self.plates.iter().map(|p| p.pose).collect();
+        for (plate, pose) in self.plates.iter_mut().zip(plates_next) {
+            plate.pose = *pose;
+        }
+        let result = self.advance(Some(h_s), next, &from, settings);
+        if result.is_err() {
+            for (plate, pose) in self.plates.iter_mut().zip(from) {
+                plate.pose = pose;
+            }
+        }
+        result
+    }
+
+    /// The plate each node at `q0` is over at the step's start (`from`: the plates' poses
+    /// then): within its face's length and above it; the highest where several are.
+    fn plates_under(&self, q0: &[f64], from: &[PlatePose]) -> Vec<Option<usize>> {
+        let half = 0.5 * self.thickness_m;
+        q0.chunks_exact(2)
+            .map(|node| {
+                (self.plates.iter().zip(from).enumerate())
+                    .filter(|(_, (plate, pose))| {
+                        plate.spans(pose, node[0], half)
+                            && node[1] >= pose.face_z_m + half - UNDER_PAD_SLACK_M
+                    })
+                    .max_by(|a, b| a.1.1.face_z_m.total_cmp(&b.1.1.face_z_m))
+                    .map(|(p, _)| p)
+            })
+            .collect()
     }
 
     fn advance(
         &mut self,
         h_s: Option<f64>,
         next: &[PadPose],
+        plates_from: &[PlatePose],
         settings: &StepSettings,
     ) -> Result<StepStats, StepError> {
         assert_eq!(next.len(), self.pads.len(), "one pose per pad");
         let nn = self.rod.nodes();
         let q0 = self.q.clone();
+        let on_plate = self.plates_under(&q0, plates_from);
+        let plate_shifts = (self.plates.iter().zip(plates_from))
+            .map(|(p, from)| p.pose.center_x_m - from.center_x_m)
+            .collect();
+        let plate_z0 = plates_from.iter().map(|p| p.face_z_m).collect();
         let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
         let Membership { under, beside, over, press } = self.pad_membership(&q0, next);
@@ -804,6 +952,9 @@ impl World {
             over,
             press,
             pad_presses: next.iter().map(|p| p.press_force_n().is_some()).collect(),
+            on_plate,
+            plate_shifts,
+            plate_z0,
             friction: h_s.is_some(),
             tol: settings.force_tol_n,
         };
@@ -914,7 +1065,11 @@ impl World {
             for (k, c) in contacts.iter_mut().enumerate() {
                 let dx = q[2 * k] - start.q0[2 * k];
                 let sliding = |on: bool, s: Surface| on && c.stuck != Some(s);
-                c.floor_slip_m_s = if sliding(c.floor, Surface::Floor) { dx * inv_h } else { 0.0 };
+                c.floor_slip_m_s = if sliding(c.floor, Surface::Floor) {
+                    (dx - start.shift_of(c, Surface::Floor)) * inv_h
+                } else {
+                    0.0
+                };
                 c.pad_slip_m_s = match c.pad {
                     Some(p) if sliding(true, Surface::Pad) => (dx - start.shifts[p]) * inv_h,
                     _ => 0.0,
@@ -1001,8 +1156,9 @@ impl World {
                 // Smoothed pass: every interface as a rounded Coulomb term, x free.
                 pb.unfix(2 * k);
                 if c.floor {
-                    let mu = self.floor.map_or(0.0, |f| f.mu_static);
-                    pb.push_smoothed(k, q0[2 * k], mu * c.floor_n.max(0.0));
+                    let mu = floor_of(self.floor, &self.plates, c).map_or(0.0, |f| f.mu_static);
+                    let anchor = q0[2 * k] + start.shift_of(c, Surface::Floor);
+                    pb.push_smoothed(k, anchor, mu * c.floor_n.max(0.0));
                 }
                 if let Some(p) = c.pad {
                     let weight = self.pads[p].mu_static * c.pad_friction_n();

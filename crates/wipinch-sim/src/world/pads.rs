@@ -44,9 +44,17 @@ impl World {
         }
     }
 
-    /// Height of a pad's bottom face at `pose` \[m\]: a pressing pad rests on the cloth.
+    /// Height of a pad's bottom face at `pose` \[m\]: a pressing pad rests on the cloth, on the
+    /// floor or on the highest plate under its centre (see [`Plate`]).
     pub(super) fn face_of(&self, pose: &PadPose) -> f64 {
-        if pose.press_force_n().is_some() { self.thickness_m } else { pose.bottom_z_m }
+        if pose.press_force_n().is_none() {
+            return pose.bottom_z_m;
+        }
+        let base = (self.plates.iter())
+            .filter(|plate| plate.spans(&plate.pose, pose.center_x_m, 0.0))
+            .map(|plate| plate.pose.face_z_m)
+            .fold(0.0, f64::max);
+        base + self.thickness_m
     }
 
     /// Height of the top of pad `p` at `pose` \[m\].
@@ -172,13 +180,19 @@ impl World {
     pub(super) fn set_bounds(&mut self, start: &StepStart, next: &[PadPose]) {
         let half = 0.5 * self.thickness_m;
         for (k, (u, b)) in start.under.iter().zip(&start.beside).enumerate() {
-            let floor = if self.floor.is_some() { half } else { f64::NEG_INFINITY };
+            // The node's floor: a plate's face at the step's end, or the floor.
+            let floor = match start.on_plate[k] {
+                Some(p) => self.plates[p].pose.face_z_m + half,
+                None if self.floor.is_some() => half,
+                None => f64::NEG_INFINITY,
+            };
             let lower = match start.over[k] {
                 Some(p) => floor.max(self.top_of(p, &next[p]) + half),
                 None => floor,
             };
             let upper = match *u {
-                Some(p) if next[p].press_force_n().is_some() => half,
+                // Pressed onto the floor or plate the pad rests on.
+                Some(p) if next[p].press_force_n().is_some() => self.face_of(&next[p]) - half,
                 Some(p) => next[p].bottom_z_m - half,
                 None => f64::INFINITY,
             };
@@ -206,8 +220,16 @@ impl World {
             if c.pad.is_some() && c.pad != start.under[k] {
                 c.pad = None;
             }
+            // A node that changes floors (onto a plate, off one) meets the new one afresh.
+            if c.plate != start.on_plate[k] {
+                c.plate = start.on_plate[k];
+                c.floor = false;
+                if c.stuck == Some(Surface::Floor) {
+                    c.stuck = None;
+                }
+            }
             // The kinetic coefficients of this step, from the previous step's slip speeds.
-            c.floor_mu = self.floor.map_or(0.0, |f| {
+            c.floor_mu = self.floor_of(c).map_or(0.0, |f| {
                 stribeck_mu(f.mu_static, f.mu_kinetic, f.stribeck_m_s, c.floor_slip_m_s)
             });
             c.pad_mu = start.under[k].map_or(0.0, |p| {
@@ -240,9 +262,10 @@ impl World {
                     c.pad = None;
                 }
             }
-            if self.floor.is_none() {
+            let floor_z0 = c.plate.map_or(0.0, |p| start.plate_z0[p]);
+            if self.floor_of(c).is_none() {
                 c.floor = false;
-            } else if q0[2 * k + 1] <= half + ON_BOUND_M {
+            } else if q0[2 * k + 1] <= floor_z0 + half + ON_BOUND_M {
                 c.floor = true;
             }
             if c.pad.is_some()
@@ -363,16 +386,17 @@ mod tests {
         let (w, next) = pressed();
         let q0 = w.positions().to_vec();
         let Membership { under, beside, over, press } = w.pad_membership(&q0, &next);
+        let nodes = q0.len() / 2;
         let mut start = StepStart {
             q0,
-            shifts: vec![0.0],
             under,
             beside,
             over,
             press,
             pad_presses: vec![true],
-            friction: true,
+            on_plate: vec![None; nodes],
             tol: 1e-11,
+            ..test_start(&[0.0], &[])
         };
         let contacts: Vec<NodeContact> = (0..21)
             .map(|k| NodeContact { floor: true, pad: start.under[k], ..NodeContact::default() })

@@ -14,6 +14,7 @@ mod extremes;
 mod friction;
 mod hysteresis;
 mod measure;
+mod pinch;
 mod press;
 mod run_file;
 mod self_contact;

@@ -1,0 +1,113 @@
+//! The clamped cloth of the pinch's steps (g)–(h): the strip between a lower jaw (a plate, its
+//! face up, under the cloth) and an upper jaw (a pad in force control pressing it onto the
+//! plate), the two lifting together and then holding still, with the free end of the strip
+//! pulled along the jaws' faces.
+//!
+//! Reference, written here from Coulomb's law: the clamped part is held by both faces, which
+//! move together, so their static capacities add — the upper jaw's `μ_u F` and the lower jaw's
+//! `μ_l (F + W)`, where `W` is the whole strip's weight (the free part hangs from the jaws: the
+//! lower jaw carries all of it, the pull being horizontal); a pull below their sum holds with
+//! the cloth exactly still relative to the jaws (no creep, however long the hold), a pull above
+//! it draws the cloth out. The tests pull at 0.98 and 1.02 of it: the lift's start and stop
+//! change the lower jaw's normal force by the strip's momentum over one step (0.2 % here).
+
+use crate::{EI, G, Q, face_pad, settings};
+use wipinch_sim::rod::Rod;
+use wipinch_sim::{PadControl, PadPose, Plate, PlatePose, World};
+
+const T_M: f64 = 3e-4;
+/// 1 mm segments: nodes 0–15 between the jaws, 16–20 free.
+const SEGMENTS: usize = 20;
+const DS_M: f64 = 1e-3;
+/// The jaws' length and centre: over nodes 0–15 and no other.
+const JAW_M: f64 = 0.0158;
+const JAW_X_M: f64 = 0.0075;
+/// The closing force \[N\].
+const PRESS_N: f64 = 2e-3;
+const MU_UPPER: f64 = 2.07;
+const MU_LOWER: f64 = 0.3;
+const H_S: f64 = 0.01;
+/// The jaws lift at 1 cm/s while moving back (away from the pull) at 0.5 cm/s for 0.5 s,
+/// then hold still for 10 s.
+const LIFT_M_S: f64 = 0.01;
+const BACK_M_S: f64 = -0.005;
+const LIFT_STEPS: usize = 50;
+const HOLD_STEPS: usize = 1000;
+
+/// The strip lying flat on the plate's face at height `z0`, nodes 0–15 between the jaws; no
+/// floor (the jaws hold it in the air). Returns the world and the strip's weight \[N\].
+fn clamped(pull_n: f64) -> (World, f64) {
+    let rod = Rod::uniform(SEGMENTS, SEGMENTS as f64 * DS_M, Q / G, EI, 500.0);
+    let mass_kg: f64 = rod.node_masses_kg().iter().sum();
+    let z0 = 0.01 + 0.5 * T_M;
+    let q = (0..=SEGMENTS).flat_map(|k| [k as f64 * DS_M, z0]).collect();
+    let mut w = World::new(rod, q, T_M, G);
+    w.add_plate(Plate {
+        length_m: JAW_M,
+        mu_static: MU_LOWER,
+        mu_kinetic: MU_LOWER,
+        pose: PlatePose { center_x_m: JAW_X_M, face_z_m: 0.01 },
+    });
+    let mut upper = face_pad(JAW_M, 0.0, upper_jaw(JAW_X_M));
+    upper.mu_static = MU_UPPER;
+    upper.mu_kinetic = MU_UPPER;
+    w.add_pad(upper);
+    // The pull along the faces, on the free end.
+    w.set_load(2 * SEGMENTS, pull_n);
+    (w, mass_kg * G)
+}
+
+fn upper_jaw(center_x_m: f64) -> PadPose {
+    PadPose { center_x_m, bottom_z_m: 0.0, control: PadControl::Force { press_n: PRESS_N } }
+}
+
+/// The clamp's capacity \[N\]: both faces' static limits.
+fn capacity_n(weight_n: f64) -> f64 {
+    MU_UPPER * PRESS_N + MU_LOWER * (PRESS_N + weight_n)
+}
+
+/// Lifts and holds with the pull at `fraction` of the clamp's capacity; returns how far the
+/// first clamped node ended from where it started relative to the jaws \[m\] (or the step
+/// where it left them).
+fn lift_and_hold(fraction: f64) -> f64 {
+    let (_, weight_n) = clamped(0.0);
+    let (mut w, _) = clamped(fraction * capacity_n(weight_n));
+    let (mut face_z, mut jaw_x) = (0.01, JAW_X_M);
+    for step in 0..LIFT_STEPS + HOLD_STEPS {
+        if step < LIFT_STEPS {
+            face_z += LIFT_M_S * H_S;
+            jaw_x += BACK_M_S * H_S;
+        }
+        let plate = PlatePose { center_x_m: jaw_x, face_z_m: face_z };
+        let stats = w
+            .step_with_plates(H_S, &[upper_jaw(jaw_x)], &[plate], &settings(60))
+            .unwrap_or_else(|e| panic!("step {step} at {fraction} of the capacity: {e}"));
+        assert!(stats.passes <= 10, "step {step}: {} passes", stats.passes);
+        let r = w.contact_residual();
+        assert!(r.coulomb_n <= 1e-9 && r.pull_n <= 1e-9, "step {step}: {r:?}");
+        // Held, the clamped nodes ride on the plate's face.
+        let z = w.positions()[1];
+        let on_face = (z - (face_z + 0.5 * T_M)).abs() <= 1e-12;
+        assert!(on_face || fraction > 1.0, "step {step}: node 0 at {z} m");
+        // Relative to the jaws, which have moved by `jaw_x − JAW_X_M`.
+        let moved = w.positions()[0] - (jaw_x - JAW_X_M);
+        if moved.abs() > JAW_M {
+            return f64::INFINITY;
+        }
+    }
+    let pad = w.pad_forces()[0];
+    assert!((pad.normal_n - PRESS_N).abs() <= 1e-9, "the upper jaw presses {} N", pad.normal_n);
+    w.positions()[0] - (jaw_x - JAW_X_M)
+}
+
+#[test]
+fn a_clamped_cloth_pulled_below_both_faces_friction_holds_without_creeping() {
+    let moved = lift_and_hold(0.98);
+    assert_eq!(moved, 0.0, "the cloth crept by {moved} m in the jaws over 10 s");
+}
+
+#[test]
+fn a_clamped_cloth_pulled_beyond_both_faces_friction_is_drawn_out() {
+    let moved = lift_and_hold(1.02);
+    assert!(moved > 1e-3, "the cloth moved only {moved} m out of the jaws");
+}
