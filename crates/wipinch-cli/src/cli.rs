@@ -227,15 +227,19 @@ pub(crate) struct ExperimentsArgs {
     /// criterion's default is 0.1; see `[criteria.shape]` in the scenario docs).
     #[arg(long, allow_hyphen_values = true, conflicts_with = "max_end_slip")]
     pub(crate) shape_tolerance: Option<f64>,
-    /// Validate the model by leaving one fabric out: run the benchmark at every point of the
-    /// model's parameter grid, fit on three fabrics of Tables 2 and 3b, predict the fourth
-    /// (about 8 minutes on 2 cores in a release build).
+    /// Validate the model by leaving one fabric out: search the model's parameter grid, fit on
+    /// three fabrics of Tables 2 and 3b, predict the fourth (the coarse sub-grid, then each
+    /// fit's neighbours until none improves; with --exhaustive every point).
     #[arg(long, conflicts_with = "calibrate")]
     pub(crate) cross_validate: bool,
-    /// Fit the model's parameters to Table 2 over their literature ranges and print the grid:
-    /// μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
+    /// Fit the model's parameters to Table 2 over their literature ranges and print the points
+    /// tried: μk/μs for `kinetic`, μk/μs and 2HB/B for `hysteretic`.
     #[arg(long, conflicts_with_all = ["kinetic_over_static", "hysteresis"])]
     pub(crate) calibrate: bool,
+    /// With --cross-validate or --calibrate: evaluate every point of the parameter grid (the
+    /// reference the faster coarse-to-fine search is checked against) instead of searching it.
+    #[arg(long)]
+    pub(crate) exhaustive: bool,
     /// Trials per cell (1 to 1000; the paper ran 10).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub(crate) trials: u32,

@@ -10,9 +10,12 @@ pub use crate::model::{
     HYSTERETIC_KINETIC_OVER_STATIC, KINETIC_OVER_STATIC, Model, STRIBECK_VELOCITY_MM_S,
 };
 use crate::scenario::{Scenario, SimParams};
+pub use crate::search::Search;
+use crate::search::{Found, GridIndex, search};
 use crate::sweep::{Progress, SweepSpec, TableRow, Uncertainty, run_trials, table};
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::convert::Infallible;
 use wipinch_mech::Catalogue;
 use wipinch_mech::paper::Table2;
 use wipinch_mech::units::{Cm, Mm, MmPerS, Pascal, PerCm};
@@ -455,7 +458,7 @@ fn parameters(spec: &ExperimentsSpec) -> BTreeMap<String, Parameter> {
     out
 }
 
-/// One point of the grid [`calibrate`] tries.
+/// One point of the grid [`calibrate`] evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CalibrationPoint {
     /// μk/μs.
@@ -468,76 +471,149 @@ pub struct CalibrationPoint {
     pub thresholds_in_bracket: usize,
 }
 
-/// Fits the model's global parameters to Table 2 alone, over their literature ranges: for the
-/// kinetic model every μk/μs of [`KINETIC_GRID`] (with `spec`'s hysteresis, if any), for the
-/// hysteretic model every pair of [`KINETIC_GRID`] × [`HYSTERESIS_GRID`]. Each point is scored
-/// by Table 2's mean absolute error, ties broken by more thresholds in their bracket, then by
-/// the ratio nearer 1 (the least departure from the measured static friction), then by less
-/// hysteresis. Returns the grid and its best point; the ideal model has nothing to fit (an
-/// empty grid and `None`).
-pub fn calibrate(
-    spec: &ExperimentsSpec,
-    jobs: usize,
-    progress: &mut dyn Progress,
-) -> (Vec<CalibrationPoint>, Option<CalibrationPoint>) {
-    let points = grid_points(spec);
-    // Every point runs Table 2's trials (their work does not depend on the parameters).
-    let (_, table2) = sweeps(spec).swap_remove(0);
-    progress.start(points.len() * table2.total_trials());
-    let grid: Vec<CalibrationPoint> = points
-        .into_iter()
-        .map(|(r, h)| {
-            let s = ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() };
-            let (_, sweep) = sweeps(&s).swap_remove(0);
-            let tables: Vec<ExperimentTable> = table(&sweep, &run_sweep(&sweep, jobs, progress))
-                .iter()
-                .map(|row| experiment_table("Table 2", row))
-                .collect();
-            CalibrationPoint {
-                kinetic_over_static: r,
-                hysteresis_over_rigidity_per_cm: h.map(|h| h.0),
-                table2_mae_pts: mae(&tables, &|c| c.predicted_pct),
-                thresholds_in_bracket: tables
-                    .iter()
-                    .filter(|t| t.threshold_in_bracket == Some(true))
-                    .count(),
-            }
-        })
-        .collect();
-    let best = grid.iter().copied().min_by(|a, b| {
-        better(
-            (
-                a.table2_mae_pts,
-                a.thresholds_in_bracket,
-                a.kinetic_over_static,
-                a.hysteresis_over_rigidity_per_cm,
-            ),
-            (
-                b.table2_mae_pts,
-                b.thresholds_in_bracket,
-                b.kinetic_over_static,
-                b.hysteresis_over_rigidity_per_cm,
-            ),
-        )
-    });
-    (grid, best)
+/// A calibration: the points evaluated and the best of them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Calibration {
+    /// Every point evaluated, in grid order (μk/μs, then 2HB/B): the whole grid when the
+    /// search is exhaustive.
+    pub grid: Vec<CalibrationPoint>,
+    /// The best point (by the order [`calibrate`] gives); none for the ideal model, which has
+    /// nothing to fit.
+    pub best: Option<CalibrationPoint>,
+    /// Points of the full grid.
+    pub grid_points: usize,
+    /// How the grid was searched: `exhaustive` or `coarse-to-fine`.
+    pub search: &'static str,
 }
 
-/// The model's parameter grid over their literature ranges: every μk/μs of [`KINETIC_GRID`]
-/// for the kinetic model (with `spec`'s hysteresis, if any), every pair of [`KINETIC_GRID`] ×
-/// [`HYSTERESIS_GRID`] for the hysteretic one, nothing for the ideal one.
-fn grid_points(spec: &ExperimentsSpec) -> Vec<(f64, Option<PerCm>)> {
-    let hysteresis: Vec<Option<PerCm>> = match spec.model {
-        Model::Ideal => Vec::new(),
-        Model::Kinetic => vec![spec.hysteresis_ratio],
-        Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
+/// Fits the model's global parameters to Table 2 alone, over their literature ranges: for the
+/// kinetic model μk/μs over [`KINETIC_GRID`] (with `spec`'s hysteresis, if any), for the
+/// hysteretic model the pairs of [`KINETIC_GRID`] × [`HYSTERESIS_GRID`], searched as `how`
+/// says ([`Search`]; each point runs Table 2's trials once). Each point is scored by Table 2's
+/// mean absolute error, ties broken by more thresholds in their bracket, then by the ratio
+/// nearer 1 (the least departure from the measured static friction), then by less hysteresis.
+/// The ideal model has nothing to fit (an empty grid and no best point).
+pub fn calibrate(
+    spec: &ExperimentsSpec,
+    how: Search,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> Calibration {
+    let grid = Grid::of(spec);
+    let all = |_: &ExperimentTable| true;
+    let found = search(
+        grid.shape(),
+        how,
+        1,
+        |batch| Ok::<_, Infallible>(grid.evaluate(spec, batch, Benchmark::Table2, jobs, progress)),
+        |_, a, b| better(score(grid.point(a.0), a.1, &all), score(grid.point(b.0), b.1, &all)),
+    )
+    .unwrap_or_else(|never| match never {});
+    let point = |k: GridIndex| {
+        let (r, h) = grid.point(k);
+        let tables = &found.evaluated[&k];
+        CalibrationPoint {
+            kinetic_over_static: r,
+            hysteresis_over_rigidity_per_cm: h.map(|h| h.0),
+            table2_mae_pts: mae(tables, &|c| c.predicted_pct),
+            thresholds_in_bracket: in_bracket(tables),
+        }
     };
-    hysteresis.iter().flat_map(|&h| KINETIC_GRID.iter().map(move |&r| (r, h))).collect()
+    // Grid order: every ratio at the first hysteresis, then the next (as the grid prints).
+    let mut evaluated: Vec<GridIndex> = found.evaluated.keys().copied().collect();
+    evaluated.sort_by_key(|&[i, j]| (j, i));
+    Calibration {
+        grid: evaluated.into_iter().map(point).collect(),
+        best: found.best.first().map(|&k| point(k)),
+        grid_points: grid.len(),
+        search: search_name(how),
+    }
+}
+
+/// The name of a search in the reports.
+fn search_name(how: Search) -> &'static str {
+    match how {
+        Search::Exhaustive => "exhaustive",
+        Search::CoarseToFine => "coarse-to-fine",
+    }
+}
+
+/// A point of the model's parameter grid: μk/μs and 2HB/B (none: elastic bending).
+type Point = (f64, Option<PerCm>);
+
+/// Which trials an evaluation of a grid point runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Benchmark {
+    /// Table 2 alone ([`calibrate`]).
+    Table2,
+    /// Tables 2 and 3b ([`cross_validate`]).
+    All,
+}
+
+/// The model's parameter grid over their literature ranges: μk/μs along the first axis
+/// ([`KINETIC_GRID`]), 2HB/B along the second ([`HYSTERESIS_GRID`] for the hysteretic model,
+/// `spec`'s alone for the kinetic one); empty for the ideal model.
+#[derive(Debug, Clone, PartialEq)]
+struct Grid {
+    ratios: Vec<f64>,
+    hysteresis: Vec<Option<PerCm>>,
+}
+
+impl Grid {
+    fn of(spec: &ExperimentsSpec) -> Self {
+        let hysteresis = match spec.model {
+            Model::Ideal => Vec::new(),
+            Model::Kinetic => vec![spec.hysteresis_ratio],
+            Model::Hysteretic => HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
+        };
+        let ratios = if hysteresis.is_empty() { Vec::new() } else { KINETIC_GRID.to_vec() };
+        Self { ratios, hysteresis }
+    }
+
+    fn shape(&self) -> [usize; 2] {
+        [self.ratios.len(), self.hysteresis.len()]
+    }
+
+    fn len(&self) -> usize {
+        self.ratios.len() * self.hysteresis.len()
+    }
+
+    fn point(&self, [i, j]: GridIndex) -> Point {
+        (self.ratios[i], self.hysteresis[j])
+    }
+
+    /// The index of `spec`'s own parameters, where they are a grid point.
+    fn index_of(&self, spec: &ExperimentsSpec) -> Option<GridIndex> {
+        let i = self.ratios.iter().position(|&r| r == spec.kinetic_over_static)?;
+        let j = self.hysteresis.iter().position(|&h| h == spec.hysteresis_ratio)?;
+        Some([i, j])
+    }
+
+    /// `spec` with the parameters of point `k`.
+    fn spec_at(&self, spec: &ExperimentsSpec, k: GridIndex) -> ExperimentsSpec {
+        let (r, h) = self.point(k);
+        ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() }
+    }
+
+    /// The benchmark's tables at each point of `batch`, its trials on `jobs` threads.
+    fn evaluate(
+        &self,
+        spec: &ExperimentsSpec,
+        batch: &[GridIndex],
+        which: Benchmark,
+        jobs: usize,
+        progress: &mut dyn Progress,
+    ) -> Vec<Vec<ExperimentTable>> {
+        let specs: Vec<ExperimentsSpec> = batch.iter().map(|&k| self.spec_at(spec, k)).collect();
+        progress.start(specs.iter().map(|s| benchmark_trials(s, which)).sum());
+        specs.iter().map(|s| tables(s, which, jobs, progress)).collect()
+    }
 }
 
 /// The order of fits: the smaller error, then more thresholds in their bracket, then the ratio
 /// nearer 1 (the least departure from the measured static friction), then less hysteresis.
-/// Each side is (error \[points\], thresholds in bracket, μk/μs, 2HB/B \[1/cm\]).
+/// Each side is (error \[points\], thresholds in bracket, μk/μs, 2HB/B \[1/cm\]). Two grid points
+/// never tie: they differ in μk/μs or in 2HB/B.
 fn better(
     a: (f64, usize, f64, Option<f64>),
     b: (f64, usize, f64, Option<f64>),
@@ -546,6 +622,17 @@ fn better(
         .then(b.1.cmp(&a.1))
         .then(b.2.total_cmp(&a.2))
         .then(a.3.unwrap_or(0.0).total_cmp(&b.3.unwrap_or(0.0)))
+}
+
+/// A fit's score for [`better`]: the error and thresholds in bracket of `tables` over the rows
+/// `train` selects, and the point's parameters.
+fn score(
+    point: Point,
+    tables: &[ExperimentTable],
+    train: &dyn Fn(&ExperimentTable) -> bool,
+) -> (f64, usize, f64, Option<f64>) {
+    let rows = || tables.iter().filter(|t| train(t));
+    (mae(rows(), &|c| c.predicted_pct), in_bracket(rows()), point.0, point.1.map(|h| h.0))
 }
 
 /// Every trial of `sweep`, on `jobs` threads, in index order.
@@ -578,14 +665,24 @@ fn mae<'a>(
     errors.iter().sum::<f64>() / errors.len().max(1) as f64
 }
 
-/// Every table of the benchmark at `spec`'s parameters.
+/// The sweeps `which` runs at `spec`'s parameters.
+fn benchmark_sweeps(spec: &ExperimentsSpec, which: Benchmark) -> Vec<(&'static str, SweepSpec)> {
+    let mut all = sweeps(spec);
+    if which == Benchmark::Table2 {
+        all.truncate(1);
+    }
+    all
+}
+
+/// Every table of the benchmark (or of Table 2 alone) at `spec`'s parameters.
 fn tables(
     spec: &ExperimentsSpec,
+    which: Benchmark,
     jobs: usize,
     progress: &mut dyn Progress,
 ) -> Vec<ExperimentTable> {
     let mut tables = Vec::new();
-    for (experiment, sweep) in sweeps(spec) {
+    for (experiment, sweep) in benchmark_sweeps(spec, which) {
         let records = run_sweep(&sweep, jobs, progress);
         tables.extend(table(&sweep, &records).iter().map(|row| experiment_table(experiment, row)));
     }
@@ -593,8 +690,8 @@ fn tables(
 }
 
 /// The trials of one benchmark run.
-fn benchmark_trials(spec: &ExperimentsSpec) -> usize {
-    sweeps(spec).iter().map(|(_, s)| s.total_trials()).sum()
+fn benchmark_trials(spec: &ExperimentsSpec, which: Benchmark) -> usize {
+    benchmark_sweeps(spec, which).iter().map(|(_, s)| s.total_trials()).sum()
 }
 
 /// Eq. 15 read as a rate: 100 % where the strip is at least L_e long, else 0 %.
@@ -608,8 +705,12 @@ fn in_bracket<'a>(tables: impl IntoIterator<Item = &'a ExperimentTable>) -> usiz
 
 /// Runs the benchmark on `jobs` threads (results do not depend on it), telling `progress`.
 pub fn run(spec: &ExperimentsSpec, jobs: usize, progress: &mut dyn Progress) -> Experiments {
-    progress.start(benchmark_trials(spec));
-    let tables = tables(spec, jobs, progress);
+    progress.start(benchmark_trials(spec, Benchmark::All));
+    report(spec, tables(spec, Benchmark::All, jobs, progress))
+}
+
+/// The benchmark's report from its tables at `spec`'s parameters.
+fn report(spec: &ExperimentsSpec, tables: Vec<ExperimentTable>) -> Experiments {
     let t2 = || tables.iter().filter(|t| t.experiment == "Table 2");
     let t3 = || tables.iter().filter(|t| t.experiment == "Table 3");
     Experiments {
@@ -629,6 +730,30 @@ pub fn run(spec: &ExperimentsSpec, jobs: usize, progress: &mut dyn Progress) -> 
         tables,
         cross_validation: None,
     }
+}
+
+/// The benchmark with its leave-one-fabric-out validation ([`cross_validate`]): where `spec`'s
+/// own parameters are a grid point the search evaluated, its tables are reused, not rerun.
+pub fn run_cross_validated(
+    spec: &ExperimentsSpec,
+    how: Search,
+    jobs: usize,
+    progress: &mut dyn Progress,
+) -> Experiments {
+    let grid = Grid::of(spec);
+    if grid.len() == 0 {
+        return run(spec, jobs, progress);
+    }
+    let (cv, mut evaluated) = cross_validate_on(&grid, how, |batch| {
+        grid.evaluate(spec, batch, Benchmark::All, jobs, progress)
+    });
+    let own = grid.index_of(spec).and_then(|k| evaluated.remove(&k));
+    let mut e = match own {
+        Some(tables) => report(spec, tables),
+        None => run(spec, jobs, progress),
+    };
+    e.cross_validation = Some(cv);
+    e
 }
 
 /// The fabrics of the paper's measurements, the folds of the cross-validation.
@@ -663,12 +788,51 @@ pub struct CrossValidation {
     /// The fit on all four fabrics, judged on them (in-sample), for comparison; its
     /// `held_out` is `none`.
     pub in_sample: Fold,
-    /// Grid points tried (each the whole benchmark).
+    /// Points of the model's full parameter grid.
     pub grid_points: usize,
+    /// Points at which the whole benchmark ran (each once, shared by every fold and the
+    /// in-sample fit): all of them when the search is exhaustive.
+    pub grid_points_evaluated: usize,
+    /// How the grid was searched: `exhaustive` or `coarse-to-fine` ([`Search`]).
+    pub search: &'static str,
+    /// Every point evaluated, with each fabric's error there, in grid order.
+    pub evaluated: Vec<GridPointScores>,
+    /// Where the search was exhaustive: what the coarse-to-fine search finds on the same
+    /// evaluations, to tell whether it agrees with the full grid.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coarse_to_fine: Option<SearchCheck>,
     /// Every measured cell's band of predictions ([`Band`]).
     pub bands: Vec<Band>,
     /// Measured rates that fall inside their bands.
     pub measured_inside_bands: usize,
+}
+
+/// One evaluated grid point: the benchmark's error on each fabric there.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GridPointScores {
+    /// μk/μs.
+    pub kinetic_over_static: f64,
+    /// 2HB/B \[1/cm\] (none: elastic bending).
+    pub hysteresis_over_rigidity_per_cm: Option<f64>,
+    /// Mean absolute error over each fabric's measured cells \[points\].
+    pub mae_pts_by_fabric: BTreeMap<String, f64>,
+    /// Each fabric's rows whose predicted threshold lies in the measured bracket.
+    pub thresholds_in_bracket_by_fabric: BTreeMap<String, usize>,
+}
+
+/// The coarse-to-fine search replayed on an exhaustive grid's evaluations.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchCheck {
+    /// Points it would have evaluated.
+    pub grid_points_evaluated: usize,
+    /// Whether every fold's fit and the in-sample fit equal the exhaustive grid's.
+    pub same_fits: bool,
+    /// Its fits, by held-out fabric (`none`: in-sample).
+    pub fitted: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Its cross-validated error \[points\].
+    pub mae_pts: f64,
+    /// Its thresholds in bracket (of six).
+    pub thresholds_in_bracket: usize,
 }
 
 /// A cell's prediction with the model's uncertainty: the union of the Wilson 95 % intervals of
@@ -691,16 +855,16 @@ pub struct Band {
     pub inside: bool,
 }
 
-/// The bands of every measured cell over the fits `ks`.
-fn bands(grids: &[Vec<ExperimentTable>], ks: &[usize]) -> Vec<Band> {
-    let Some(&first) = ks.first() else { return Vec::new() };
+/// The bands of every measured cell over the fits whose tables are `fits`.
+fn bands(fits: &[&[ExperimentTable]]) -> Vec<Band> {
+    let Some(first) = fits.first() else { return Vec::new() };
     let mut out = Vec::new();
-    for (t, table) in grids[first].iter().enumerate() {
+    for (t, table) in first.iter().enumerate() {
         for (c, cell) in table.cells.iter().enumerate() {
             let Some(measured) = cell.measured_pct else { continue };
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for &k in ks {
-                if let Some([a, b]) = grids[k][t].cells[c].predicted_ci95_pct {
+            for tables in fits {
+                if let Some([a, b]) = tables[t].cells[c].predicted_ci95_pct {
                     (lo, hi) = (lo.min(a), hi.max(b));
                 }
             }
@@ -719,102 +883,165 @@ fn bands(grids: &[Vec<ExperimentTable>], ks: &[usize]) -> Vec<Band> {
     out
 }
 
-/// The grid point that predicts the `train` tables best ([`better`]): the index into `grids`.
-fn fit(
-    points: &[(f64, Option<PerCm>)],
-    grids: &[Vec<ExperimentTable>],
-    train: &dyn Fn(&ExperimentTable) -> bool,
-) -> usize {
-    let score = |k: usize| {
-        let tables = grids[k].iter().filter(|t| train(t));
-        let n = in_bracket(grids[k].iter().filter(|t| train(t)));
-        (mae(tables, &|c| c.predicted_pct), n, points[k].0, points[k].1.map(|h| h.0))
-    };
-    (0..points.len()).min_by(|&a, &b| better(score(a), score(b))).unwrap_or(0)
+/// The cross-validation's fits, in order: one per fabric of [`FABRICS`] (the fabric held out),
+/// then the in-sample fit (none held out).
+fn held_out(objective: usize) -> Option<&'static str> {
+    FABRICS.get(objective).copied()
 }
 
-/// A fold's report: the fit `k` on the tables `train` selects, judged on the others.
+/// Whether objective `objective` trains on `table` (every table but the held-out fabric's).
+fn trains(objective: usize, table: &ExperimentTable) -> bool {
+    held_out(objective).is_none_or(|f| table.fabric != f)
+}
+
+/// A fold's report: the fit at `point`, whose tables are `tables`, on the rows `train`
+/// selects, judged on the others.
 fn fold(
     held_out: &str,
-    points: &[(f64, Option<PerCm>)],
-    grids: &[Vec<ExperimentTable>],
-    k: usize,
+    point: Point,
+    tables: &[ExperimentTable],
     train: &dyn Fn(&ExperimentTable) -> bool,
 ) -> Fold {
-    let (r, h) = points[k];
+    let (r, h) = point;
     let mut fitted = BTreeMap::from([("mu_kinetic_over_static".to_string(), r)]);
     if let Some(h) = h {
         fitted.insert("bending_hysteresis_over_rigidity_per_cm".into(), h.0);
     }
-    let test = || grids[k].iter().filter(|t| !train(t));
+    let test = || tables.iter().filter(|t| !train(t));
     Fold {
         held_out: held_out.into(),
         fitted,
-        training_mae_pts: mae(grids[k].iter().filter(|t| train(t)), &|c| c.predicted_pct),
+        training_mae_pts: mae(tables.iter().filter(|t| train(t)), &|c| c.predicted_pct),
         mae_pts: mae(test(), &|c| c.predicted_pct),
         thresholds_in_bracket: in_bracket(test()),
     }
 }
 
-/// Leave-one-fabric-out: runs the whole benchmark at every point of the model's grid once
-/// (`grid_points`), then for each of the four fabrics fits the parameters on the other three
-/// (no value per fabric) and predicts it. `None` for the ideal model, which has nothing to fit.
+/// Leave-one-fabric-out: searches the model's parameter grid (`how`, [`Search`]), running the
+/// whole benchmark once at each point it evaluates, shared by every fold; for each of the four
+/// fabrics fits the parameters on the other three (no value per fabric, the order of fits
+/// [`calibrate`]'s) and predicts it. `None` for the ideal model, which has nothing to fit.
 pub fn cross_validate(
     spec: &ExperimentsSpec,
+    how: Search,
     jobs: usize,
     progress: &mut dyn Progress,
 ) -> Option<CrossValidation> {
-    let points = grid_points(spec);
-    if points.is_empty() {
+    let grid = Grid::of(spec);
+    if grid.len() == 0 {
         return None;
     }
-    progress.start(points.len() * benchmark_trials(spec));
-    let grids: Vec<Vec<ExperimentTable>> = points
-        .iter()
-        .map(|&(r, h)| {
-            let s = ExperimentsSpec { kinetic_over_static: r, hysteresis_ratio: h, ..spec.clone() };
-            tables(&s, jobs, progress)
-        })
-        .collect();
-    Some(cross_validation(&points, &grids))
+    let (cv, _) = cross_validate_on(&grid, how, |batch| {
+        grid.evaluate(spec, batch, Benchmark::All, jobs, progress)
+    });
+    Some(cv)
 }
 
-/// The folds from the benchmark's tables at every grid point.
+/// The cross-validation over `grid`, `evaluate` giving the benchmark's tables at each batch of
+/// points; returns it and every evaluation. The grid is not empty.
+fn cross_validate_on(
+    grid: &Grid,
+    how: Search,
+    mut evaluate: impl FnMut(&[GridIndex]) -> Vec<Vec<ExperimentTable>>,
+) -> (CrossValidation, BTreeMap<GridIndex, Vec<ExperimentTable>>) {
+    let found = search_folds(grid, how, |batch| evaluate(batch));
+    let mut cv = cross_validation(grid, how, &found);
+    if how == Search::Exhaustive {
+        let replay = search_folds(grid, Search::CoarseToFine, |batch| {
+            batch.iter().map(|k| found.evaluated[k].clone()).collect()
+        });
+        let fast = cross_validation(grid, Search::CoarseToFine, &replay);
+        let fitted = std::iter::once(&fast.in_sample)
+            .chain(&fast.folds)
+            .map(|f| (f.held_out.clone(), f.fitted.clone()))
+            .collect();
+        cv.coarse_to_fine = Some(SearchCheck {
+            grid_points_evaluated: fast.grid_points_evaluated,
+            same_fits: replay.best == found.best,
+            fitted,
+            mae_pts: fast.mae_pts,
+            thresholds_in_bracket: fast.thresholds_in_bracket,
+        });
+    }
+    (cv, found.evaluated)
+}
+
+/// The search of `grid` for every fold's fit and the in-sample fit at once.
+fn search_folds(
+    grid: &Grid,
+    how: Search,
+    mut evaluate: impl FnMut(&[GridIndex]) -> Vec<Vec<ExperimentTable>>,
+) -> Found<Vec<ExperimentTable>> {
+    search(
+        grid.shape(),
+        how,
+        FABRICS.len() + 1,
+        |batch| Ok::<_, Infallible>(evaluate(batch)),
+        |o, a, b| {
+            let train = |t: &ExperimentTable| trains(o, t);
+            better(score(grid.point(a.0), a.1, &train), score(grid.point(b.0), b.1, &train))
+        },
+    )
+    .unwrap_or_else(|never| match never {})
+}
+
+/// The folds from the search's fits and evaluations.
 fn cross_validation(
-    points: &[(f64, Option<PerCm>)],
-    grids: &[Vec<ExperimentTable>],
+    grid: &Grid,
+    how: Search,
+    found: &Found<Vec<ExperimentTable>>,
 ) -> CrossValidation {
-    let held_out = |f: &'static str| move |t: &ExperimentTable| t.fabric != f;
-    let fits: Vec<usize> = FABRICS.iter().map(|&f| fit(points, grids, &held_out(f))).collect();
-    let folds =
-        FABRICS.iter().zip(&fits).map(|(&f, &k)| fold(f, points, grids, k, &held_out(f))).collect();
-    // Every cell predicted by the fold that held its fabric out.
-    let predicted: Vec<&ExperimentTable> = FABRICS
-        .iter()
-        .zip(&fits)
-        .flat_map(|(&f, &k)| grids[k].iter().filter(move |t| t.fabric == f))
+    let at = |o: usize| &found.evaluated[&found.best[o]][..];
+    let folds: Vec<Fold> = (0..FABRICS.len())
+        .map(|o| fold(FABRICS[o], grid.point(found.best[o]), at(o), &|t| trains(o, t)))
         .collect();
+    // Every cell predicted by the fold that held its fabric out.
+    let predicted: Vec<&ExperimentTable> =
+        (0..FABRICS.len()).flat_map(|o| at(o).iter().filter(move |t| !trains(o, t))).collect();
     // In-sample: fitted on all four, judged on them.
-    let all = |_: &ExperimentTable| true;
-    let k = fit(points, grids, &all);
-    let mut chosen = fits.clone();
-    chosen.push(k);
+    let all = FABRICS.len();
+    let in_sample = Fold {
+        mae_pts: mae(at(all), &|c| c.predicted_pct),
+        thresholds_in_bracket: in_bracket(at(all)),
+        ..fold("none", grid.point(found.best[all]), at(all), &|_| true)
+    };
+    let mut chosen = found.best.clone();
     chosen.sort_unstable();
     chosen.dedup();
-    let bands = bands(grids, &chosen);
-    let in_sample = Fold {
-        mae_pts: mae(&grids[k], &|c| c.predicted_pct),
-        thresholds_in_bracket: in_bracket(&grids[k]),
-        ..fold("none", points, grids, k, &all)
-    };
+    let fits: Vec<&[ExperimentTable]> = chosen.iter().map(|k| &found.evaluated[k][..]).collect();
+    let bands = bands(&fits);
+    let mut order: Vec<&GridIndex> = found.evaluated.keys().collect();
+    order.sort_by_key(|&&[i, j]| (j, i));
+    let evaluated = order.into_iter().map(|&k| grid_scores(grid.point(k), &found.evaluated[&k]));
     CrossValidation {
         mae_pts: mae(predicted.iter().copied(), &|c| c.predicted_pct),
         thresholds_in_bracket: in_bracket(predicted.iter().copied()),
         in_sample,
         folds,
-        grid_points: points.len(),
+        grid_points: grid.len(),
+        grid_points_evaluated: found.evaluated.len(),
+        search: search_name(how),
+        evaluated: evaluated.collect(),
+        coarse_to_fine: None,
         measured_inside_bands: bands.iter().filter(|b| b.inside).count(),
         bands,
+    }
+}
+
+/// Each fabric's error and thresholds at one evaluated point.
+fn grid_scores(point: Point, tables: &[ExperimentTable]) -> GridPointScores {
+    let rows = |f: &'static str| tables.iter().filter(move |t| t.fabric == f);
+    GridPointScores {
+        kinetic_over_static: point.0,
+        hysteresis_over_rigidity_per_cm: point.1.map(|h| h.0),
+        mae_pts_by_fabric: FABRICS
+            .iter()
+            .map(|&f| (f.to_string(), mae(rows(f), &|c| c.predicted_pct)))
+            .collect(),
+        thresholds_in_bracket_by_fabric: FABRICS
+            .iter()
+            .map(|&f| (f.to_string(), in_bracket(rows(f))))
+            .collect(),
     }
 }
 
@@ -850,35 +1077,82 @@ mod tests {
         }
     }
 
+    /// A grid of one hysteresis value and the ratios `ratios`.
+    fn ratios_grid(ratios: &[f64]) -> Grid {
+        Grid { ratios: ratios.to_vec(), hysteresis: vec![None] }
+    }
+
     /// Issue 36: a fold cannot see the fabric it holds out. Three grid points, each predicting
     /// all four fabrics; the polyester fold's fit stays the same whatever polyester's measured
-    /// rates are, while the in-sample fit follows them.
+    /// rates are, while the in-sample fit follows them — under either search.
     #[test]
     fn cross_validation_cannot_see_the_held_out_fabric() {
-        let points = [(0.7, None), (0.8, None), (0.9, None)];
-        let grids = |poly: [f64; 2]| -> Vec<Vec<ExperimentTable>> {
-            (0..3)
-                .map(|k| {
-                    let p = 10.0 * k as f64;
-                    let mut g: Vec<ExperimentTable> = FABRICS[..3]
-                        .iter()
-                        .map(|&f| synthetic(f, &[p, 100.0], &[10.0, 100.0]))
-                        .collect();
-                    g.push(synthetic("polyester", &[100.0 * (k == 2) as u8 as f64; 2], &poly));
-                    g
+        let grid = ratios_grid(&[0.7, 0.8, 0.9]);
+        let tables = |k: usize, poly: [f64; 2]| -> Vec<ExperimentTable> {
+            let p = 10.0 * k as f64;
+            let mut g: Vec<ExperimentTable> =
+                FABRICS[..3].iter().map(|&f| synthetic(f, &[p, 100.0], &[10.0, 100.0])).collect();
+            g.push(synthetic("polyester", &[100.0 * (k == 2) as u8 as f64; 2], &poly));
+            g
+        };
+        for how in [Search::Exhaustive, Search::CoarseToFine] {
+            let cv = |poly: [f64; 2]| {
+                cross_validate_on(&grid, how, |batch| {
+                    batch.iter().map(|&[i, _]| tables(i, poly)).collect()
                 })
+                .0
+            };
+            let (a, b) = (cv([0.0, 0.0]), cv([100.0, 100.0]));
+            // The other fabrics' cells measure 10 % at the first length: point 1 fits them.
+            assert_eq!(a.folds[3].fitted["mu_kinetic_over_static"], 0.8);
+            assert_eq!(a.folds[3].fitted, b.folds[3].fitted);
+            assert_eq!(a.folds[3].training_mae_pts, b.folds[3].training_mae_pts);
+            assert!(a.folds[3].mae_pts != b.folds[3].mae_pts);
+            // Polyester's rows decide between points in-sample: all 100 % favours point 2.
+            assert_eq!(b.in_sample.fitted["mu_kinetic_over_static"], 0.9);
+            assert_eq!(a.in_sample.fitted["mu_kinetic_over_static"], 0.8);
+            assert_eq!(a.grid_points, 3);
+        }
+    }
+
+    /// The search shares each evaluation among the folds, never evaluates a point twice, and
+    /// on an exhaustive grid says whether the coarse-to-fine search would have agreed.
+    #[test]
+    fn the_folds_share_one_evaluation_per_point() {
+        let grid = ratios_grid(&KINETIC_GRID);
+        // The error of every fabric grows with the distance from its own best ratio.
+        let best = [3usize, 3, 4, 9];
+        let tables = |i: usize| -> Vec<ExperimentTable> {
+            FABRICS
+                .iter()
+                .zip(best)
+                .map(|(&f, b)| synthetic(f, &[10.0 * i.abs_diff(b) as f64], &[0.0]))
                 .collect()
         };
-        let a = cross_validation(&points, &grids([0.0, 0.0]));
-        let b = cross_validation(&points, &grids([100.0, 100.0]));
-        // The other fabrics' cells measure 10 % at the first length: point 1 fits them.
-        assert_eq!(a.folds[3].fitted["mu_kinetic_over_static"], 0.8);
-        assert_eq!(a.folds[3].fitted, b.folds[3].fitted);
-        assert_eq!(a.folds[3].training_mae_pts, b.folds[3].training_mae_pts);
-        assert!(a.folds[3].mae_pts != b.folds[3].mae_pts);
-        // Polyester's rows decide between points in-sample: all 100 % favours point 2 (0.9).
-        assert_eq!(b.in_sample.fitted["mu_kinetic_over_static"], 0.9);
-        assert_eq!(a.in_sample.fitted["mu_kinetic_over_static"], 0.8);
+        let mut calls = Vec::new();
+        let (fast, _) = cross_validate_on(&grid, Search::CoarseToFine, |batch| {
+            calls.extend_from_slice(batch);
+            batch.iter().map(|&[i, _]| tables(i)).collect()
+        });
+        let n = calls.len();
+        calls.sort_unstable();
+        calls.dedup();
+        assert_eq!(calls.len(), n);
+        assert_eq!(fast.grid_points_evaluated, n);
+        assert!(n < KINETIC_GRID.len());
+        assert_eq!(fast.evaluated.len(), n);
+        let (full, _) = cross_validate_on(&grid, Search::Exhaustive, |batch| {
+            batch.iter().map(|&[i, _]| tables(i)).collect()
+        });
+        assert_eq!(full.grid_points_evaluated, KINETIC_GRID.len());
+        let check = full.coarse_to_fine.as_ref().expect("an exhaustive grid checks the search");
+        assert_eq!(check.grid_points_evaluated, n);
+        assert!(check.same_fits);
+        assert_eq!((check.mae_pts, fast.mae_pts), (full.mae_pts, full.mae_pts));
+        assert_eq!(fast.folds, full.folds);
+        assert_eq!(fast.in_sample, full.in_sample);
+        // Without the polyester the others' errors sum least at ratio index 3 (0.76).
+        assert_eq!(full.folds[3].fitted["mu_kinetic_over_static"], 0.76);
     }
 
     /// A cell's band is the union of its predictions' intervals over the chosen fits.
@@ -888,15 +1162,28 @@ mod tests {
             vec![synthetic("x", &[20.0, 80.0], &[25.0, 100.0])],
             vec![synthetic("x", &[40.0, 90.0], &[25.0, 100.0])],
         ];
-        let both = bands(&grids, &[0, 1]);
+        let both = bands(&[&grids[0], &grids[1]]);
         assert_eq!(
             both.iter().map(|b| b.band_pct).collect::<Vec<_>>(),
             [[10.0, 50.0], [70.0, 100.0]]
         );
         assert!(both.iter().all(|b| b.inside));
-        let one = bands(&grids, &[0]);
+        let one = bands(&[&grids[0]]);
         assert_eq!(one[1].band_pct, [70.0, 90.0]);
         assert!(one[0].inside && !one[1].inside);
+    }
+
+    /// The grids of the models: 11 × 5 for the hysteretic, 11 × 1 for the kinetic (its own
+    /// hysteresis), none for the ideal; the fitted parameters are grid points.
+    #[test]
+    fn the_grids_of_the_models() {
+        let h = ExperimentsSpec::for_model(Model::Hysteretic);
+        assert_eq!(Grid::of(&h).shape(), [11, 5]);
+        assert_eq!(Grid::of(&h).index_of(&h), Some([10, 4]));
+        let k = ExperimentsSpec::for_model(Model::Kinetic);
+        assert_eq!(Grid::of(&k).shape(), [11, 1]);
+        assert!(Grid::of(&k).index_of(&k).is_some());
+        assert_eq!(Grid::of(&ExperimentsSpec::for_model(Model::Ideal)).len(), 0);
     }
 
     #[test]

@@ -6,8 +6,8 @@ use crate::progress::Bar;
 use anyhow::Result;
 use std::io::Write;
 use wipinch_sim::experiments::{
-    ExperimentTable, Experiments, ExperimentsSpec, Model, calibrate, cross_validate,
-    run as run_experiments,
+    ExperimentTable, Experiments, ExperimentsSpec, Model, Search, calibrate,
+    run as run_experiments, run_cross_validated,
 };
 use wipinch_sim::sweep::Uncertainty;
 
@@ -38,6 +38,12 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
             "--calibrate: the ideal model has nothing to fit; use --model kinetic or hysteretic",
         ));
     }
+    if args.exhaustive && !(args.calibrate || args.cross_validate) {
+        return Err(crate::bad_input(
+            "--exhaustive: searches a grid only with --cross-validate or --calibrate",
+        ));
+    }
+    let how = if args.exhaustive { Search::Exhaustive } else { Search::CoarseToFine };
     let spec = ExperimentsSpec {
         model,
         kinetic_over_static: ratio,
@@ -82,15 +88,22 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
     );
     let start = std::time::Instant::now();
     if args.calibrate {
-        let (grid, best) = calibrate(&spec, jobs, &mut Bar::new("calibration"));
+        let cal = calibrate(&spec, how, jobs, &mut Bar::new("calibration"));
         if args.json {
-            return super::print_json(&serde_json::json!({ "grid": grid, "best": best }));
+            return super::print_json(&serde_json::to_value(&cal)?);
         }
         let hysteresis =
             |h: Option<f64>| h.map_or("elastic".to_string(), |h| format!("{h:.2} /cm"));
         let mut o = std::io::stdout().lock();
+        writeln!(
+            o,
+            "{} of the grid's {} points ({} search)",
+            cal.grid.len(),
+            cal.grid_points,
+            cal.search
+        )?;
         writeln!(o, "μk/μs   2HB/B       Table 2 MAE   thresholds in bracket")?;
-        for p in &grid {
+        for p in &cal.grid {
             writeln!(
                 o,
                 "{:<7.2} {:<11} {:>8.1} pts   {} of 3",
@@ -100,7 +113,7 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
                 p.thresholds_in_bracket
             )?;
         }
-        if let Some(best) = best {
+        if let Some(best) = cal.best {
             writeln!(
                 o,
                 "best: μk/μs = {:.2}, 2HB/B {} ({:.1} points, {} of 3 thresholds in bracket; \
@@ -114,10 +127,11 @@ pub(crate) fn run(args: &ExperimentsArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let mut e = run_experiments(&spec, jobs, &mut Bar::new("experiments"));
-    if args.cross_validate {
-        e.cross_validation = cross_validate(&spec, jobs, &mut Bar::new("cross-validation"));
-    }
+    let e = if args.cross_validate {
+        run_cross_validated(&spec, how, jobs, &mut Bar::new("cross-validation"))
+    } else {
+        run_experiments(&spec, jobs, &mut Bar::new("experiments"))
+    };
     if args.json {
         return super::print_json(&serde_json::to_value(&e)?);
     }
@@ -249,9 +263,11 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
         writeln!(o)?;
         writeln!(
             o,
-            "leave one fabric out ({} grid points): {:.1} points over the 30 cells, {} of 6 \
-             thresholds in the bracket (in-sample {:.1} with {})",
+            "leave one fabric out ({} of {} grid points, {} search): {:.1} points over the 30 \
+             cells, {} of 6 thresholds in the bracket (in-sample {:.1} with {})",
+            cv.grid_points_evaluated,
             cv.grid_points,
+            cv.search,
             cv.mae_pts,
             cv.thresholds_in_bracket,
             cv.in_sample.mae_pts,
@@ -274,6 +290,17 @@ fn print(e: &Experiments, secs: f64) -> Result<()> {
                 f.training_mae_pts,
                 f.mae_pts,
                 f.thresholds_in_bracket
+            )?;
+        }
+        if let Some(c) = &cv.coarse_to_fine {
+            writeln!(
+                o,
+                "  the coarse-to-fine search on the same points: {} points, {}: {:.1} points, {} \
+                 of 6 thresholds in the bracket",
+                c.grid_points_evaluated,
+                if c.same_fits { "the same fits" } else { "different fits" },
+                c.mae_pts,
+                c.thresholds_in_bracket
             )?;
         }
     }

@@ -176,6 +176,57 @@ fn experiments_refuse_bad_flags_by_name() {
     }
     let e = bad_input(&["experiments", "--model", "kinetic", "--yield-curvature", "0.3/cm"]);
     assert!(e.contains("--yield-curvature") && e.contains("hysteresis"), "{e}");
+    let e = bad_input(&["experiments", "--exhaustive"]);
+    assert!(e.contains("--exhaustive") && e.contains("--cross-validate"), "{e}");
+}
+
+/// Issue 36, part 5: `--cross-validate` searches the grid coarse to fine, each point once for
+/// every fold; `--exhaustive` evaluates the whole grid and replays the search on it, which
+/// finds what the search itself found. (The kinetic model's 11-point grid, one trial a cell at
+/// 5 mm, to stay quick.)
+#[test]
+fn issue_36_cross_validation_searches_the_grid_and_checks_itself_exhaustively() {
+    let cv = |extra: &[&str]| {
+        let mut args = vec![
+            "experiments",
+            "--model",
+            "kinetic",
+            "--cross-validate",
+            "--trials",
+            "1",
+            "--segment-length",
+            "5mm",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&args)["cross_validation"].clone()
+    };
+    let fast = cv(&[]);
+    for key in ["mae_pts", "thresholds_in_bracket", "folds", "in_sample", "bands"] {
+        assert!(!fast[key].is_null(), "{key}: {fast}");
+    }
+    assert_eq!(fast["search"], "coarse-to-fine");
+    assert_eq!(fast["grid_points"], 11);
+    let n = fast["grid_points_evaluated"].as_u64().unwrap();
+    assert!((6..=11).contains(&n), "{n} points");
+    assert_eq!(fast["evaluated"].as_array().unwrap().len() as u64, n);
+    let full = cv(&["--exhaustive"]);
+    assert_eq!(
+        (full["search"].as_str(), full["grid_points_evaluated"].as_u64()),
+        (Some("exhaustive"), Some(11))
+    );
+    let check = &full["coarse_to_fine"];
+    assert_eq!(check["grid_points_evaluated"].as_u64(), Some(n));
+    assert_eq!(check["mae_pts"], fast["mae_pts"]);
+    let fitted = |v: &serde_json::Value| -> Vec<serde_json::Value> {
+        v["folds"].as_array().unwrap().iter().map(|f| f["fitted"].clone()).collect()
+    };
+    for (k, f) in fitted(&fast).iter().enumerate() {
+        let held_out = fast["folds"][k]["held_out"].as_str().unwrap();
+        assert_eq!(&check["fitted"][held_out], f, "{held_out}");
+    }
+    let same = fitted(&full) == fitted(&fast) && full["in_sample"] == fast["in_sample"];
+    assert_eq!(check["same_fits"].as_bool(), Some(same));
 }
 
 /// Issue 35: the long commands show a progress bar on a terminal and nothing on anything else
