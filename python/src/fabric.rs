@@ -204,6 +204,13 @@ impl Overrides {
     }
 }
 
+impl Fabric {
+    /// The catalogue's fabric `name`, unchanged; the error names `param`.
+    pub(crate) fn from_catalogue(param: &str, name: &str) -> PyResult<Self> {
+        Ok(Self { specimen: catalogue_fabric(param, name)?, overridden: Overridden::default() })
+    }
+}
+
 /// The catalogue's fabric `name`; the error suggests the nearest names.
 fn catalogue_fabric(param: &str, name: &str) -> PyResult<Specimen> {
     Catalogue::embedded().get(name.trim()).cloned().map_err(|e| bad(param, e))
@@ -234,8 +241,7 @@ pub(crate) fn fabric_arg(
         return Ok(Some(f.get().clone()));
     }
     if let Ok(s) = v.cast::<PyString>() {
-        let specimen = catalogue_fabric(param, &s.to_cow()?)?;
-        return Ok(Some(Fabric { specimen, overridden: Overridden::default() }));
+        return Fabric::from_catalogue(param, &s.to_cow()?).map(Some);
     }
     Err(bad(
         param,

@@ -110,7 +110,8 @@ pub(crate) fn sweep_rows<'py>(
     Ok((model, crate::to_py(py, &table(&spec, &records))?))
 }
 
-/// The sweep's fabrics: a [`Fabric`], a name, a list of them, or the scenario's fabric.
+/// The sweep's fabrics: a [`Fabric`], names (`"cotton-a,polyester"`), a list of them, or the
+/// scenario's fabric.
 fn fabric_list(
     value: Option<&Bound<'_, PyAny>>,
     scenario_fabric: &wipinch_mech::Specimen,
@@ -121,7 +122,11 @@ fn fabric_list(
             overridden: Overridden::default(),
         }]);
     };
-    if v.cast::<PyString>().is_ok() || v.cast::<Fabric>().is_ok() {
+    if let Ok(names) = v.cast::<PyString>() {
+        // The CLI's `--fabric NAME[,NAME…]`.
+        return names.to_cow()?.split(',').map(|n| Fabric::from_catalogue("fabrics", n)).collect();
+    }
+    if v.cast::<Fabric>().is_ok() {
         return Ok(fabric_arg("fabrics", Some(v))?.into_iter().collect());
     }
     let mut out = Vec::new();

@@ -39,6 +39,17 @@ def test_the_table_matches_the_cli(cli):
     assert ours[1]["fabric"] == poly["rows"][0]["fabric"]
 
 
+def test_names_as_the_cli_lists_them(cli):
+    ours = wipinch.sweep(
+        strip_lengths="12cm,16cm", fabrics="handkerchief, cotton-a", trials=2, jobs=2, **FAST
+    )
+    theirs = cli.json(
+        "sweep", "--strip-length", "12cm,16cm", "--fabric", "handkerchief, cotton-a",
+        "--trials", "2", "--jobs", "2", *FAST_FLAGS,
+    )
+    assert list(ours) == theirs["rows"]
+
+
 def test_a_range_a_list_and_si_floats_agree():
     one = dict(trials=1, deterministic=True, **FAST)
     a = wipinch.sweep(strip_lengths="10cm..14cm/2cm", **one)

@@ -68,7 +68,7 @@ class SweepTable(list):
         """The table in long form, one row per cell (fabric, L, l, strip length), as a pandas
         DataFrame. Needs pandas (not a dependency of wipinch)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped, unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("SweepTable.to_pandas needs pandas: pip install pandas") from e
         records = []

@@ -1,10 +1,27 @@
 """Type stubs of the native module (python/src/*.rs)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "CONTACT_STATES",
+    "MODELS",
+    "Analysis",
+    "Fabric",
+    "Outcome",
+    "Plan",
+    "RunFile",
+    "States",
+    "Trajectory",
+    "__version__",
+    "analyze",
+    "plan",
+    "simulate",
+    "sweep_rows",
+]
 
 __version__: str
 #: The contact states' names; ``States.contacts`` holds their indices.
@@ -13,28 +30,29 @@ CONTACT_STATES: List[str]
 MODELS: List[str]
 
 #: A quantity: a string with a unit (``"6cm"``, ``"0.5N"``) or a float in SI (m, N, kg, rad).
-Quantity = Union[str, float]
+_Quantity = Union[str, float]
 #: A path to a file.
-Path = Union[str, "PathLike[str]"]
+_Path = Union[str, "PathLike[str]"]
 #: A fabric: a ``Fabric`` or a catalogue name.
-FabricLike = Union["Fabric", str]
+_FabricLike = Union["Fabric", str]
 
+@final
 class Fabric:
     """A fabric with the friction of its setup: a catalogue name, or a fabric TOML with one
     ``[[fabric]]`` table, with keyword overrides (units as strings, or floats in SI:
     ``areal_weight`` in kg/m², ``bending_rigidity`` in N·m²/m, ``width`` in m)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         name: Optional[str] = None,
         *,
-        file: Optional[Path] = None,
+        file: Optional[_Path] = None,
         mu1: Optional[Union[float, str]] = None,
         mu2: Optional[Union[float, str]] = None,
-        areal_weight: Optional[Quantity] = None,
-        bending_rigidity: Optional[Quantity] = None,
-        width: Optional[Quantity] = None,
-    ) -> None: ...
+        areal_weight: Optional[_Quantity] = None,
+        bending_rigidity: Optional[_Quantity] = None,
+        width: Optional[_Quantity] = None,
+    ) -> Fabric: ...
     @staticmethod
     def names() -> List[str]: ...
     @property
@@ -56,6 +74,7 @@ class Fabric:
     def to_dict(self) -> Dict[str, Any]: ...
     def to_toml(self) -> str: ...
 
+@final
 class Analysis:
     """The paper's Eqs. 6–17 for one fabric and hand: every check with its margin."""
 
@@ -80,15 +99,16 @@ class Analysis:
     def to_dict(self) -> Dict[str, Any]: ...
 
 def analyze(
-    fabric: Optional[FabricLike] = None,
+    fabric: Optional[_FabricLike] = None,
     *,
-    pinch_length: Optional[Quantity] = None,
-    strip_length: Optional[Quantity] = None,
-    finger_mass: Optional[Quantity] = None,
-    press_force: Optional[Quantity] = None,
-    hold_force: Optional[Quantity] = None,
+    pinch_length: Optional[_Quantity] = None,
+    strip_length: Optional[_Quantity] = None,
+    finger_mass: Optional[_Quantity] = None,
+    press_force: Optional[_Quantity] = None,
+    hold_force: Optional[_Quantity] = None,
 ) -> Analysis: ...
 
+@final
 class Outcome:
     """What a trial found."""
 
@@ -112,6 +132,7 @@ class Outcome:
     def steps(self) -> int: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class States:
     """States of a run as arrays, time first: T states, N nodes, P pads; SI units."""
 
@@ -139,12 +160,13 @@ class States:
     step_s: Optional[npt.NDArray[np.float64]]
     def __len__(self) -> int: ...
 
+@final
 class RunFile:
     """A whole run, as ``wipinch simulate --out`` writes it."""
 
     @staticmethod
-    def read(path: Path) -> RunFile: ...
-    def write(self, path: Path) -> None: ...
+    def read(path: _Path) -> RunFile: ...
+    def write(self, path: _Path) -> None: ...
     @property
     def outcome(self) -> Outcome: ...
     @property
@@ -161,18 +183,19 @@ class RunFile:
     def steps(self) -> States: ...
 
 def simulate(
-    scenario: Optional[Path] = None,
+    scenario: Optional[_Path] = None,
     *,
     model: Optional[str] = None,
-    fabric: Optional[FabricLike] = None,
-    strip_length: Optional[Quantity] = None,
-    pinch_length: Optional[Quantity] = None,
-    finger_travel: Optional[Quantity] = None,
-    finger_gap: Optional[Quantity] = None,
-    segment_length: Optional[Quantity] = None,
-    plan: Optional[Union["Plan", Path]] = None,
+    fabric: Optional[_FabricLike] = None,
+    strip_length: Optional[_Quantity] = None,
+    pinch_length: Optional[_Quantity] = None,
+    finger_travel: Optional[_Quantity] = None,
+    finger_gap: Optional[_Quantity] = None,
+    segment_length: Optional[_Quantity] = None,
+    plan: Optional[Union["Plan", _Path]] = None,
 ) -> RunFile: ...
 
+@final
 class Trajectory:
     """A joint trajectory: P points, J joints (m, rad and their rates)."""
 
@@ -186,6 +209,7 @@ class Trajectory:
     #: (P, J) float64
     accelerations: npt.NDArray[np.float64]
 
+@final
 class Plan:
     """The pinch sequence (a)–(h): choices, checks, verdicts, stages, trajectory."""
 
@@ -206,39 +230,39 @@ class Plan:
     @property
     def trajectory(self) -> Optional[Trajectory]: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    def write(self, path: Path) -> None: ...
+    def write(self, path: _Path) -> None: ...
     def to_csv(self, rate_hz: float = 100.0) -> str: ...
 
 def plan(
-    fabric: Optional[FabricLike] = None,
+    fabric: Optional[_FabricLike] = None,
     *,
-    hand: Optional[Path] = None,
-    at: Optional[Union[str, Sequence[Quantity]]] = None,
-    available_length: Optional[Quantity] = None,
-    pinch_length: Optional[Quantity] = None,
-    finger_gap: Optional[Quantity] = None,
-    press_force: Optional[Quantity] = None,
-    hold_force: Optional[Quantity] = None,
-    params: Optional[Union[Dict[str, Any], Path]] = None,
+    hand: Optional[_Path] = None,
+    at: Optional[Union[str, Sequence[_Quantity]]] = None,
+    available_length: Optional[_Quantity] = None,
+    pinch_length: Optional[_Quantity] = None,
+    finger_gap: Optional[_Quantity] = None,
+    press_force: Optional[_Quantity] = None,
+    hold_force: Optional[_Quantity] = None,
+    params: Optional[Union[Dict[str, Any], _Path]] = None,
     hand_control: Optional[str] = None,
     model: Optional[str] = None,
     trials: int = 20,
     seed: int = 1,
-    segment_length: Optional[Quantity] = None,
+    segment_length: Optional[_Quantity] = None,
     jobs: Optional[int] = None,
     force: bool = False,
 ) -> Plan: ...
 
 def sweep_rows(
-    scenario: Optional[Path] = None,
+    scenario: Optional[_Path] = None,
     *,
-    strip_lengths: Union[str, Sequence[Quantity]],
-    fabrics: Optional[Union[FabricLike, Sequence[FabricLike]]] = None,
-    pinch_lengths: Optional[Union[str, Sequence[Quantity]]] = None,
-    finger_gaps: Optional[Union[str, Sequence[Quantity]]] = None,
-    finger_travels: Optional[Union[str, Sequence[Quantity]]] = None,
+    strip_lengths: Union[str, Sequence[_Quantity]],
+    fabrics: Optional[Union[_FabricLike, Sequence[_FabricLike]]] = None,
+    pinch_lengths: Optional[Union[str, Sequence[_Quantity]]] = None,
+    finger_gaps: Optional[Union[str, Sequence[_Quantity]]] = None,
+    finger_travels: Optional[Union[str, Sequence[_Quantity]]] = None,
     model: Optional[str] = None,
-    segment_length: Optional[Quantity] = None,
+    segment_length: Optional[_Quantity] = None,
     trials: int = 10,
     seed: int = 1,
     jobs: Optional[int] = None,
@@ -247,6 +271,6 @@ def sweep_rows(
     cv_mu1: Optional[Union[float, str]] = None,
     cv_bending_rigidity: Optional[Union[float, str]] = None,
     cv_areal_weight: Optional[Union[float, str]] = None,
-    placement_sd: Optional[Quantity] = None,
-    cut_sd: Optional[Quantity] = None,
+    placement_sd: Optional[_Quantity] = None,
+    cut_sd: Optional[_Quantity] = None,
 ) -> Tuple[str, List[Dict[str, Any]]]: ...
