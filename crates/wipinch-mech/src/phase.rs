@@ -19,11 +19,27 @@ pub enum Phase {
     Release,
     /// Nothing touches the cloth but the floor: does the wrinkle stand by itself?
     Settle,
+    /// The blade slides in under the cloth from its free edge (step f); only in trials that
+    /// pinch.
+    Insert,
+    /// The upper jaw closes on the cloth over the blade (step g).
+    Close,
+    /// The hand lifts the cloth in its jaws and holds it (step h).
+    Lift,
 }
 
 impl Phase {
     /// Every phase, in the order a trial runs them.
-    pub const ALL: [Self; 5] = [Self::Press, Self::Wipe, Self::Open, Self::Release, Self::Settle];
+    pub const ALL: [Self; 8] = [
+        Self::Press,
+        Self::Wipe,
+        Self::Open,
+        Self::Release,
+        Self::Settle,
+        Self::Insert,
+        Self::Close,
+        Self::Lift,
+    ];
 
     /// The lower-case name written in tables and files (`"press"`, …).
     pub fn name(self) -> &'static str {
@@ -33,6 +49,9 @@ impl Phase {
             Self::Open => "open",
             Self::Release => "release",
             Self::Settle => "settle",
+            Self::Insert => "insert",
+            Self::Close => "close",
+            Self::Lift => "lift",
         }
     }
 }

@@ -51,6 +51,7 @@ mod error;
 pub mod experiments;
 pub mod linalg;
 pub mod model;
+pub mod pinch;
 pub mod rod;
 pub mod run_file;
 pub mod scenario;
@@ -61,6 +62,7 @@ pub mod trial;
 pub mod world;
 
 pub use error::Error;
+pub use pinch::{PinchFailure, PinchOutcome, PinchSpec};
 pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, StepState};
 pub use scenario::{Control, Scenario, SimParams};
 pub use trial::{

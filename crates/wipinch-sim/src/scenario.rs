@@ -406,6 +406,10 @@ pub struct Scenario {
     pub motion: MotionSpec,
     /// Outcome criteria.
     pub criteria: Criteria,
+    /// Steps (f)–(h), the blade and the pinch, after the settle (default none: the trial
+    /// ends with the settle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinch: Option<crate::pinch::PinchSpec>,
 }
 
 impl Default for Scenario {
@@ -419,6 +423,7 @@ impl Default for Scenario {
             variation: VariationSpec::default(),
             motion: MotionSpec::default(),
             criteria: Criteria::default(),
+            pinch: None,
         }
     }
 }
@@ -631,6 +636,9 @@ impl Scenario {
     /// Checks every field; the error names the field, the value and what is allowed.
     pub fn validate(&self) -> Result<(), Error> {
         self.fabric.validate()?;
+        if let Some(pinch) = &self.pinch {
+            pinch.validate()?;
+        }
         if let Some(r) = self.bending.hysteresis_ratio {
             check(
                 "bending.hysteresis_over_rigidity_per_cm",

@@ -12,13 +12,14 @@
 
 use crate::Error;
 use crate::criterion::{REST_WINDOW_S, RestWindow, Shape, ShapeCriterion, ShapeVerdict, judge};
+use crate::pinch::{PinchGeometry, PinchOutcome, PinchSequence, PinchWatch, parked_blade};
 use crate::rod::Rod;
 use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
 use crate::sweep::SplitMix64;
 use crate::world::{
-    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, StepSettings,
-    StepStats, World,
+    ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, Plate, PlatePose,
+    StepSettings, StepStats, World,
 };
 use serde::{Deserialize, Serialize};
 use wipinch_mech::Phase;
@@ -60,6 +61,11 @@ pub trait PadTrajectory {
     fn stages(&self) -> &[Stage];
     /// The commanded pose of every pad at time `t_s` (one per pad, in the world's pad order).
     fn poses(&self, t_s: f64) -> Vec<PadPose>;
+    /// Every plate's pose at `t_s` ([`crate::world::Plate`]); empty: the plates stay where
+    /// they are.
+    fn plates(&self, _t_s: f64) -> Vec<PlatePose> {
+        Vec::new()
+    }
     /// How fast the pads lift in the release stage [m/s]: while a pad still touches the cloth,
     /// release steps are limited to `release_lift_per_step_mm` of lift.
     fn lift_speed_m_s(&self) -> f64;
@@ -160,6 +166,9 @@ pub struct Outcome {
     /// `verdict == kept` (and formed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape: Option<ShapeOutcome>,
+    /// Steps (f)–(h), where the scenario asks for them (`[pinch]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinch: Option<PinchOutcome>,
 }
 
 /// The paper's criterion applied to a trial ([`crate::criterion`]).
@@ -402,6 +411,14 @@ fn world(sc: &Scenario, params: &SimParams, poses: &[PadPose]) -> World {
             pose,
         });
     }
+    if let Some(pinch) = &sc.pinch {
+        world.add_plate(Plate {
+            length_m: pinch.blade_length.m(),
+            mu_static: pinch.blade_mu.0,
+            mu_kinetic: pinch.blade_mu.0,
+            pose: parked_blade(pinch, x_start),
+        });
+    }
     world
 }
 
@@ -519,6 +536,8 @@ struct Trial<'a> {
     collapse: Option<(Phase, f64)>,
     /// The shape criterion's bookkeeping, where the scenario asks for it.
     shape: Option<ShapeWatch>,
+    /// What steps (f)–(h) did, where the scenario asks for them.
+    pinch: Option<PinchWatch>,
 }
 
 /// What the shape criterion needs of a running trial.
@@ -668,7 +687,13 @@ impl Trial<'_> {
                 });
             }
             let next = self.trajectory.poses(self.world.time_s() + h_try);
-            match self.world.step(h_try, &next, &self.settings) {
+            let plates = self.trajectory.plates(self.world.time_s() + h_try);
+            let stepped = if plates.is_empty() {
+                self.world.step(h_try, &next, &self.settings)
+            } else {
+                self.world.step_with_plates(h_try, &next, &plates, &self.settings)
+            };
+            match stepped {
                 Ok(stats) => return Ok((h_try, stats)),
                 Err(reason) => {
                     self.rejected += 1;
@@ -766,6 +791,7 @@ impl Trial<'_> {
             bending_dissipated_mj: self.world.bending_dissipated_j() * 1e3,
             floor_mu_needed: floor_mu_needed(&self.world),
             shape,
+            pinch: self.pinch.as_ref().map(|w| w.outcome(cr.min_height_kept)),
         }
     }
 }
@@ -885,6 +911,7 @@ pub fn simulate_with(
         ends_release: [0.0; 2],
         collapse: None,
         shape: scenario.criteria.shape.map(|_| ShapeWatch::default()),
+        pinch: None,
     };
     if params.frame_interval_s.is_some() {
         let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, &poses, Phase::Press);
@@ -897,17 +924,86 @@ pub fn simulate_with(
     if let Some(c) = &scenario.criteria.shape {
         trial.settle_until_at_rest(c, release_step)?;
     }
+    // The verdict of steps (b)–(e), before the pinch moves the cloth.
+    let settled = trial.outcome();
+    // Steps (f)–(h) from the state the settle left, where a wrinkle stands.
+    let pinch_motion: PinchSequence;
+    if let Some(spec) = &scenario.pinch {
+        let half_t = 0.5 * trial.world.thickness_m();
+        let geo = PinchGeometry::of(trial.world.positions(), half_t);
+        let height = peak_height(&trial.world);
+        let mut watch = PinchWatch {
+            edge_start_m: geo.edge_x_m,
+            height_before_m: height,
+            height_after_m: height,
+            tip_past_m: 0.0,
+            clamped: Vec::new(),
+            slip_m: 0.0,
+            foot_drag_m: 0.0,
+        };
+        if geo.lift_off_x_m.is_some() && settled.stands {
+            let speed = scenario.motion.release_speed.m_per_s();
+            let approach = scenario.motion.lift_height.m();
+            let t0 = trial.world.time_s();
+            let thickness = trial.world.thickness_m();
+            pinch_motion = PinchSequence::new(spec, t0, &geo, thickness, speed, approach);
+            trial.trajectory = &pinch_motion;
+            let stages = pinch_motion.stages().to_vec();
+            for stage in stages {
+                if stage.phase == Phase::Lift {
+                    // The nodes between the jaws as the hand starts to lift.
+                    let q = trial.world.positions();
+                    watch.clamped = (trial.world.node_forces().iter().enumerate())
+                        .filter(|(_, f)| f.pad_normal_n > 0.0 && f.floor_normal_n > 0.0)
+                        .map(|(k, _)| (k, q[2 * k]))
+                        .collect();
+                }
+                trial.run_stage(stage, release_step)?;
+                if stage.phase == Phase::Insert {
+                    let q = trial.world.positions();
+                    watch.height_after_m = peak_height(&trial.world);
+                    watch.foot_drag_m = q[0] - watch.edge_start_m;
+                    let tip = pinch_motion.plates(trial.world.time_s())[0].center_x_m
+                        + 0.5 * spec.blade_length.m();
+                    let now = PinchGeometry::of(q, half_t);
+                    watch.tip_past_m = now.lift_off_x_m.map_or(0.0, |x| tip - x);
+                }
+            }
+            // The jaws' own motion over (h) is vertical: a clamped node's x change is its slip.
+            let q = trial.world.positions();
+            watch.slip_m =
+                watch.clamped.iter().map(|&(k, x)| (q[2 * k] - x).abs()).fold(0.0, f64::max);
+        }
+        trial.pinch = Some(watch);
+    }
+    let o = trial.outcome();
     // The final state, unless a frame already shows it.
     let t = trial.world.time_s();
     if params
         .frame_interval_s
         .is_some_and(|dt| (trial.next_frame - 1) as f64 * dt < t - SAME_TIME_S)
     {
-        let phase = trajectory.stages().last().map_or(Phase::Settle, |s| s.phase);
-        let f = frame(&trial.world, trial.world.positions(), t, t, &trajectory.poses(t), phase);
+        let last = trial.trajectory;
+        let phase = last.stages().last().map_or(Phase::Settle, |s| s.phase);
+        let f = frame(&trial.world, trial.world.positions(), t, t, &last.poses(t), phase);
         trial.observer.record(Record::Frame(f))?;
     }
-    Ok(trial.outcome())
+    // The pinch adds its own outcome and its cost; the wrinkle's verdict is the settle's.
+    Ok(match o.pinch {
+        None => o,
+        Some(_) => Outcome {
+            pinch: o.pinch,
+            min_gap_m: o.min_gap_m,
+            max_strain: o.max_strain,
+            max_contact_residual: o.max_contact_residual,
+            sim_time_s: o.sim_time_s,
+            steps: o.steps,
+            rejected_steps: o.rejected_steps,
+            newton_iterations: o.newton_iterations,
+            bending_dissipated_mj: o.bending_dissipated_mj,
+            ..settled
+        },
+    })
 }
 
 /// Runs the scenario's own motion ([`PinchMotion`]), handing every state to `observer`.

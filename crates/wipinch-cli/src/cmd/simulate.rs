@@ -236,6 +236,23 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
             sc.fabric.mu2_floor.0
         )?;
     }
+    if let (Some(p), Some(spec)) = (&o.pinch, &sc.pinch) {
+        let verdict = match p.failure {
+            None => "yes".to_string(),
+            Some(f) => format!("no — {}", f.describe()),
+        };
+        writeln!(out, "pinched (steps f–h, blade μ {}): {verdict}", spec.blade_mu.0)?;
+        writeln!(
+            out,
+            "pinch: the free edge moved {:+.1} mm in (f), the wrinkle {:.1} → {:.1} mm, the blade's tip {:+.1} mm past the lift-off point; {} nodes between the jaws, slip in them {:.3} mm",
+            p.foot_drag.0,
+            p.height_before_insert.0,
+            p.height_after_insert.0,
+            p.tip_past_lift_off.0,
+            p.clamped_nodes,
+            p.slip_in_jaws.0
+        )?;
+    }
     if let Some(two_hb) = sc.bending_hysteresis() {
         writeln!(
             out,
@@ -308,7 +325,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<()> {
     if let Some(path) = &args.mcap {
         writeln!(out, "MCAP log written to {} (open it in Foxglove)", path.display())?;
     }
-    if args.plan.is_some() {
+    if args.plan.is_some() && sc.pinch.is_none() {
         writeln!(
             out,
             "the plan's steps (b) press, (c) wipe, (d) open and (e) lift ran; (f)–(g), the jaw \

@@ -111,3 +111,58 @@ fn a_clamped_cloth_pulled_beyond_both_faces_friction_is_drawn_out() {
     let moved = lift_and_hold(1.02);
     assert!(moved > 1e-3, "the cloth moved only {moved} m out of the jaws");
 }
+
+/// The pinch trial on the handkerchief, the model of real cloth (the commands' default) at 2 mm
+/// segments, with the blade's friction `mu` (`None`: the default blade). The verdicts below
+/// hold at 2, 1 and 0.5 mm (docs/model.md).
+fn pinch_trial(mu: Option<f64>) -> (wipinch_sim::Outcome, wipinch_sim::RunFile) {
+    use wipinch_mech::units::{Mm, Mu};
+    let mut sc = wipinch_sim::Scenario::default();
+    wipinch_sim::model::Model::Hysteretic.apply(&mut sc);
+    sc.strip.segment_length = Mm(2.0);
+    let mut pinch = wipinch_sim::PinchSpec::default();
+    if let Some(mu) = mu {
+        pinch.blade_mu = Mu(mu);
+    }
+    sc.pinch = Some(pinch);
+    let run = wipinch_sim::run(&sc, &wipinch_sim::SimParams::default()).expect("the trial runs");
+    (run.outcome.clone(), run)
+}
+
+/// The default blade slides in under the near foot past the lift-off point, the upper jaw
+/// presses the cloth onto it, and the hand carries the cloth 2 cm up without a slip: the
+/// clamped nodes end at the lift height, and the contact residuals hold on every step.
+#[test]
+fn the_default_blade_pinches_a_standing_handkerchief_wrinkle_and_lifts_it() {
+    let (o, run) = pinch_trial(None);
+    assert!(o.stands, "the wrinkle must stand before the pinch");
+    let p = o.pinch.expect("a pinch outcome");
+    assert!(p.pinched, "{p:?}");
+    assert!(p.clamped_nodes >= 3 && p.slip_in_jaws.0 == 0.0, "{p:?}");
+    assert!(p.tip_past_lift_off.0 > 5.0, "{p:?}");
+    let last = run.steps().last().expect("steps");
+    let lifted = last.nodes_m.iter().map(|n| n[1]).fold(f64::NEG_INFINITY, f64::max);
+    assert!(lifted >= 0.02, "the highest node ends at {lifted} m, not lifted 2 cm");
+    let r = o.max_contact_residual;
+    assert!(r.coulomb_n <= 1e-9 && r.balance_n <= 1e-8 && r.pull_n <= 1e-9, "{r:?}");
+}
+
+/// A slippery blade (μ 0.1, below the 0.7 of floor friction the settled arch needs): once it
+/// is under the near foot the foot slides out (away from the wrinkle) and the wrinkle falls.
+#[test]
+fn a_slippery_blade_lets_the_near_foot_slide_out_and_the_wrinkle_fall() {
+    let (o, _) = pinch_trial(Some(0.1));
+    let p = o.pinch.expect("a pinch outcome");
+    assert_eq!(p.failure, Some(wipinch_sim::PinchFailure::WrinkleFell), "{p:?}");
+    assert!(p.foot_drag.0 < -10.0, "the free edge moved {} mm", p.foot_drag.0);
+}
+
+/// A grippy blade (μ 1.0) carries the near foot along toward the wrinkle, which it squeezes
+/// taller: the blade gains little on the lift-off point.
+#[test]
+fn a_grippy_blade_carries_the_near_foot_along() {
+    let (o, _) = pinch_trial(Some(1.0));
+    let p = o.pinch.expect("a pinch outcome");
+    assert!(p.foot_drag.0 > 15.0, "the free edge moved {} mm", p.foot_drag.0);
+    assert!(p.height_after_insert.0 > p.height_before_insert.0, "{p:?}");
+}

@@ -61,9 +61,9 @@ fn run_view_holds_every_frame_and_step_as_the_run_file_does() {
     }
     // The stages cover the run in the trial's order.
     let phases: Vec<_> = v.stages.iter().map(|s| s.phase).collect();
-    // (No opening in this trial: no open phase.)
-    let expected: Vec<_> =
-        wipinch_sim::Phase::ALL.into_iter().filter(|p| *p != wipinch_sim::Phase::Open).collect();
+    // (No opening in this trial and no pinch: press, wipe, release, settle.)
+    use wipinch_sim::Phase;
+    let expected = vec![Phase::Press, Phase::Wipe, Phase::Release, Phase::Settle];
     assert_eq!(phases, expected);
     assert_eq!(v.stages[0].start_s, 0.0);
     assert_eq!(v.stages[3].end_s, run.outcome.sim_time_s);

@@ -1,0 +1,348 @@
+//! The pinch itself, the paper's steps (f)–(h), after a wrinkle stood: (f) a thin blade — the
+//! lower jaw, carried by gripper i — slides in along the table from the fabric's free edge
+//! (the strip's left end, node 0), under the near foot and past the wrinkle's lift-off point;
+//! (g) gripper i's pad, the upper jaw, comes down over the blade and presses the cloth onto it
+//! with the closing force; (h) the hand lifts both jaws and holds. The blade is a [`Plate`] of
+//! the contact solve (the cloth on it rests on its face, with the blade's own friction, and
+//! moves with it or slides), the upper jaw a pad in force control pressing onto it.
+//!
+//! The blade has no thickness here: its nose meeting the edge and the edge climbing its bevel
+//! (conditions 0 and 1 of `shared/notes/jaw-insertion.md`, which the planner checks in closed
+//! form) are not simulated; what is — the foot dragged by the blade's friction while the
+//! standing wrinkle holds it back (condition 2), the tunnel reached, both faces clamped, the
+//! cloth carried up or slipping out — decides the outcome [`PinchOutcome`].
+
+use crate::Error;
+use crate::trial::{PadTrajectory, Stage};
+use crate::world::{PadControl, PadPose, PlatePose};
+use serde::{Deserialize, Serialize};
+use wipinch_mech::OutOfRange;
+use wipinch_mech::Phase;
+use wipinch_mech::units::{Cm, CmPerS, Gf, Mm, Mu, Seconds};
+
+/// The blade starts this far \[m\] before the fabric's free edge.
+const START_BEFORE_EDGE_M: f64 = 2e-3;
+/// A node more than this \[m\] above its lying height is off the table: the wrinkle's near
+/// lift-off point is the first such node from the free edge.
+const LIFTED_M: f64 = 0.1e-3;
+/// The cloth in the jaws slipped out when it moved more than this \[m\] relative to them in (h).
+const SLIP_OUT_M: f64 = 1e-3;
+
+/// Steps (f)–(h) of a scenario (`[pinch]`): the blade, its insertion and the pinch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PinchSpec {
+    /// The blade's length along the strip (how far it reaches from gripper i). Default 60 mm.
+    #[serde(rename = "blade_length_mm")]
+    pub blade_length: Mm,
+    /// Friction coefficient blade–cloth (static = kinetic). Default 0.6. Once the blade is under
+    /// the near foot its friction, not the table's, holds the foot against the wrinkle's
+    /// thrust: on the handkerchief (2 mm to 0.5 mm segments) a blade of μ 0.1 lets the foot
+    /// slide out and the wrinkle fall, μ 1.0 carries the foot along with the blade, μ 0.6
+    /// pinches (docs/model.md).
+    #[serde(rename = "blade_mu")]
+    pub blade_mu: Mu,
+    /// Insertion speed along the table. Default 1 cm/s.
+    #[serde(rename = "insert_speed_cm_s")]
+    pub insert_speed: CmPerS,
+    /// How far past the near lift-off point (as it was when the insertion began) the blade's
+    /// tip goes, into the tunnel under the arch. Default 15 mm (the blade's friction moves the
+    /// foot, and the lift-off point with it, by several millimetres).
+    #[serde(rename = "past_lift_off_mm")]
+    pub past_lift_off: Mm,
+    /// The upper jaw's closing force. Default 50 gf.
+    #[serde(rename = "close_force_gf")]
+    pub close_force: Gf,
+    /// How long the jaws stay closed before the lift. Default 0.2 s.
+    #[serde(rename = "close_hold_s")]
+    pub close_hold: Seconds,
+    /// How high the hand lifts the jaws in (h). Default 2 cm.
+    #[serde(rename = "lift_height_cm")]
+    pub lift_height: Cm,
+    /// How long the hand holds the cloth up after the lift. Default 1 s.
+    #[serde(rename = "hold_s")]
+    pub hold: Seconds,
+}
+
+impl Default for PinchSpec {
+    fn default() -> Self {
+        Self {
+            blade_length: Mm(60.0),
+            blade_mu: Mu(0.6),
+            insert_speed: CmPerS(1.0),
+            past_lift_off: Mm(15.0),
+            close_force: Gf(50.0),
+            close_hold: Seconds(0.2),
+            lift_height: Cm(2.0),
+            hold: Seconds(1.0),
+        }
+    }
+}
+
+impl PinchSpec {
+    /// Checks every field's range (the message names the field, the value and what is allowed).
+    pub(crate) fn validate(&self) -> Result<(), Error> {
+        for (field, v, lo, hi) in [
+            ("pinch.blade_length_mm", self.blade_length.0, 1.0, 1000.0),
+            ("pinch.blade_mu", self.blade_mu.0, 0.0, 5.0),
+            ("pinch.insert_speed_cm_s", self.insert_speed.0, 0.01, 100.0),
+            ("pinch.past_lift_off_mm", self.past_lift_off.0, 0.0, 100.0),
+            ("pinch.close_force_gf", self.close_force.0, 0.01, 10_000.0),
+            ("pinch.close_hold_s", self.close_hold.0, 0.0, 100.0),
+            ("pinch.lift_height_cm", self.lift_height.0, 0.01, 100.0),
+            ("pinch.hold_s", self.hold.0, 0.0, 1000.0),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(OutOfRange::new(field, v, format!("between {lo} and {hi}")).into());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Why a pinch failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PinchFailure {
+    /// No wrinkle stood when the pinch was to begin.
+    NoWrinkle,
+    /// The wrinkle fell during (f): with the blade under the near foot, the blade's friction
+    /// (not the table's) holds the foot against the wrinkle's thrust, or drags it.
+    WrinkleFell,
+    /// The blade's tip did not get past the near lift-off point (the tunnel was missed).
+    MissedTunnel,
+    /// The jaws closed on no cloth: the upper jaw found nothing on the blade under it.
+    NothingClamped,
+    /// The cloth slipped out of the jaws when the hand lifted in (h).
+    SlippedOut,
+}
+
+impl PinchFailure {
+    /// The failure in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::NoWrinkle => "no wrinkle stood to pinch",
+            Self::WrinkleFell => {
+                "the wrinkle fell in (f): the near foot slid on the blade (its friction, not the \
+                 table's, holds the foot now)"
+            }
+            Self::MissedTunnel => "the blade's tip did not get past the lift-off point in (f)",
+            Self::NothingClamped => "the jaws closed on no cloth in (g)",
+            Self::SlippedOut => "the cloth slipped out of the jaws when the hand lifted in (h)",
+        }
+    }
+}
+
+/// What steps (f)–(h) did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinchOutcome {
+    /// The cloth came up in the jaws, both faces clamped, the wrinkle standing until the jaws
+    /// closed.
+    pub pinched: bool,
+    /// Why not, where it failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<PinchFailure>,
+    /// How far the free edge moved in (f), toward the wrinkle (+, the blade's drag) or away
+    /// from it (−, pushed out by a wrinkle falling).
+    #[serde(rename = "foot_drag_mm")]
+    pub foot_drag: Mm,
+    /// The wrinkle's peak height when (f) began.
+    #[serde(rename = "height_before_insert_mm")]
+    pub height_before_insert: Mm,
+    /// The wrinkle's peak height when (f) ended.
+    #[serde(rename = "height_after_insert_mm")]
+    pub height_after_insert: Mm,
+    /// How far the blade's tip went past the near lift-off point at the end of (f) (negative:
+    /// short of it).
+    #[serde(rename = "tip_past_lift_off_mm")]
+    pub tip_past_lift_off: Mm,
+    /// Nodes between the jaws when the lift began.
+    pub clamped_nodes: usize,
+    /// The largest slip of a clamped node relative to the jaws over (h).
+    #[serde(rename = "slip_in_jaws_mm")]
+    pub slip_in_jaws: Mm,
+}
+
+/// The motion of steps (f)–(h), from the state the settle left: the blade (plate 0) and
+/// gripper i's pad (pad 0; pad 1 stays away). Built when (f) begins, at time `t0_s`.
+#[derive(Debug, Clone)]
+pub(crate) struct PinchSequence {
+    stages: Vec<Stage>,
+    t_insert_s: f64,
+    t_close_s: f64,
+    t_lift_s: f64,
+    blade_length_m: f64,
+    tip_start_m: f64,
+    tip_end_m: f64,
+    insert_speed_m_s: f64,
+    /// Where the upper jaw comes down, its starting height, and its force \[m, m, N\].
+    jaw_x_m: f64,
+    jaw_start_z_m: f64,
+    descent_s: f64,
+    close_n: f64,
+    cloth_top_m: f64,
+    lift_speed_m_s: f64,
+    lift_m: f64,
+}
+
+/// Where the pinch is set up: the free edge, the near lift-off point \[m\].
+pub(crate) struct PinchGeometry {
+    pub(crate) edge_x_m: f64,
+    pub(crate) lift_off_x_m: Option<f64>,
+}
+
+impl PinchGeometry {
+    /// The free edge (node 0) and the first node from it that stands off the table.
+    pub(crate) fn of(q: &[f64], half_t_m: f64) -> Self {
+        let lift_off_x_m = q.chunks_exact(2).find(|p| p[1] > half_t_m + LIFTED_M).map(|p| p[0]);
+        Self { edge_x_m: q[0], lift_off_x_m }
+    }
+}
+
+impl PinchSequence {
+    /// The sequence from time `t0_s`, with the free edge and lift-off point `geo`, the strip's
+    /// thickness, the hand's descent and lift speeds and the pad's approach height.
+    pub(crate) fn new(
+        spec: &PinchSpec,
+        t0_s: f64,
+        geo: &PinchGeometry,
+        thickness_m: f64,
+        speed_m_s: f64,
+        approach_m: f64,
+    ) -> Self {
+        let lift_off = geo.lift_off_x_m.unwrap_or(geo.edge_x_m);
+        let tip_start_m = geo.edge_x_m - START_BEFORE_EDGE_M;
+        let tip_end_m = lift_off + spec.past_lift_off.m();
+        let insert_speed_m_s = spec.insert_speed.m_per_s();
+        let insert_s = (tip_end_m - tip_start_m).max(0.0) / insert_speed_m_s;
+        let approach = approach_m.max(thickness_m);
+        let descent_s = approach / speed_m_s;
+        let lift_m = spec.lift_height.m();
+        let durations = [
+            (Phase::Insert, insert_s),
+            (Phase::Close, descent_s + spec.close_hold.s()),
+            (Phase::Lift, lift_m / speed_m_s + spec.hold.s()),
+        ];
+        let mut end_s = t0_s;
+        let stages: Vec<Stage> = durations
+            .into_iter()
+            .map(|(phase, d)| {
+                end_s += d;
+                Stage { phase, end_s }
+            })
+            .collect();
+        Self {
+            t_insert_s: t0_s,
+            t_close_s: stages[0].end_s,
+            t_lift_s: stages[1].end_s,
+            stages,
+            blade_length_m: spec.blade_length.m(),
+            tip_start_m,
+            tip_end_m,
+            insert_speed_m_s,
+            // Over the foot: midway between the free edge and the lift-off point.
+            jaw_x_m: 0.5 * (geo.edge_x_m + lift_off),
+            jaw_start_z_m: thickness_m + approach,
+            descent_s,
+            close_n: spec.close_force.newtons(),
+            cloth_top_m: thickness_m,
+            lift_speed_m_s: speed_m_s,
+            lift_m,
+        }
+    }
+
+    /// The blade's tip at time `t` \[m\].
+    fn tip_m(&self, t: f64) -> f64 {
+        let moved = self.insert_speed_m_s * (t - self.t_insert_s).max(0.0);
+        (self.tip_start_m + moved).min(self.tip_end_m.max(self.tip_start_m))
+    }
+
+    /// How high the hand has lifted at time `t` \[m\].
+    fn lifted_m(&self, t: f64) -> f64 {
+        (self.lift_speed_m_s * (t - self.t_lift_s).max(0.0)).min(self.lift_m)
+    }
+}
+
+impl PadTrajectory for PinchSequence {
+    fn stages(&self) -> &[Stage] {
+        &self.stages
+    }
+
+    fn lift_speed_m_s(&self) -> f64 {
+        self.lift_speed_m_s
+    }
+
+    fn poses(&self, t: f64) -> Vec<PadPose> {
+        let away = PadPose { center_x_m: self.jaw_x_m, bottom_z_m: 1.0, control: PadControl::Away };
+        let jaw = if t < self.t_close_s {
+            away
+        } else if t < self.t_close_s + self.descent_s {
+            let z = self.jaw_start_z_m
+                - (self.jaw_start_z_m - self.cloth_top_m) * (t - self.t_close_s) / self.descent_s;
+            PadPose { center_x_m: self.jaw_x_m, bottom_z_m: z, control: PadControl::Position }
+        } else {
+            PadPose {
+                center_x_m: self.jaw_x_m,
+                bottom_z_m: self.cloth_top_m + self.lifted_m(t),
+                control: PadControl::Force { press_n: self.close_n },
+            }
+        };
+        vec![jaw, away]
+    }
+
+    fn plates(&self, t: f64) -> Vec<PlatePose> {
+        let tip = self.tip_m(t);
+        vec![PlatePose { center_x_m: tip - 0.5 * self.blade_length_m, face_z_m: self.lifted_m(t) }]
+    }
+}
+
+/// Where the blade waits during steps (b)–(e): far left of the strip, at the table.
+pub(crate) fn parked_blade(spec: &PinchSpec, edge_x_m: f64) -> PlatePose {
+    PlatePose {
+        center_x_m: edge_x_m - START_BEFORE_EDGE_M - 0.5 * spec.blade_length.m() - 1.0,
+        face_z_m: 0.0,
+    }
+}
+
+/// The outcome of (f)–(h) from the states the trial recorded.
+pub(crate) struct PinchWatch {
+    pub(crate) edge_start_m: f64,
+    pub(crate) height_before_m: f64,
+    pub(crate) height_after_m: f64,
+    pub(crate) tip_past_m: f64,
+    /// Clamped nodes at the lift's start and their x then, and the jaw's x then \[m\].
+    pub(crate) clamped: Vec<(usize, f64)>,
+    pub(crate) slip_m: f64,
+    pub(crate) foot_drag_m: f64,
+}
+
+impl PinchWatch {
+    /// The outcome, judged with the stand criterion's share of height `min_height_kept`.
+    pub(crate) fn outcome(&self, min_height_kept: f64) -> PinchOutcome {
+        let fell = self.height_after_m < min_height_kept * self.height_before_m;
+        let failure = if self.height_before_m <= 0.0 {
+            Some(PinchFailure::NoWrinkle)
+        } else if fell {
+            Some(PinchFailure::WrinkleFell)
+        } else if self.tip_past_m <= 0.0 {
+            Some(PinchFailure::MissedTunnel)
+        } else if self.clamped.is_empty() {
+            Some(PinchFailure::NothingClamped)
+        } else if self.slip_m > SLIP_OUT_M {
+            Some(PinchFailure::SlippedOut)
+        } else {
+            None
+        };
+        PinchOutcome {
+            pinched: failure.is_none(),
+            failure,
+            foot_drag: Mm::from_m(self.foot_drag_m),
+            height_before_insert: Mm::from_m(self.height_before_m),
+            height_after_insert: Mm::from_m(self.height_after_m),
+            tip_past_lift_off: Mm::from_m(self.tip_past_m),
+            clamped_nodes: self.clamped.len(),
+            slip_in_jaws: Mm::from_m(self.slip_m),
+        }
+    }
+}
