@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 from pathlib import Path
 from typing import Any, List
@@ -73,3 +74,12 @@ def tail(message: str) -> str:
 
 def without(d: dict, keys: List[str]) -> dict:
     return {k: v for k, v in d.items() if k not in keys}
+
+
+@pytest.fixture
+def sigint_raises():
+    """SIGINT raises KeyboardInterrupt in the main thread, as in an interactive session, even
+    where the process was started with SIGINT ignored (a background job of a script)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

@@ -138,7 +138,7 @@ def test_the_gil_is_released_during_a_simulation():
     assert len(during) > took / 0.05, (len(during), took)
 
 
-def test_ctrl_c_stops_a_simulation():
+def test_ctrl_c_stops_a_simulation(sigint_raises):
     import os
     import signal
     import threading

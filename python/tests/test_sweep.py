@@ -73,7 +73,7 @@ def test_to_pandas_has_a_row_per_cell():
     assert list(df["success_rate"]) == [c["success_rate"] for c in table[0]["cells"]]
 
 
-def test_ctrl_c_stops_a_long_sweep():
+def test_ctrl_c_stops_a_long_sweep(sigint_raises):
     # About 2000 trials of 0.1 s: minutes of work. SIGINT after 1 s must stop it within
     # the trials in flight.
     def interrupt():
