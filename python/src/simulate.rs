@@ -348,6 +348,12 @@ impl PyOutcome {
     fn floor_mu_needed(&self) -> Option<f64> {
         self.0.floor_mu_needed
     }
+    /// Steps (f)–(h) of a scenario with a `[pinch]` table: whether the hand pinched and lifted
+    /// the wrinkle, and what failed (a dict); None for the trial that ends with the settle.
+    #[getter]
+    fn pinch<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::to_py(py, &self.0.pinch)
+    }
     /// Simulated time \[s\].
     #[getter]
     fn sim_time_s(&self) -> f64 {
@@ -384,7 +390,8 @@ impl PyOutcome {
 pub(crate) struct States {
     /// Time of each state \[s\], shape (T,), float64.
     t_s: Py<PyArray1<f64>>,
-    /// Phase of each state (`press`, `wipe`, `open`, `release`, `settle`), T strings.
+    /// Phase of each state (`press`, `wipe`, `open`, `release`, `settle`, and `insert`, `close`,
+    /// `lift` in a trial that pinches), T strings.
     phase: Vec<String>,
     /// Node positions `[x, z]` \[m\], shape (T, N, 2), float64; z of the centreline, the table is
     /// z = 0.

@@ -157,3 +157,13 @@ def test_ctrl_c_stops_a_simulation(sigint_raises):
         wipinch.simulate(model="hysteretic", segment_length="0.1mm", strip_length="30cm")
     thread.join()
     assert time.monotonic() - start < 10
+
+
+def test_a_trial_that_pinches_matches_the_cli(cli, tmp_path):
+    scenario = tmp_path / "pinch.toml"
+    scenario.write_text('model = "hysteretic"\n\n[strip]\nsegment_length_mm = 2.0\n\n[pinch]\n')
+    ours = wipinch.simulate(scenario)
+    theirs = cli.json("simulate", str(scenario))
+    assert ours.outcome.to_dict() == without(theirs, CLI_ONLY)
+    assert ours.outcome.pinch == theirs["pinch"]
+    assert {"insert", "close", "lift"} <= set(ours.frames.phase)

@@ -127,6 +127,8 @@ class Outcome:
     @property
     def floor_mu_needed(self) -> Optional[float]: ...
     @property
+    def pinch(self) -> Optional[Dict[str, Any]]: ...
+    @property
     def sim_time_s(self) -> float: ...
     @property
     def steps(self) -> int: ...
@@ -138,7 +140,7 @@ class States:
 
     #: (T,) float64 [s]
     t_s: npt.NDArray[np.float64]
-    #: T phase names
+    #: T phase names: press, wipe, open, release, settle (insert, close, lift in a trial that pinches)
     phase: List[str]
     #: (T, N, 2) float64 [m]: x, z of each node (the table is z = 0)
     nodes_m: npt.NDArray[np.float64]
