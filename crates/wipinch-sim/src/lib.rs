@@ -63,7 +63,9 @@ pub mod world;
 
 pub use error::Error;
 pub use pinch::{PinchFailure, PinchOutcome, PinchSpec};
-pub use run_file::{Frame, FramePad, Record, RunFile, RunFileWriter, RunHeader, StepState};
+pub use run_file::{
+    Frame, FramePad, FramePlate, Record, RunFile, RunFileWriter, RunHeader, StepState,
+};
 pub use scenario::{Control, Scenario, SimParams};
 pub use trial::{
     Discard, Outcome, PadTrajectory, PinchMotion, RunObserver, ShapeOutcome, Stage,

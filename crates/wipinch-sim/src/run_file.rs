@@ -64,6 +64,16 @@ pub struct FramePad {
     pub in_contact: bool,
 }
 
+/// One plate in a stored state (the blade of steps (f)–(h), [`crate::world::Plate`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FramePlate {
+    /// Centre of the face `[x, z]` \[m\].
+    pub center_m: [f64; 2],
+    /// Length of the face along x \[m\].
+    pub length_m: f64,
+}
+
 /// A state for playback, at a multiple of the frame interval (see the module docs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -76,6 +86,9 @@ pub struct Frame {
     pub nodes_m: Vec<[f64; 2]>,
     /// Pad 0 = finger i (moving), pad 1 = finger j (holding).
     pub pads: Vec<FramePad>,
+    /// The plates (the blade, in a trial that pinches; none otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub plates: Vec<FramePlate>,
     /// Contact state per node.
     pub contacts: Vec<ContactState>,
 }
@@ -98,6 +111,9 @@ pub struct StepState {
     pub nodes_m: Vec<[f64; 2]>,
     /// The pads' poses at the end of the step and their forces over it.
     pub pads: Vec<FramePad>,
+    /// The plates' poses at the end of the step (none in a trial that does not pinch).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub plates: Vec<FramePlate>,
     /// Contact state per node.
     pub contacts: Vec<ContactState>,
     /// Per node, the floor's force on it `[normal (+z), tangential (+x)]` \[N\] (zero off the

@@ -14,7 +14,7 @@ use crate::Error;
 use crate::criterion::{REST_WINDOW_S, RestWindow, Shape, ShapeCriterion, ShapeVerdict, judge};
 use crate::pinch::{PinchGeometry, PinchOutcome, PinchSequence, PinchWatch, parked_blade};
 use crate::rod::Rod;
-use crate::run_file::{Frame, FramePad, Record, RunFile, RunHeader, StepState};
+use crate::run_file::{Frame, FramePad, FramePlate, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
 use crate::sweep::SplitMix64;
 use crate::world::{
@@ -456,14 +456,24 @@ fn frame_pads(w: &World, poses: &[PadPose]) -> Vec<FramePad> {
         .collect()
 }
 
+/// The plates at `poses` (their current poses where `poses` is empty).
+fn frame_plates(w: &World, poses: &[PlatePose]) -> Vec<FramePlate> {
+    (w.plates().iter().enumerate())
+        .map(|(i, plate)| {
+            let pose = poses.get(i).unwrap_or(&plate.pose);
+            FramePlate { center_m: [pose.center_x_m, pose.face_z_m], length_m: plate.length_m }
+        })
+        .collect()
+}
+
 /// The state at time `t_s` within the last step, which started from the positions `q_start`
-/// at `t_start`; `pads` are the pad poses at `t_s`.
+/// at `t_start`; `pads` and `plates` are the poses at `t_s` (no plates: where they are).
 fn frame(
     w: &World,
     q_start: &[f64],
     t_start: f64,
     t_s: f64,
-    pads: &[PadPose],
+    (pads, plates): (&[PadPose], &[PlatePose]),
     phase: Phase,
 ) -> Frame {
     let span = w.time_s() - t_start;
@@ -478,6 +488,7 @@ fn frame(
             .map(|(p, p0)| [p0[0] + u * (p[0] - p0[0]), p0[1] + u * (p[1] - p0[1])])
             .collect(),
         pads: frame_pads(w, pads),
+        plates: frame_plates(w, plates),
         contacts: w.contact_states(),
     }
 }
@@ -494,6 +505,7 @@ fn step_state(w: &World, h_s: f64, stats: StepStats, phase: Phase) -> StepState 
         passes: stats.passes,
         nodes_m: w.positions().chunks(2).map(|p| [p[0], p[1]]).collect(),
         pads: frame_pads(w, &poses),
+        plates: frame_plates(w, &[]),
         contacts: w.contact_states(),
         floor_forces_n: forces.iter().map(|f| [f.floor_normal_n, f.floor_tangential_n]).collect(),
         pad_forces_n: forces.iter().map(|f| [f.pad_normal_n, f.pad_tangential_n]).collect(),
@@ -632,7 +644,8 @@ impl Trial<'_> {
                 while self.next_frame as f64 * dt <= self.world.time_s() + SAME_TIME_S {
                     let t = self.next_frame as f64 * dt;
                     let poses = self.trajectory.poses(t);
-                    let f = frame(&self.world, &q_start, t_start, t, &poses, phase);
+                    let plates = self.trajectory.plates(t);
+                    let f = frame(&self.world, &q_start, t_start, t, (&poses, &plates), phase);
                     self.observer.record(Record::Frame(f))?;
                     self.next_frame += 1;
                 }
@@ -914,7 +927,8 @@ pub fn simulate_with(
         pinch: None,
     };
     if params.frame_interval_s.is_some() {
-        let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, &poses, Phase::Press);
+        let at = (poses.as_slice(), trajectory.plates(0.0));
+        let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, (at.0, &at.1), Phase::Press);
         trial.observer.record(Record::Frame(f))?;
         trial.next_frame = 1;
     }
@@ -985,7 +999,8 @@ pub fn simulate_with(
     {
         let last = trial.trajectory;
         let phase = last.stages().last().map_or(Phase::Settle, |s| s.phase);
-        let f = frame(&trial.world, trial.world.positions(), t, t, &last.poses(t), phase);
+        let (poses, plates) = (last.poses(t), last.plates(t));
+        let f = frame(&trial.world, trial.world.positions(), t, t, (&poses, &plates), phase);
         trial.observer.record(Record::Frame(f))?;
     }
     // The pinch adds its own outcome and its cost; the wrinkle's verdict is the settle's.

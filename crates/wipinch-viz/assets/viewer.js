@@ -322,6 +322,14 @@ function runView(run, section) {
     ctx.font = "11px system-ui, sans-serif";
     ctx.fillText("1 cm", margin + 0.01 * scale + 6, ch - 12);
     const s = state();
+    // Plates: the blade of steps (f)–(h), its face up, drawn as a thin dark bar under the cloth.
+    (s.plates || []).forEach((p) => {
+      const cx = p.center_um[0] * 1e-6, z = p.center_um[1] * 1e-6, len = p.length_um * 1e-6;
+      ctx.fillStyle = "#24292f";
+      ctx.fillRect(X(cx - len / 2), Z(z), len * scale, 3);
+      ctx.font = "11px system-ui, sans-serif";
+      ctx.fillText("blade", X(cx + len / 2) + 4, Z(z) + 3);
+    });
     // Pads: the fingertip rectangles (face at the bottom).
     s.pads.forEach((p, k) => {
       const cx = p.center_um[0] * 1e-6, z = p.center_um[1] * 1e-6;

@@ -6,7 +6,7 @@ use crate::encode::{sig, um};
 use serde::Serialize;
 use wipinch_mech::Phase;
 use wipinch_mech::units::G_STANDARD;
-use wipinch_sim::run_file::{Frame, FramePad, StepState};
+use wipinch_sim::run_file::{Frame, FramePad, FramePlate, StepState};
 use wipinch_sim::{ContactResidual, ContactState, Outcome, PadControl, RunFile};
 
 /// How much of a long run a page holds: beyond these counts, evenly spaced frames and steps
@@ -67,6 +67,15 @@ impl PadView {
     }
 }
 
+/// A plate (the blade of steps (f)–(h)) as the viewer draws it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlateView {
+    /// Centre of the face `[x, z]` \[µm\].
+    pub center_um: [i64; 2],
+    /// Length of the face \[µm\].
+    pub length_um: i64,
+}
+
 /// Node positions, contact states and pads: what a frame and a step both show.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Configuration {
@@ -79,16 +88,31 @@ pub struct Configuration {
     pub contacts: String,
     /// The pads.
     pub pads: Vec<PadView>,
+    /// The plates (the blade, in a trial that pinches).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub plates: Vec<PlateView>,
 }
 
 impl Configuration {
-    fn new(nodes: &[[f64; 2]], contacts: &[ContactState], pads: &[FramePad]) -> Self {
+    fn new(
+        nodes: &[[f64; 2]],
+        contacts: &[ContactState],
+        pads: &[FramePad],
+        plates: &[FramePlate],
+    ) -> Self {
         let (x_um, z_um) = nodes.iter().map(|p| (um(p[0]), um(p[1]))).unzip();
         Self {
             x_um,
             z_um,
             contacts: contacts.iter().map(|&c| contact_code(c)).collect(),
             pads: pads.iter().map(PadView::new).collect(),
+            plates: plates
+                .iter()
+                .map(|p| PlateView {
+                    center_um: [um(p.center_m[0]), um(p.center_m[1])],
+                    length_um: um(p.length_m),
+                })
+                .collect(),
         }
     }
 }
@@ -110,7 +134,7 @@ impl StateView {
         Self {
             t_s: f.t_s,
             phase: f.phase,
-            state: Configuration::new(&f.nodes_m, &f.contacts, &f.pads),
+            state: Configuration::new(&f.nodes_m, &f.contacts, &f.pads, &f.plates),
         }
     }
 }
@@ -153,7 +177,7 @@ impl StepView {
             phase: s.phase,
             newton_iterations: s.newton_iterations,
             passes: s.passes,
-            state: Configuration::new(&s.nodes_m, &s.contacts, &s.pads),
+            state: Configuration::new(&s.nodes_m, &s.contacts, &s.pads, &s.plates),
             floor_n: flat(&s.floor_forces_n),
             pad_n: flat(&s.pad_forces_n),
             face_n: flat(&s.face_forces_n),

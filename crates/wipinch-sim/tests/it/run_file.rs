@@ -144,7 +144,14 @@ fn hand_made_run() -> RunFile {
         };
         let pads = vec![pad(0.0701 + shift, k == press + 40), pad(0.13, false)];
         let contacts = vec![ContactState::Free; 41];
-        records.push(Record::Frame(Frame { t_s: t, phase, nodes_m, pads, contacts }));
+        records.push(Record::Frame(Frame {
+            t_s: t,
+            phase,
+            nodes_m,
+            pads,
+            plates: Vec::new(),
+            contacts,
+        }));
     }
     let (sc, params) = (Scenario::default(), SimParams::default());
     let outcome = wipinch_sim::run_outcome(&short_scenario(), &params).unwrap();
