@@ -101,6 +101,18 @@ fn reported_forces_balance_every_node_of_the_failing_cases() {
     );
 }
 
+/// Through the pinch, steps (f)–(h): the blade (a moving plate, its forces reported as the
+/// floor's of the nodes on it) and the jaws' clamp balance every node as the table does.
+#[test]
+fn reported_forces_balance_every_node_through_the_pinch() {
+    let mut sc = handkerchief(Model::Hysteretic, 20.0, 3.0, 1.07, 2.0);
+    sc.pinch = Some(wipinch_sim::PinchSpec::default());
+    let r = run(&sc, &SimParams::default()).expect("the pinch runs");
+    assert!(r.outcome.pinch.as_ref().is_some_and(|p| p.pinched), "{:?}", r.outcome.pinch);
+    let (worst, at) = worst_imbalance_n(&r);
+    assert!(worst <= BALANCE_N, "a node is out of balance by {worst:.3e} N at step {at}");
+}
+
 /// The grid: the handkerchief at 10/15/20 cm × l 3/4/5 cm × μ2 0.5/1.07/1.6 at 2, 1,
 /// 0.5 and 0.25 mm, on both the ideal and the calibrated model, plus the stiff strip and (to
 /// 0.5 mm) the limp one (230 trials, under a minute in the test build).
