@@ -1115,44 +1115,85 @@ mod tests {
         }
     }
 
+    /// Issue 36: nor through the search. Without the polyester the best ratio is index 7, next
+    /// to no coarse point the fold refines; fitted on all four with polyester measuring 0 %,
+    /// the in-sample search is drawn there and evaluates it. The polyester fold does not take
+    /// it (its fit is the best of its own path), so its fit is the same whatever polyester
+    /// measured.
+    #[test]
+    fn the_search_cannot_see_the_held_out_fabric_through_the_points_others_visit() {
+        let grid = ratios_grid(&KINETIC_GRID);
+        let error = [50.0, 45.0, 40.0, 45.0, 55.0, 60.0, 70.0, 30.0, 70.0, 60.0, 52.0];
+        let cv = |poly: f64| {
+            let (cv, evaluated) = cross_validate_on(&grid, Search::CoarseToFine, |batch| {
+                batch
+                    .iter()
+                    .map(|&[i, _]| {
+                        let mut g: Vec<ExperimentTable> = FABRICS[..3]
+                            .iter()
+                            .map(|&f| synthetic(f, &[error[i]], &[0.0]))
+                            .collect();
+                        let p = if i >= 6 { 0.0 } else { 100.0 };
+                        g.push(synthetic("polyester", &[p], &[poly]));
+                        g
+                    })
+                    .collect()
+            });
+            (cv, evaluated.contains_key(&[7, 0]))
+        };
+        let ((a, a_saw_7), (b, b_saw_7)) = (cv(0.0), cv(100.0));
+        assert!(a_saw_7 && !b_saw_7);
+        assert_eq!(a.in_sample.fitted["mu_kinetic_over_static"], 0.84);
+        assert_eq!(b.in_sample.fitted["mu_kinetic_over_static"], 0.74);
+        assert_eq!(a.folds[3].fitted["mu_kinetic_over_static"], 0.74);
+        assert_eq!(a.folds[3].fitted, b.folds[3].fitted);
+    }
+
     /// The search shares each evaluation among the folds, never evaluates a point twice, and
     /// on an exhaustive grid says whether the coarse-to-fine search would have agreed.
     #[test]
     fn the_folds_share_one_evaluation_per_point() {
-        let grid = ratios_grid(&KINETIC_GRID);
-        // The error of every fabric grows with the distance from its own best ratio.
-        let best = [3usize, 3, 4, 9];
-        let tables = |i: usize| -> Vec<ExperimentTable> {
+        let grid = Grid {
+            ratios: KINETIC_GRID.to_vec(),
+            hysteresis: HYSTERESIS_GRID.iter().map(|&h| Some(PerCm(h))).collect(),
+        };
+        // The error of every fabric grows with the distance from its own best point.
+        let best = [[3usize, 1], [3, 1], [4, 2], [9, 3]];
+        let tables = |[i, j]: GridIndex| -> Vec<ExperimentTable> {
             FABRICS
                 .iter()
                 .zip(best)
-                .map(|(&f, b)| synthetic(f, &[10.0 * i.abs_diff(b) as f64], &[0.0]))
+                .map(|(&f, [bi, bj])| {
+                    synthetic(f, &[10.0 * (i.abs_diff(bi) + j.abs_diff(bj)) as f64], &[0.0])
+                })
                 .collect()
         };
         let mut calls = Vec::new();
         let (fast, _) = cross_validate_on(&grid, Search::CoarseToFine, |batch| {
             calls.extend_from_slice(batch);
-            batch.iter().map(|&[i, _]| tables(i)).collect()
+            batch.iter().map(|&k| tables(k)).collect()
         });
         let n = calls.len();
         calls.sort_unstable();
         calls.dedup();
         assert_eq!(calls.len(), n);
         assert_eq!(fast.grid_points_evaluated, n);
-        assert!(n < KINETIC_GRID.len());
+        assert!(n < grid.len(), "{n} points");
         assert_eq!(fast.evaluated.len(), n);
         let (full, _) = cross_validate_on(&grid, Search::Exhaustive, |batch| {
-            batch.iter().map(|&[i, _]| tables(i)).collect()
+            batch.iter().map(|&k| tables(k)).collect()
         });
-        assert_eq!(full.grid_points_evaluated, KINETIC_GRID.len());
+        assert_eq!(full.grid_points_evaluated, grid.len());
         let check = full.coarse_to_fine.as_ref().expect("an exhaustive grid checks the search");
         assert_eq!(check.grid_points_evaluated, n);
         assert!(check.same_fits);
         assert_eq!((check.mae_pts, fast.mae_pts), (full.mae_pts, full.mae_pts));
         assert_eq!(fast.folds, full.folds);
         assert_eq!(fast.in_sample, full.in_sample);
-        // Without the polyester the others' errors sum least at ratio index 3 (0.76).
-        assert_eq!(full.folds[3].fitted["mu_kinetic_over_static"], 0.76);
+        // Without the polyester the others' errors sum least at (3, 1): 0.76, 0.75 /cm.
+        let f = &full.folds[3].fitted;
+        assert_eq!(f["mu_kinetic_over_static"], 0.76);
+        assert_eq!(f["bending_hysteresis_over_rigidity_per_cm"], 0.75);
     }
 
     /// A cell's band is the union of its predictions' intervals over the chosen fits.

@@ -1,18 +1,23 @@
 //! A search of a two-parameter grid that visits fewer points than the whole grid: the coarse
-//! sub-grid first, then, for every objective at once, the neighbours of its incumbent until
-//! none of them improves on it. Each point is evaluated once and its value shared by every
-//! objective, so several fits over one grid (the folds of a cross-validation) cost little more
-//! than one.
+//! sub-grid first, then, from each objective's few best coarse points, the neighbours of the
+//! path's best point until none of them improves on it. Each point is evaluated once and its
+//! value shared by every objective, so several fits over one grid (the folds of a
+//! cross-validation) cost little more than one.
 //!
-//! What it guarantees, for each objective: its result is the best of every point evaluated
-//! (the coarse sub-grid among them) under the objective's ordering, and none of the result's
-//! eight neighbours on the full grid is better. That is a local optimum of the full grid, not
-//! necessarily the global one: an optimum narrower than the coarse stride, away from every
-//! coarse point's basin, can be missed (the unit tests show one). [`Search::Exhaustive`]
-//! evaluates every point and so finds the global optimum.
+//! Each objective walks its own paths: a path's incumbent is the best of the points *it* has
+//! visited, never a point another objective brought in. So an objective's result depends on
+//! its own ordering alone — a fold's fit cannot depend on the fabric it holds out through the
+//! points the in-sample fit visited — and the evaluations, not the choices, are what is shared.
+//!
+//! What it guarantees, for each objective: its result is the best of the points it visited
+//! (the coarse sub-grid among them) under its ordering, and none of the result's eight
+//! neighbours on the full grid is better. That is a local optimum of the full grid, not
+//! necessarily the global one: an optimum narrower than the coarse stride, away from the basins
+//! of the coarse points it starts from, can be missed (the unit tests show one).
+//! [`Search::Exhaustive`] evaluates every point and so finds the global optimum.
 
 use std::cmp::Ordering;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// A point of the grid by index: `[i, j]`, the i-th value of the first parameter and the j-th
 /// of the second.
@@ -23,12 +28,19 @@ pub type GridIndex = [usize; 2];
 pub enum Search {
     /// Every point of the grid: the global optimum of each objective, at the full cost.
     Exhaustive,
-    /// Every [`COARSE_STRIDE`]-th point along each axis (both ends always included), then the
-    /// eight neighbours of each objective's incumbent, repeated until no objective's incumbent
-    /// has an unevaluated neighbour: a local optimum on the full grid (see the module doc).
+    /// Every [`COARSE_STRIDE`]-th point along each axis (both ends always included); then, from
+    /// each objective's [`STARTS`] best of them, the eight neighbours of the path's best point,
+    /// repeated until every path's best has no unvisited neighbour: the best of those local
+    /// optima of the full grid (see the module doc).
     #[default]
     CoarseToFine,
 }
+
+/// How many of its best coarse points each objective refines, each on its own path: the search
+/// ends at the best of their local optima. One start missed a fold's optimum of the hysteretic
+/// cross-validation, on a plateau where three coarse points tied within a tenth of a point;
+/// three found every fold's (docs/studies/2026-12-24-cross-validation.md).
+pub const STARTS: usize = 3;
 
 /// The coarse sub-grid's stride along each axis, in grid steps: every other point. Two is the
 /// widest stride whose coarse points are all neighbours of the fine points between them, so the
@@ -46,7 +58,8 @@ pub struct Found<V> {
 
 /// Searches the grid of `shape` (points along each axis) for the best point of each of
 /// `objectives` orderings. `evaluate` is handed each batch of points not evaluated yet (in
-/// index order, never one twice) and returns their values in the same order; `order(o, a, b)`
+/// index order, never one twice) and returns their values in the same order (a point it gives
+/// no value for is skipped); `order(o, a, b)`
 /// compares two evaluated points under objective `o` (`Less`: `a` is better) and must be a
 /// total order for the result to be unique. The points visited and the results depend only on
 /// the values, never on how `evaluate` spreads its work. An empty grid gives no result.
@@ -65,23 +78,55 @@ pub fn search<V, E>(
         Search::Exhaustive => all(shape),
         Search::CoarseToFine => coarse(shape),
     };
-    let mut batch = first;
+    evaluated.extend(first.iter().copied().zip(evaluate(&first)?));
+    // The best of `points` under objective `o`, among those evaluated.
+    let best_of = |o: usize, points: &mut dyn Iterator<Item = &GridIndex>, ev: &BTreeMap<_, V>| {
+        points
+            .filter_map(|p| Some((*p, ev.get(p)?)))
+            .min_by(|&a, &b| order(o, a, b))
+            .map(|(p, _)| p)
+    };
+    // Each objective's paths: its STARTS best first points, each refined on its own.
+    let mut paths: Vec<(usize, BTreeSet<GridIndex>)> = Vec::new();
+    if how == Search::CoarseToFine {
+        for o in 0..objectives {
+            let mut ranked: Vec<GridIndex> = first.clone();
+            ranked.sort_by(|a, b| order(o, (*a, &evaluated[a]), (*b, &evaluated[b])));
+            paths.extend(ranked.into_iter().take(STARTS).map(|p| (o, BTreeSet::from([p]))));
+        }
+    }
     loop {
-        let values = evaluate(&batch)?;
-        evaluated.extend(batch.iter().copied().zip(values));
-        let best = incumbents(&evaluated, objectives, &order);
-        let mut next: Vec<GridIndex> = best
-            .iter()
-            .flat_map(|&p| neighbours(shape, p))
-            .filter(|p| !evaluated.contains_key(p))
-            .collect();
+        let mut next: Vec<GridIndex> = Vec::new();
+        for (o, seen) in &mut paths {
+            if let Some(p) = best_of(*o, &mut seen.iter(), &evaluated) {
+                next.extend(neighbours(shape, p).filter(|&q| seen.insert(q)));
+            }
+        }
         next.sort_unstable();
         next.dedup();
-        if next.is_empty() {
-            return Ok(Found { best, evaluated });
+        next.retain(|p| !evaluated.contains_key(p));
+        if !next.is_empty() {
+            let values = evaluate(&next)?;
+            evaluated.extend(next.iter().copied().zip(values));
+            continue;
         }
-        batch = next;
+        // No path has a new point to evaluate; a path that took in points evaluated by another
+        // may still move, so stop only when every path's best has all its neighbours.
+        let settled = paths.iter().all(|(o, seen)| {
+            best_of(*o, &mut seen.iter(), &evaluated)
+                .is_none_or(|p| neighbours(shape, p).all(|q| seen.contains(&q)))
+        });
+        if settled {
+            break;
+        }
     }
+    let best = (0..objectives)
+        .filter_map(|o| {
+            let mine = paths.iter().filter(|(k, _)| *k == o).flat_map(|(_, seen)| seen);
+            best_of(o, &mut first.iter().chain(mine), &evaluated)
+        })
+        .collect();
+    Ok(Found { best, evaluated })
 }
 
 /// Every point of the grid, in index order.
@@ -113,19 +158,6 @@ fn neighbours(shape: [usize; 2], p: GridIndex) -> impl Iterator<Item = GridIndex
         .filter(move |&q| q != p)
 }
 
-/// Each objective's best point among those evaluated (`evaluated` is not empty).
-fn incumbents<V>(
-    evaluated: &BTreeMap<GridIndex, V>,
-    objectives: usize,
-    order: &impl Fn(usize, (GridIndex, &V), (GridIndex, &V)) -> Ordering,
-) -> Vec<GridIndex> {
-    (0..objectives)
-        .filter_map(|o| {
-            evaluated.iter().map(|(&p, v)| (p, v)).min_by(|&a, &b| order(o, a, b)).map(|(p, _)| p)
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,8 +186,8 @@ mod tests {
         };
         let found = minimise(SHAPE, Search::CoarseToFine, &bowl);
         assert_eq!(found.best, vec![[7, 3]]);
-        // 18 coarse points, then the neighbours of (6, 2) and of (7, 3).
-        assert!(found.evaluated.len() < 30, "{} points", found.evaluated.len());
+        // 18 coarse points and the neighbours along three paths: 33 of the 55.
+        assert_eq!(found.evaluated.len(), 33);
         assert_eq!(minimise(SHAPE, Search::Exhaustive, &bowl).best, vec![[7, 3]]);
     }
 
@@ -231,13 +263,41 @@ mod tests {
         assert_eq!(found.evaluated.len(), calls.len());
     }
 
+    /// An objective's result is the best of the points it visited itself: a better point that
+    /// only another objective's path reached is evaluated once, shared, but not taken.
+    #[test]
+    fn an_objective_does_not_take_a_point_only_another_visited() {
+        // Objective 0: a dip at [2, 2] (coarse) and a deeper one at [7, 1], next to no coarse
+        // point that objective 0 would refine. Objective 1 is drawn to [8, 0] and so visits
+        // [7, 1].
+        let f0 = |p: GridIndex| match p {
+            [7, 1] => -10.0,
+            [2, 2] => -1.0,
+            _ => 0.0,
+        };
+        let f1 = |p: GridIndex| (p[0].abs_diff(8) + p[1]) as f64;
+        let fs: [&dyn Fn(GridIndex) -> f64; 2] = [&f0, &f1];
+        let found = search(
+            SHAPE,
+            Search::CoarseToFine,
+            2,
+            |batch| Ok::<_, Infallible>(batch.to_vec()),
+            |o, a, b| fs[o](*a.1).total_cmp(&fs[o](*b.1)).then(a.0.cmp(&b.0)),
+        )
+        .unwrap_or_else(|never| match never {});
+        assert!(found.evaluated.contains_key(&[7, 1]));
+        assert_eq!(found.best, vec![[2, 2], [8, 0]]);
+        // Alone, objective 0 finds the same.
+        assert_eq!(minimise(SHAPE, Search::CoarseToFine, &f0).best, vec![[2, 2]]);
+    }
+
     /// A one-row grid (the kinetic model: μk/μs alone) and degenerate shapes.
     #[test]
     fn one_axis_and_empty_grids() {
         let f = |p: GridIndex| (p[0] as f64 - 3.0).abs();
         let found = minimise([11, 1], Search::CoarseToFine, &f);
         assert_eq!(found.best, vec![[3, 0]]);
-        assert_eq!(found.evaluated.len(), 8);
+        assert_eq!(found.evaluated.len(), 9);
         assert_eq!(minimise([1, 1], Search::CoarseToFine, &f).best, vec![[0, 0]]);
         assert!(minimise([0, 5], Search::CoarseToFine, &f).best.is_empty());
         assert_eq!(coarse_axis(4), vec![0, 2, 3]);
