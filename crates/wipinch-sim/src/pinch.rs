@@ -307,6 +307,8 @@ pub(crate) fn parked_blade(spec: &PinchSpec, edge_x_m: f64) -> PlatePose {
 
 /// The outcome of (f)–(h) from the states the trial recorded.
 pub(crate) struct PinchWatch {
+    /// Whether (f)–(h) ran (a wrinkle stood after the settle).
+    pub(crate) ran: bool,
     pub(crate) edge_start_m: f64,
     pub(crate) height_before_m: f64,
     pub(crate) height_after_m: f64,
@@ -321,7 +323,7 @@ impl PinchWatch {
     /// The outcome, judged with the stand criterion's share of height `min_height_kept`.
     pub(crate) fn outcome(&self, min_height_kept: f64) -> PinchOutcome {
         let fell = self.height_after_m < min_height_kept * self.height_before_m;
-        let failure = if self.height_before_m <= 0.0 {
+        let failure = if !self.ran {
             Some(PinchFailure::NoWrinkle)
         } else if fell {
             Some(PinchFailure::WrinkleFell)

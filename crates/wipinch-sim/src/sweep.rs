@@ -146,6 +146,10 @@ pub struct TrialRecord {
     /// trial's margin.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor_mu_needed: Option<f64>,
+    /// Whether the pinch, steps (f)–(h), held the cloth, where the sweep's scenario asks for
+    /// it (`[pinch]`; a wrinkle that does not stand is not pinched).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinched: Option<bool>,
 }
 
 /// SplitMix64: a counter-based generator (one 64-bit state, each output a bijective mix of the
@@ -267,6 +271,7 @@ impl SweepSpec {
         let sc = self.trial_scenario(cell, trial);
         let params = SimParams { frame_interval_s: None, ..self.params.clone() };
         let result: Result<Outcome, crate::Error> = simulate(&sc, &params, &mut Discard);
+        let pinched = result.as_ref().ok().and_then(|o| o.pinch.as_ref()).map(|p| p.pinched);
         let (end, before, after, needed) = match result {
             Ok(o) => {
                 let unresolved = o
@@ -294,6 +299,7 @@ impl SweepSpec {
             peak_height_after: after,
             mu2: Some(sc.fabric.mu2_floor.0),
             floor_mu_needed: needed,
+            pinched,
         }
     }
 }
@@ -394,6 +400,15 @@ pub struct TableCell {
     /// Wilson score 95 % interval of the success rate (absent if no trial ran).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ci95: Option<[f64; 2]>,
+    /// Where the sweep pinches (`[pinch]`): the trials that ran whose cloth was pinched.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinched: Option<usize>,
+    /// Their share of the trials that ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinch_rate: Option<f64>,
+    /// Wilson score 95 % interval of the pinch rate.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinch_ci95: Option<[f64; 2]>,
 }
 
 /// One row of the table: a fabric, L and l over every strip length.
@@ -440,6 +455,8 @@ pub fn table(spec: &SweepSpec, records: &[TrialRecord]) -> Vec<TableRow> {
     let cells = spec.cells();
     let columns = spec.strip_lengths.len();
     let mut tally = vec![(0usize, 0usize, std::collections::BTreeMap::new()); cells.len()];
+    // Per cell: the trials that ran with a pinch verdict, and those pinched.
+    let mut pinch = vec![(0usize, 0usize); cells.len()];
     let mut seen = vec![false; spec.total_trials()];
     for r in records.iter().rev() {
         if r.index >= seen.len() || seen[r.index] {
@@ -448,6 +465,10 @@ pub fn table(spec: &SweepSpec, records: &[TrialRecord]) -> Vec<TableRow> {
         seen[r.index] = true;
         // The cell is the index's (a record read from a file may carry another).
         let t = &mut tally[r.index / spec.trials];
+        if let Some(p) = r.pinched {
+            let c = &mut pinch[r.index / spec.trials];
+            (c.0, c.1) = (c.0 + 1, c.1 + usize::from(p));
+        }
         match &r.end {
             TrialEnd::Failed(kind) => *t.2.entry(kind.clone()).or_insert(0) += 1,
             end => {
@@ -458,8 +479,8 @@ pub fn table(spec: &SweepSpec, records: &[TrialRecord]) -> Vec<TableRow> {
     }
     cells
         .chunks(columns)
-        .zip(tally.chunks(columns))
-        .map(|(row_cells, row_tally)| {
+        .zip(tally.chunks(columns).zip(pinch.chunks(columns)))
+        .map(|(row_cells, (row_tally, row_pinch))| {
             let c = &row_cells[0];
             let f = &spec.fabrics[c.fabric];
             let eq15 = required_strip_length(
@@ -470,14 +491,17 @@ pub fn table(spec: &SweepSpec, records: &[TrialRecord]) -> Vec<TableRow> {
             );
             let cells: Vec<TableCell> = row_cells
                 .iter()
-                .zip(row_tally)
-                .map(|(cell, (ran, ok, failed))| TableCell {
+                .zip(row_tally.iter().zip(row_pinch))
+                .map(|(cell, ((ran, ok, failed), &(judged, pinched)))| TableCell {
                     strip_length_cm: cell.strip_length.0,
                     trials: ran + failed.values().sum::<usize>(),
                     successes: *ok,
                     failed: failed.clone(),
                     success_rate: (*ran > 0).then(|| *ok as f64 / *ran as f64),
                     ci95: wilson_ci95(*ok, *ran),
+                    pinched: (judged > 0).then_some(pinched),
+                    pinch_rate: (judged > 0).then(|| pinched as f64 / judged as f64),
+                    pinch_ci95: (judged > 0).then(|| wilson_ci95(pinched, judged)).flatten(),
                 })
                 .collect();
             TableRow {
@@ -537,7 +561,7 @@ mod tests {
             seed: 1,
             uncertainty: Uncertainty::none(),
         };
-        let record = |index, cell| TrialRecord {
+        let record = |index, cell, pinched| TrialRecord {
             index,
             cell,
             trial: index % 2,
@@ -546,9 +570,16 @@ mod tests {
             peak_height_after: Mm(20.0),
             mu2: None,
             floor_mu_needed: None,
+            pinched,
         };
-        let rows = table(&spec, &[record(0, 0), record(1, 5)]);
+        let rows = table(&spec, &[record(0, 0, None), record(1, 5, None)]);
         assert_eq!((rows[0].cells[0].trials, rows[0].cells[0].successes), (2, 2));
+        assert_eq!(rows[0].cells[0].pinched, None);
+        // A sweep that pinches counts the pinched trials beside those that stand.
+        let rows = table(&spec, &[record(0, 0, Some(true)), record(1, 0, Some(false))]);
+        let c = &rows[0].cells[0];
+        assert_eq!((c.successes, c.pinched, c.pinch_rate), (2, Some(1), Some(0.5)));
+        assert_eq!(c.pinch_ci95, wilson_ci95(1, 2));
         // Sizes claimed by a file saturate instead of overflowing.
         let huge = SweepSpec { trials: usize::MAX, ..spec };
         assert_eq!(huge.total_trials(), usize::MAX);
@@ -648,6 +679,9 @@ mod tests {
             failed: Default::default(),
             success_rate: rate,
             ci95: None,
+            pinched: None,
+            pinch_rate: None,
+            pinch_ci95: None,
         };
         let cells = [cell(10.0, Some(0.0)), cell(15.0, Some(0.8)), cell(20.0, Some(1.0))];
         let t = threshold(&cells).unwrap();

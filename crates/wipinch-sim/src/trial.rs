@@ -947,6 +947,7 @@ pub fn simulate_with(
         let geo = PinchGeometry::of(trial.world.positions(), half_t);
         let height = peak_height(&trial.world);
         let mut watch = PinchWatch {
+            ran: false,
             edge_start_m: geo.edge_x_m,
             height_before_m: height,
             height_after_m: height,
@@ -956,6 +957,7 @@ pub fn simulate_with(
             foot_drag_m: 0.0,
         };
         if geo.lift_off_x_m.is_some() && settled.stands {
+            watch.ran = true;
             let speed = scenario.motion.release_speed.m_per_s();
             let approach = scenario.motion.lift_height.m();
             let t0 = trial.world.time_s();

@@ -472,6 +472,15 @@ fn print_table(spec: &SweepSpec, rows: &[TableRow], json: bool, note: &str) -> R
             write!(out, " {:>8}", pct(c.success_rate))?;
         }
         writeln!(out)?;
+        // A sweep that pinches: the share of trials whose cloth came up in the jaws, under
+        // the share that stands.
+        if r.cells.iter().any(|c| c.pinch_rate.is_some()) {
+            write!(out, "{:>w$} {:>34}", "", "pinched (steps f–h)")?;
+            for c in &r.cells {
+                write!(out, " {:>8}", pct(c.pinch_rate))?;
+            }
+            writeln!(out)?;
+        }
         let failed: usize = r.cells.iter().map(|c| c.failed.values().sum::<usize>()).sum();
         if failed > 0 {
             writeln!(out, "  ({failed} trials of this row failed to run; not in the rates)")?;
