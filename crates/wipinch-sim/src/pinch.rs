@@ -313,13 +313,27 @@ pub(crate) struct PinchWatch {
     pub(crate) height_before_m: f64,
     pub(crate) height_after_m: f64,
     pub(crate) tip_past_m: f64,
-    /// Clamped nodes at the lift's start and their x then, and the jaw's x then \[m\].
+    /// The nodes between the jaws when the lift began, each with its x then \[m\].
     pub(crate) clamped: Vec<(usize, f64)>,
     pub(crate) slip_m: f64,
     pub(crate) foot_drag_m: f64,
 }
 
 impl PinchWatch {
+    /// Before (f): the free edge at `edge_start_m` and the wrinkle's height \[m\].
+    pub(crate) fn new(edge_start_m: f64, height_m: f64) -> Self {
+        Self {
+            ran: false,
+            edge_start_m,
+            height_before_m: height_m,
+            height_after_m: height_m,
+            tip_past_m: 0.0,
+            clamped: Vec::new(),
+            slip_m: 0.0,
+            foot_drag_m: 0.0,
+        }
+    }
+
     /// The outcome, judged with the stand criterion's share of height `min_height_kept`.
     pub(crate) fn outcome(&self, min_height_kept: f64) -> PinchOutcome {
         let fell = self.height_after_m < min_height_kept * self.height_before_m;

@@ -12,7 +12,9 @@
 
 use crate::Error;
 use crate::criterion::{REST_WINDOW_S, RestWindow, Shape, ShapeCriterion, ShapeVerdict, judge};
-use crate::pinch::{PinchGeometry, PinchOutcome, PinchSequence, PinchWatch, parked_blade};
+use crate::pinch::{
+    PinchGeometry, PinchOutcome, PinchSequence, PinchSpec, PinchWatch, parked_blade,
+};
 use crate::rod::Rod;
 use crate::run_file::{Frame, FramePad, FramePlate, Record, RunFile, RunHeader, StepState};
 use crate::scenario::{Control, Scenario, SimParams};
@@ -663,6 +665,43 @@ impl Trial<'_> {
         Ok(())
     }
 
+    /// Runs steps (f)–(h) of `motion` (the trial's trajectory now), recording in `watch` what
+    /// the outcome needs: the foot and the wrinkle after (f), the tip against the lift-off
+    /// point, the nodes between the jaws when the lift begins and their slip over it.
+    fn run_pinch(
+        &mut self,
+        motion: &PinchSequence,
+        spec: &PinchSpec,
+        watch: &mut PinchWatch,
+        release_step: f64,
+    ) -> Result<(), Error> {
+        watch.ran = true;
+        let half_t = 0.5 * self.world.thickness_m();
+        for stage in motion.stages().to_vec() {
+            if stage.phase == Phase::Lift {
+                let q = self.world.positions();
+                watch.clamped = (self.world.node_forces().iter().enumerate())
+                    .filter(|(_, f)| f.pad_normal_n > 0.0 && f.floor_normal_n > 0.0)
+                    .map(|(k, _)| (k, q[2 * k]))
+                    .collect();
+            }
+            self.run_stage(stage, release_step)?;
+            if stage.phase == Phase::Insert {
+                let q = self.world.positions();
+                watch.height_after_m = peak_height(&self.world);
+                watch.foot_drag_m = q[0] - watch.edge_start_m;
+                let tip =
+                    motion.plates(self.world.time_s())[0].center_x_m + 0.5 * spec.blade_length.m();
+                let now = PinchGeometry::of(q, half_t);
+                watch.tip_past_m = now.lift_off_x_m.map_or(0.0, |x| tip - x);
+            }
+        }
+        // The jaws' own motion over (h) is vertical: a clamped node's x change is its slip.
+        let q = self.world.positions();
+        watch.slip_m = watch.clamped.iter().map(|&(k, x)| (q[2 * k] - x).abs()).fold(0.0, f64::max);
+        Ok(())
+    }
+
     /// Settles on while the strip still moves, in steps of the rest window, for at most the
     /// criterion's extra settle.
     fn settle_until_at_rest(&mut self, c: &ShapeCriterion, release_step: f64) -> Result<(), Error> {
@@ -927,8 +966,9 @@ pub fn simulate_with(
         pinch: None,
     };
     if params.frame_interval_s.is_some() {
-        let at = (poses.as_slice(), trajectory.plates(0.0));
-        let f = frame(&trial.world, trial.world.positions(), 0.0, 0.0, (at.0, &at.1), Phase::Press);
+        let plates = trajectory.plates(0.0);
+        let f =
+            frame(&trial.world, trial.world.positions(), 0.0, 0.0, (&poses, &plates), Phase::Press);
         trial.observer.record(Record::Frame(f))?;
         trial.next_frame = 1;
     }
@@ -945,50 +985,14 @@ pub fn simulate_with(
     if let Some(spec) = &scenario.pinch {
         let half_t = 0.5 * trial.world.thickness_m();
         let geo = PinchGeometry::of(trial.world.positions(), half_t);
-        let height = peak_height(&trial.world);
-        let mut watch = PinchWatch {
-            ran: false,
-            edge_start_m: geo.edge_x_m,
-            height_before_m: height,
-            height_after_m: height,
-            tip_past_m: 0.0,
-            clamped: Vec::new(),
-            slip_m: 0.0,
-            foot_drag_m: 0.0,
-        };
+        let mut watch = PinchWatch::new(geo.edge_x_m, peak_height(&trial.world));
         if geo.lift_off_x_m.is_some() && settled.stands {
-            watch.ran = true;
             let speed = scenario.motion.release_speed.m_per_s();
             let approach = scenario.motion.lift_height.m();
-            let t0 = trial.world.time_s();
-            let thickness = trial.world.thickness_m();
+            let (t0, thickness) = (trial.world.time_s(), trial.world.thickness_m());
             pinch_motion = PinchSequence::new(spec, t0, &geo, thickness, speed, approach);
             trial.trajectory = &pinch_motion;
-            let stages = pinch_motion.stages().to_vec();
-            for stage in stages {
-                if stage.phase == Phase::Lift {
-                    // The nodes between the jaws as the hand starts to lift.
-                    let q = trial.world.positions();
-                    watch.clamped = (trial.world.node_forces().iter().enumerate())
-                        .filter(|(_, f)| f.pad_normal_n > 0.0 && f.floor_normal_n > 0.0)
-                        .map(|(k, _)| (k, q[2 * k]))
-                        .collect();
-                }
-                trial.run_stage(stage, release_step)?;
-                if stage.phase == Phase::Insert {
-                    let q = trial.world.positions();
-                    watch.height_after_m = peak_height(&trial.world);
-                    watch.foot_drag_m = q[0] - watch.edge_start_m;
-                    let tip = pinch_motion.plates(trial.world.time_s())[0].center_x_m
-                        + 0.5 * spec.blade_length.m();
-                    let now = PinchGeometry::of(q, half_t);
-                    watch.tip_past_m = now.lift_off_x_m.map_or(0.0, |x| tip - x);
-                }
-            }
-            // The jaws' own motion over (h) is vertical: a clamped node's x change is its slip.
-            let q = trial.world.positions();
-            watch.slip_m =
-                watch.clamped.iter().map(|&(k, x)| (q[2 * k] - x).abs()).fold(0.0, f64::max);
+            trial.run_pinch(&pinch_motion, spec, &mut watch, release_step)?;
         }
         trial.pinch = Some(watch);
     }
