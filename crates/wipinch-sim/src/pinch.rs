@@ -80,6 +80,25 @@ impl Default for PinchSpec {
 }
 
 impl PinchSpec {
+    /// The stages' durations \[s\]: the blade's `insert_m` of travel, the upper jaw's descent
+    /// over `approach_m` and the lift, both at `speed_m_s`, with their holds.
+    fn stage_durations(&self, insert_m: f64, approach_m: f64, speed_m_s: f64) -> [(Phase, f64); 3] {
+        [
+            (Phase::Insert, insert_m.max(0.0) / self.insert_speed.m_per_s()),
+            (Phase::Close, approach_m / speed_m_s + self.close_hold.s()),
+            (Phase::Lift, self.lift_height.m() / speed_m_s + self.hold.s()),
+        ]
+    }
+
+    /// The longest (f)–(h) can last \[s\] on a strip `strip_m` long, the hand moving at
+    /// `speed_m_s` from `approach_m` above the cloth: the blade's travel is at most the strip,
+    /// its start before the edge and the distance past the lift-off point (for the work bound
+    /// checked before a trial runs).
+    pub(crate) fn max_duration_s(&self, strip_m: f64, speed_m_s: f64, approach_m: f64) -> f64 {
+        let insert_m = strip_m + START_BEFORE_EDGE_M + self.past_lift_off.m();
+        self.stage_durations(insert_m, approach_m, speed_m_s).iter().map(|(_, d)| d).sum()
+    }
+
     /// Checks every field's range (the message names the field, the value and what is allowed).
     pub(crate) fn validate(&self) -> Result<(), Error> {
         for (field, v, lo, hi) in [
@@ -214,16 +233,9 @@ impl PinchSequence {
         let lift_off = geo.lift_off_x_m.unwrap_or(geo.edge_x_m);
         let tip_start_m = geo.edge_x_m - START_BEFORE_EDGE_M;
         let tip_end_m = lift_off + spec.past_lift_off.m();
-        let insert_speed_m_s = spec.insert_speed.m_per_s();
-        let insert_s = (tip_end_m - tip_start_m).max(0.0) / insert_speed_m_s;
         let approach = approach_m.max(thickness_m);
         let descent_s = approach / speed_m_s;
-        let lift_m = spec.lift_height.m();
-        let durations = [
-            (Phase::Insert, insert_s),
-            (Phase::Close, descent_s + spec.close_hold.s()),
-            (Phase::Lift, lift_m / speed_m_s + spec.hold.s()),
-        ];
+        let durations = spec.stage_durations(tip_end_m - tip_start_m, approach, speed_m_s);
         let mut end_s = t0_s;
         let stages: Vec<Stage> = durations
             .into_iter()
@@ -240,7 +252,7 @@ impl PinchSequence {
             blade_length_m: spec.blade_length.m(),
             tip_start_m,
             tip_end_m,
-            insert_speed_m_s,
+            insert_speed_m_s: spec.insert_speed.m_per_s(),
             // Over the foot: midway between the free edge and the lift-off point.
             jaw_x_m: 0.5 * (geo.edge_x_m + lift_off),
             jaw_start_z_m: thickness_m + approach,
@@ -248,7 +260,7 @@ impl PinchSequence {
             close_n: spec.close_force.newtons(),
             cloth_top_m: thickness_m,
             lift_speed_m_s: speed_m_s,
-            lift_m,
+            lift_m: spec.lift_height.m(),
         }
     }
 

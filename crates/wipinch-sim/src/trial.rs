@@ -898,7 +898,12 @@ fn check_work(
     let nodes = (sc.strip.length.to_mm().0 / sc.strip.segment_length.0).round() + 1.0;
     // The shape criterion may settle on for its extra settle.
     let extra = sc.criteria.shape.map_or(0.0, |c| c.max_extra_settle.s());
-    let duration = trajectory.stages().last().map_or(0.0, |s| s.end_s) + extra;
+    // Steps (f)–(h) after the settle, at their longest.
+    let pinch = sc.pinch.map_or(0.0, |p| {
+        let approach = sc.motion.lift_height.m().max(sc.thickness().m());
+        p.max_duration_s(sc.strip.length.m(), sc.motion.release_speed.m_per_s(), approach)
+    });
+    let duration = trajectory.stages().last().map_or(0.0, |s| s.end_s) + extra + pinch;
     let release = trajectory
         .stages()
         .windows(2)

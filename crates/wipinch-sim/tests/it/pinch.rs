@@ -166,3 +166,19 @@ fn a_grippy_blade_carries_the_near_foot_along() {
     assert!(p.foot_drag.0 > 15.0, "the free edge moved {} mm", p.foot_drag.0);
     assert!(p.height_after_insert.0 > p.height_before_insert.0, "{p:?}");
 }
+
+/// The work bound counts steps (f)–(h) at their longest: a blade crawling in at 0.1 mm/s is
+/// refused before the trial runs, the default one is not.
+#[test]
+fn a_pinch_too_long_to_simulate_is_refused_up_front() {
+    let mut sc = wipinch_sim::Scenario::default();
+    wipinch_sim::model::Model::Hysteretic.apply(&mut sc);
+    let mut pinch = wipinch_sim::PinchSpec::default();
+    sc.pinch = Some(pinch);
+    let params = wipinch_sim::SimParams::default();
+    assert!(wipinch_sim::check_work_bound(&sc, &params).is_ok());
+    pinch.insert_speed = wipinch_mech::units::CmPerS(0.01);
+    sc.pinch = Some(pinch);
+    let e = wipinch_sim::check_work_bound(&sc, &params).expect_err("a 10 000 s insertion");
+    assert!(e.to_string().contains("node-steps"), "{e}");
+}
