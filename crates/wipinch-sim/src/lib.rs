@@ -74,5 +74,5 @@ pub use trial::{
 pub use wipinch_mech::Phase;
 pub use world::{
     ContactResidual, ContactState, Floor, NodeForces, Pad, PadControl, PadPose, Plate, PlatePose,
-    StepError, StepSettings, World, stribeck_mu,
+    PlateShape, StepError, StepSettings, World, stribeck_mu,
 };

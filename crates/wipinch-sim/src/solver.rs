@@ -30,6 +30,16 @@
 //! The line search projects trial points onto the constraints they violate; the residual is
 //! the gradient less the last step's constraint forces. With no constraints every path is the
 //! one without them.
+//!
+//! A node may have its own coordinate frame ([`Frame`], [`Problem::set_frames`]): its two
+//! degrees of freedom are then `(u, w) = R (x, z)` with `R` a rotation, so that a contact with
+//! an inclined face becomes a bound on `w` (the face's normal) with friction along `u` (its
+//! tangent). Everything the solver holds per degree of freedom — positions, bounds, fixes,
+//! external forces, the gradient it returns — is in that frame; the strip's energy, gravity
+//! and inertia are evaluated at the world positions `(x, z) = Rᵀ (u, w)`, and their gradient
+//! and Hessian are rotated into the frame (`g ← R g`, `H ← R H Rᵀ` per node: a
+//! block-diagonal congruence that keeps the band). Without frames every path is the one
+//! without them, bit for bit.
 
 use crate::linalg::{Banded, RowUpdate};
 use crate::rod::{BANDWIDTH, Rod, RodScratch};
@@ -118,6 +128,48 @@ const MIN_FREE_FRACTION: f64 = 0.1;
 /// constraints the last round's step violates to its working set.
 const MAX_CONSTRAINT_ROUNDS: usize = 4;
 
+/// A node's coordinate frame: the solver's coordinates of the node are
+/// `(u, w) = (cos·x + sin·z, −sin·x + cos·z)`, the world's rotated by the angle θ with
+/// `cos θ = cos`, `sin θ = sin`; `u` runs along the direction `(cos, sin)` and `w` along
+/// `(−sin, cos)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Frame {
+    pub(crate) cos: f64,
+    pub(crate) sin: f64,
+}
+
+impl Frame {
+    /// The frame whose `u` runs at the angle `theta_rad` from +x (counter-clockwise).
+    pub(crate) fn at_angle(theta_rad: f64) -> Self {
+        Self { cos: theta_rad.cos(), sin: theta_rad.sin() }
+    }
+
+    /// World components `[x, z]` in this frame, `[u, w]`.
+    pub(crate) fn to_frame(self, v: [f64; 2]) -> [f64; 2] {
+        [self.cos * v[0] + self.sin * v[1], self.cos * v[1] - self.sin * v[0]]
+    }
+
+    /// Frame components `[u, w]` in the world, `[x, z]`.
+    pub(crate) fn to_world(self, v: [f64; 2]) -> [f64; 2] {
+        [self.cos * v[0] - self.sin * v[1], self.sin * v[0] + self.cos * v[1]]
+    }
+}
+
+/// Rewrites the node pairs of `v` that have a frame with `map` (one of [`Frame::to_frame`],
+/// [`Frame::to_world`]).
+pub(crate) fn map_framed(
+    v: &mut [f64],
+    frames: &[Option<Frame>],
+    map: impl Fn(Frame, [f64; 2]) -> [f64; 2],
+) {
+    for (pair, f) in v.chunks_exact_mut(2).zip(frames) {
+        if let Some(f) = *f {
+            let r = map(f, [pair[0], pair[1]]);
+            (pair[0], pair[1]) = (r[0], r[1]);
+        }
+    }
+}
+
 /// Newton settings (a subset of [`crate::SimParams`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NewtonSettings {
@@ -196,6 +248,13 @@ pub(crate) struct Problem {
     multipliers: Vec<f64>,
     /// Per degree of freedom: its position in `free`, or `usize::MAX` when it is not free.
     free_pos: Vec<usize>,
+    /// Per node: its coordinate frame ([`Problem::set_frames`]); `None`: the world's.
+    frames: Vec<Option<Frame>>,
+    /// Whether any node has a frame.
+    framed: bool,
+    /// Scratch: world positions and world external forces of a framed problem.
+    world_q: Vec<f64>,
+    world_ext: Vec<f64>,
 }
 
 impl Problem {
@@ -232,7 +291,21 @@ impl Problem {
             constraint_active: Vec::new(),
             multipliers: Vec::new(),
             free_pos: vec![usize::MAX; n],
+            frames: vec![None; nodes],
+            framed: false,
+            world_q: Vec::new(),
+            world_ext: Vec::new(),
         }
+    }
+
+    /// Each node's coordinate frame for the next solves (`None`: the world's; see [`Frame`]).
+    /// Set it before [`Problem::reset`] and the bounds: from then on positions, bounds, fixes,
+    /// forces and the returned gradient of a framed node are in its frame (the inertial target
+    /// stays in the world's), and [`Problem::demanded_forces`] is in the world's. Linear
+    /// constraints must not involve a framed node.
+    pub(crate) fn set_frames(&mut self, frames: &[Option<Frame>]) {
+        self.frames.copy_from_slice(frames);
+        self.framed = frames.iter().any(Option::is_some);
     }
 
     /// A static solve (`None`) or a backward-Euler step: `1/h²` and the inertial target `q̃`.
@@ -250,6 +323,9 @@ impl Problem {
         self.fixed.fill(false);
         self.following.fill(0.0);
         self.ext_n.copy_from_slice(loads_n);
+        if self.framed {
+            map_framed(&mut self.ext_n, &self.frames, Frame::to_frame);
+        }
     }
 
     /// Holds degree of freedom `dof` at its current value.
@@ -368,8 +444,95 @@ impl Problem {
 
     /// The part of the step potential Φ(q) \[J\] that changes when only the nodes in `nodes`
     /// move.
-    fn potential(&self, rod: &Rod, q: &[f64], nodes: Range<usize>) -> f64 {
+    fn potential(&mut self, rod: &Rod, q: &[f64], nodes: Range<usize>) -> f64 {
+        if self.framed {
+            return self.in_world(q, |pb, world_q| pb.potential(rod, world_q, nodes.clone()))
+                + self.smoothed_energy(q, nodes);
+        }
         rod.elastic_energy_near(q, nodes.clone()) + self.node_energy(rod, q, nodes)
+    }
+
+    /// Runs `f` on the world positions of the framed `q` with the world's external forces,
+    /// no frames and no smoothed friction (whose terms are along the frames' `u`: the caller
+    /// adds them), then puts the frames back.
+    fn in_world<T>(&mut self, q: &[f64], f: impl FnOnce(&mut Self, &[f64]) -> T) -> T {
+        let mut world_q = std::mem::take(&mut self.world_q);
+        world_q.clear();
+        world_q.extend_from_slice(q);
+        map_framed(&mut world_q, &self.frames, Frame::to_world);
+        let mut ext = std::mem::take(&mut self.world_ext);
+        ext.clear();
+        ext.extend_from_slice(&self.ext_n);
+        map_framed(&mut ext, &self.frames, Frame::to_world);
+        std::mem::swap(&mut self.ext_n, &mut ext);
+        let smoothing = self.smoothing;
+        (self.framed, self.smoothing) = (false, false);
+        let out = f(self, &world_q);
+        (self.framed, self.smoothing) = (true, smoothing);
+        std::mem::swap(&mut self.ext_n, &mut ext);
+        self.world_ext = ext;
+        self.world_q = world_q;
+        out
+    }
+
+    /// The smoothed friction terms' part of Φ for the nodes in `nodes` \[J\].
+    fn smoothed_energy(&self, q: &[f64], nodes: Range<usize>) -> f64 {
+        let mut e = 0.0;
+        if self.smoothing {
+            let eps = FRICTION_SMOOTHING_M;
+            for k in nodes {
+                for &(a, w) in &self.smoothed[k] {
+                    let u = (q[2 * k] - a).abs();
+                    e += w * if u <= eps { 0.5 * u * u / eps } else { u - 0.5 * eps };
+                }
+            }
+        }
+        e
+    }
+
+    /// Adds the smoothed friction terms' gradient (and Hessian) for the nodes in `nodes`.
+    fn add_smoothed_derivatives(&mut self, q: &[f64], nodes: Range<usize>, with_hessian: bool) {
+        if self.smoothing {
+            let eps = FRICTION_SMOOTHING_M;
+            for k in nodes {
+                let ix = 2 * k;
+                for &(a, w) in &self.smoothed[k] {
+                    let u = q[ix] - a;
+                    if u.abs() <= eps {
+                        self.grad[ix] += w * u / eps;
+                        if with_hessian {
+                            self.hess.add_lower(ix, ix, w / eps);
+                        }
+                    } else {
+                        self.grad[ix] += w * u.signum();
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`Problem::derivatives`] of a framed problem: the world's derivatives at the world
+    /// positions, rotated into the frames, plus the smoothed friction along the frames' `u`.
+    fn framed_derivatives(
+        &mut self,
+        rod: &Rod,
+        q: &[f64],
+        nodes: Range<usize>,
+        with_hessian: bool,
+    ) -> f64 {
+        let world = self
+            .in_world(q, |pb, world_q| pb.derivatives(rod, world_q, nodes.clone(), with_hessian));
+        let dofs = 2 * nodes.start..2 * nodes.end;
+        for k in nodes.clone() {
+            let Some(f) = self.frames[k] else { continue };
+            let g = f.to_frame([self.grad[2 * k], self.grad[2 * k + 1]]);
+            (self.grad[2 * k], self.grad[2 * k + 1]) = (g[0], g[1]);
+            if with_hessian {
+                self.hess.rotate_pair(2 * k, f.cos, f.sin, dofs.clone());
+            }
+        }
+        self.add_smoothed_derivatives(q, nodes.clone(), with_hessian);
+        world + self.smoothed_energy(q, nodes)
     }
 
     /// The per-node terms of Φ(q) for the nodes in `nodes` \[J\]: gravity, the constant
@@ -388,16 +551,7 @@ impl Problem {
                 e += 0.5 * m * inv_h2 * (dx * dx + dz * dz);
             }
         }
-        if self.smoothing {
-            let eps = FRICTION_SMOOTHING_M;
-            for k in nodes {
-                for &(a, w) in &self.smoothed[k] {
-                    let u = (q[2 * k] - a).abs();
-                    e += w * if u <= eps { 0.5 * u * u / eps } else { u - 0.5 * eps };
-                }
-            }
-        }
-        e
+        e + self.smoothed_energy(q, nodes)
     }
 
     /// ∇Φ(q) into `grad` and, if asked, ∇²Φ(q) into the internal Hessian: complete for the
@@ -410,6 +564,9 @@ impl Problem {
         nodes: Range<usize>,
         with_hessian: bool,
     ) -> f64 {
+        if self.framed {
+            return self.framed_derivatives(rod, q, nodes, with_hessian);
+        }
         // The rod kernel overwrites the entries of `nodes`; the terms below add to them.
         let hess = if with_hessian { Some(&mut self.hess) } else { None };
         let elastic =
@@ -445,23 +602,7 @@ impl Problem {
                 }
             }
         }
-        if self.smoothing {
-            let eps = FRICTION_SMOOTHING_M;
-            for k in nodes.clone() {
-                let ix = 2 * k;
-                for &(a, w) in &self.smoothed[k] {
-                    let u = q[ix] - a;
-                    if u.abs() <= eps {
-                        self.grad[ix] += w * u / eps;
-                        if with_hessian {
-                            self.hess.add_lower(ix, ix, w / eps);
-                        }
-                    } else {
-                        self.grad[ix] += w * u.signum();
-                    }
-                }
-            }
-        }
+        self.add_smoothed_derivatives(q, nodes.clone(), with_hessian);
         elastic + self.node_energy(rod, q, nodes)
     }
 
@@ -478,6 +619,9 @@ impl Problem {
                     f[i] += l * a;
                 }
             }
+        }
+        if self.framed {
+            map_framed(&mut f, &self.frames, Frame::to_world);
         }
         f
     }
@@ -655,7 +799,8 @@ impl Problem {
                 for ((t, &qi), &d) in self.trial[span.clone()].iter_mut().zip(qs).zip(dirs) {
                     *t = qi + alpha * d;
                 }
-                if attempt == 0 && !self.smoothing {
+                // (The length correction works on world positions: not with frames.)
+                if attempt == 0 && !self.smoothing && !self.framed {
                     self.restore_lengths(rod, q, nodes.clone());
                 }
                 let clipped = self.clip_trial(nodes.clone());
@@ -1148,7 +1293,8 @@ impl Problem {
                 for ((t, &qi), &d) in self.trial.iter_mut().zip(q.iter()).zip(&self.dir) {
                     *t = qi + alpha * d;
                 }
-                if attempt == 0 && !self.smoothing {
+                // (The length correction works on world positions: not with frames.)
+                if attempt == 0 && !self.smoothing && !self.framed {
                     self.restore_lengths(rod, q, nodes.clone());
                 }
                 let clipped = self.clip_trial(nodes.clone());
@@ -1601,5 +1747,70 @@ mod tests {
         let dphi_max: f64 = 0.02 + 0.01 * (segments - 1) as f64;
         assert!(after < dphi_max.powi(2) * before, "stretch {before:e} m → {after:e} m");
         assert_eq!((pb.trial[0], pb.trial[1]), (q[0], q[1]));
+    }
+
+    /// A strip clamped at one end falls for one backward-Euler step onto an inclined face
+    /// under its free end: solved with that end (and one node in the middle) in rotated
+    /// frames, where the face is a bound on `w`, it ends where the solve in world coordinates
+    /// with the face as a linear constraint ends, and the bound's force is that constraint's.
+    #[test]
+    fn a_framed_solve_matches_the_world_solve_with_the_face_as_a_constraint() {
+        let segments = 8;
+        let l = 0.002;
+        let rod = Rod::uniform(segments, segments as f64 * l, 0.003, 2e-7, 700.0);
+        let nn = segments + 1;
+        let q0: Vec<f64> = (0..nn).flat_map(|k| [k as f64 * l, 0.0]).collect();
+        let (end, mid) = (segments, 4);
+        // The face under the end: w = −sin θ x + cos θ z ≥ rhs, 0.5 mm below the end's start.
+        let theta: f64 = -0.3;
+        let face = Frame::at_angle(theta);
+        let rhs = face.to_frame([q0[2 * end], q0[2 * end + 1]])[1] - 5e-4;
+        let settings = NewtonSettings { max_iterations: 200, force_tol_n: 1e-12 };
+        let setup = |pb: &mut Problem| {
+            pb.set_inertia(Some((1.0 / (0.02f64 * 0.02), q0.clone())));
+            pb.set_gravity(9.81);
+            pb.reset(&vec![0.0; 2 * nn]);
+            pb.fix(0);
+            pb.fix(1);
+        };
+        // In world coordinates, the face as a linear constraint on the end node.
+        let mut world = Problem::new(nn);
+        setup(&mut world);
+        let mut terms = [(0, 0.0); 6];
+        terms[0] = (2 * end, -face.sin);
+        terms[1] = (2 * end + 1, face.cos);
+        world.set_constraints(
+            vec![LinearConstraint { terms, rhs_m: rhs, merged_z: [false; 3] }],
+            vec![false],
+        );
+        let mut q_world = q0.clone();
+        world.minimize(&rod, &mut q_world, settings).expect("world solve");
+        let lambda = world.multipliers()[0];
+        assert!(lambda > 1e-4, "the end rests on the face: λ = {lambda:e} N");
+        // In frames: the end's w bounded below, the middle node rotated by another angle.
+        let mut framed = Problem::new(nn);
+        let mut frames = vec![None; nn];
+        frames[end] = Some(face);
+        frames[mid] = Some(Frame::at_angle(1.1));
+        framed.set_frames(&frames);
+        setup(&mut framed);
+        framed.set_bounds(2 * end + 1, rhs, f64::INFINITY);
+        let mut q = q0.clone();
+        map_framed(&mut q, &frames, Frame::to_frame);
+        framed.minimize(&rod, &mut q, settings).expect("framed solve");
+        assert_eq!(framed.active()[2 * end + 1], Bound::Lower);
+        // The bound's reaction is the face's normal force; the end slides freely along u.
+        let reaction = framed.solution_gradient()[2 * end + 1];
+        assert!((reaction - lambda).abs() < 1e-9 * lambda, "{reaction:e} vs λ = {lambda:e}");
+        map_framed(&mut q, &frames, Frame::to_world);
+        for (a, b) in q.iter().zip(&q_world) {
+            assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+        }
+        // The demanded forces are the world's (the face's force along its normal at the end).
+        let demanded = framed.demanded_forces();
+        let n = [-face.sin, face.cos];
+        for d in 0..2 {
+            assert!((demanded[2 * end + d] - lambda * n[d]).abs() < 1e-9);
+        }
     }
 }

@@ -316,6 +316,7 @@ fn failure_kind(e: &crate::Error) -> String {
             S::Folded { .. } => "folded",
             S::SelfCrossed => "self-crossed",
             S::Penetrated { .. } => "penetrated",
+            S::LeftFace { .. } => "left-face",
         }
         .into(),
         E::WorkExceeded { .. } => "work-exceeded".into(),

@@ -83,6 +83,42 @@ impl Banded {
         self.data[k] += v;
     }
 
+    /// The congruence `A ← G A Gᵀ` by the rotation `G` of the pair of indices `(i, i + 1)`
+    /// (`G` is the identity but for the block `[[cos, sin], [−sin, cos]]` there): the matrix of
+    /// a quadratic form in coordinates `(u, w) = (cos·a + sin·b, −sin·a + cos·b)` of the pair
+    /// `(a, b)` it had. Only entries whose other index lies in `others` are transformed (the
+    /// rest is left as it is: a caller that assembles part of the matrix transforms that
+    /// part). The band must hold whole pairs: couplings of `i` or `i + 1` to indices outside
+    /// `i + 1 − p ..= i + p` are taken as zero (for `p = 5` and pairs `(x_k, z_k)`, a rod whose
+    /// energy couples three consecutive nodes), so that the result stays in the band.
+    pub fn rotate_pair(&mut self, i: usize, cos: f64, sin: f64, others: std::ops::Range<usize>) {
+        debug_assert!(i + 1 < self.n);
+        let lo = (i + 1).saturating_sub(self.p).max(others.start);
+        let hi = (i + self.p).min(self.n - 1).min(others.end.saturating_sub(1));
+        for j in lo..=hi {
+            if j == i || j == i + 1 {
+                continue;
+            }
+            let (a, b) = (self.get(i, j), self.get(i + 1, j));
+            self.set(i, j, cos * a + sin * b);
+            self.set(i + 1, j, cos * b - sin * a);
+        }
+        if others.contains(&i) {
+            let (a, b, d) = (self.get(i, i), self.get(i + 1, i), self.get(i + 1, i + 1));
+            let (cc, ss, cs) = (cos * cos, sin * sin, cos * sin);
+            self.set(i, i, cc * a + 2.0 * cs * b + ss * d);
+            self.set(i + 1, i + 1, ss * a - 2.0 * cs * b + cc * d);
+            self.set(i + 1, i, cs * (d - a) + (cc - ss) * b);
+        }
+    }
+
+    /// Sets entry `(i, j)` (either triangle) and, by symmetry, `(j, i)` to `v`.
+    fn set(&mut self, i: usize, j: usize, v: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        let k = self.idx(i, j);
+        self.data[k] = v;
+    }
+
     /// `y = A x`.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];
@@ -435,6 +471,49 @@ mod tests {
                     let expected = if r.abs_diff(c) <= p { a.get(i, j) } else { 0.0 };
                     assert_eq!(sub.get(r, c), expected, "p {p}: ({r}, {c})");
                 }
+            }
+        }
+    }
+
+    /// The rotation of a pair is the congruence `G A Gᵀ` of the dense matrix: a symmetric
+    /// band matrix of half-bandwidth 5 coupling nodes (pairs) at most two apart, rotated at
+    /// two pairs, one of them next to the end.
+    #[test]
+    fn rotating_a_pair_is_the_dense_congruence() {
+        let (nodes, p) = (6, 5);
+        let n = 2 * nodes;
+        let mut a = Banded::zeros(n, p);
+        let mut dense = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            for j in 0..=i {
+                if i / 2 - j / 2 <= 2 {
+                    let v = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 30.0 } else { 0.0 };
+                    a.add(i, j, v);
+                    dense[i][j] = v;
+                    dense[j][i] = v;
+                }
+            }
+        }
+        let rotations = [(2usize, 0.3f64), (4 * 2, -1.1)];
+        for &(i, angle) in &rotations {
+            let (c, s) = (angle.cos(), angle.sin());
+            a.rotate_pair(i, c, s, 0..n);
+            let mut g = vec![vec![0.0; n]; n];
+            for (k, row) in g.iter_mut().enumerate() {
+                row[k] = 1.0;
+            }
+            (g[i][i], g[i][i + 1], g[i + 1][i], g[i + 1][i + 1]) = (c, s, -s, c);
+            let ga: Vec<Vec<f64>> = (0..n)
+                .map(|r| (0..n).map(|k| (0..n).map(|m| g[r][m] * dense[m][k]).sum()).collect())
+                .collect();
+            dense = (0..n)
+                .map(|r| (0..n).map(|k| (0..n).map(|m| ga[r][m] * g[k][m]).sum()).collect())
+                .collect();
+        }
+        for (i, row) in dense.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                let got = a.get(i, j);
+                assert!((got - v).abs() <= 1e-12 * (1.0 + v.abs()), "({i}, {j}): {got} vs {v}");
             }
         }
     }

@@ -83,7 +83,26 @@ impl World {
             if side_landed {
                 c.side = active[ix];
             }
-            if c.side != Bound::Free {
+            if c.side != Bound::Free && c.frame.is_some() {
+                // At a bevel's foot: the table stops the node going down the face (u ≤ u_valley,
+                // a push −g_u ≥ 0), and static friction holds it against being pulled up the face
+                // up to μs N (the node moves with the blade, held in both of its coordinates).
+                // It climbs where the pull exceeds that: sliding up, relative to the face.
+                c.side_n = -g[ix];
+                let mu_s = self.floor_of(c).map_or(0.0, |f| f.mu_static);
+                let hold = if start.friction { mu_s * c.floor_n.max(0.0) } else { 0.0 };
+                if side_landed && start.friction {
+                    // Landed while sliding (with the kinetic force in the solution): solve
+                    // again held there, where the pull on it is what friction must hold.
+                    changes += 1;
+                } else if c.side_n < -(hold + SEPARATION_TOL * tol) {
+                    if !side_landed {
+                        (c.side, c.side_n) = (Bound::Free, 0.0);
+                        (c.stuck, c.floor_dir) = (None, -1.0);
+                    }
+                    changes += 1;
+                }
+            } else if c.side != Bound::Free {
                 c.side_n = if c.side == Bound::Lower { g[ix] } else { -g[ix] };
                 if c.side_n < -SEPARATION_TOL * tol {
                     if !side_landed {

@@ -89,7 +89,36 @@ impl World {
                 }
                 f
             })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .zip(contacts)
+            .enumerate()
+            .map(|(k, (f, c))| match c.frame {
+                Some(frame) => self.bevel_forces(f, c, frame, g[2 * k], start.friction),
+                None => f,
+            })
             .collect()
+    }
+
+    /// A node on a bevel: its floor forces along the face's normal and tangent, with the
+    /// face's angle, and at the bevel's foot the split of the force along the face between
+    /// static friction (pulling up the face, up to μs N) and the table's push (down the face),
+    /// whose world components go to [`NodeForces::face_n`].
+    fn bevel_forces(
+        &self,
+        mut f: NodeForces,
+        c: &NodeContact,
+        frame: Frame,
+        g_u: f64,
+        friction: bool,
+    ) -> NodeForces {
+        f.floor_face_rad = frame.sin.atan2(frame.cos);
+        if c.side != Bound::Free {
+            let (friction_n, stop_n) = if friction && g_u > 0.0 { (g_u, 0.0) } else { (0.0, g_u) };
+            f.floor_tangential_n = friction_n;
+            f.face_n = frame.to_world([stop_n, 0.0]);
+        }
+        f
     }
 
     /// The residual of the node forces just computed (see [`ContactResidual`]).
@@ -101,7 +130,8 @@ impl World {
         let mut r = ContactResidual::default();
         for (c, f) in contacts.iter().zip(&self.node_forces) {
             let floor = self.floor_of(c).unwrap_or(NO_FLOOR);
-            if c.side != Bound::Free {
+            // (The table's push at a bevel's foot is never a pull: see `bevel_forces`.)
+            if c.side != Bound::Free && c.frame.is_none() {
                 let push = if c.side == Bound::Lower { f.face_n[0] } else { -f.face_n[0] };
                 r.pull_n = r.pull_n.max(-push);
             }
@@ -114,6 +144,8 @@ impl World {
                         stick_capacity(self.floor_of(c), &self.pads, c, start);
                     (with_floor, with_pad)
                 }
+                // At a bevel's foot the node moves with the blade: its friction is static.
+                None if c.frame.is_some() && c.side != Bound::Free => (true, false),
                 None => (false, false),
             };
             let pad = c.pad.map(|p| self.pads[p]);
@@ -167,9 +199,10 @@ impl World {
         let demanded = self.problem.demanded_forces();
         let mut worst = 0.0_f64;
         for (k, f) in self.node_forces.iter().enumerate() {
+            let floor = f.floor_world_n();
             let reported = [
-                f.floor_tangential_n + f.pad_tangential_n + f.face_n[0] + f.self_n[0],
-                f.floor_normal_n - f.pad_normal_n + f.face_n[1] + f.self_n[1],
+                floor[0] + f.pad_tangential_n + f.face_n[0] + f.self_n[0],
+                floor[1] - f.pad_normal_n + f.face_n[1] + f.self_n[1],
             ];
             for (d, r) in reported.into_iter().enumerate() {
                 let i = 2 * k + d;
@@ -188,9 +221,16 @@ impl World {
     pub(super) fn penetration_m(&self, q: &[f64], poses: &[PadPose]) -> f64 {
         let half = 0.5 * self.thickness_m;
         let mut depth = 0.0_f64;
+        // Thick plates at their current poses (the step's end).
+        let blades: Vec<Option<Blade>> = (self.plates.iter().zip(&self.plate_shapes))
+            .map(|(p, s)| s.is_thick().then(|| Blade::new(p, s, &p.pose, half)))
+            .collect();
         for node in q.chunks_exact(2) {
             if self.floor.is_some() {
                 depth = depth.max(half - node[1]);
+            }
+            for b in blades.iter().flatten() {
+                depth = depth.max(b.depth_m([node[0], node[1]]));
             }
             for (p, (pad, pose)) in self.pads.iter().zip(poses).enumerate() {
                 if pose.control == PadControl::Away || pad.height_m == 0.0 {

@@ -64,10 +64,13 @@
 
 use crate::rod::Rod;
 use crate::solver::{
-    Bound, FRICTION_SMOOTHING_M, LinearConstraint, NewtonFailure, NewtonSettings, Problem,
+    Bound, FRICTION_SMOOTHING_M, Frame, LinearConstraint, NewtonFailure, NewtonSettings, Problem,
+    map_framed,
 };
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
+mod blade;
 mod corners;
 mod friction;
 mod geometry;
@@ -75,6 +78,8 @@ mod measure;
 mod pads;
 mod self_contact;
 
+pub use blade::PlateShape;
+use blade::{BevelFace, Blade, Piece};
 use friction::{stick_capacity, stick_slip_from_smoothed};
 use geometry::{closest_on_segment, segment_distance};
 
@@ -120,6 +125,13 @@ const SMOOTH_TOL: f64 = 100.0;
 /// Surface displacements within this \[m\] are the same motion (a node stuck to one surface is
 /// also stuck to another that moves with it; 1e-15 m is round-off).
 const SAME_MOTION_M: f64 = 1e-15;
+
+/// A node on a plate's bevel may end a step this far \[m\] (along the face) beyond the
+/// bevel's corner with the top, on the bevel's line extended, before the step fails and is
+/// retried smaller; one on a thick plate's top this far beyond the same corner, over the
+/// bevel. Its centre is then at most this times sin α off the face it has moved over (67 nm
+/// at 1:15), and it meets that face in the next step.
+const PIECE_SLACK_M: f64 = 1e-6;
 
 /// The floor of a world without one: no friction.
 const NO_FLOOR: Floor = Floor { mu_static: 0.0, mu_kinetic: 0.0, stribeck_m_s: 0.0 };
@@ -232,6 +244,13 @@ pub struct PlatePose {
 /// slides on it, and a pad in force control above the plate presses its nodes onto it. The
 /// floor's own reactions and friction ([`NodeForces::floor_normal_n`] and
 /// [`NodeForces::floor_tangential_n`]) are then the plate's.
+///
+/// A plate added with a [`PlateShape`] ([`World::add_shaped_plate`]) has a thickness and a
+/// bevel at its tip (the +x end): a blade (`blade.rs` has the geometry). A node then meets the
+/// piece of it that lies under its start-of-step x at the plate's end-of-step pose (so a nose
+/// that overruns a node in the step lifts it): the flat top as above, or the inclined bevel,
+/// whose bound and Coulomb friction act along the face's normal and tangent (the node's
+/// degrees of freedom are rotated into the face's frame for the step; see [`World::step`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plate {
     /// Length of the face along x \[m\].
@@ -314,6 +333,27 @@ pub struct NodeForces {
     /// Force of the strip's own layers on the node `[along +x, along +z]` \[N\]
     /// (frictionless self-contact; the strip's internal forces, summing to zero over it).
     pub self_n: [f64; 2],
+    /// The angle θ \[rad\] of the face the floor's forces refer to, from +x
+    /// (counter-clockwise): 0 for the floor and a plate's flat face. On a plate's bevel
+    /// (θ = −α), [`NodeForces::floor_normal_n`] is along the face's normal `(−sin θ, cos θ)`
+    /// and [`NodeForces::floor_tangential_n`] along its tangent `(cos θ, sin θ)` (down the
+    /// face toward the nose), so Coulomb's law reads `|T| ≤ μ N` in them; the floor's force in
+    /// the world is `T (cos θ, sin θ) + N (−sin θ, cos θ)`. A node on a bevel that also
+    /// touches the table at the bevel's foot (the valley) has the table's push in
+    /// [`NodeForces::face_n`].
+    pub floor_face_rad: f64,
+}
+
+impl NodeForces {
+    /// The floor's (or plate's) force on the node in the world, `[along +x, along +z]` \[N\].
+    pub fn floor_world_n(&self) -> [f64; 2] {
+        if self.floor_face_rad == 0.0 {
+            [self.floor_tangential_n, self.floor_normal_n]
+        } else {
+            Frame::at_angle(self.floor_face_rad)
+                .to_world([self.floor_tangential_n, self.floor_normal_n])
+        }
+    }
 }
 
 /// How far one accepted step's contact forces are from Coulomb's law and the normal contact
@@ -434,6 +474,16 @@ pub enum StepError {
     /// (With it on, layers closer than `t − 1 nm` are a penetration and retried smaller.)
     #[error("the strip passes through itself (self-contact is off: `[strip] self_contact`)")]
     SelfCrossed,
+    /// A node left the piece of a thick plate it met in the step (the bevel over its corner
+    /// with the top, or the top over that corner) by more than 1 µm along the face: a smaller
+    /// step sees it cross.
+    #[error("node {node} leaves the face of a plate it met in the step by {by_m:.3e} m")]
+    LeftFace {
+        /// The node.
+        node: usize,
+        /// How far beyond the piece's end \[m\].
+        by_m: f64,
+    },
 }
 
 /// Solver tunables used by [`World::step`].
@@ -480,6 +530,10 @@ struct NodeContact {
     floor: bool,
     /// The plate whose face is the node's floor in this step ([`Plate`]); `None`: the floor.
     plate: Option<usize>,
+    /// The frame of the plate's bevel where that face is the bevel: the node's coordinates
+    /// in the step (its `x`, `z` entries) are then `(u, w)` in it, and its floor is the bound
+    /// on `w`.
+    frame: Option<Frame>,
     pad: Option<usize>,
     /// Against the side face of the pad to the left (`Lower`: the face bounds x from below)
     /// or to the right (`Upper`), see [`StepStart::beside`].
@@ -533,6 +587,8 @@ pub struct World {
     floor: Option<Floor>,
     pads: Vec<Pad>,
     plates: Vec<Plate>,
+    /// One shape per plate (zero thickness for those added by [`World::add_plate`]).
+    plate_shapes: Vec<PlateShape>,
     /// Prescribed degrees of freedom `(index into q, value \[m\])` (clamps).
     clamps: Vec<(usize, f64)>,
     /// Constant applied force per degree of freedom \[N\].
@@ -601,6 +657,7 @@ fn test_start(shifts: &[f64], plate_shifts: &[f64]) -> StepStart {
         on_plate: Vec::new(),
         plate_shifts: plate_shifts.to_vec(),
         plate_z0: vec![0.0; plate_shifts.len()],
+        bevel: Vec::new(),
         friction: true,
         tol: 1e-9,
     }
@@ -662,12 +719,28 @@ struct StepStart {
     /// step's start \[m\].
     plate_shifts: Vec<f64>,
     plate_z0: Vec<f64>,
+    /// Per node (empty where no plate is thick): the bevel it meets in the step, its face at
+    /// the step's end and at its start (see [`BevelStart`]).
+    bevel: Vec<Option<BevelStart>>,
     /// False for a static solve (no friction).
     friction: bool,
     tol: f64,
 }
 
+/// The bevel a node meets in a step: its face at the plate's pose at the step's end (the
+/// bound) and the bound on `w` at its start (whether the node touches it then).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BevelStart {
+    face: BevelFace,
+    w0_m: f64,
+}
+
 impl StepStart {
+    /// The frame of node `k`'s coordinates in the step (`None`: the world's).
+    fn frame(&self, k: usize) -> Option<Frame> {
+        self.bevel.get(k).copied().flatten().map(|b| b.face.frame)
+    }
+
     /// Whether node `k` is under a pad in force control: that pad's push on it is its share
     /// [`StepStart::press`] (0 included), and the floor's is the reaction that holds it.
     fn pressed(&self, k: usize) -> bool {
@@ -686,7 +759,11 @@ impl StepStart {
     /// Motion over the step of surface `s` under node contact `c` \[m\].
     fn shift_of(&self, c: &NodeContact, s: Surface) -> f64 {
         match s {
-            Surface::Floor => c.plate.map_or(0.0, |p| self.plate_shifts[p]),
+            // Along a bevel's u, a horizontal motion Δ of the plate is cos α Δ.
+            Surface::Floor => match c.frame {
+                None => c.plate.map_or(0.0, |p| self.plate_shifts[p]),
+                Some(f) => c.plate.map_or(0.0, |p| self.plate_shifts[p]) * f.cos,
+            },
             Surface::Pad => c.pad.map_or(0.0, |p| self.shifts[p]),
         }
     }
@@ -707,6 +784,7 @@ impl World {
             floor: None,
             pads: Vec::new(),
             plates: Vec::new(),
+            plate_shapes: Vec::new(),
             clamps: Vec::new(),
             loads_n: vec![0.0; 2 * n],
             contacts: vec![NodeContact::default(); n],
@@ -804,12 +882,36 @@ impl World {
     /// Adds a plate ([`Plate`]); returns its index.
     pub fn add_plate(&mut self, plate: Plate) -> usize {
         self.plates.push(plate);
+        self.plate_shapes.push(PlateShape::default());
         self.plates.len() - 1
+    }
+
+    /// Adds a plate with a thickness and a bevel ([`PlateShape`]; zero thickness is
+    /// [`World::add_plate`]); returns its index. Its pose's face height is its top's. A node
+    /// over the bevel meets it as an inclined face with Coulomb friction (the plate's μ along
+    /// the face, its normal force the face's), and the table at the bevel's foot as a
+    /// frictionless stop; pads, pad corners, self-contact and clamps are not combined with a
+    /// bevel (a node over it is neither under a pad nor in their constraints in that step,
+    /// and a clamped node does not meet it).
+    pub fn add_shaped_plate(
+        &mut self,
+        plate: Plate,
+        shape: PlateShape,
+    ) -> Result<usize, crate::Error> {
+        shape.validate()?;
+        self.plates.push(plate);
+        self.plate_shapes.push(shape);
+        Ok(self.plates.len() - 1)
     }
 
     /// The plates.
     pub fn plates(&self) -> &[Plate] {
         &self.plates
+    }
+
+    /// The plates' shapes, one per plate.
+    pub fn plate_shapes(&self) -> &[PlateShape] {
+        &self.plate_shapes
     }
 
     /// The floor a node in contact state `c` has (see [`floor_of`]).
@@ -909,6 +1011,103 @@ impl World {
         result
     }
 
+    /// The plate each node at `q0` is over at the step's start and, where a plate is thick,
+    /// the bevel it meets (see [`World::plates_under`] for plates of zero thickness). A thick
+    /// plate is under a node above its bottom level at the step's start (`from`) whose x lies
+    /// over one of its pieces at its pose at the step's end (its current pose): the top, or the
+    /// bevel (a clamped node meets no bevel). The highest face at the node's x wins.
+    fn plate_faces(
+        &self,
+        q0: &[f64],
+        from: &[PlatePose],
+    ) -> (Vec<Option<usize>>, Vec<Option<BevelStart>>) {
+        if !self.plate_shapes.iter().any(PlateShape::is_thick) {
+            return (self.plates_under(q0, from), Vec::new());
+        }
+        let half = 0.5 * self.thickness_m;
+        let table = self.floor.map(|_| half);
+        let clamped = |k: usize| self.clamps.iter().any(|&(d, _)| d / 2 == k);
+        let mut on_plate = Vec::with_capacity(q0.len() / 2);
+        let mut bevel = Vec::with_capacity(q0.len() / 2);
+        for (k, node) in q0.chunks_exact(2).enumerate() {
+            // (plate, height of its face at the node, bevel)
+            let mut best: Option<(usize, f64, Option<BevelStart>)> = None;
+            for (p, ((plate, shape), pose)) in
+                self.plates.iter().zip(&self.plate_shapes).zip(from).enumerate()
+            {
+                let candidate = if shape.is_thick() {
+                    let end = Blade::new(plate, shape, &plate.pose, half);
+                    let start = Blade::new(plate, shape, pose, half);
+                    if node[1] < start.bottom_z_m() + half - UNDER_PAD_SLACK_M {
+                        continue;
+                    }
+                    let (Some(piece), Some(z)) = (end.piece_at(node[0]), end.surface_z_m(node[0]))
+                    else {
+                        continue;
+                    };
+                    match piece {
+                        Piece::Top => (z, None),
+                        Piece::Bevel if clamped(k) => continue,
+                        Piece::Bevel => {
+                            let face = end.bevel_face(table);
+                            (z, Some(BevelStart { face, w0_m: start.bevel_face(table).w_m }))
+                        }
+                    }
+                } else if plate.spans(pose, node[0], half)
+                    && node[1] >= pose.face_z_m + half - UNDER_PAD_SLACK_M
+                {
+                    (pose.face_z_m + half, None)
+                } else {
+                    continue;
+                };
+                if best.is_none_or(|b| candidate.0 > b.1) {
+                    best = Some((p, candidate.0, candidate.1));
+                }
+            }
+            on_plate.push(best.map(|b| b.0));
+            bevel.push(best.and_then(|b| b.2));
+        }
+        (on_plate, bevel)
+    }
+
+    /// Fails a step whose solution `q` (in the nodes' frames) has a node on a thick plate's
+    /// face beyond the end of the piece it met: over the bevel's corner with the top, on the
+    /// bevel's line extended, or the other way, by more than [`PIECE_SLACK_M`] (a node at
+    /// the bevel's foot is held there by the table's bound).
+    fn check_pieces(
+        &self,
+        contacts: &[NodeContact],
+        start: &StepStart,
+        q: &[f64],
+    ) -> Result<(), StepError> {
+        if start.bevel.is_empty() {
+            return Ok(());
+        }
+        let half = 0.5 * self.thickness_m;
+        for (k, c) in contacts.iter().enumerate() {
+            if !c.floor {
+                continue;
+            }
+            let by_m = match (start.bevel[k], c.plate) {
+                (Some(b), _) => b.face.u_corner_m - q[2 * k],
+                (None, Some(p)) if self.plate_shapes[p].is_thick() => {
+                    let end = Blade::new(
+                        &self.plates[p],
+                        &self.plate_shapes[p],
+                        &self.plates[p].pose,
+                        half,
+                    );
+                    q[2 * k] - end.corner_x_m()
+                }
+                _ => continue,
+            };
+            if by_m > PIECE_SLACK_M {
+                return Err(StepError::LeftFace { node: k, by_m });
+            }
+        }
+        Ok(())
+    }
+
     /// The plate each node at `q0` is over at the step's start (`from`: the plates' poses
     /// then): within its face's length and above it; the highest where several are.
     fn plates_under(&self, q0: &[f64], from: &[PlatePose]) -> Vec<Option<usize>> {
@@ -935,15 +1134,27 @@ impl World {
     ) -> Result<StepStats, StepError> {
         assert_eq!(next.len(), self.pads.len(), "one pose per pad");
         let nn = self.rod.nodes();
-        let q0 = self.q.clone();
-        let on_plate = self.plates_under(&q0, plates_from);
+        let q0_world = self.q.clone();
+        let (on_plate, bevel) = self.plate_faces(&q0_world, plates_from);
+        // A node on a bevel has its coordinates in the bevel's frame for the step.
+        let frames: Vec<Option<Frame>> = (0..nn)
+            .map(|k| bevel.get(k).copied().flatten().map(|b: BevelStart| b.face.frame))
+            .collect();
+        self.problem.set_frames(&frames);
+        let mut q0 = q0_world.clone();
+        map_framed(&mut q0, &frames, Frame::to_frame);
         let plate_shifts = (self.plates.iter().zip(plates_from))
             .map(|(p, from)| p.pose.center_x_m - from.center_x_m)
             .collect();
         let plate_z0 = plates_from.iter().map(|p| p.face_z_m).collect();
         let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
-        let Membership { under, beside, over, press } = self.pad_membership(&q0, next);
+        let Membership { mut under, mut beside, mut over, mut press } =
+            self.pad_membership(&q0_world, next);
+        // A node on a bevel meets no pad (see [`World::add_shaped_plate`]).
+        for k in (0..nn).filter(|&k| frames[k].is_some()) {
+            (under[k], beside[k], over[k], press[k]) = (None, [None; 2], None, 0.0);
+        }
         let mut start = StepStart {
             q0,
             shifts,
@@ -955,18 +1166,29 @@ impl World {
             on_plate,
             plate_shifts,
             plate_z0,
+            bevel,
             friction: h_s.is_some(),
             tol: settings.force_tol_n,
         };
         self.set_bounds(&start, next);
-        self.set_contact_constraints(&start.q0, next);
+        self.set_contact_constraints(&q0_world, next);
         let pred: Vec<f64> = match h_s {
             Some(h) => (0..2 * nn).map(|i| h * self.v[i]).collect(),
             None => vec![0.0; 2 * nn],
         };
+        let mut pred_framed = pred.clone();
+        map_framed(&mut pred_framed, &frames, Frame::to_frame);
         let mut contacts = self.contacts.clone();
-        self.contacts_at_step_start(&mut contacts, &start, next, &pred);
-        let mut q = self.initial_guess(h_s, &start.q0, &pred);
+        self.contacts_at_step_start(&mut contacts, &start, next, &pred_framed);
+        let mut q = self.initial_guess(h_s, &q0_world, &pred);
+        map_framed(&mut q, &frames, Frame::to_frame);
+        let framed = frames.iter().any(Option::is_some);
+        // World positions of the (possibly framed) solver coordinates.
+        let world = |q: &[f64]| -> Vec<f64> {
+            let mut w = q.to_vec();
+            map_framed(&mut w, &frames, Frame::to_world);
+            w
+        };
         let newton = NewtonSettings {
             max_iterations: settings.max_newton_iterations,
             force_tol_n: settings.force_tol_n,
@@ -1010,9 +1232,10 @@ impl World {
             // it needs another exact pass, never a smoothed one (which would take the stick/slip
             // states of every node under the pad from a rounded law).
             let shares = self.share_press(&mut start, &contacts, &g, next);
+            let q_world = if framed { Cow::Owned(world(&q)) } else { Cow::Borrowed(&q[..]) };
             let contact_changes = check.changes
-                + self.check_corners(&mut contacts, &q, next, start.tol)
-                + self.check_self(&q);
+                + self.check_corners(&mut contacts, &q_world, next, start.tol)
+                + self.check_self(&q_world);
             let changes = contact_changes + shares;
             self.release_beyond(&mut contacts, &start, &g, check.unstuck);
             stats.state_changes += changes;
@@ -1022,14 +1245,15 @@ impl World {
             first_exact = false;
             if changes == 0 {
                 // With self-contact, the strip overlapping itself is a penetration too.
-                let overlap_m = self.self_overlap_m(&q);
-                let mut depth_m = self.penetration_m(&q, next);
+                let overlap_m = self.self_overlap_m(&q_world);
+                let mut depth_m = self.penetration_m(&q_world, next);
                 if self.self_contact {
                     depth_m = depth_m.max(overlap_m);
                 }
                 if depth_m > PENETRATION_TOL_M {
                     return Err(StepError::Penetrated { depth_m });
                 }
+                self.check_pieces(&contacts, &start, &q)?;
                 self.node_forces = self.contact_forces(&contacts, &check.measured, &g, &start);
                 self.pad_forces = self.sum_pad_forces(&contacts, &start);
                 self.residual = self.residual_of(&contacts, &start);
@@ -1048,6 +1272,11 @@ impl World {
                 break;
             }
         }
+        // Slip speeds along the faces (in the nodes' frames), then back to the world.
+        let slip_q = q.clone();
+        if framed {
+            q = world(&q);
+        }
         if let Some((node, angle_rad)) = self.rod.turn_beyond(&q, FOLD_RAD) {
             return Err(StepError::Folded { node, angle_rad });
         }
@@ -1058,12 +1287,12 @@ impl World {
         if let Some(h) = h_s {
             let inv_h = 1.0 / h;
             for i in 0..2 * nn {
-                self.v[i] = (q[i] - start.q0[i]) * inv_h;
+                self.v[i] = (q[i] - q0_world[i]) * inv_h;
             }
             // Slip speeds for the next step's kinetic coefficients (0 where the node is stuck to
             // or off the surface).
             for (k, c) in contacts.iter_mut().enumerate() {
-                let dx = q[2 * k] - start.q0[2 * k];
+                let dx = slip_q[2 * k] - start.q0[2 * k];
                 let sliding = |on: bool, s: Surface| on && c.stuck != Some(s);
                 c.floor_slip_m_s = if sliding(c.floor, Surface::Floor) {
                     (dx - start.shift_of(c, Surface::Floor)) * inv_h
@@ -1164,7 +1393,9 @@ impl World {
                     let weight = self.pads[p].mu_static * c.pad_friction_n();
                     pb.push_smoothed(k, q0[2 * k] + start.shifts[p], weight);
                 }
-            } else if start.friction {
+            } else if start.friction && !(c.frame.is_some() && c.side != Bound::Free) {
+                // (A node at a bevel's foot is held along the face by the table and by static
+                // friction, see `World::check_states`: no kinetic force.)
                 let xs = c.stuck.map(|s| start.shift_of(c, s));
                 let press = start.pressed(k);
                 // Which normal force each interface's kinetic friction uses: the solution's own

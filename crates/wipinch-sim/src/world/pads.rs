@@ -196,6 +196,12 @@ impl World {
                 Some(p) => next[p].bottom_z_m - half,
                 None => f64::INFINITY,
             };
+            if let Some(b) = start.bevel.get(k).copied().flatten() {
+                // In the bevel's frame: the face bounds w, the table at its foot bounds u.
+                self.problem.set_bounds(2 * k + 1, b.face.w_m, f64::INFINITY);
+                self.problem.set_bounds(2 * k, f64::NEG_INFINITY, b.face.u_valley_m);
+                continue;
+            }
             self.problem.set_bounds(2 * k + 1, lower, upper);
             let edge = |p: usize| 0.5 * self.pads[p].length_m + half;
             let x_lower = b[0].map_or(f64::NEG_INFINITY, |p| next[p].center_x_m + edge(p));
@@ -220,8 +226,12 @@ impl World {
             if c.pad.is_some() && c.pad != start.under[k] {
                 c.pad = None;
             }
-            // A node that changes floors (onto a plate, off one) meets the new one afresh.
-            if c.plate != start.on_plate[k] {
+            // A node that changes floors (onto a plate, off one, onto or off its bevel) meets
+            // the new one afresh.
+            if c.plate != start.on_plate[k] || c.frame != start.frame(k) {
+                if c.frame != start.frame(k) {
+                    (c.frame, c.side) = (start.frame(k), Bound::Free);
+                }
                 c.plate = start.on_plate[k];
                 c.floor = false;
                 if c.stuck == Some(Surface::Floor) {
@@ -262,7 +272,11 @@ impl World {
                     c.pad = None;
                 }
             }
-            let floor_z0 = c.plate.map_or(0.0, |p| start.plate_z0[p]);
+            let floor_z0 = match start.bevel.get(k).copied().flatten() {
+                // (On a bevel, the node's z entry is its w.)
+                Some(b) => b.w0_m - half,
+                None => c.plate.map_or(0.0, |p| start.plate_z0[p]),
+            };
             if self.floor_of(c).is_none() {
                 c.floor = false;
             } else if q0[2 * k + 1] <= floor_z0 + half + ON_BOUND_M {
@@ -288,6 +302,8 @@ impl World {
             });
             match beside {
                 Some(away) if away <= 0.0 || c.side_n > SEPARATION_TOL * start.tol => {}
+                // At a bevel's foot, held by the table, it stays there until it climbs.
+                None if c.frame.is_some() && c.side == Bound::Upper => {}
                 _ => (c.side, c.side_n) = (Bound::Free, 0.0),
             }
             // The same for the top of a pad (it moves away when it sinks).

@@ -13,6 +13,7 @@ mod enumeration;
 mod extremes;
 mod friction;
 mod hysteresis;
+mod insertion;
 mod measure;
 mod pinch;
 mod press;
