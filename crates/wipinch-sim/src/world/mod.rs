@@ -54,6 +54,23 @@
 //! capacity (Derjaguin's law `|T| ≤ μ (N + A)`; the kinetic force `−μ_k (λ + A) sign(slip)`).
 //! The reported pull is what exceeds the capacity.
 //!
+//! A plate with a thickness ([`PlateShape`], [`World::add_shaped_plate`]: a blade with a
+//! bevel at its tip, `blade.rs`) offers a node its top or its bevel, whichever lies under the
+//! node's start-of-step x at the plate's end-of-step pose. A node over the bevel has its two
+//! coordinates rotated into the bevel's frame for the step (`solver::Frame`): the face is then
+//! a lower bound on the normal coordinate `w`, and everything above about the floor — contact,
+//! separation, stick (the tangential coordinate `u` fixed at its start plus the plate's motion
+//! along the face), slip (the kinetic force `−μ_k λ_n sign(slip)` along the face, λ_n the
+//! face-normal reaction of the same solution), the cone check `|r_u| ≤ μ_s λ_n` — holds in
+//! that frame unchanged. The table at the bevel's foot (the valley between the bevel and the
+//! table) is an upper bound on `u`: a node held there by both moves with the blade, held along
+//! the face by the table and by static friction up to `μ_s λ_n` (the split between the two is
+//! statically indeterminate; the table is taken to push only what friction does not hold), and
+//! climbs where the strip pulls it up the face harder than that. A node that ends a step beyond
+//! the piece it met (over the corner between the bevel and the top) by more than 1 µm fails the
+//! step, which is retried smaller ([`StepError::LeftFace`]). Pads, pad corners, self-contact
+//! and clamps do not meet a node over a bevel in that step.
+//!
 //! A pad in force control presses the nodes under it flat onto the floor with a given total
 //! normal force, shared in proportion to their Voronoi lengths (uniform pressure under a rigid
 //! flat pad on a rigid floor) except where the strip's bending lifts a node harder than its
@@ -250,7 +267,7 @@ pub struct PlatePose {
 /// piece of it that lies under its start-of-step x at the plate's end-of-step pose (so a nose
 /// that overruns a node in the step lifts it): the flat top as above, or the inclined bevel,
 /// whose bound and Coulomb friction act along the face's normal and tangent (the node's
-/// degrees of freedom are rotated into the face's frame for the step; see [`World::step`]).
+/// degrees of freedom are rotated into the face's frame for the step; see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plate {
     /// Length of the face along x \[m\].

@@ -374,8 +374,16 @@ fn the_climb_boundary_converges_in_segments_and_steps() {
     ] {
         let (a, b) = (insert(c), insert(Insertion { segment_m: 2e-3, max_step_s: 5e-4, ..c }));
         println!(
-            "μj {}: {:?} {:?} ({} / {} steps)",
-            c.mu_jaw, a.verdict, b.verdict, a.steps, b.steps
+            "μj {}: {:?} / {:?}, edge rise {:.3} / {:.3}, {} / {} steps, {} / {} Newton",
+            c.mu_jaw,
+            a.verdict,
+            b.verdict,
+            a.edge_rise,
+            b.edge_rise,
+            a.steps,
+            b.steps,
+            a.newton,
+            b.newton
         );
         assert_eq!(a.verdict, b.verdict);
     }
