@@ -157,7 +157,7 @@ pub(crate) struct PlanArgs {
     #[arg(long, value_name = "PATH")]
     pub(crate) csv: Option<PathBuf>,
     /// Write the plan's HTML report (its checks, stages, joint trajectories and the hand seen
-    /// from the side, with the simulated trial of steps (b)–(e)) to this path.
+    /// from the side, with the simulated trial of steps (b)–(h)) to this path.
     #[arg(long, value_name = "PATH")]
     pub(crate) view: Option<PathBuf>,
     /// Rate of the CSV rows (1 to 10000 Hz).
@@ -480,7 +480,7 @@ pub(crate) struct SimulateArgs {
     /// Override the segment length of the discretisation (mm | cm | m).
     #[arg(long, allow_hyphen_values = true, value_parser = args::quantity::<Mm>)]
     pub(crate) segment_length: Option<Mm>,
-    /// Run the trial of a `wipinch plan --out` file (its steps (b)–(e)) instead of a scenario.
+    /// Run the trial of a `wipinch plan --out` file (its steps (b)–(h)) instead of a scenario.
     #[arg(
         long,
         value_name = "PLAN.json",

@@ -26,7 +26,11 @@ pub enum ForceRole {
     /// Gripper i's vertical drive seats its fingertip and blade on the bare table beyond the
     /// free edge in (f)–(g), with the finger's weight.
     Seat,
-    /// Gripper j's vertical drive pinching the wrinkle's two faces onto the jaw.
+    /// Gripper j's vertical drive resting its pad on the near foot while the blade slides in
+    /// under it, step (f): the pad's friction holds the foot against the blade's drag; the drive
+    /// yields as the blade lifts the cloth by its thickness.
+    FootPress,
+    /// Gripper j's vertical drive pinching the cloth onto the blade, both its faces clamped.
     Pinch,
 }
 
@@ -39,6 +43,7 @@ impl ForceRole {
             Self::WipeDrive => "wipe-drive",
             Self::InsertDrive => "insert-drive",
             Self::Seat => "seat",
+            Self::FootPress => "foot-press",
             Self::Pinch => "pinch",
         }
     }

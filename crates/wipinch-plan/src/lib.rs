@@ -10,7 +10,7 @@
 //!   that Eqs. 8–10 and 12 need), the drive's effort cap (the middle of the Eq. 8/10 window),
 //!   and checks every inequality with its margin; a failed one says what would fix it.
 //! - Both verdicts: Eq. 15 with safety margins on μ2 and K′, and the simulator's success rate
-//!   over Monte Carlo trials of steps (b)–(e); the plan is made on the simulator's when trials
+//!   over Monte Carlo trials of steps (b)–(h); the plan is made on the simulator's when trials
 //!   are run, else on Eq. 15.
 //! - The trajectory is laid out like ROS 2 `trajectory_msgs/JointTrajectory` (SI units,
 //!   strictly increasing times, within every joint's speed and acceleration limits), with the

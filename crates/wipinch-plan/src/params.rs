@@ -83,19 +83,29 @@ pub struct PlanParams {
     /// Speed of the blade sliding under the cloth. Default 5 mm/s: half the wipe speed.
     #[serde(rename = "insert_speed_mm_s")]
     pub insert_speed: MmPerS,
-    /// Margins of step (f)–(g) inside the tunnel under the wrinkle: gripper j's pad lands this
-    /// far past the near foot's lift-off point, and the blade's tip this far past gripper j's
-    /// pad and short of the far foot. Default 1 mm.
+    /// Margins of steps (f)–(g): gripper j's pad lands on the near foot at least this far from
+    /// the free edge and from the lift-off point, and the blade's tip stops at least this far
+    /// short of the far foot. Default 1 mm.
     #[serde(rename = "insert_margin_mm")]
     pub insert_margin: Mm,
+    /// How far past the near foot's lift-off point the blade's tip goes in (f), into the tunnel
+    /// under the arch. Default 15 mm: the 1 mm blade's 1:15 bevel, so that its full thickness
+    /// reaches the lift-off point (the simulator's default too).
+    #[serde(rename = "tip_past_lift_off_mm")]
+    pub tip_past_lift_off: Mm,
+    /// Gripper j's force on the near foot while the blade slides in under it, step (f): the
+    /// pad's static friction μ1·F holds the foot against the blade's drag μj·(F + weight)
+    /// (`notes/jaw-insertion.md`, condition 2). Default 0.05 N (5 gf).
+    #[serde(rename = "foot_press_n")]
+    pub foot_press: Newtons,
     /// The near foot L_f (the cloth from its free edge to the lift-off point at gripper i's
     /// pad's inner edge), if the user fixes it — "pinch 3 cm from the edge"; else the planner
     /// chooses it in the window that Eq. 14, the blade's insertion and its reach leave
     /// ([`crate::NearFoot`]). Default none.
     #[serde(rename = "near_foot_cm", skip_serializing_if = "Option::is_none")]
     pub near_foot: Option<Cm>,
-    /// Gripper j's clamping force on the cloth and jaw in step (g). Default 2 N: a firm pinch
-    /// of two cloth layers, a fifth of the default vertical drive.
+    /// Gripper j's clamping force on the cloth and the blade in step (g). Default 2 N: a firm
+    /// pinch, a fifth of the default vertical drive.
     #[serde(rename = "pinch_force_n")]
     pub pinch_force: Newtons,
     /// How far the arm lifts the pinched cloth in step (h). Default 20 mm.
@@ -170,6 +180,8 @@ impl Default for PlanParams {
             edge_clearance: Mm(2.0),
             insert_speed: MmPerS(5.0),
             insert_margin: Mm(1.0),
+            tip_past_lift_off: Mm(15.0),
+            foot_press: Newtons(0.05),
             near_foot: None,
             pinch_force: Newtons(2.0),
             final_lift: Mm(20.0),

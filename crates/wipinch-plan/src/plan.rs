@@ -12,9 +12,12 @@
 //! of cloth. Gripper i's blade is retracted behind its pad through (b)–(e). (f) moves gripper i
 //! out beyond the free edge (its fingertip `edge_clearance` behind it), seats fingertip and
 //! blade on the bare table, and extends the blade along the table under the near foot, past the
-//! lift-off point, into the tunnel under the arch; (g) lifts gripper j over the wrinkle (at most
-//! half the arch's length `(L − pad)/2` high), moves its pad over the blade inside the tunnel
-//! and presses the wrinkle's two faces onto it. The near foot's window — long enough to stand
+//! lift-off point, into the tunnel under the arch — after gripper j has risen over the wrinkle
+//! (at most half the arch's length `(L − pad)/2` high) and rested its pad on the near foot,
+//! its inner edge `insert_margin` short of the lift-off point, with the foot press that holds the foot
+//! against the blade's drag; (g) gripper j presses the cloth onto the blade there: one layer,
+//! its underside on the blade and its top under the pad (pressing the arch itself flat would
+//! crease it, `docs/studies/2026-12-24-pinch-f-h.md`). The near foot's window — long enough to stand
 //! (Eq. 14), to hold the edge while it climbs the bevel (`notes/jaw-insertion.md`), short
 //! enough for the blade to reach past — is [`crate::NearFoot`].
 
@@ -35,8 +38,10 @@ use wipinch_sim::Scenario;
 pub const FORMAT: &str = "wipinch-plan";
 /// The plan file's version (2: a position-only trajectory, the forces in `force_limits`; 3: nine
 /// joints with gripper i's blade, which enters under the cloth from its free edge in (f), and
-/// the near foot's window in `choices.near_foot`).
-pub const VERSION: u32 = 3;
+/// the near foot's window in `choices.near_foot`; 4: gripper j's pad rests on the near foot in
+/// (f) and pinches the cloth onto the blade there in (g), and the simulator's verdict covers
+/// (b)–(h)).
+pub const VERSION: u32 = 4;
 
 /// The paper's pinch length (§4, Table 2), preferred when it is workable: the simulator's
 /// calibration and the paper's experiments are at it (Eq. 17's `L_le` only minimises the strip
@@ -256,7 +261,7 @@ pub struct Plan {
     pub verdicts: Verdicts,
     /// Whether every check holds.
     pub feasible: bool,
-    /// The simulated trial of steps (b)–(e) (`wipinch simulate --plan` runs it).
+    /// The simulated trial of steps (b)–(h) (`wipinch simulate --plan` runs it).
     pub scenario: Scenario,
     /// The joints of set points and trajectory points.
     pub joint_names: Vec<String>,
@@ -510,6 +515,7 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
         ("open_distance_mm", p.open_distance),
         ("edge_clearance_mm", p.edge_clearance),
         ("insert_margin_mm", p.insert_margin),
+        ("tip_past_lift_off_mm", p.tip_past_lift_off),
         ("final_lift_mm", p.final_lift),
     ] {
         ranged(field, v, true)?;
@@ -527,6 +533,7 @@ fn validate(req: &PlanRequest) -> Result<(), Error> {
     ranged("lift_height_mm", p.lift_height, false)?;
     ranged("sim_segment_length_mm", p.sim_segment_length, false)?;
     ranged("pinch_force_n", p.pinch_force, false)?;
+    ranged("foot_press_n", p.foot_press, false)?;
     ranged("sim_max_strip_cm", p.sim_max_strip, false)?;
     for (k, v) in p.home_flange.iter().enumerate() {
         at_least(&format!("home_flange_mm[{k}]"), *v, -1e5, 1e5)?;
@@ -898,14 +905,19 @@ struct Layout {
     i_wiped: f64,
     i_open: f64,
     j_open: f64,
+    /// The free edge after (d).
+    edge: f64,
     /// The wrinkle's feet after (d): the pads' inner edges.
     foot_i: f64,
     foot_j: f64,
     /// Gripper i's pad centre beyond the free edge, its fingertip `edge_clearance` behind it.
     i_out: f64,
-    /// The blade's extension with its tip in the tunnel.
+    /// The blade's tip in the tunnel, and the blade's extension that puts it there.
+    blade_tip: f64,
     blade_in: f64,
-    j_over_jaw: f64,
+    /// Gripper j's pad over the near foot, its inner edge `insert_margin` short of the lift-off
+    /// point.
+    j_over_foot: f64,
     /// The vertical extension that puts the pads on the cloth's top (the trajectory's press).
     press: f64,
     /// Past it by the overtravel: where the press's grip closes toward.
@@ -915,7 +927,7 @@ struct Layout {
     seat: f64,
     seat_goal: f64,
     j_up: f64,
-    /// Gripper j's pad on the two cloth layers on the blade (the trajectory's pinch).
+    /// Gripper j's pad on the cloth on the blade (the trajectory's pinch).
     pinch: f64,
     /// Past it by the overtravel: where the pinch's grip closes toward.
     pinch_goal: f64,
@@ -933,7 +945,7 @@ impl Layout {
         let pad = hand.pad.length.m();
         let half = pad / 2.0;
         let jt = hand.jaw.thickness.m();
-        let (margin, open) = (p.insert_margin.m(), p.open_distance.m());
+        let open = p.open_distance.m();
         let (i_start, j_start) = (-big_l.m() / 2.0, big_l.m() / 2.0);
         let i_wiped = big_l.m() / 2.0 - gap.m();
         let (i_open, j_open) = (i_wiped - open, j_start + open);
@@ -942,8 +954,8 @@ impl Layout {
         // back (the flange sits at n + L/2 from where the edge began).
         let edge = (big_l.m() - gap.m() - open) - near.m() - big_l.m() / 2.0;
         let i_out = edge - p.edge_clearance.m() - half;
-        // Gripper j's pad lands `margin` past the lift-off point, the tip `margin` past the pad.
-        let blade_tip = foot_i + margin + pad + margin;
+        // The tip goes `tip_past_lift_off` into the tunnel; gripper j's pad lands on the foot.
+        let blade_tip = foot_i + p.tip_past_lift_off.m();
         let blade_in = blade_tip - (i_out - half);
         // Extension that puts a pad face `h` above the table.
         let ext = |h: f64| tc + approach.m() - h;
@@ -953,33 +965,34 @@ impl Layout {
             i_wiped,
             i_open,
             j_open,
+            edge,
             foot_i,
             foot_j,
             i_out,
+            blade_tip,
             blade_in,
-            j_over_jaw: blade_tip - margin - half,
+            j_over_foot: foot_i - p.insert_margin.m() - half,
             press: ext(tc),
             press_goal: ext(tc - p.press_overtravel.m()),
             lift: ext(tc + p.lift_height.m()),
             seat: ext(0.0),
             seat_goal: ext(-p.press_overtravel.m()),
             j_up: ext(wrinkle),
-            pinch: ext(jt + 2.0 * tc),
-            pinch_goal: ext(jt + 2.0 * tc - p.press_overtravel.m()),
+            pinch: ext(jt + tc),
+            pinch_goal: ext(jt + tc - p.press_overtravel.m()),
         }
     }
 }
 
 /// The longest near foot the blade reaches past \[m\]: from a fingertip `edge_clearance` behind
-/// the free edge, the tip `pad + 2·margin` past the lift-off point (gripper j's pad on the blade
-/// in the tunnel), with the joint's stroke counted from the pad's outer edge:
-/// `L_f ≤ stroke − 2·pad − edge_clearance − 2·margin`.
+/// the free edge, the tip `tip_past_lift_off` past the lift-off point, with the joint's stroke
+/// counted from the pad's outer edge: `L_f ≤ stroke − pad − edge_clearance − tip_past_lift_off`.
 fn blade_reach_max_m(req: &PlanRequest) -> f64 {
     let (p, hand) = (&req.params, &req.hand);
     hand.jaw.extension.upper.m()
-        - 2.0 * hand.pad.length.m()
+        - hand.pad.length.m()
         - p.edge_clearance.m()
-        - 2.0 * p.insert_margin.m()
+        - p.tip_past_lift_off.m()
 }
 
 /// The near foot's checks: Eq. 14 (it stands), the note's conditions 0 and 1 (the nose gets
@@ -1056,13 +1069,13 @@ fn near_foot_checks(req: &PlanRequest, foot: &NearFoot, mu2_low: Mu, tc: f64) ->
         false,
         format!(
             "the near foot L_f = {:.2} cm {} the blade can reach past, {:.2} cm (its {} mm stroke \
-             less two pads, the fingertip's {} mm behind the edge and the tunnel's 2 × {} mm)",
+             less a pad, the fingertip's {} mm behind the edge and the tip's {} mm into the tunnel)",
             lf.0,
             if lf.0 <= foot.reach_max.0 { "is within what" } else { "is longer than" },
             foot.reach_max.0,
             jaw.extension.upper.0,
             p.edge_clearance.0,
-            p.insert_margin.0
+            p.tip_past_lift_off.0
         ),
     );
     let stroke_mm = jaw.extension.upper.0 + (lf.0 - foot.reach_max.0) * 10.0;
@@ -1103,7 +1116,7 @@ fn hand_checks(
     };
     let gap_slack = gap.m() - hand.pad.length.m() - PAD_CLEARANCE_M;
     let horizontal = slack(&gi.horizontal, &[y.i_start, y.i_wiped, y.i_open, y.i_out])
-        .min(slack(&gj.horizontal, &[y.j_start, y.j_open, y.j_over_jaw]))
+        .min(slack(&gj.horizontal, &[y.j_start, y.j_open, y.j_over_foot]))
         .min(gap_slack);
     let stroke = Check::new(
         CheckId::Stroke,
@@ -1155,28 +1168,42 @@ fn hand_checks(
         "vertical strokes of at least {:.0} mm, or a shorter pinch length (a lower wrinkle)",
         needed * 1e3
     ));
-    // Gripper j's pad on the blade between the lift-off point and the tip, a margin from each,
-    // and the tip a margin short of the far foot.
-    let margin = req.params.insert_margin.m();
-    let (tunnel, needed) = (y.foot_j - y.foot_i, hand.pad.length.m() + 3.0 * margin);
+    // Gripper j's pad on the near foot (over the blade), a margin from the free edge and from
+    // the lift-off point; the blade's tip in the tunnel, a margin short of the far foot.
+    let (margin, pad) = (req.params.insert_margin.m(), hand.pad.length.m());
+    let foot_slack = (y.foot_i - y.edge) - (pad + 2.0 * margin);
+    let tunnel_slack = (y.foot_j - margin) - y.blade_tip;
     let jaw = Check::new(
         CheckId::Tunnel,
         "hand",
-        (tunnel * 1e3, needed * 1e3),
+        (foot_slack.min(tunnel_slack) * 1e3, 0.0),
         "mm",
         false,
         format!(
-            "the tunnel under the wrinkle, {:.1} mm from foot to foot, holds gripper j's {:.1} mm \
-             pad on the blade with {:.1} mm margins",
-            tunnel * 1e3,
+            "slack of the jaws' places: the near foot, {:.1} mm, holds gripper j's {:.1} mm pad \
+             with {:.1} mm margins ({:.1} mm to spare), and the tunnel, {:.1} mm from foot to \
+             foot, the blade's tip {:.1} mm past the lift-off point ({:.1} mm to spare)",
+            (y.foot_i - y.edge) * 1e3,
             hand.pad.length.0,
-            margin * 1e3
+            margin * 1e3,
+            foot_slack * 1e3,
+            (y.foot_j - y.foot_i) * 1e3,
+            req.params.tip_past_lift_off.0,
+            tunnel_slack * 1e3
         ),
     )
-    .fix(format!(
-        "a finger gap l of at least {:.1} mm, or shorter pads",
-        (needed + hand.pad.length.m() - 2.0 * req.params.open_distance.m()) * 1e3
-    ));
+    .fix(if tunnel_slack < foot_slack {
+        format!(
+            "a finger gap l {:.1} mm larger, or the tip less far into the tunnel \
+             (tip_past_lift_off_mm)",
+            -tunnel_slack * 1e3
+        )
+    } else {
+        format!(
+            "a near foot at least {:.1} mm long (near_foot_cm), or shorter pads",
+            (pad + 2.0 * margin) * 1e3
+        )
+    });
     [stroke, vertical, jaw]
 }
 
@@ -1344,11 +1371,18 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
         f.push(limit(hi, ForceRole::WipeDrive, c.drive_force_cap));
         f
     };
+    let seating = vec![grip(vi, ForceRole::Seat, y.seat, y.seat_goal, c.seat_cap)];
+    let foot_pressing = [
+        seating.clone(),
+        vec![grip(vj, ForceRole::FootPress, y.press, y.press_goal, p.foot_press)],
+    ]
+    .concat();
+    // While the blade slides in, gripper j's grip closes toward the cloth on the blade.
     let inserting = vec![
         grip(vi, ForceRole::Seat, y.seat, y.seat_goal, c.seat_cap),
+        grip(vj, ForceRole::FootPress, y.pinch, y.pinch_goal, p.foot_press),
         limit(BLADE, ForceRole::InsertDrive, c.drive_force_cap),
     ];
-    let seating = vec![grip(vi, ForceRole::Seat, y.seat, y.seat_goal, c.seat_cap)];
     let pinching = vec![grip(vj, ForceRole::Pinch, y.pinch, y.pinch_goal, p.pinch_force)];
     let (press_v, wipe_v, lift_v, insert_v) = (
         p.press_speed.m_per_s(),
@@ -1398,42 +1432,25 @@ pub(crate) fn stage_moves(req: &PlanRequest, c: &Choices) -> Result<StageMoves, 
     go(S::Open, with(wa, [y.i_open, y.press, y.j_open, y.press]), near(wipe_v), &pressing, 0.0);
     go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), near(lift_v), &[], 0.0);
     go(S::Lift, with(wa, [y.i_open, y.lift, y.j_open, y.lift]), free, &[], p.settle.0);
-    // (f): gripper i over the bare table beyond the free edge, seated there, then its blade
-    // slides in along the table; gripper j waits lifted.
+    // (f): gripper i over the bare table beyond the free edge and seated there; gripper j up
+    // over the wrinkle, over the near foot and down onto it with the foot press; then gripper
+    // i's blade slides in along the table under the foot and under gripper j's pad, which rises
+    // by the blade's thickness with the cloth.
     let r = 0.0;
     go(S::Insert, with9(wa, [y.i_out, y.lift, y.j_open, y.lift], r), near(wipe_v), &[], 0.0);
     go(S::Insert, with9(wa, [y.i_out, y.seat, y.j_open, y.lift], r), near(press_v), &seating, 0.0);
+    go(S::Insert, with9(wa, [y.i_out, y.seat, y.j_open, y.j_up], r), near(lift_v), &seating, 0.0);
+    let over_foot = [y.i_out, y.seat, y.j_over_foot, y.j_up];
+    go(S::Insert, with9(wa, over_foot, r), near(wipe_v), &seating, 0.0);
+    let on_foot = [y.i_out, y.seat, y.j_over_foot, y.press];
+    go(S::Insert, with9(wa, on_foot, r), near(press_v), &foot_pressing, 0.0);
     let b = y.blade_in;
-    go(
-        S::Insert,
-        with9(wa, [y.i_out, y.seat, y.j_open, y.lift], b),
-        near(insert_v),
-        &inserting,
-        0.0,
-    );
+    let on_blade = [y.i_out, y.seat, y.j_over_foot, y.pinch];
+    go(S::Insert, with9(wa, on_blade, b), near(insert_v), &inserting, 0.0);
+    // (g): gripper j closes on the cloth over the blade; (h): the arm lifts the pinched cloth.
     let seated_pinch = [seating.clone(), pinching.clone()].concat();
-    go(S::Pinch, with9(wa, [y.i_out, y.seat, y.j_open, y.j_up], b), near(lift_v), &seating, 0.0);
-    go(
-        S::Pinch,
-        with9(wa, [y.i_out, y.seat, y.j_over_jaw, y.j_up], b),
-        near(wipe_v),
-        &seating,
-        0.0,
-    );
-    go(
-        S::Pinch,
-        with9(wa, [y.i_out, y.seat, y.j_over_jaw, y.pinch], b),
-        near(press_v),
-        &seated_pinch,
-        p.press_hold.0,
-    );
-    go(
-        S::Done,
-        with9(arm(&lifted), [y.i_out, y.seat, y.j_over_jaw, y.pinch], b),
-        near(lift_v),
-        &pinching,
-        0.0,
-    );
+    go(S::Pinch, with9(wa, on_blade, b), near(press_v), &seated_pinch, p.press_hold.0);
+    go(S::Done, with9(arm(&lifted), on_blade, b), near(lift_v), &pinching, 0.0);
     Ok(plan)
 }
 
@@ -1448,11 +1465,13 @@ fn action(stage: StageId) -> &'static str {
         StageId::Open => "open both grippers by the opening distance, still touching",
         StageId::Lift => "lift both pads and wait: the wrinkle must stand by itself",
         StageId::Insert => {
-            "gripper i moves out past the free edge and seats on the table; its blade slides \
-             under the cloth, past the near foot's lift-off, into the tunnel"
+            "gripper i moves out past the free edge and seats on the table; gripper j rises over \
+             the wrinkle and rests its pad on the near foot; gripper i's blade slides under the \
+             cloth and under gripper j's pad, past the near foot's lift-off, into the tunnel"
         }
         StageId::Pinch => {
-            "gripper j rises over the wrinkle, moves over the blade and presses both faces onto it"
+            "gripper j presses the cloth onto the blade: its underside on the blade, its top \
+             under the pad"
         }
         StageId::Done => "lift the hand with the pinched cloth",
     }

@@ -1,16 +1,16 @@
-//! The simulator's verdict on a plan: the trial of steps (b)–(e) with the hand's pads, forces
-//! and speeds, run as Monte Carlo trials with the sweeps' parameter scatter on the plan's model
-//! (`sim_model`, by default the hysteretic model with its parameters fitted to the paper's
-//! Table 2, `wipinch experiments`).
+//! The simulator's verdict on a plan: the trial of steps (b)–(h) with the hand's pads, blade,
+//! forces and speeds, run as Monte Carlo trials with the sweeps' parameter scatter on the plan's
+//! model (`sim_model`, by default the hysteretic model with its parameters fitted to the paper's
+//! Table 2, `wipinch experiments`). A plan succeeds in a trial when the cloth comes up pinched.
 
 use crate::checks::{Check, CheckId};
 use crate::params::PlanRequest;
 use crate::plan::Choices;
 use serde::{Deserialize, Serialize};
-use wipinch_mech::units::{Cm, Mm, Mu};
+use wipinch_mech::units::{Cm, Gf, Mm, Mu};
 use wipinch_sim::experiments::ExperimentsSpec;
 use wipinch_sim::sweep::{Progress, SweepSpec, TrialEnd, Uncertainty, run_trials, wilson_ci95};
-use wipinch_sim::{Control, Scenario, SimParams};
+use wipinch_sim::{Control, PinchSpec, Scenario, SimParams};
 
 /// How the simulated trials of a plan ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,7 +40,11 @@ pub struct SimVerdict {
     pub no_wrinkle: usize,
     /// The simulation failed (never counted as a success).
     pub failed: usize,
-    /// `stands / trials`.
+    /// Steps (f)–(h) ended with the cloth pinched and lifted (none: a plan made before the
+    /// simulator ran them, judged on `stands`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinched: Option<usize>,
+    /// `pinched / trials` (`stands / trials` where `pinched` is none).
     pub success_rate: f64,
     /// Wilson 95 % interval of the rate.
     pub ci95: Option<[f64; 2]>,
@@ -50,9 +54,11 @@ pub struct SimVerdict {
     pub max_peak_height_mm: f64,
 }
 
-/// The trial of steps (b)–(e) that the plan describes: the fabric from the edge (cut at
+/// The trial of steps (b)–(h) that the plan describes: the fabric from the edge (cut at
 /// `sim_max_strip`), the pads where the plan puts them, the hand's pad length, fingertip height,
-/// finger mass and μ1, the chosen forces and speeds, and step (d)'s opening.
+/// finger mass and μ1, the chosen forces and speeds, step (d)'s opening, and (f)–(h) with the
+/// hand's blade (its length and μj), the foot press, the insertion speed, the tip's depth into
+/// the tunnel, the pinch force and the final lift.
 pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     let (p, hand) = (&req.params, &req.hand);
     let mut fabric = req.fabric.clone();
@@ -82,6 +88,18 @@ pub(crate) fn scenario(req: &PlanRequest, c: &Choices) -> Scenario {
     m.release_speed = p.lift_speed.to_cm_per_s();
     m.lift_height = p.lift_height.to_cm();
     m.settle = p.settle;
+    sc.pinch = Some(PinchSpec {
+        blade_length: hand.jaw.length,
+        blade_mu: hand.jaw.mu_cloth,
+        foot_press: Gf::from_newtons(p.foot_press.0),
+        insert_speed: p.insert_speed.to_cm_per_s(),
+        past_lift_off: p.tip_past_lift_off,
+        jaw_margin: p.insert_margin,
+        close_force: Gf::from_newtons(p.pinch_force.0),
+        close_hold: p.press_hold,
+        lift_height: p.final_lift.to_cm(),
+        ..PinchSpec::default()
+    });
     sc
 }
 
@@ -105,6 +123,7 @@ pub(crate) fn simulate(
         collapses: 0,
         no_wrinkle: 0,
         failed: 0,
+        pinched: sc.pinch.map(|_| 0),
         success_rate: 0.0,
         ci95: None,
         segment_length_mm: sc.strip.segment_length.0,
@@ -137,24 +156,39 @@ pub(crate) fn simulate(
             TrialEnd::NoWrinkle => v.no_wrinkle += 1,
             TrialEnd::Failed(_) => v.failed += 1,
         }
+        if let (Some(n), Some(true)) = (&mut v.pinched, r.pinched) {
+            *n += 1;
+        }
         Ok::<(), ()>(())
     });
-    v.success_rate = v.stands as f64 / v.trials.max(1) as f64;
-    v.ci95 = wilson_ci95(v.stands, v.trials);
+    let successes = v.successes();
+    v.success_rate = successes as f64 / v.trials.max(1) as f64;
+    v.ci95 = wilson_ci95(successes, v.trials);
     v
 }
 
-/// The simulator's check: the share of trials that stand against `min_success`.
+impl SimVerdict {
+    /// The trials that succeeded: pinched, or (a plan made before the simulator ran (f)–(h))
+    /// standing.
+    fn successes(&self) -> usize {
+        self.pinched.unwrap_or(self.stands)
+    }
+}
+
+/// The simulator's check: the share of trials that succeed against `min_success`.
 pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
-    Check::new(
+    let pinched = v.pinched.map_or(String::new(), |n| {
+        format!("the cloth is pinched and lifted in {n} of {} simulated trials; ", v.trials)
+    });
+    let c = Check::new(
         CheckId::Simulator,
         "simulator",
         (v.success_rate, min_success),
         "",
         false,
         format!(
-            "the wrinkle stands in {} of {} simulated trials ({} collapse, {} without a \
-             wrinkle, {} failed; {} model, μk/μs = {}{}{}{})",
+            "{pinched}the wrinkle stands in {} of {} ({} collapse, {} without a wrinkle, {} \
+             failed; {} model, μk/μs = {}{}{}{})",
             v.stands,
             v.trials,
             v.collapses,
@@ -168,6 +202,16 @@ pub(crate) fn check(v: &SimVerdict, min_success: f64) -> Check {
             v.max_end_slip_mm
                 .map_or(String::new(), |s| format!(", stands if no end slides more than {s} mm"))
         ),
-    )
-    .fix("a longer strip, or a smaller gap l (in the paper's Table 2, l = 3 cm stood best)")
+    );
+    // Where wrinkles stood but the pinch failed, (f)–(h) is what to change.
+    let pinch_failed = v.pinched.is_some_and(|n| n < v.stands);
+    if pinch_failed {
+        c.fix(
+            "a firmer foot press (foot_press_n) against the blade's drag, a longer tip past the \
+             lift-off point (tip_past_lift_off_mm), or a larger pinch force (pinch_force_n); \
+             `wipinch simulate --plan` names the step that failed",
+        )
+    } else {
+        c.fix("a longer strip, or a smaller gap l (in the paper's Table 2, l = 3 cm stood best)")
+    }
 }

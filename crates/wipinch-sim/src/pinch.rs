@@ -1,10 +1,15 @@
-//! The pinch itself, the paper's steps (f)–(h), after a wrinkle stood: (f) a thin blade — the
-//! lower jaw, carried by gripper i — slides in along the table from the fabric's free edge
-//! (the strip's left end, node 0), under the near foot and past the wrinkle's lift-off point;
-//! (g) gripper i's pad, the upper jaw, comes down over the blade and presses the cloth onto it
-//! with the closing force; (h) the hand lifts both jaws and holds. The blade is a [`Plate`] of
-//! the contact solve (the cloth on it rests on its face, with the blade's own friction, and
-//! moves with it or slides), the upper jaw a pad in force control pressing onto it.
+//! The pinch itself, the paper's steps (f)–(h), after a wrinkle stood: (f) gripper j, the upper
+//! jaw, passes over the wrinkle and rests its pad on the near foot (its inner edge just short
+//! of the lift-off point) with a light force, and a thin blade — the lower jaw, carried
+//! by gripper i, which sits on the bare table beyond the free edge — slides in along the table
+//! from the fabric's free edge (the strip's left end, node 0), under the near foot and under
+//! gripper j's pad, past the wrinkle's lift-off point; (g) gripper j presses the cloth onto the
+//! blade with the closing force; (h) the hand lifts both jaws and holds. The blade is a
+//! [`Plate`] of the contact solve (the cloth on it rests on its face, with the blade's own
+//! friction, and moves with it or slides), the upper jaw a pad in force control pressing onto
+//! it. The light press in (f) is `notes/jaw-insertion.md`'s condition 2 ("the cloth stays with
+//! the pad when μ_pad > μj", the paper's Eq. 9 read backwards): it holds the foot while the
+//! blade's friction drags it, so a smooth blade can slide in (`foot_press_gf`).
 //!
 //! The blade has no thickness here: its nose meeting the edge and the edge climbing its bevel
 //! (conditions 0 and 1 of `shared/notes/jaw-insertion.md`, which the planner checks in closed
@@ -35,13 +40,18 @@ pub struct PinchSpec {
     /// The blade's length along the strip (how far it reaches from gripper i). Default 60 mm.
     #[serde(rename = "blade_length_mm")]
     pub blade_length: Mm,
-    /// Friction coefficient blade–cloth (static = kinetic). Default 0.6. Once the blade is under
-    /// the near foot its friction, not the table's, holds the foot against the wrinkle's
-    /// thrust: on the handkerchief (2 mm to 0.5 mm segments) a blade of μ 0.1 lets the foot
-    /// slide out and the wrinkle fall, μ 1.0 carries the foot along with the blade, μ 0.6
-    /// pinches (docs/model.md).
+    /// Friction coefficient blade–cloth (static = kinetic). Default 0.3, the hand's polished
+    /// steel blade (`wipinch-hand/data/hand.toml`). Once the blade is under the near foot its
+    /// friction, not the table's, holds the foot against the wrinkle's thrust: without the
+    /// upper jaw's light press (`foot_press_gf = 0`) a blade of μ 0.3 lets the foot slide out
+    /// and the wrinkle fall on the calibrated handkerchief, μ 1.0 carries the foot along with
+    /// the blade (`docs/studies/2026-12-24-pinch-f-h.md`).
     #[serde(rename = "blade_mu")]
     pub blade_mu: Mu,
+    /// The upper jaw's force on the near foot while the blade slides in, step (f); 0: it waits
+    /// above the cloth and comes down in (g). Default 5 gf, a tenth of the closing force.
+    #[serde(rename = "foot_press_gf")]
+    pub foot_press: Gf,
     /// Insertion speed along the table. Default 1 cm/s.
     #[serde(rename = "insert_speed_cm_s")]
     pub insert_speed: CmPerS,
@@ -50,6 +60,10 @@ pub struct PinchSpec {
     /// foot, and the lift-off point with it, by several millimetres).
     #[serde(rename = "past_lift_off_mm")]
     pub past_lift_off: Mm,
+    /// How far short of the near lift-off point the upper jaw's inner edge lands on the foot.
+    /// Default 1 mm (the planner's `insert_margin_mm`).
+    #[serde(rename = "jaw_margin_mm")]
+    pub jaw_margin: Mm,
     /// The upper jaw's closing force. Default 50 gf.
     #[serde(rename = "close_force_gf")]
     pub close_force: Gf,
@@ -68,9 +82,11 @@ impl Default for PinchSpec {
     fn default() -> Self {
         Self {
             blade_length: Mm(60.0),
-            blade_mu: Mu(0.6),
+            blade_mu: Mu(0.3),
+            foot_press: Gf(5.0),
             insert_speed: CmPerS(1.0),
             past_lift_off: Mm(15.0),
+            jaw_margin: Mm(1.0),
             close_force: Gf(50.0),
             close_hold: Seconds(0.2),
             lift_height: Cm(2.0),
@@ -80,12 +96,21 @@ impl Default for PinchSpec {
 }
 
 impl PinchSpec {
+    /// Whether the upper jaw rests on the near foot while the blade slides in.
+    fn presses_foot(&self) -> bool {
+        self.foot_press.0 > 0.0
+    }
+
     /// The stages' durations \[s\]: the blade's `insert_m` of travel, the upper jaw's descent
-    /// over `approach_m` and the lift, both at `speed_m_s`, with their holds.
+    /// over `approach_m` (in (f) when it presses the foot, else in (g)) and the lift, both at
+    /// `speed_m_s`, with their holds.
     fn stage_durations(&self, insert_m: f64, approach_m: f64, speed_m_s: f64) -> [(Phase, f64); 3] {
+        let descent_s = approach_m / speed_m_s;
+        let (before_insert_s, before_close_s) =
+            if self.presses_foot() { (descent_s, 0.0) } else { (0.0, descent_s) };
         [
-            (Phase::Insert, insert_m.max(0.0) / self.insert_speed.m_per_s()),
-            (Phase::Close, approach_m / speed_m_s + self.close_hold.s()),
+            (Phase::Insert, before_insert_s + insert_m.max(0.0) / self.insert_speed.m_per_s()),
+            (Phase::Close, before_close_s + self.close_hold.s()),
             (Phase::Lift, self.lift_height.m() / speed_m_s + self.hold.s()),
         ]
     }
@@ -104,8 +129,10 @@ impl PinchSpec {
         for (field, v, lo, hi) in [
             ("pinch.blade_length_mm", self.blade_length.0, 1.0, 1000.0),
             ("pinch.blade_mu", self.blade_mu.0, 0.0, 5.0),
+            ("pinch.foot_press_gf", self.foot_press.0, 0.0, 10_000.0),
             ("pinch.insert_speed_cm_s", self.insert_speed.0, 0.01, 100.0),
             ("pinch.past_lift_off_mm", self.past_lift_off.0, 0.0, 100.0),
+            ("pinch.jaw_margin_mm", self.jaw_margin.0, 0.0, 100.0),
             ("pinch.close_force_gf", self.close_force.0, 0.01, 10_000.0),
             ("pinch.close_hold_s", self.close_hold.0, 0.0, 100.0),
             ("pinch.lift_height_cm", self.lift_height.0, 0.01, 100.0),
@@ -184,11 +211,14 @@ pub struct PinchOutcome {
 }
 
 /// The motion of steps (f)–(h), from the state the settle left: the blade (plate 0) and
-/// gripper i's pad (pad 0; pad 1 stays away). Built when (f) begins, at time `t0_s`.
+/// gripper j's pad, the upper jaw (pad 1; gripper i's pad, pad 0, sits on the table beyond the
+/// free edge, off the cloth, and stays out of the solve). Built when (f) begins, at time `t0_s`.
 #[derive(Debug, Clone)]
 pub(crate) struct PinchSequence {
     stages: Vec<Stage>,
-    t_insert_s: f64,
+    /// When the blade starts to move: after the upper jaw's descent onto the foot, if it
+    /// presses it.
+    t_blade_s: f64,
     t_close_s: f64,
     t_lift_s: f64,
     blade_length_m: f64,
@@ -199,6 +229,10 @@ pub(crate) struct PinchSequence {
     jaw_x_m: f64,
     jaw_start_z_m: f64,
     descent_s: f64,
+    /// When the upper jaw starts down.
+    t_descent_s: f64,
+    /// Its force on the foot during (f) (none: it waits above) and its closing force \[N\].
+    foot_press_n: Option<f64>,
     close_n: f64,
     cloth_top_m: f64,
     lift_speed_m_s: f64,
@@ -221,12 +255,13 @@ impl PinchGeometry {
 
 impl PinchSequence {
     /// The sequence from time `t0_s`, with the free edge and lift-off point `geo`, the strip's
-    /// thickness, the hand's descent and lift speeds and the pad's approach height.
+    /// thickness, the pads' length, the hand's descent and lift speeds and the pad's approach
+    /// height.
     pub(crate) fn new(
         spec: &PinchSpec,
         t0_s: f64,
         geo: &PinchGeometry,
-        thickness_m: f64,
+        (thickness_m, pad_m): (f64, f64),
         speed_m_s: f64,
         approach_m: f64,
     ) -> Self {
@@ -244,19 +279,24 @@ impl PinchSequence {
                 Stage { phase, end_s }
             })
             .collect();
+        let presses = spec.presses_foot();
+        let t_close_s = stages[0].end_s;
         Self {
-            t_insert_s: t0_s,
-            t_close_s: stages[0].end_s,
+            t_blade_s: if presses { t0_s + descent_s } else { t0_s },
+            t_close_s,
             t_lift_s: stages[1].end_s,
             stages,
             blade_length_m: spec.blade_length.m(),
             tip_start_m,
             tip_end_m,
             insert_speed_m_s: spec.insert_speed.m_per_s(),
-            // Over the foot: midway between the free edge and the lift-off point.
-            jaw_x_m: 0.5 * (geo.edge_x_m + lift_off),
+            // On the foot, its inner edge `jaw_margin` short of the lift-off point (and its outer
+            // edge no farther out than the free edge).
+            jaw_x_m: (lift_off - spec.jaw_margin.m() - 0.5 * pad_m).max(geo.edge_x_m + 0.5 * pad_m),
             jaw_start_z_m: thickness_m + approach,
             descent_s,
+            t_descent_s: if presses { t0_s } else { t_close_s },
+            foot_press_n: presses.then(|| spec.foot_press.newtons()),
             close_n: spec.close_force.newtons(),
             cloth_top_m: thickness_m,
             lift_speed_m_s: speed_m_s,
@@ -266,7 +306,7 @@ impl PinchSequence {
 
     /// The blade's tip at time `t` \[m\].
     fn tip_m(&self, t: f64) -> f64 {
-        let moved = self.insert_speed_m_s * (t - self.t_insert_s).max(0.0);
+        let moved = self.insert_speed_m_s * (t - self.t_blade_s).max(0.0);
         (self.tip_start_m + moved).min(self.tip_end_m.max(self.tip_start_m))
     }
 
@@ -287,20 +327,24 @@ impl PadTrajectory for PinchSequence {
 
     fn poses(&self, t: f64) -> Vec<PadPose> {
         let away = PadPose { center_x_m: self.jaw_x_m, bottom_z_m: 1.0, control: PadControl::Away };
-        let jaw = if t < self.t_close_s {
+        let jaw = if t < self.t_descent_s {
             away
-        } else if t < self.t_close_s + self.descent_s {
+        } else if t < self.t_descent_s + self.descent_s {
             let z = self.jaw_start_z_m
-                - (self.jaw_start_z_m - self.cloth_top_m) * (t - self.t_close_s) / self.descent_s;
+                - (self.jaw_start_z_m - self.cloth_top_m) * (t - self.t_descent_s) / self.descent_s;
             PadPose { center_x_m: self.jaw_x_m, bottom_z_m: z, control: PadControl::Position }
         } else {
+            let press_n = match self.foot_press_n {
+                Some(f) if t < self.t_close_s => f,
+                _ => self.close_n,
+            };
             PadPose {
                 center_x_m: self.jaw_x_m,
                 bottom_z_m: self.cloth_top_m + self.lifted_m(t),
-                control: PadControl::Force { press_n: self.close_n },
+                control: PadControl::Force { press_n },
             }
         };
-        vec![jaw, away]
+        vec![away, jaw]
     }
 
     fn plates(&self, t: f64) -> Vec<PlatePose> {

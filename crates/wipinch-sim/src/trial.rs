@@ -679,9 +679,16 @@ impl Trial<'_> {
         let half_t = 0.5 * self.world.thickness_m();
         for stage in motion.stages().to_vec() {
             if stage.phase == Phase::Lift {
+                // Between the jaws: pressed by the upper jaw onto the blade (not the table).
                 let q = self.world.positions();
+                let tip =
+                    motion.plates(self.world.time_s())[0].center_x_m + 0.5 * spec.blade_length.m();
+                let on_blade =
+                    |x: f64| (tip - spec.blade_length.m() - half_t..=tip + half_t).contains(&x);
                 watch.clamped = (self.world.node_forces().iter().enumerate())
-                    .filter(|(_, f)| f.pad_normal_n > 0.0 && f.floor_normal_n > 0.0)
+                    .filter(|(k, f)| {
+                        f.pad_normal_n > 0.0 && f.floor_normal_n > 0.0 && on_blade(q[2 * k])
+                    })
                     .map(|(k, _)| (k, q[2 * k]))
                     .collect();
             }
@@ -995,7 +1002,8 @@ pub fn simulate_with(
             let speed = scenario.motion.release_speed.m_per_s();
             let approach = scenario.motion.lift_height.m();
             let (t0, thickness) = (trial.world.time_s(), trial.world.thickness_m());
-            pinch_motion = PinchSequence::new(spec, t0, &geo, thickness, speed, approach);
+            let pad = scenario.fingers.pad_length.m();
+            pinch_motion = PinchSequence::new(spec, t0, &geo, (thickness, pad), speed, approach);
             trial.trajectory = &pinch_motion;
             trial.run_pinch(&pinch_motion, spec, &mut watch, release_step)?;
         }

@@ -611,16 +611,16 @@ function planView(p, section) {
     // there is to see). Without a (c), the start of (b); else the first point.
     const firstAt = (st) => (st ? Math.max(0, p.t_s.findIndex((t) => t >= st.start_s - 1e-9)) : -1);
     let i = [firstAt(wipe), firstAt(p.stages[1])].find((k) => k > 0) || 0;
-    // What the cloth drawn at time t is. Only the trial of (b)–(e) is simulated, and its own
-    // tab shows the cloth move; this view draws it flat up to the start of (c) (as it lies when
-    // pressed) and then, dashed and faded, drawn flat through (c)–(e) and, from (f) on, as the
-    // trial left it at the end of (e). Nothing simulates (f)–(h), so the jaw and the pads do not
-    // push that cloth: they are drawn over it, and the label says so.
+    // What the cloth drawn at time t is. The trial's own tab plays the simulated cloth through
+    // (b)–(h); this view of the plan's joints draws it flat up to the start of (c) (as it lies
+    // when pressed) and then, dashed and faded, drawn flat through (c)–(e) and, from (f) on, as
+    // the trial left it at the end of (e): the jaw and the pads are drawn over it, not against
+    // it, and the label says where the simulated (f)–(h) is.
     function clothAt(t) {
       if (insert && t >= insert.start_s - 1e-9) {
         return side.wrinkle.length
-          ? ["not-simulated", "dashed cloth: as the simulated trial left it at the end of (e) — (f)–(h) are not simulated yet, so the blade and the pads are drawn over it, not against it"]
-          : ["not-simulated", "dashed cloth: drawn flat — (f)–(h) are not simulated"];
+          ? ["as-settled", "dashed cloth: as the simulated trial left it at the end of (e), the blade and the pads drawn over it — the trial's tab (run) plays (f)–(h) simulated"]
+          : ["as-settled", "dashed cloth: drawn flat — this plan has no simulated trial"];
       }
       if (wipe && t > wipe.start_s + 1e-9) {
         return side.wrinkle.length
@@ -641,7 +641,7 @@ function planView(p, section) {
       ctx.lineWidth = Math.max(2, side.cloth_mm * scale);
       if (cloth !== "flat") { ctx.globalAlpha = 0.45; ctx.setLineDash([6, 4]); }
       ctx.beginPath();
-      if (cloth === "not-simulated" && side.wrinkle.length) {
+      if (cloth === "as-settled" && side.wrinkle.length) {
         side.wrinkle.forEach((w, k) => (k ? ctx.lineTo(X(w[0]), Z(w[1])) : ctx.moveTo(X(w[0]), Z(w[1]))));
       } else {
         ctx.moveTo(X(0), Z(side.cloth_mm / 2)); ctx.lineTo(X(side.available_length_mm), Z(side.cloth_mm / 2));

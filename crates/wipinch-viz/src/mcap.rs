@@ -6,11 +6,13 @@
 //! - `/wipinch/strip` (`wipinch.Strip`): every frame's nodes `[x, z]` \[m\], phase and per-node
 //!   contact state;
 //! - `/wipinch/pads` (`wipinch.Pads`): every frame's pads — centre, control mode, normal and
-//!   tangential force \[N\], contact;
+//!   tangential force \[N\], contact — and plates (the pinch's blade: the centre of its face
+//!   and its length \[m\]; none in a trial that does not pinch);
 //! - `/wipinch/contact_forces` (`wipinch.ContactForces`): every solver step's per-node floor and
 //!   pad forces \[N\] and the step's contact residual;
 //! - `/wipinch/scene` (`foxglove.SceneUpdate`): every frame as Foxglove's 3D panel draws it, the
-//!   strip a line strip and the pads boxes in the x–z plane of frame `table`;
+//!   strip a line strip, the pads boxes and the blade a thin dark box under its face, in the
+//!   x–z plane of frame `table`;
 //! - `/wipinch/verdict` (`wipinch.Verdict`): once, at the end, the outcome.
 
 use serde_json::{Value, json};
@@ -188,17 +190,21 @@ pub fn run_to_mcap(run: &RunFile) -> Vec<u8> {
                    "contacts": {"type": "array", "items": {"type": "string"}}}),
         ),
     );
+    let pad = object_schema(
+        "wipinch.Pad",
+        json!({"name": {"type": "string"}, "center_m": pair, "control": {},
+               "normal_force_n": {"type": "number"}, "tangential_force_n": {"type": "number"},
+               "in_contact": {"type": "boolean"}}),
+    );
+    let plate =
+        object_schema("wipinch.Plate", json!({"center_m": pair, "length_m": {"type": "number"}}));
     let pads = m.channel(
         TOPICS[1],
         "wipinch.Pads",
         &object_schema(
             "wipinch.Pads",
-            json!({"t_s": {"type": "number"}, "pads": {"type": "array", "items": object_schema(
-                "wipinch.Pad",
-                json!({"name": {"type": "string"}, "center_m": pair, "control": {},
-                       "normal_force_n": {"type": "number"},
-                       "tangential_force_n": {"type": "number"},
-                       "in_contact": {"type": "boolean"}}))}}),
+            json!({"t_s": {"type": "number"}, "pads": {"type": "array", "items": pad},
+                   "plates": {"type": "array", "items": plate}}),
         ),
     );
     let forces = m.channel(
@@ -246,7 +252,7 @@ pub fn run_to_mcap(run: &RunFile) -> Vec<u8> {
                         v
                     })
                     .collect();
-                m.message(pads, t, &json!({"t_s": f.t_s, "pads": named}));
+                m.message(pads, t, &json!({"t_s": f.t_s, "pads": named, "plates": f.plates}));
                 m.message(scene, t, &scene_update(f, (pad_l, pad_h, width)));
             }
             Record::Step(s) => {
@@ -316,12 +322,21 @@ fn scene_schema() -> Value {
     )
 }
 
-/// A frame as `foxglove.SceneUpdate`: the strip's centreline as a line strip and each pad's
-/// fingertip as a box, in frame `table` (x along the strip, z up, y across).
+/// The thickness the blade is drawn with, under its face \[m\] (the simulated blade has none).
+const BLADE_DRAWN_M: f64 = 0.5e-3;
+
+/// A frame as `foxglove.SceneUpdate`: the strip's centreline as a line strip, each pad's
+/// fingertip as a box and each plate as a thin box under its face, in frame `table` (x along
+/// the strip, z up, y across).
 fn scene_update(f: &wipinch_sim::Frame, (pad_l, pad_h, width): (f64, f64, f64)) -> Value {
     let point = |x: f64, z: f64| json!({"x": x, "y": 0.0, "z": z});
     let pose = |x: f64, z: f64| json!({"position": point(x, z), "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}});
     let points: Vec<Value> = f.nodes_m.iter().map(|n| point(n[0], n[1])).collect();
+    let blades = f.plates.iter().map(|p| {
+        json!({"pose": pose(p.center_m[0], p.center_m[1] - BLADE_DRAWN_M / 2.0),
+               "size": {"x": p.length_m, "y": width, "z": BLADE_DRAWN_M},
+               "color": {"r": 0.1, "g": 0.1, "b": 0.12, "a": 1.0}})
+    });
     let cubes: Vec<Value> = f
         .pads
         .iter()
@@ -331,6 +346,7 @@ fn scene_update(f: &wipinch_sim::Frame, (pad_l, pad_h, width): (f64, f64, f64)) 
                    "color": if p.in_contact { json!({"r": 0.85, "g": 0.45, "b": 0.25, "a": 0.9}) }
                             else { json!({"r": 0.6, "g": 0.6, "b": 0.65, "a": 0.9}) }})
         })
+        .chain(blades)
         .collect();
     json!({
         "deletions": [],

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 use wipinch_hand::{JOINT_NAMES, JointKind, Joints};
+use wipinch_mech::Phase;
 use wipinch_plan::{Basis, Check, Plan};
 
 /// One check as a table row: the check and where it comes from in words.
@@ -96,7 +97,7 @@ pub struct PlanView {
 
 impl PlanView {
     /// The view of a plan (a plan without a trajectory shows its checks only), with the strip's
-    /// shape at the end of its simulated `trial` of steps (b)–(e), if one is given.
+    /// shape at the end of its simulated `trial` of steps (b)–(h), if one is given.
     pub fn new(plan: &Plan, trial: Option<&wipinch_sim::RunFile>) -> Self {
         let (r, c) = (&plan.request, &plan.choices);
         let hand = &r.hand;
@@ -105,8 +106,9 @@ impl PlanView {
             r.fabric.fabric.name, c.pinch_length.0, c.finger_gap.0, r.available_length.0
         );
         let sim = plan.verdicts.simulator.as_ref().map_or(String::new(), |s| {
+            let pinched = s.pinched.map_or(String::new(), |n| format!(", pinched in {n}"));
             format!(
-                "; the simulator ({} model): stands in {} of {} trials",
+                "; the simulator ({} model): stands in {} of {} trials{pinched}",
                 s.model, s.stands, s.trials
             )
         });
@@ -189,7 +191,11 @@ impl PlanView {
             wrinkle: Vec::new(),
         };
         let mut side = side;
-        if let Some(last) = trial.and_then(|t| t.frames().last()) {
+        // The cloth as the settle left it: the last frame before (f) moved it.
+        let pinch_phases = [Phase::Insert, Phase::Close, Phase::Lift];
+        let settled =
+            trial.and_then(|t| t.frames().filter(|f| !pinch_phases.contains(&f.phase)).last());
+        if let Some(last) = settled {
             // The trial's x is measured from the fingers' midpoint, n + L/2 from the edge.
             let mid = (c.near_flat_length + c.pinch_length * 0.5).mm();
             side.wrinkle = last.nodes_m.iter().map(|n| [n[0] * 1e3 + mid, n[1] * 1e3]).collect();

@@ -109,14 +109,14 @@ pub(crate) fn run(a: &DemoArgs) -> Result<()> {
         shown("plan.json")
     )?;
 
-    // The plan's trial of steps (b)–(e), recorded.
+    // The plan's trial of steps (b)–(h), recorded.
     let sim_params = wipinch_sim::SimParams::default();
     let (outcome, run_bytes) = super::simulate::run_to_bytes(&plan.scenario, &sim_params)?;
     super::write_atomically("--out-dir", &file("run.json"), &run_bytes)?;
     let run = wipinch_sim::RunFile::from_json(std::str::from_utf8(&run_bytes)?)?;
     writeln!(
         o,
-        "simulate the plan's trial (b)–(e): {}, peak {:.2} mm after settling → {}",
+        "simulate the plan's trial (b)–(h): {}, peak {:.2} mm after settling; {} → {}",
         if outcome.stands {
             "the wrinkle stands"
         } else if outcome.formed {
@@ -125,6 +125,11 @@ pub(crate) fn run(a: &DemoArgs) -> Result<()> {
             "no wrinkle formed"
         },
         outcome.peak_height_after.0,
+        match &outcome.pinch {
+            Some(p) if p.pinched => "pinched".to_string(),
+            Some(p) => format!("not pinched ({})", p.failure.map_or("", |f| f.describe())),
+            None => "no pinch".to_string(),
+        },
         shown("run.json")
     )?;
 

@@ -158,8 +158,9 @@ pub(crate) fn simulator_summary(s: &wipinch_plan::SimVerdict) -> String {
     let ci = s
         .ci95
         .map_or(String::new(), |[lo, hi]| format!(" (95 % {:.0}–{:.0} %)", lo * 100.0, hi * 100.0));
+    let what = if s.pinched.is_some() { "pinched and lifted (b)–(h)" } else { "stands" };
     format!(
-        "simulator ({} model, {} trials at {} mm): stands in {:.0} %{ci}",
+        "simulator ({} model, {} trials at {} mm): {what} in {:.0} %{ci}",
         s.model,
         s.trials,
         s.segment_length_mm,

@@ -16,7 +16,7 @@ use wipinch_sim::{
     Outcome, Record, RunFile, RunFileWriter, RunHeader, RunObserver, Scenario, SimParams,
 };
 
-/// The trial of a plan file: its steps (b)–(e).
+/// The trial of a plan file: its steps (b)–(h).
 fn plan_scenario(path: &Path) -> Result<Scenario> {
     let text = super::read_text("--plan", path, super::MAX_DATA_BYTES)?;
     let plan = wipinch_plan::Plan::from_json(&text)

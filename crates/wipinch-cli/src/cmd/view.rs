@@ -15,7 +15,7 @@ pub(crate) fn write_report(flag: &str, path: &Path, views: &[View]) -> Result<()
     super::write_atomically(flag, path, wipinch_viz::report_html(views).as_bytes())
 }
 
-/// The views of a plan: the plan itself, and its simulated trial of steps (b)–(e) when the
+/// The views of a plan: the plan itself, and its simulated trial of steps (b)–(h) when the
 /// plan's scenario runs.
 pub(crate) fn plan_views(plan: &wipinch_plan::Plan) -> Result<Vec<View>> {
     let params = wipinch_sim::SimParams::default();
@@ -23,7 +23,7 @@ pub(crate) fn plan_views(plan: &wipinch_plan::Plan) -> Result<Vec<View>> {
     plan_report_views(plan, trial.as_ref())
 }
 
-/// The views of a plan and of its simulated trial of steps (b)–(e), if it ran.
+/// The views of a plan and of its simulated trial of steps (b)–(h), if it ran.
 pub(crate) fn plan_report_views(
     plan: &wipinch_plan::Plan,
     trial: Option<&RunFile>,
@@ -31,7 +31,7 @@ pub(crate) fn plan_report_views(
     let mut views = vec![View::Plan(Box::new(wipinch_viz::PlanView::new(plan, trial)))];
     if let Some(run) = trial {
         let mut v = RunView::new(run).map_err(|e| bad_input(format!("the plan's trial: {e}")))?;
-        v.title = format!("the plan's trial of steps (b)–(e): {}", v.title);
+        v.title = format!("the plan's trial of steps (b)–(h): {}", v.title);
         views.push(View::Run(Box::new(v)));
     }
     Ok(views)

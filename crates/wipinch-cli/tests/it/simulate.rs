@@ -387,7 +387,12 @@ fn issue_36_every_command_runs_the_named_model_and_says_which() {
         "--json",
     ]);
     assert_eq!(sweep["model"], "ideal");
-    let plan = json(&["plan", "--model", "kinetic", "--trials", "1", "--json"]);
+    // The kinetic model's elastic arch rolls away ahead of the blade in (f), so the plan is
+    // refused (exit 1), its file still written with the model named.
+    let args = ["plan", "--model", "kinetic", "--trials", "1", "--json"];
+    let out = wipinch().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let plan: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(plan["verdicts"]["simulator"]["model"], "kinetic");
     assert_eq!(plan["request"]["params"]["sim_model"], "kinetic");
 }

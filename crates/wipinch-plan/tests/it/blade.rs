@@ -191,7 +191,8 @@ fn the_urdfs_movable_joints_are_the_trajectorys() {
 
 #[test]
 fn a_foot_longer_than_the_blade_reaches_is_refused_with_that_reason_and_the_fixes() {
-    // A 60 mm stroke reaches past 36 mm of foot; the handkerchief's wrinkle needs 53.9 mm.
+    // A 60 mm stroke reaches past 60 − 10 (pad) − 2 (edge clearance) − 15 (the tip into the
+    // tunnel) = 33 mm of foot; the handkerchief's wrinkle needs 53.9 mm.
     let mut req = request();
     req.hand.jaw.extension.upper = Mm(60.0);
     req.hand.jaw.length = Mm(70.0);
@@ -202,13 +203,13 @@ fn a_foot_longer_than_the_blade_reaches_is_refused_with_that_reason_and_the_fixe
     assert!(!reach.ok && reach.detail.contains("longer than"), "{reach:?}");
     let f = &p.choices.near_foot;
     assert_eq!(f.binding, FootLimit::Reach);
-    assert!((f.reach_max.0 - 3.6).abs() < 1e-9 && f.binding_margin.0 < 0.0, "{f:?}");
+    assert!((f.reach_max.0 - 3.3).abs() < 1e-9 && f.binding_margin.0 < 0.0, "{f:?}");
     // The foot stays what the wrinkle needs (Eq. 14 at the margins), and the fix is the stroke
-    // that reaches past it: 60 mm + (L_f − 36 mm).
+    // that reaches past it: 60 mm + (L_f − 33 mm).
     assert!(
         (f.length.0 - f.stands_min.0).abs() < 1e-12 && p.check(CheckId::NearFootStands).unwrap().ok
     );
-    let stroke = (60.0 + (f.length.0 - 3.6) * 10.0).ceil();
+    let stroke = (60.0 + (f.length.0 - 3.3) * 10.0).ceil();
     assert!(
         reach.fixes.iter().any(|x| x.contains(&format!("a {stroke:.0} mm stroke"))),
         "{reach:?}"

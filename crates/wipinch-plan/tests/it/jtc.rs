@@ -343,12 +343,15 @@ fn every_force_limit_is_in_the_json_and_the_csv_and_is_the_plans_choice() {
         (StageId::Open, "hand_i_vertical_joint", ForceRole::Press, c.press_cap_i.0),
         (StageId::Open, "hand_j_vertical_joint", ForceRole::Hold, c.press_cap_j.0),
         (StageId::Insert, "hand_i_vertical_joint", ForceRole::Seat, c.seat_cap.0),
+        (StageId::Insert, "hand_j_vertical_joint", ForceRole::FootPress, 0.05),
         (StageId::Insert, "hand_i_blade_joint", ForceRole::InsertDrive, c.drive_force_cap.0),
         (StageId::Pinch, "hand_i_vertical_joint", ForceRole::Seat, c.seat_cap.0),
         (StageId::Pinch, "hand_j_vertical_joint", ForceRole::Pinch, p.request.params.pinch_force.0),
         (StageId::Done, "hand_j_vertical_joint", ForceRole::Pinch, p.request.params.pinch_force.0),
     ];
-    assert_eq!(p.force_limits.len(), expected.len(), "{:#?}", p.force_limits);
+    // Gripper j's foot press is two grips: on the cloth on the table, then, while the blade
+    // slides in, closing toward the cloth on the blade.
+    assert_eq!(p.force_limits.len(), expected.len() + 1, "{:#?}", p.force_limits);
     // In the JSON, typed: a reader that drops a limit or changes its kind fails to parse.
     let json = as_json(&p);
     let limits = json["force_limits"].as_array().unwrap();
@@ -357,8 +360,14 @@ fn every_force_limit_is_in_the_json_and_the_csv_and_is_the_plans_choice() {
         let f = p.force_limits.iter().find(|f| f.stage == stage && f.joint == joint).unwrap();
         assert_eq!(f.role, role, "{f:?}");
         assert_eq!(f.control.max_effort_n(), force, "{f:?}");
-        let grips =
-            matches!(role, ForceRole::Press | ForceRole::Hold | ForceRole::Pinch | ForceRole::Seat);
+        let grips = matches!(
+            role,
+            ForceRole::Press
+                | ForceRole::Hold
+                | ForceRole::Pinch
+                | ForceRole::Seat
+                | ForceRole::FootPress
+        );
         assert_eq!(matches!(f.control, ForceControl::Grip { .. }), grips, "{f:?}");
         let s = p.stages.iter().find(|s| s.stage == stage).unwrap();
         assert!(f.start_s >= s.start_s - 1e-9 && f.end_s <= s.end_s + 1e-9, "{f:?} in {s:?}");

@@ -8,6 +8,7 @@ mod blade;
 mod detect;
 mod jtc;
 mod plan;
+mod simulated;
 
 use wipinch_hand::HandModel;
 use wipinch_mech::Catalogue;

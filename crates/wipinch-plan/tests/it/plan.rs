@@ -64,9 +64,9 @@ fn the_stages_put_the_pads_and_the_jaw_where_the_sequence_needs_them() {
     let e = hand.forward(&set_points(&p, StageId::Lift));
     assert!((e.pad_i_m[2] - (table + tc + 10e-3)).abs() < tol);
     // (f): gripper i's fingertip on the bare table, 2 mm behind the free edge (dragged L − l by
-    // the wipe, less the 1 mm opening); the blade's underside on the table, its tip past the
-    // near foot's lift-off point (gripper i's pad's inner edge after (d)) by a pad and two
-    // margins, short of the far foot.
+    // the wipe, less the 1 mm opening); the blade's underside on the table, its tip 15 mm past
+    // the near foot's lift-off point (gripper i's pad's inner edge after (d)), short of the far
+    // foot.
     let d = hand.forward(&set_points(&p, StageId::Open));
     let (foot_i, foot_j) = (along(&p, d.pad_i_m) + 5e-3, along(&p, d.pad_j_m) - 5e-3);
     let edge = big_l - l - 1e-3;
@@ -75,18 +75,30 @@ fn the_stages_put_the_pads_and_the_jaw_where_the_sequence_needs_them() {
     assert!((along(&p, f.pad_i_m) + 5e-3 - (edge - 2e-3)).abs() < tol);
     let tip = along(&p, f.jaw_tip_m);
     assert!(
-        (tip - (foot_i + 12e-3)).abs() < tol && tip < foot_j,
+        (tip - (foot_i + 15e-3)).abs() < tol && tip < foot_j - 1e-3,
         "tip {tip}, feet {foot_i} {foot_j}"
     );
     // The near foot the plan reports is that cloth: from the free edge to the lift-off point.
     assert!((c.near_foot.length.m() - (c.near_flat_length.m() + 5e-3)).abs() < tol);
     assert!((foot_i - edge - c.near_foot.length.m()).abs() < tol);
-    // (g): gripper j's pad over the blade inside the tunnel, pressing two cloth layers onto it.
-    let g = hand.forward(&set_points(&p, StageId::Pinch));
-    let pad_j = along(&p, g.pad_j_m);
-    assert!(pad_j - 5e-3 >= foot_i + 1e-3 - tol && pad_j + 5e-3 <= tip - 1e-3 + tol, "{pad_j}");
+    // Gripper j's pad on the near foot, its inner edge 1 mm short of the lift-off point, on the
+    // cloth on the blade; before the blade came, it rested on the cloth on the table with the
+    // foot press, its grip closing 2 mm past it.
+    let pad_j = along(&p, f.pad_j_m);
+    assert!((pad_j + 5e-3 - (foot_i - 1e-3)).abs() < tol && pad_j - 5e-3 > edge, "{pad_j}");
     let blade_top = f.jaw_tip_m[2] + 1e-3;
-    assert!((g.pad_j_m[2] - (blade_top + 2.0 * tc)).abs() < tol);
+    assert!((f.pad_j_m[2] - (blade_top + tc)).abs() < tol);
+    let foot_press = p.force_limits.iter().find(|f| {
+        f.stage == StageId::Insert
+            && f.joint == "hand_j_vertical_joint"
+            && matches!(f.control, ForceControl::Grip { contact_position_m, .. }
+                if (contact_position_m - press.j_vertical_m).abs() < tol)
+    });
+    assert!(foot_press.is_some_and(|f| f.control.max_effort_n() == 0.05), "{foot_press:?}");
+    // (g): gripper j presses the cloth onto the blade where it rests: one layer.
+    let g = hand.forward(&set_points(&p, StageId::Pinch));
+    assert!((along(&p, g.pad_j_m) - pad_j).abs() < tol);
+    assert!((g.pad_j_m[2] - (blade_top + tc)).abs() < tol);
     let (_, pinch) = grip(StageId::Pinch, "hand_j_vertical_joint");
     let at = set_points(&p, StageId::Pinch).hand.j_vertical_m;
     assert!((pinch.position - at - 2e-3).abs() < tol && pinch.max_effort == 2.0, "{pinch:?}");

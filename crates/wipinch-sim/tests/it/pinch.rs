@@ -113,10 +113,14 @@ fn a_clamped_cloth_pulled_beyond_both_faces_friction_is_drawn_out() {
 }
 
 /// The pinch trial on the handkerchief, the model of real cloth (the commands' default) at 2 mm
-/// segments, with the blade's friction `mu` (`None`: the default blade). The verdicts below
-/// hold at 2, 1 and 0.5 mm (docs/model.md).
-fn pinch_trial(mu: Option<f64>) -> (wipinch_sim::Outcome, wipinch_sim::RunFile) {
-    use wipinch_mech::units::{Mm, Mu};
+/// segments, with the blade's friction `mu` and the upper jaw's press on the foot during (f)
+/// `foot_press_gf` (`None`: the defaults, μ 0.3 and 5 gf). The verdicts below hold at 2, 1 and
+/// 0.5 mm (docs/studies/2026-12-24-pinch-f-h.md).
+fn pinch_trial(
+    mu: Option<f64>,
+    foot_press_gf: Option<f64>,
+) -> (wipinch_sim::Outcome, wipinch_sim::RunFile) {
+    use wipinch_mech::units::{Gf, Mm, Mu};
     let mut sc = wipinch_sim::Scenario::default();
     wipinch_sim::model::Model::Hysteretic.apply(&mut sc);
     sc.strip.segment_length = Mm(2.0);
@@ -124,20 +128,28 @@ fn pinch_trial(mu: Option<f64>) -> (wipinch_sim::Outcome, wipinch_sim::RunFile) 
     if let Some(mu) = mu {
         pinch.blade_mu = Mu(mu);
     }
+    if let Some(f) = foot_press_gf {
+        pinch.foot_press = Gf(f);
+    }
     sc.pinch = Some(pinch);
     let run = wipinch_sim::run(&sc, &wipinch_sim::SimParams::default()).expect("the trial runs");
     (run.outcome.clone(), run)
 }
 
-/// The default blade slides in under the near foot past the lift-off point, the upper jaw
-/// presses the cloth onto it, and the hand carries the cloth 2 cm up without a slip: the
-/// clamped nodes end at the lift height, and the contact residuals hold on every step.
+/// The default blade slides in under the near foot past the lift-off point while the upper jaw
+/// rests on the foot, the upper jaw presses the cloth onto it, and the hand carries the cloth
+/// 2 cm up without a slip: the clamped nodes end at the lift height, and the contact residuals
+/// hold on every step. The press holds the foot: the pad's static limit μ1·F = 2.07 × 5 gf
+/// exceeds what the blade's kinetic friction can drag, μj·(F + the foot's weight) ≈ 0.3 × 5 gf,
+/// so the foot sticks to the pad (`notes/jaw-insertion.md`, condition 2) and moves with it —
+/// not at all.
 #[test]
 fn the_default_blade_pinches_a_standing_handkerchief_wrinkle_and_lifts_it() {
-    let (o, run) = pinch_trial(None);
+    let (o, run) = pinch_trial(None, None);
     assert!(o.stands, "the wrinkle must stand before the pinch");
     let p = o.pinch.expect("a pinch outcome");
     assert!(p.pinched, "{p:?}");
+    assert!(p.foot_drag.0.abs() < 0.01, "the pressed foot moved {} mm", p.foot_drag.0);
     assert!(p.clamped_nodes >= 3 && p.slip_in_jaws.0 == 0.0, "{p:?}");
     assert!(p.tip_past_lift_off.0 > 5.0, "{p:?}");
     let last = run.steps().last().expect("steps");
@@ -147,21 +159,31 @@ fn the_default_blade_pinches_a_standing_handkerchief_wrinkle_and_lifts_it() {
     assert!(r.coulomb_n <= 1e-9 && r.balance_n <= 1e-8 && r.pull_n <= 1e-9, "{r:?}");
 }
 
-/// A slippery blade (μ 0.1, below the 0.7 of floor friction the settled arch needs): once it
-/// is under the near foot the foot slides out (away from the wrinkle) and the wrinkle falls.
+/// A slippery blade (μ 0.1, below the 0.7 of floor friction the settled arch needs) with the
+/// upper jaw waiting above: once the blade is under the near foot the foot slides out (away
+/// from the wrinkle) and the wrinkle falls.
 #[test]
-fn a_slippery_blade_lets_the_near_foot_slide_out_and_the_wrinkle_fall() {
-    let (o, _) = pinch_trial(Some(0.1));
+fn a_slippery_blade_lets_an_unpressed_near_foot_slide_out_and_the_wrinkle_fall() {
+    let (o, _) = pinch_trial(Some(0.1), Some(0.0));
     let p = o.pinch.expect("a pinch outcome");
     assert_eq!(p.failure, Some(wipinch_sim::PinchFailure::WrinkleFell), "{p:?}");
     assert!(p.foot_drag.0 < -10.0, "the free edge moved {} mm", p.foot_drag.0);
 }
 
-/// A grippy blade (μ 1.0) carries the near foot along toward the wrinkle, which it squeezes
-/// taller: the blade gains little on the lift-off point.
+/// The same slippery blade with the upper jaw resting on the foot: the foot stays, and the
+/// cloth is pinched.
 #[test]
-fn a_grippy_blade_carries_the_near_foot_along() {
-    let (o, _) = pinch_trial(Some(1.0));
+fn a_pressed_near_foot_stays_on_a_slippery_blade() {
+    let (o, _) = pinch_trial(Some(0.1), None);
+    let p = o.pinch.expect("a pinch outcome");
+    assert!(p.pinched && p.foot_drag.0.abs() < 0.01, "{p:?}");
+}
+
+/// A grippy blade (μ 1.0) under an unpressed foot carries it along toward the wrinkle, which
+/// it squeezes taller: the blade gains little on the lift-off point.
+#[test]
+fn a_grippy_blade_carries_an_unpressed_near_foot_along() {
+    let (o, _) = pinch_trial(Some(1.0), Some(0.0));
     let p = o.pinch.expect("a pinch outcome");
     assert!(p.foot_drag.0 > 15.0, "the free edge moved {} mm", p.foot_drag.0);
     assert!(p.height_after_insert.0 > p.height_before_insert.0, "{p:?}");

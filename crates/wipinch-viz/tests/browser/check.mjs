@@ -305,7 +305,8 @@ try {
   await checkModel(p.page, plan, planFile.scenario, "the plan");
   await checkModel(p.page, "section[data-kind=run]", planFile.scenario, "the plan's trial");
   // In (g), where pad j comes lowest onto the blade, the cloth is the trial's end shape, dashed
-  // and faded, labelled as not simulated, and pad j is drawn over it.
+  // and faded, labelled as the settle's shape (the trial's tab plays (f)–(h)), and pad j is
+  // drawn over it.
   const g = await p.page.evaluate((sel) => {
     const P = JSON.parse(document.getElementById("wipinch-data").textContent)[0];
     const st = P.stages.find((s) => s.phase.startsWith("(g)"));
@@ -317,7 +318,7 @@ try {
     const s = document.querySelector(sel);
     return { k, stage: s.dataset.stage, cloth: s.dataset.cloth, note: s.querySelector(".cloth-note").textContent, pads: JSON.parse(s.querySelector("canvas.side").dataset.pads) };
   }, plan);
-  check(g.stage === "(g) pinch" && g.cloth === "not-simulated" && g.note.includes("(f)–(h) are not simulated"), `in (g) the cloth is labelled as not simulated (${g.stage}, ${g.cloth}: "${g.note}")`);
+  check(g.stage === "(g) pinch" && g.cloth === "as-settled" && g.note.includes("plays (f)–(h) simulated"), `in (g) the cloth is labelled as the settle's shape (${g.stage}, ${g.cloth}: "${g.note}")`);
   // The cloth's colours: solid (#8c959f) and at the dashed line's 45 % over white (#cbcfd4);
   // counted below the canvas's labels (their anti-aliased grey passes near the solid colour).
   const [solidCloth, fadedCloth] = [["#8c959f"], ["#cbcfd4"]];
@@ -362,11 +363,13 @@ try {
   const trialAt = await viewState(l.page, "section[data-tab=run]");
   const planHidden = (await viewState(l.page, plan)).hidden;
   check(!trialAt.hidden && planHidden && Math.abs(trialAt.t - 0.5) <= 0.0101, `#tab=run&t=0.5 opens the trial's tab at t = 0.5 s (${JSON.stringify(trialAt)})`);
-  await l.page.evaluate(() => { location.hash = "#tab=plan&t=41"; });
+  // A time inside (g): the middle of its stage, to the 0.01 s a link carries.
+  const tG = await l.page.evaluate(() => { const st = JSON.parse(document.getElementById("wipinch-data").textContent)[0].stages.find((s) => s.phase.startsWith("(g)")); return Math.round((st.start_s + st.end_s) * 50) / 100; });
+  await l.page.evaluate((t) => { location.hash = `#tab=plan&t=${t}`; }, tG);
   await l.page.waitForTimeout(200);
   const planAt = await viewState(l.page, plan);
-  const nearest41 = await l.page.evaluate(() => JSON.parse(document.getElementById("wipinch-data").textContent)[0].t_s.reduce((a, b) => (Math.abs(b - 41) < Math.abs(a - 41) ? b : a)));
-  check(!planAt.hidden && planAt.t === nearest41 && /^\(g\)/.test(planAt.stage), `a new hash #tab=plan&t=41 shows the plan at its point nearest 41 s (${planAt.t} s, "${planAt.stage}")`);
+  const nearestG = await l.page.evaluate((tg) => JSON.parse(document.getElementById("wipinch-data").textContent)[0].t_s.reduce((a, b) => (Math.abs(b - tg) < Math.abs(a - tg) ? b : a)), tG);
+  check(!planAt.hidden && planAt.t === nearestG && /^\(g\)/.test(planAt.stage), `a new hash #tab=plan&t=${tG} shows the plan at its point nearest ${tG} s (${planAt.t} s, "${planAt.stage}")`);
   const depth = await l.page.evaluate(() => history.length);
   await l.page.keyboard.press("End");
   await l.page.waitForTimeout(600);

@@ -60,7 +60,7 @@ fn the_mcap_log_reads_back_with_every_channel_and_message_of_the_run() {
         assert_eq!(line.len(), f.nodes_m.len());
         assert_eq!(line[3]["x"].as_f64(), Some(f.nodes_m[3][0]));
         assert_eq!(line[3]["z"].as_f64(), Some(f.nodes_m[3][1]));
-        assert_eq!(entity["cubes"].as_array().unwrap().len(), f.pads.len());
+        assert_eq!(entity["cubes"].as_array().unwrap().len(), f.pads.len() + f.plates.len());
         // Every field written is one the schema declares (Foxglove reads fields by schema).
         let declared = &schemas["/wipinch/scene"]["properties"]["entities"]["items"]["properties"];
         for key in entity.as_object().unwrap().keys() {
@@ -121,4 +121,39 @@ fn validate_crcs(bytes: &[u8]) -> mcap::McapResult<()> {
         }
     }
     Ok(())
+}
+
+/// A trial that pinches logs the blade: every frame's plates on `/wipinch/pads` as the run file
+/// has them, and a thin box under the blade's face in the scene.
+#[test]
+fn the_mcap_log_of_a_pinch_carries_the_blade() {
+    let mut sc = crate::coarse();
+    sc.pinch = Some(wipinch_sim::PinchSpec::default());
+    let run = crate::run_file(&sc);
+    assert!(run.outcome.pinch.is_some(), "the trial pinches");
+    let bytes = run_to_mcap(&run);
+    let (mut pads, mut scenes) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let value: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/wipinch/pads" => pads.push(value),
+            "/wipinch/scene" => scenes.push(value),
+            _ => {}
+        }
+    }
+    let frames: Vec<_> = run.frames().collect();
+    assert_eq!((pads.len(), scenes.len()), (frames.len(), frames.len()));
+    let mut blades_seen = 0;
+    for ((f, p), s) in frames.iter().zip(&pads).zip(&scenes) {
+        assert_eq!(p["plates"], serde_json::to_value(&f.plates).unwrap());
+        let cubes = s["entities"][0]["cubes"].as_array().unwrap();
+        for (plate, cube) in f.plates.iter().zip(&cubes[f.pads.len()..]) {
+            assert_eq!(cube["size"]["x"].as_f64(), Some(plate.length_m));
+            assert_eq!(cube["pose"]["position"]["x"].as_f64(), Some(plate.center_m[0]));
+            assert!(cube["pose"]["position"]["z"].as_f64().unwrap() < plate.center_m[1]);
+            blades_seen += 1;
+        }
+    }
+    assert_eq!(blades_seen, frames.len(), "one blade in every frame");
 }
