@@ -388,3 +388,58 @@ fn the_climb_boundary_converges_in_segments_and_steps() {
         assert_eq!(a.verdict, b.verdict);
     }
 }
+
+/// The note's step 2 on a free strip: the blade's friction drags the part of the strip on it,
+/// `μj q s`, and the table holds the rest, `μt q (L − s)`; the strip moves once the drag wins,
+/// at `s* = μt L / (μj + μt)` under it (quasi-static, a′ neglected), and is then carried
+/// with that length on the blade. A 100 mm strip, μj 0.6 on a μt 0.3 table: s* = 33.3 mm; the
+/// 1:15 bevel's 15 mm carry less than their weight's share of drag along x, so the onset comes
+/// a little later. Checked within 3 mm (measured: 0.5 mm), and the strip carried 5 s later by
+/// the blade's travel less that length (measured: 0.5 mm short).
+#[test]
+fn a_free_strip_is_carried_once_the_blade_under_it_drags_more_than_the_table_holds() {
+    let (mu_j, mu_t, l) = (0.6, 0.3, 0.1);
+    let half = 0.5 * T_STRIP;
+    let rod = Rod::uniform(100, l, Q / G, EI, 500.0);
+    let q = (0..=100).flat_map(|k| [k as f64 * l / 100.0, half]).collect();
+    let mut w = World::new(rod, q, T_STRIP, G);
+    w.set_floor(Some(floor(mu_t)));
+    let (length, nose0) = (0.06, -5e-4);
+    let pose = move |t: f64| PlatePose {
+        center_x_m: nose0 - 0.5 * length + SPEED_M_S * t,
+        face_z_m: T_BLADE,
+    };
+    let plate = Plate { length_m: length, mu_static: mu_j, mu_kinetic: mu_j, pose: pose(0.0) };
+    let shape = PlateShape { thickness_m: T_BLADE, bevel_rad: steel_bevel_rad() };
+    w.add_shaped_plate(plate, shape).expect("a valid shape");
+    let s_star = mu_t * l / (mu_j + mu_t);
+    let mut onset = None;
+    let t_end = 5.0;
+    drive(
+        &mut w,
+        |t| vec![pose(t)],
+        t_end,
+        1e-3,
+        &settings(200),
+        |w| {
+            // (Riding up the bevel moves the edge by µm: the onset is where it has moved
+            // 0.5 mm, less that, as it moves with the blade from then on.)
+            if onset.is_none() && w.positions()[0] > 5e-4 {
+                onset = Some(nose0 + SPEED_M_S * w.time_s() - w.positions()[0]);
+            }
+            false
+        },
+    );
+    let onset = onset.expect("the strip was carried");
+    let carried = w.positions()[0];
+    let expected = nose0 + SPEED_M_S * t_end - s_star;
+    println!(
+        "onset at s = {:.2} mm (s* {:.2}), carried {:.2} mm (expected {:.2})",
+        onset * 1e3,
+        s_star * 1e3,
+        carried * 1e3,
+        expected * 1e3
+    );
+    assert!((onset - s_star).abs() < 3e-3, "onset at s = {onset} m vs s* = {s_star} m");
+    assert!((carried - expected).abs() < 3e-3, "carried {carried} m vs {expected} m");
+}
