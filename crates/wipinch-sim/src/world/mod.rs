@@ -909,7 +909,10 @@ impl World {
     /// the face, its normal force the face's), and the table at the bevel's foot as a
     /// frictionless stop; pads, pad corners, self-contact and clamps are not combined with a
     /// bevel (a node over it is neither under a pad nor in their constraints in that step,
-    /// and a clamped node does not meet it).
+    /// and a clamped node does not meet it; a pressing pad shares its force among the other
+    /// nodes under it). A pad in force control rests at the top's height wherever the plate
+    /// spans its centre, bevel included: it must not straddle the bevel, or the nodes under it
+    /// still on the table are pressed without touching it.
     pub fn add_shaped_plate(
         &mut self,
         plate: Plate,
@@ -1166,12 +1169,10 @@ impl World {
         let plate_z0 = plates_from.iter().map(|p| p.face_z_m).collect();
         let shifts =
             self.pads.iter().zip(next).map(|(p, n)| n.center_x_m - p.pose.center_x_m).collect();
-        let Membership { mut under, mut beside, mut over, mut press } =
-            self.pad_membership(&q0_world, next);
-        // A node on a bevel meets no pad (see [`World::add_shaped_plate`]).
-        for k in (0..nn).filter(|&k| frames[k].is_some()) {
-            (under[k], beside[k], over[k], press[k]) = (None, [None; 2], None, 0.0);
-        }
+        // A node on a bevel meets no pad (see [`World::add_shaped_plate`]): a pressing pad
+        // shares its force among the others.
+        let Membership { under, beside, over, press } =
+            self.pad_membership(&q0_world, next, |k| frames[k].is_some());
         let mut start = StepStart {
             q0,
             shifts,

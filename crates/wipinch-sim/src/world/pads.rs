@@ -64,7 +64,14 @@ impl World {
 
     /// Which nodes are under which pad and beside which (start-of-step positions, see
     /// [`World::relative_to_pad`]), and each one's share of its pad's pressing force.
-    pub(super) fn pad_membership(&self, q0: &[f64], next: &[PadPose]) -> Membership {
+    /// The nodes `excluded` says are left out (nodes over a plate's bevel, which meet no
+    /// pad): a pressing pad shares its force among the others.
+    pub(super) fn pad_membership(
+        &self,
+        q0: &[f64],
+        next: &[PadPose],
+        excluded: impl Fn(usize) -> bool,
+    ) -> Membership {
         let nn = self.rod.nodes();
         let mut under: Vec<Option<usize>> = vec![None; nn];
         let mut over: Vec<Option<usize>> = vec![None; nn];
@@ -76,6 +83,9 @@ impl World {
             }
             let mut members = Vec::new();
             for (k, node) in q0.chunks_exact(2).enumerate() {
+                if excluded(k) {
+                    continue;
+                }
                 match self.relative_to_pad(p, &pad.pose, node) {
                     PadSide::Under => members.push(k),
                     PadSide::Over => over[k] = Some(p),
@@ -383,7 +393,7 @@ mod tests {
     fn nodes_under_a_pressing_pad_share_its_force_by_length() {
         let (w, next) = pressed();
         let mut q = w.positions().to_vec();
-        let m = w.pad_membership(&q, &next);
+        let m = w.pad_membership(&q, &next, |_| false);
         let under: Vec<usize> = (0..21).filter(|&k| m.under[k] == Some(0)).collect();
         assert_eq!(under, [8, 9, 10, 11, 12]);
         for k in 0..21 {
@@ -405,7 +415,7 @@ mod tests {
     fn a_node_lifted_harder_than_its_share_gets_what_holds_it() {
         let (w, next) = pressed();
         let q0 = w.positions().to_vec();
-        let Membership { under, beside, over, press } = w.pad_membership(&q0, &next);
+        let Membership { under, beside, over, press } = w.pad_membership(&q0, &next, |_| false);
         let nodes = q0.len() / 2;
         let mut start = StepStart {
             q0,
