@@ -272,8 +272,9 @@ pub(super) fn release_stick(
 ) {
     let xs = start.shift_of(c, c.stuck.unwrap_or(Surface::Floor));
     let floor_shift = start.shift_of(c, Surface::Floor);
-    c.floor_dir = if with_floor { -sign(rx) } else { sign(xs - floor_shift) };
-    c.pad_dir = if with_pad { -sign(rx) } else { sign(xs - start.shift_of(c, Surface::Pad)) };
+    c.floor_dir = if with_floor { -sign(rx) } else { motion_sign(xs - floor_shift) };
+    c.pad_dir =
+        if with_pad { -sign(rx) } else { motion_sign(xs - start.shift_of(c, Surface::Pad)) };
     c.stuck = None;
 }
 

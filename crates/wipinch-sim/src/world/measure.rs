@@ -63,7 +63,7 @@ impl World {
                         let shift = start.shifts[p];
                         let pad_kinetic = |d: f64| -c.pad_mu * c.pad_friction_n() * d;
                         (f.pad_tangential_n, f.floor_tangential_n) = match c.stuck {
-                            Some(_) if c.floor && shift == floor_shift => {
+                            Some(_) if c.floor && motion_sign(shift - floor_shift) == 0.0 => {
                                 let cap_pad = pad.mu_static * c.pad_friction_n();
                                 let cap_floor = floor.mu_static * c.floor_n.max(0.0);
                                 let total = cap_pad + cap_floor;
@@ -71,10 +71,12 @@ impl World {
                                 (on_pad, rx - on_pad)
                             }
                             Some(Surface::Pad) => {
-                                let floor = sign(shift - floor_shift);
+                                let floor = motion_sign(shift - floor_shift);
                                 (rx, if c.floor { floor_kinetic(floor) } else { 0.0 })
                             }
-                            Some(Surface::Floor) => (pad_kinetic(sign(floor_shift - shift)), rx),
+                            Some(Surface::Floor) => {
+                                (pad_kinetic(motion_sign(floor_shift - shift)), rx)
+                            }
                             None => (
                                 pad_kinetic(c.pad_dir),
                                 if c.floor { floor_kinetic(c.floor_dir) } else { 0.0 },

@@ -690,6 +690,14 @@ fn sign(x: f64) -> f64 {
     }
 }
 
+/// The direction of one surface's motion over a step relative to another's, `x` the difference
+/// of their shifts \[m\]: 0 where they move together within [`SAME_MOTION_M`], as
+/// [`friction::stick_capacity`] judges it (a blade that stops a rounding error short of where
+/// its next step puts it does not slide under the pad that holds the cloth on it).
+fn motion_sign(x: f64) -> f64 {
+    if x.abs() <= SAME_MOTION_M { 0.0 } else { sign(x) }
+}
+
 /// Where a node is relative to one pad (see `World::relative_to_pad`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum PadSide {
@@ -1444,7 +1452,7 @@ impl World {
                         continue;
                     }
                     let d = match xs {
-                        Some(xs) => sign(xs - start.shift_of(c, s)),
+                        Some(xs) => motion_sign(xs - start.shift_of(c, s)),
                         None => dir,
                     };
                     match sign_of_reaction {
