@@ -237,11 +237,10 @@ impl World {
                 c.pad = None;
             }
             // A node that changes floors (onto a plate, off one, onto or off its bevel) meets
-            // the new one afresh; onto or off a thick plate, its tangential state too (a
-            // sliding direction left from the last floor, or none, would not be the new one's).
-            let thick = |p: Option<usize>| p.is_some_and(|p| self.plate_shapes[p].is_thick());
-            let fresh_floor = (c.plate != start.on_plate[k] || c.frame != start.frame(k))
-                && (thick(c.plate) || thick(start.on_plate[k]));
+            // the new one afresh, and its tangential state too (a sliding direction left from
+            // the last floor, or none, would not be the new one's: a node at rest on the table
+            // that a blade slid under felt no friction from it).
+            let fresh_floor = c.plate != start.on_plate[k] || c.frame != start.frame(k);
             if c.plate != start.on_plate[k] || c.frame != start.frame(k) {
                 if c.frame != start.frame(k) {
                     (c.frame, c.side) = (start.frame(k), Bound::Free);

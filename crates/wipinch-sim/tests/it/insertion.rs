@@ -398,6 +398,19 @@ fn the_climb_boundary_converges_in_segments_and_steps() {
 /// the blade's travel less that length (measured: 0.5 mm short).
 #[test]
 fn a_free_strip_is_carried_once_the_blade_under_it_drags_more_than_the_table_holds() {
+    carried_by(T_BLADE);
+}
+
+/// The same on a flat blade (zero thickness, face at the table's height): the strip lay at
+/// rest, so its nodes had no sliding direction when the blade came under them — which once left
+/// them without any friction from it (the strip never moved).
+#[test]
+fn a_free_strip_is_carried_by_a_flat_blade_too() {
+    carried_by(0.0);
+}
+
+/// A free strip carried by a blade `thickness_m` thick (with the steel bevel; 0: a flat plate).
+fn carried_by(thickness_m: f64) {
     let (mu_j, mu_t, l) = (0.6, 0.3, 0.1);
     let half = 0.5 * T_STRIP;
     let rod = Rod::uniform(100, l, Q / G, EI, 500.0);
@@ -407,11 +420,15 @@ fn a_free_strip_is_carried_once_the_blade_under_it_drags_more_than_the_table_hol
     let (length, nose0) = (0.06, -5e-4);
     let pose = move |t: f64| PlatePose {
         center_x_m: nose0 - 0.5 * length + SPEED_M_S * t,
-        face_z_m: T_BLADE,
+        face_z_m: thickness_m,
     };
     let plate = Plate { length_m: length, mu_static: mu_j, mu_kinetic: mu_j, pose: pose(0.0) };
-    let shape = PlateShape { thickness_m: T_BLADE, bevel_rad: steel_bevel_rad() };
-    w.add_shaped_plate(plate, shape).expect("a valid shape");
+    if thickness_m > 0.0 {
+        let shape = PlateShape { thickness_m, bevel_rad: steel_bevel_rad() };
+        w.add_shaped_plate(plate, shape).expect("a valid shape");
+    } else {
+        w.add_plate(plate);
+    }
     let s_star = mu_t * l / (mu_j + mu_t);
     let mut onset = None;
     let t_end = 5.0;
