@@ -178,9 +178,11 @@ fn run_block(block: &Block) -> Vec<String> {
         .collect()
 }
 
-/// The expected lines blessed with `actual`: an elided example (`…`) keeps its elision with as
-/// many lines before and after it as it had, and every line of the output that an expected line
-/// with a wildcard matches keeps that line (wall times stay `[..]`).
+/// The expected lines blessed with `actual`: an elided example (`…`) keeps its elisions with as
+/// many lines before the first and after the last as it had, and each line between two
+/// elisions becomes the output's next line that starts with the same two words (a line no
+/// output line does is dropped); every line of the output that an expected line with a wildcard
+/// matches keeps that line (wall times stay `[..]`).
 fn blessed(expected: &[String], actual: &[&str]) -> Vec<String> {
     let expected = trim_blank_tail(expected);
     let keep = |a: &str| {
@@ -189,14 +191,38 @@ fn blessed(expected: &[String], actual: &[&str]) -> Vec<String> {
             .find(|e| e.contains(ANY_TEXT) && line_matches(e, a))
             .map_or_else(|| a.to_string(), |e| e.clone())
     };
+    fn words(l: &str) -> Vec<&str> {
+        l.split_whitespace().take(2).collect()
+    }
     let first = expected.iter().position(|e| e == ANY_LINES);
     let last = expected.iter().rposition(|e| e == ANY_LINES);
     match (first, last) {
         (Some(head), Some(l)) if head + (expected.len() - l - 1) <= actual.len() => {
             let tail = expected.len() - l - 1;
+            let end = actual.len() - tail;
             let mut out: Vec<String> = actual[..head].iter().map(|a| keep(a)).collect();
             out.push(ANY_LINES.to_string());
-            out.extend(actual[actual.len() - tail..].iter().map(|a| keep(a)));
+            let mut at = head;
+            for e in expected.get(head + 1..l).unwrap_or_default() {
+                if e == ANY_LINES {
+                    if out.last().is_none_or(|o| o != ANY_LINES) {
+                        out.push(ANY_LINES.to_string());
+                    }
+                    continue;
+                }
+                let found = (at..end).find(|&j| {
+                    !words(e).is_empty() && words(actual[j]) == words(e)
+                        || e.contains(ANY_TEXT) && line_matches(e, actual[j])
+                });
+                if let Some(j) = found {
+                    out.push(keep(actual[j]));
+                    at = j + 1;
+                }
+            }
+            if out.last().is_none_or(|o| o != ANY_LINES) {
+                out.push(ANY_LINES.to_string());
+            }
+            out.extend(actual[end..].iter().map(|a| keep(a)));
             out
         }
         _ => actual.iter().map(|a| keep(a)).collect(),
@@ -301,4 +327,13 @@ fn the_example_matcher_takes_its_wildcards_and_nothing_else() {
         ["b", "…", "t [..] s"]
     );
     assert_eq!(blessed(&e(&["t [..] s"]), &["new", "t 3 s"]), ["new", "t [..] s"]);
+    // A line between elisions follows the output line that starts with its two words; one no
+    // line starts like is dropped, with its elision.
+    assert_eq!(
+        blessed(
+            &e(&["a", "…", "  k  x 1", "…", "gone 1", "…", "z"]),
+            &["a", "b", "  k  x 2", "c", "z"]
+        ),
+        ["a", "…", "  k  x 2", "…", "z"]
+    );
 }
