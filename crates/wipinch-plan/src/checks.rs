@@ -44,6 +44,10 @@ pub enum CheckId {
     /// The blade, from beyond the free edge, reaches past the near foot's lift-off point far
     /// enough into the tunnel: a longer foot is refused with this reason.
     BladeReach,
+    /// Condition 2 of the note, the paper's Eq. 9 read backwards: gripper j's pad resting on the
+    /// near foot with the foot press F holds it while the blade slides under it,
+    /// `μ1 F ≥ μj (F + W) + P` (W the cloth on the blade, P the wrinkle's thrust).
+    FootHeld,
     /// The arm reaches every set point within its joint limits.
     Reach,
     /// The simulator predicts the wrinkle stands in at least the required share of trials.
@@ -67,6 +71,7 @@ impl CheckId {
             Self::BladeInsertion => "blade-insertion",
             Self::BladeNose => "blade-nose",
             Self::BladeReach => "blade-reach",
+            Self::FootHeld => "foot-held",
             Self::Reach => "reach",
             Self::Simulator => "simulator",
         }

@@ -777,6 +777,7 @@ fn choose(req: &PlanRequest, peak: Option<Mm>) -> (Choices, Vec<Check>) {
     let mut checks = forces.checks(req, (mu2_low, mu2_high)).to_vec();
     checks.push(strip_check(req, big_l, le, workable, hand_range, (k, mu2_low)));
     checks.extend(near_foot_checks(req, &near_foot, mu2_low, tc));
+    checks.push(foot_held_check(req, near_foot.length, forces.buckling));
     checks.extend(hand_checks(req, (big_l, gap, near), approach, tc, wrinkle));
     checks
         .push(force_check(hand, [press_cap_i, press_cap_j, Newtons(cap.newtons()), p.pinch_force]));
@@ -1098,6 +1099,40 @@ fn near_foot_checks(req: &PlanRequest, foot: &NearFoot, mu2_low: Mu, tc: f64) ->
         ))
     };
     [stands, climbs, nose, reach]
+}
+
+/// Condition 2 of `notes/jaw-insertion.md`, the paper's Eq. 9 read backwards: while the blade
+/// slides in under the near foot `lf` and under gripper j's pad, the pad's static friction on the
+/// cloth, μ1·F with the foot press F, holds what the blade's kinetic friction drags — μj on the
+/// press and on the weight W of the cloth on the blade (the foot and the tip's depth into the
+/// tunnel, the fabric's width across) — and the wrinkle's thrust, its buckling load P (Eq. 6):
+/// `μ1 F ≥ μj (F + W) + P`. (Taking μj as the kinetic coefficient too is the conservative side.)
+fn foot_held_check(req: &PlanRequest, lf: Cm, thrust: Gf) -> Check {
+    let (p, hand, f) = (&req.params, &req.hand, &req.fabric.fabric);
+    let (mu1, mu_j) = (hand.pad.mu1.0, hand.jaw.mu_cloth.0);
+    let press = Gf::from_newtons(p.foot_press.0).0;
+    let on_blade_cm = lf.0 + p.tip_past_lift_off.to_cm().0;
+    let weight = f.areal_weight.0 * f.width.0 * on_blade_cm;
+    let drag = mu_j * (press + weight) + thrust.0;
+    let c = Check::new(
+        CheckId::FootHeld,
+        JAW_NOTE,
+        (mu1 * press, drag),
+        "gf",
+        false,
+        format!(
+            "gripper j's pad holds the near foot while the blade slides under it: μ1·F = {mu1} × \
+             {press:.2} gf against μj·(F + W) + P = {mu_j} × ({press:.2} + {weight:.3}) + {:.3} gf \
+             (condition 2, W the {on_blade_cm:.2} cm of cloth on the blade)",
+            thrust.0
+        ),
+    );
+    if mu1 > mu_j {
+        let needed_gf = (mu_j * weight + thrust.0) / (mu1 - mu_j);
+        c.fix(format!("a firmer foot press: foot_press_n ≥ {:.4} N", Gf(needed_gf).newtons()))
+    } else {
+        c.fix(format!("a blade smoother than the pad grips: μj < μ1 = {mu1}"))
+    }
 }
 
 fn hand_checks(
@@ -1488,6 +1523,7 @@ fn relies_on(stage: StageId) -> &'static [CheckId] {
         StageId::Lift => &[C::StripLength, C::NearFootStands, C::Simulator],
         StageId::Insert => &[
             C::NearFootStands,
+            C::FootHeld,
             C::BladeNose,
             C::BladeInsertion,
             C::BladeReach,

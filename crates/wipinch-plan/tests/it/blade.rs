@@ -236,3 +236,33 @@ fn a_foot_longer_than_the_blade_reaches_is_refused_with_that_reason_and_the_fixe
     assert_eq!(f.binding, FootLimit::Reach);
     assert!((f.binding_margin.0 - (f.reach_max.0 - 7.5)).abs() < 1e-12);
 }
+
+/// Condition 2 in closed form, recomputed here: the pad's static friction on the near foot,
+/// μ1·F, against what the blade drags while it slides under it, μj·(F + W) + P, with W the cloth
+/// on the blade (the foot and 15 mm into the tunnel, the fabric's width) and P the plan's
+/// buckling load. The default press holds with room; a press below the bound is refused with
+/// the press that would hold; a blade that grips more than the pad can hold at no press.
+#[test]
+fn the_foot_press_holds_the_near_foot_against_the_blades_drag_or_is_refused() {
+    use wipinch_mech::units::Newtons;
+    let p = plan(&request(), 1).unwrap();
+    let held = p.check(CheckId::FootHeld).unwrap();
+    let (c, f) = (&p.choices, &p.request.fabric.fabric);
+    let gf = |n: f64| n / 9.80665e-3;
+    let weight = f.areal_weight.0 * f.width.0 * (c.near_foot.length.0 + 1.5);
+    let drag = 0.3 * (gf(0.05) + weight) + c.buckling_load.0;
+    assert!((held.value - 2.07 * gf(0.05)).abs() < 1e-9 && (held.bound - drag).abs() < 1e-9);
+    assert!(held.ok && p.feasible, "{held:?}");
+    // The press that just holds: (μj W + P)/(μ1 − μj).
+    let needed = (0.3 * weight + c.buckling_load.0) / (2.07 - 0.3) * 9.80665e-3;
+    let mut req = request();
+    req.params.foot_press = Newtons(0.9 * needed);
+    let p = plan(&req, 1).unwrap();
+    let held = p.check(CheckId::FootHeld).unwrap();
+    assert!(!held.ok && !p.feasible, "{held:?}");
+    assert!(held.fixes[0].contains(&format!("{needed:.4} N")), "{:?}", held.fixes);
+    req.hand.jaw.mu_cloth = Mu(2.5);
+    let p = plan(&req, 1).unwrap();
+    let held = p.check(CheckId::FootHeld).unwrap();
+    assert!(!held.ok && held.fixes[0].contains("μj < μ1"), "{held:?}");
+}
