@@ -110,7 +110,7 @@ pub(crate) fn plan(
     Ok(Plan { plan })
 }
 
-/// The trial of a plan's steps (b)–(e) (`wipinch simulate --plan`): of a [`Plan`] or of a plan
+/// The trial of a plan's steps (b)–(h) (`wipinch simulate --plan`): of a [`Plan`] or of a plan
 /// file's path.
 pub(crate) fn plan_scenario(value: &Bound<'_, PyAny>) -> PyResult<wipinch_sim::Scenario> {
     if let Ok(p) = value.cast::<Plan>() {

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -32,7 +34,11 @@ from conftest import without
 )
 def test_the_plan_matches_the_cli(cli, py_kwargs, flags):
     ours = wipinch.plan(**py_kwargs)
-    assert ours.to_dict() == cli.json("plan", *flags)
+    # A plan the simulator refuses (the ideal model's arch rolls away from the blade) exits 1
+    # with its file on stdout all the same.
+    done = cli.run("plan", *flags, "--json", check=False)
+    assert done.returncode == (0 if ours.feasible else 1), done.stderr
+    assert ours.to_dict() == json.loads(done.stdout)
 
 
 def test_the_pose_as_si_floats_is_the_pose_as_text():
