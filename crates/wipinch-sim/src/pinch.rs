@@ -56,8 +56,9 @@ pub struct PinchSpec {
     #[serde(rename = "insert_speed_cm_s")]
     pub insert_speed: CmPerS,
     /// How far past the near lift-off point (as it was when the insertion began) the blade's
-    /// tip goes, into the tunnel under the arch. Default 15 mm (the blade's friction moves the
-    /// foot, and the lift-off point with it, by several millimetres).
+    /// tip goes, into the tunnel under the arch. Default 15 mm: the run of a 1 mm blade's 1:15
+    /// bevel (the planner's `tip_past_lift_off_mm`); without the foot press the blade's friction
+    /// also moves the foot, and the lift-off point with it, by several millimetres.
     #[serde(rename = "past_lift_off_mm")]
     pub past_lift_off: Mm,
     /// How far short of the near lift-off point the upper jaw's inner edge lands on the foot.
