@@ -5,9 +5,9 @@
 //! from the fabric's free edge (the strip's left end, node 0), under the near foot and under
 //! gripper j's pad, past the wrinkle's lift-off point; (g) gripper j presses the cloth onto the
 //! blade with the closing force; (h) the hand lifts both jaws and holds. The blade is a
-//! [`Plate`](crate::world::Plate) of the contact solve (the cloth on it rests on its face, with the blade's own
-//! friction, and moves with it or slides), the upper jaw a pad in force control pressing onto
-//! it. The light press in (f) is `notes/jaw-insertion.md`'s condition 2 ("the cloth stays with
+//! [`Plate`](crate::world::Plate) of the contact solve (the cloth on it rests on its face, with
+//! the blade's own friction, and moves with it or slides), the upper jaw a pad in force control
+//! pressing onto it. The light press in (f) is `notes/jaw-insertion.md`'s condition 2 ("the cloth stays with
 //! the pad when μ_pad > μj", the paper's Eq. 9 read backwards): it holds the foot while the
 //! blade's friction drags it, so a smooth blade can slide in (`foot_press_gf`).
 //!
