@@ -7,13 +7,15 @@
 //! blade with the closing force; (h) the hand lifts both jaws and holds. The blade is a
 //! [`Plate`](crate::world::Plate) of the contact solve (the cloth on it rests on its face, with
 //! the blade's own friction, and moves with it or slides), the upper jaw a pad in force control
-//! pressing onto it. The light press in (f) is `notes/jaw-insertion.md`'s condition 2 ("the cloth stays with
-//! the pad when μ_pad > μj", the paper's Eq. 9 read backwards): it holds the foot while the
-//! blade's friction drags it, so a smooth blade can slide in (`foot_press_gf`).
+//! pressing onto it. The light press in (f) is `notes/jaw-insertion.md`'s condition 2 ("the
+//! cloth stays with the pad when μ_pad > μj", the paper's Eq. 9 read backwards): it holds the
+//! foot while the blade's friction drags it, so a smooth blade can slide in (`foot_press_gf`).
+//! The planner's `foot-held` check is the same condition in closed form.
 //!
-//! The blade has no thickness here: its nose meeting the edge and the edge climbing its bevel
-//! (conditions 0 and 1 of `shared/notes/jaw-insertion.md`, which the planner checks in closed
-//! form) are not simulated; what is — the foot dragged by the blade's friction while the
+//! The blade has no thickness here (a blade with one is [`crate::world::PlateShape`], tested on
+//! a free foot; the pinch does not use it yet): its nose meeting the edge and the edge climbing
+//! its bevel (conditions 0 and 1 of `shared/notes/jaw-insertion.md`, which the planner checks in
+//! closed form) are not simulated; what is — the foot dragged by the blade's friction while the
 //! standing wrinkle holds it back (condition 2), the tunnel reached, both faces clamped, the
 //! cloth carried up or slipping out — decides the outcome [`PinchOutcome`].
 
