@@ -308,7 +308,7 @@ impl PinchSequence {
     }
 
     /// The blade's tip at time `t` \[m\].
-    fn tip_m(&self, t: f64) -> f64 {
+    pub(crate) fn tip_m(&self, t: f64) -> f64 {
         let moved = self.insert_speed_m_s * (t - self.t_blade_s).max(0.0);
         (self.tip_start_m + moved).min(self.tip_end_m.max(self.tip_start_m))
     }

@@ -681,8 +681,7 @@ impl Trial<'_> {
             if stage.phase == Phase::Lift {
                 // Between the jaws: pressed by the upper jaw onto the blade (not the table).
                 let q = self.world.positions();
-                let tip =
-                    motion.plates(self.world.time_s())[0].center_x_m + 0.5 * spec.blade_length.m();
+                let tip = motion.tip_m(self.world.time_s());
                 let on_blade =
                     |x: f64| (tip - spec.blade_length.m() - half_t..=tip + half_t).contains(&x);
                 watch.clamped = (self.world.node_forces().iter().enumerate())
@@ -697,8 +696,7 @@ impl Trial<'_> {
                 let q = self.world.positions();
                 watch.height_after_m = peak_height(&self.world);
                 watch.foot_drag_m = q[0] - watch.edge_start_m;
-                let tip =
-                    motion.plates(self.world.time_s())[0].center_x_m + 0.5 * spec.blade_length.m();
+                let tip = motion.tip_m(self.world.time_s());
                 let now = PinchGeometry::of(q, half_t);
                 watch.tip_past_m = now.lift_off_x_m.map_or(0.0, |x| tip - x);
             }

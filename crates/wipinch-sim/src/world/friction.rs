@@ -248,12 +248,12 @@ pub(super) fn stick_capacity(
     let xs = start.shift_of(c, c.stuck.unwrap_or(Surface::Floor));
     let mut cap = 0.0;
     let (mut with_floor, mut with_pad) = (false, false);
-    if c.floor && (xs - start.shift_of(c, Surface::Floor)).abs() <= SAME_MOTION_M {
+    if c.floor && motion_sign(xs - start.shift_of(c, Surface::Floor)) == 0.0 {
         cap += floor.map_or(0.0, |f| f.mu_static) * c.floor_n.max(0.0);
         with_floor = true;
     }
     if let Some(p) = c.pad
-        && (start.shifts[p] - xs).abs() <= SAME_MOTION_M
+        && motion_sign(start.shifts[p] - xs) == 0.0
     {
         cap += pads[p].mu_static * c.pad_friction_n();
         with_pad = true;

@@ -691,8 +691,8 @@ fn sign(x: f64) -> f64 {
 }
 
 /// The direction of one surface's motion over a step relative to another's, `x` the difference
-/// of their shifts \[m\]: 0 where they move together within [`SAME_MOTION_M`], as
-/// [`friction::stick_capacity`] judges it (a blade that stops a rounding error short of where
+/// of their shifts \[m\]: 0 where they move together within [`SAME_MOTION_M`]. Every stick and
+/// slip decision and the force split use it (a blade that stops a rounding error short of where
 /// its next step puts it does not slide under the pad that holds the cloth on it).
 fn motion_sign(x: f64) -> f64 {
     if x.abs() <= SAME_MOTION_M { 0.0 } else { sign(x) }

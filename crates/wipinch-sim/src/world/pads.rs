@@ -241,7 +241,7 @@ impl World {
             // the last floor, or none, would not be the new one's: a node at rest on the table
             // that a blade slid under felt no friction from it).
             let fresh_floor = c.plate != start.on_plate[k] || c.frame != start.frame(k);
-            if c.plate != start.on_plate[k] || c.frame != start.frame(k) {
+            if fresh_floor {
                 if c.frame != start.frame(k) {
                     (c.frame, c.side) = (start.frame(k), Bound::Free);
                 }
